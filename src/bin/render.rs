@@ -1,0 +1,154 @@
+//! Draws one frame of any method to a PNG on a native (software) adapter.
+//!
+//! `render --method geometric --size 1280x720 --eye 0,2,6 --look-at 0,1.4,-4 --out f.png --report`
+//! `render --dump-scene [--scene scene.json]`
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use glam::{Vec2, Vec3};
+use video_reflection::headless::{render_to_rgba, Gpu};
+use video_reflection::{test_pattern, Method, Renderer, Scene};
+
+/// Draws one frame of a reflection method to a PNG (the camera's up is world +y).
+#[derive(Parser)]
+#[command(name = "render")]
+struct Args {
+    /// none, stencil or geometric.
+    #[arg(long, required_unless_present = "dump_scene")]
+    method: Option<Method>,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, value_parser = parse_size, required_unless_present = "dump_scene")]
+    size: Option<(u32, u32)>,
+    /// Eye position X,Y,Z (default: the scene's camera).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    eye: Option<Vec3>,
+    /// Point looked at X,Y,Z (default: the scene's camera).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    look_at: Option<Vec3>,
+    /// A scene description (JSON); the built-in scene when absent.
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Frame number of the test pattern that plays the video's role.
+    #[arg(long, default_value_t = 0)]
+    frame: u32,
+    /// Where to write the PNG.
+    #[arg(long, required_unless_present = "dump_scene")]
+    out: Option<PathBuf>,
+    /// Print a JSON report as the last line on stdout.
+    #[arg(long)]
+    report: bool,
+    /// Print the resolved scene JSON and exit.
+    #[arg(long)]
+    dump_scene: bool,
+}
+
+/// The test pattern's size: 16:9, like the screen.
+const PATTERN_SIZE: (u32, u32) = (640, 360);
+
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WIDTHxHEIGHT, got {text:?}"))?;
+    let parse = |s: &str| match s.trim().parse::<u32>() {
+        Ok(v @ 1..=8192) => Ok(v),
+        _ => Err(format!("size {s:?} must be a whole number from 1 to 8192")),
+    };
+    Ok((parse(w)?, parse(h)?))
+}
+
+fn parse_vec3(text: &str) -> Result<Vec3, String> {
+    let parts: Vec<f32> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("expected X,Y,Z numbers, got {text:?}: {e}"))?;
+    match parts[..] {
+        [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok(Vec3::new(x, y, z)),
+        [_, _, _] => Err(format!("{text:?} has a value that is not finite")),
+        _ => Err(format!("expected three numbers X,Y,Z, got {}", parts.len())),
+    }
+}
+
+fn run(args: Args) -> Result<(), String> {
+    let mut scene = match &args.scene {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| format!("cannot read scene {}: {e}", path.display()))?;
+            Scene::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))?
+        }
+        None => Scene::default(),
+    };
+    scene.camera.eye = args.eye.unwrap_or(scene.camera.eye);
+    scene.camera.look_at = args.look_at.unwrap_or(scene.camera.look_at);
+    scene.validate().map_err(|e| e.to_string())?;
+    if args.dump_scene {
+        println!("{}", scene.to_json_pretty());
+        return Ok(());
+    }
+    let (method, size, out) = match (args.method, args.size, &args.out) {
+        (Some(m), Some(s), Some(o)) => (m, s, o),
+        _ => unreachable!("clap requires them without --dump-scene"),
+    };
+    let gpu = Gpu::new().map_err(|e| e.to_string())?;
+    let mut renderer = Renderer::new(
+        &gpu.device,
+        &gpu.queue,
+        video_reflection::headless::TARGET_FORMAT,
+        scene,
+    )
+    .map_err(|e| e.to_string())?;
+    renderer.set_method(method);
+    let (pw, ph) = PATTERN_SIZE;
+    let pattern = test_pattern::frame_rgba(args.frame, pw, ph);
+    renderer
+        .video_mut()
+        .upload_rgba(&gpu.device, &gpu.queue, pw, ph, &pattern)
+        .map_err(|e| e.to_string())?;
+    let pixels = render_to_rgba(&mut renderer, size).map_err(|e| e.to_string())?;
+    write_png(out, size, &pixels)?;
+    if args.report {
+        let corners = match method {
+            Method::None => None,
+            _ => renderer
+                .scene()
+                .reflection_corners_px(Vec2::new(size.0 as f32, size.1 as f32)),
+        };
+        let report = serde_json::json!({
+            "method": method.name(),
+            "size": [size.0, size.1],
+            "eye": renderer.scene().camera.eye.to_array(),
+            "look_at": renderer.scene().camera.look_at.to_array(),
+            "frame": args.frame,
+            "vertex_count": renderer.vertex_count(),
+            "adapter": gpu.adapter_info.name,
+            "out": out.display().to_string(),
+            "reflection_corners_px": corners.map(|c| c.map(|p| [p.x, p.y])),
+        });
+        println!("{report}");
+    }
+    Ok(())
+}
+
+fn write_png(path: &PathBuf, (width, height): (u32, u32), rgba: &[u8]) -> Result<(), String> {
+    let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
+    let file = std::fs::File::create(path).map_err(|e| fail(&e))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    let mut writer = encoder.write_header().map_err(|e| fail(&e))?;
+    writer.write_image_data(rgba).map_err(|e| fail(&e))
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("render: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,18 @@
+//! Reflection geometry in plain Rust over glam: no GPU types, so every formula here can be
+//! tested on its own (see `tests/geometry.rs`).
+//!
+//! Conventions: right-handed world, y up. A [`Plane`]'s normal points to the side the viewer
+//! is meant to be on; signed distances are positive there.
+
+mod camera;
+mod clip;
+mod plane;
+mod reflection;
+
+pub use camera::Camera;
+pub use clip::{clip_polygon, Clippable};
+pub use plane::{Plane, PlaneError, Rect3};
+pub use reflection::{
+    reflection_corners, reflection_polygon, ReflectionPolygon, ReflectionVertex, ScreenVertex,
+    MAX_REFLECTION_VERTICES,
+};

@@ -1,0 +1,149 @@
+//! The paper's method: where the video rectangle's corners appear reflected in the floor, by
+//! the exact closed form of `shared/PAPER.md`, and the reflected polygon with projective
+//! texture coordinates, clipped to the floor's bounds and to the part of the screen above it.
+
+use glam::{Vec2, Vec3};
+
+use super::{clip_polygon, Clippable, Plane, Rect3};
+
+/// At most: 4 corners, +1 from the floor-plane clip, +1 per edge of the floor rectangle.
+pub const MAX_REFLECTION_VERTICES: usize = 9;
+
+/// A point of the screen with its texture coordinate ((0,0) top-left, (1,1) bottom-right).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScreenVertex {
+    pub position: Vec3,
+    pub uv: Vec2,
+}
+
+impl Clippable for ScreenVertex {
+    fn position(&self) -> Vec3 {
+        self.position
+    }
+
+    fn lerp(&self, other: &Self, t: f32) -> Self {
+        Self {
+            position: self.position.lerp(other.position, t),
+            uv: self.uv.lerp(other.uv, t),
+        }
+    }
+}
+
+/// A vertex of the reflection polygon on the floor.
+///
+/// `projective_uv` is (t u, t v, t) with t = d(O) / (d(O) + d(P)): t is an affine function of
+/// the position on the floor, so linear (perspective-correct) interpolation of this triple
+/// followed by a division gives the exact (u, v) of the screen point seen at each fragment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReflectionVertex {
+    pub position: Vec3,
+    pub projective_uv: Vec3,
+}
+
+impl ReflectionVertex {
+    /// The texture coordinate this vertex shows.
+    pub fn uv(&self) -> Vec2 {
+        self.projective_uv.truncate() / self.projective_uv.z
+    }
+}
+
+impl Clippable for ReflectionVertex {
+    fn position(&self) -> Vec3 {
+        self.position
+    }
+
+    fn lerp(&self, other: &Self, t: f32) -> Self {
+        Self {
+            position: self.position.lerp(other.position, t),
+            projective_uv: self.projective_uv.lerp(other.projective_uv, t),
+        }
+    }
+}
+
+/// The convex reflection polygon, in order around its boundary.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReflectionPolygon {
+    pub vertices: Vec<ReflectionVertex>,
+}
+
+impl ReflectionPolygon {
+    /// The polygon as a triangle list (a fan from the first vertex).
+    pub fn triangles(&self) -> impl Iterator<Item = [ReflectionVertex; 3]> + '_ {
+        let v = &self.vertices;
+        (1..v.len().saturating_sub(1)).map(move |i| [v[0], v[i], v[i + 1]])
+    }
+}
+
+/// Where the eye sees `point` reflected in `mirror`: the crossing of the segment from the eye
+/// to the mirrored point with the plane, R = (d(P) O + d(O) P') / (d(O) + d(P)).
+/// `None` when the eye is on or behind the mirror, or the point is behind it.
+pub fn reflection_point(mirror: &Plane, eye: Vec3, point: Vec3) -> Option<Vec3> {
+    let (d_eye, d_point) = (mirror.signed_distance(eye), mirror.signed_distance(point));
+    (d_eye > 0.0 && d_point >= 0.0).then(|| reflect(mirror, eye, d_eye, point, d_point).0)
+}
+
+/// The closed form for an eye at distance `d_eye > 0` and a point at `d_point >= 0`: both
+/// weights are positive, so nothing cancels. Also returns t = d(O) / (d(O) + d(P)), the
+/// fraction of the way from the eye to the mirrored point at which R lies.
+fn reflect(mirror: &Plane, eye: Vec3, d_eye: f32, point: Vec3, d_point: f32) -> (Vec3, f32) {
+    let sum = d_eye + d_point;
+    let r = (d_point * eye + d_eye * mirror.mirror_point(point)) / sum;
+    (r, d_eye / sum)
+}
+
+/// The four reflection points R_i of the screen's corners, unclipped, in the corners' order;
+/// `None` when any of them does not exist (see [`reflection_point`]).
+pub fn reflection_corners(mirror: &Plane, eye: Vec3, corners: &[Vec3; 4]) -> Option<[Vec3; 4]> {
+    let r = corners.map(|p| reflection_point(mirror, eye, p));
+    Some([r[0]?, r[1]?, r[2]?, r[3]?])
+}
+
+/// The reflection polygon of the screen `corners` (top-left, top-right, bottom-right,
+/// bottom-left) in the floor `floor`, seen from `eye`: the screen is first clipped to the part
+/// above the floor plane, then the reflected polygon to the floor's rectangle.
+/// `None` when nothing is reflected: the eye on or below the floor, or the screen wholly below
+/// it, or the reflection wholly off the floor.
+pub fn reflection_polygon(
+    floor: &Rect3,
+    eye: Vec3,
+    corners: &[Vec3; 4],
+) -> Option<ReflectionPolygon> {
+    let plane = floor.plane();
+    let d_eye = plane.signed_distance(eye);
+    if !(d_eye > 0.0) {
+        return None;
+    }
+    let uvs = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y];
+    let screen: Vec<ScreenVertex> = corners
+        .iter()
+        .zip(uvs)
+        .map(|(&position, uv)| ScreenVertex { position, uv })
+        .collect();
+    let above = plane.clip(&screen);
+    if above.len() < 3 {
+        return None;
+    }
+    let on_floor: Vec<ReflectionVertex> = above
+        .iter()
+        .map(|s| {
+            // The clip leaves d >= 0 up to rounding; clamp the rounding away.
+            let d_point = plane.signed_distance(s.position).max(0.0);
+            let (position, t) = reflect(plane, eye, d_eye, s.position, d_point);
+            ReflectionVertex {
+                position,
+                projective_uv: (s.uv * t).extend(t),
+            }
+        })
+        .collect();
+    let half = floor.half_size();
+    let edges = [
+        (Vec2::X, half.x),
+        (Vec2::NEG_X, half.x),
+        (Vec2::Y, half.y),
+        (Vec2::NEG_Y, half.y),
+    ];
+    let clipped = edges.iter().fold(on_floor, |polygon, &(axis, limit)| {
+        clip_polygon(&polygon, |v| limit - floor.local(v.position).dot(axis))
+    });
+    (clipped.len() >= 3).then_some(ReflectionPolygon { vertices: clipped })
+}

@@ -1,0 +1,75 @@
+//! Native, offscreen rendering on whatever adapter Vulkan offers (lavapipe on the build
+//! machines): the `render` binary, the native tests and the benchmarks draw through this.
+
+use crate::render::{read_texture_rgba, RenderError, Renderer};
+
+/// The offscreen target format: sRGB, like the browser's canvas view.
+pub const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// Why no GPU could be used.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum HeadlessError {
+    /// No adapter: install a Vulkan driver (on Debian, `mesa-vulkan-drivers` gives lavapipe).
+    #[error("no GPU adapter found ({0}); on Debian, `apt-get install mesa-vulkan-drivers` gives a software one")]
+    NoAdapter(String),
+    /// The adapter refused a device.
+    #[error("the adapter refused a device: {0}")]
+    NoDevice(String),
+}
+
+/// A device and queue on a native adapter, preferring a CPU (software) one so results are
+/// deterministic across machines.
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub adapter_info: wgpu::AdapterInfo,
+}
+
+impl Gpu {
+    pub fn new() -> Result<Self, HeadlessError> {
+        let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle();
+        descriptor.backends = wgpu::Backends::VULKAN;
+        let instance = wgpu::Instance::new(descriptor);
+        let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::VULKAN));
+        let adapter = adapters
+            .iter()
+            .find(|a| a.get_info().device_type == wgpu::DeviceType::Cpu)
+            .or(adapters.first())
+            .cloned()
+            .ok_or_else(|| HeadlessError::NoAdapter("Vulkan lists no adapter".into()))?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("headless"),
+            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
+            ..Default::default()
+        }))
+        .map_err(|e| HeadlessError::NoDevice(e.to_string()))?;
+        Ok(Self {
+            device,
+            queue,
+            adapter_info: adapter.get_info(),
+        })
+    }
+}
+
+/// Draws one frame of the renderer's current method at `size` and reads it back as sRGB
+/// RGBA8, top row first.
+pub fn render_to_rgba(renderer: &mut Renderer, size: (u32, u32)) -> Result<Vec<u8>, RenderError> {
+    let texture = renderer.device().create_texture(&wgpu::TextureDescriptor {
+        label: Some("offscreen target"),
+        size: wgpu::Extent3d {
+            width: size.0,
+            height: size.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: TARGET_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    renderer.render(&texture.create_view(&Default::default()), size);
+    let (device, queue) = (renderer.device().clone(), renderer.queue().clone());
+    pollster::block_on(read_texture_rgba(&device, &queue, &texture))
+}

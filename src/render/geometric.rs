@@ -1,0 +1,107 @@
+//! `geometric`: Lee & Lee's method. Each frame, the reflection polygon of the screen is
+//! computed on the CPU (see `geometry::reflection_polygon`) and the current video frame is
+//! drawn on it with projective texture coordinates, blended with the floor's reflectivity.
+//! No second scene render, no stencil.
+
+use bytemuck::{Pod, Zeroable};
+
+use super::pipeline::{PipelineSpec, ALPHA_BLEND};
+use super::scene_draw::{SceneDraw, ScenePipelines};
+use super::{FrameInputs, ReflectionMethod};
+use crate::geometry::{reflection_polygon, MAX_REFLECTION_VERTICES};
+
+/// Mirrors `ReflectionIn` in `shaders/geometric.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct ReflectionVertex {
+    position: [f32; 3],
+    projective_uv: [f32; 3],
+}
+
+const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: std::mem::size_of::<ReflectionVertex>() as u64,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+};
+
+/// A fan over the polygon's vertices.
+const MAX_TRIANGLE_VERTICES: usize = 3 * (MAX_REFLECTION_VERTICES - 2);
+
+pub(crate) struct GeometricReflection {
+    pipeline: wgpu::RenderPipeline,
+    vertices: wgpu::Buffer,
+    vertex_count: u32,
+}
+
+impl GeometricReflection {
+    pub fn new(
+        device: &wgpu::Device,
+        shared: &ScenePipelines,
+        target_format: wgpu::TextureFormat,
+    ) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("geometric.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::GEOMETRIC.into()),
+        });
+        let mut spec = PipelineSpec::opaque(
+            "geometric: reflection",
+            &module,
+            "vs_reflection",
+            "fs_reflection",
+            LAYOUT,
+        );
+        spec.blend = Some(ALPHA_BLEND);
+        // The polygon lies in the floor plane: pull it towards the eye so it wins the depth
+        // test against the floor it lies on, and loses against objects standing on the floor.
+        spec.depth_write = false;
+        spec.depth_compare = wgpu::CompareFunction::LessEqual;
+        spec.depth_bias = wgpu::DepthBiasState {
+            constant: -4,
+            slope_scale: -1.0,
+            clamp: 0.0,
+        };
+        Self {
+            pipeline: spec.build(device, shared.layout(), target_format),
+            vertices: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("geometric: reflection polygon"),
+                size: (MAX_TRIANGLE_VERTICES * std::mem::size_of::<ReflectionVertex>()) as u64,
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            vertex_count: 0,
+        }
+    }
+}
+
+impl ReflectionMethod for GeometricReflection {
+    fn prepare(&mut self, queue: &wgpu::Queue, frame: &FrameInputs) {
+        let polygon = reflection_polygon(
+            frame.floor,
+            frame.scene.camera.eye,
+            &frame.scene.screen.corners,
+        );
+        let triangles: Vec<ReflectionVertex> = polygon
+            .iter()
+            .flat_map(|p| p.triangles())
+            .flatten()
+            .map(|v| ReflectionVertex {
+                position: v.position.to_array(),
+                projective_uv: v.projective_uv.to_array(),
+            })
+            .collect();
+        self.vertex_count = triangles.len() as u32;
+        if !triangles.is_empty() {
+            queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&triangles));
+        }
+    }
+
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, scene: &SceneDraw<'_>) {
+        scene.draw_floor_opaque(pass);
+        scene.draw_objects(pass);
+        if self.vertex_count > 0 {
+            pass.set_pipeline(&self.pipeline);
+            pass.set_vertex_buffer(0, self.vertices.slice(..));
+            pass.draw(0..self.vertex_count, 0..1);
+        }
+    }
+}

@@ -1,0 +1,102 @@
+//! One description for every render pipeline the methods build, so each method states only
+//! how its pipelines differ (blending, stencil, winding, depth).
+
+/// How one pipeline differs from an opaque, depth-tested, back-face-culled draw.
+pub(crate) struct PipelineSpec<'a> {
+    pub label: &'a str,
+    pub module: &'a wgpu::ShaderModule,
+    pub vertex_entry: &'a str,
+    pub fragment_entry: &'a str,
+    /// Empty for a draw that only marks the stencil (alpha is never written: the target
+    /// stays opaque whatever a fragment's alpha says).
+    pub color_writes: wgpu::ColorWrites,
+    pub vertex_layout: wgpu::VertexBufferLayout<'a>,
+    /// `None`: colour replaces what is there.
+    pub blend: Option<wgpu::BlendState>,
+    /// The mirrored pass flips winding: the mirror has determinant -1.
+    pub front_face: wgpu::FrontFace,
+    pub depth_write: bool,
+    pub depth_compare: wgpu::CompareFunction,
+    pub stencil: wgpu::StencilState,
+    pub depth_bias: wgpu::DepthBiasState,
+}
+
+impl<'a> PipelineSpec<'a> {
+    pub fn opaque(
+        label: &'a str,
+        module: &'a wgpu::ShaderModule,
+        vertex_entry: &'a str,
+        fragment_entry: &'a str,
+        vertex_layout: wgpu::VertexBufferLayout<'a>,
+    ) -> Self {
+        Self {
+            label,
+            module,
+            vertex_entry,
+            fragment_entry,
+            color_writes: wgpu::ColorWrites::COLOR,
+            vertex_layout,
+            blend: None,
+            front_face: wgpu::FrontFace::Ccw,
+            depth_write: true,
+            depth_compare: wgpu::CompareFunction::Less,
+            stencil: wgpu::StencilState::default(),
+            depth_bias: wgpu::DepthBiasState::default(),
+        }
+    }
+
+    pub fn build(
+        &self,
+        device: &wgpu::Device,
+        layout: &wgpu::PipelineLayout,
+        target_format: wgpu::TextureFormat,
+    ) -> wgpu::RenderPipeline {
+        let targets = [Some(wgpu::ColorTargetState {
+            format: target_format,
+            blend: self.blend,
+            write_mask: self.color_writes,
+        })];
+        let buffers = [Some(self.vertex_layout.clone())];
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(self.label),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: self.module,
+                entry_point: Some(self.vertex_entry),
+                compilation_options: Default::default(),
+                buffers: &buffers,
+            },
+            primitive: wgpu::PrimitiveState {
+                front_face: self.front_face,
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: super::DEPTH_FORMAT,
+                depth_write_enabled: Some(self.depth_write),
+                depth_compare: Some(self.depth_compare),
+                stencil: self.stencil.clone(),
+                bias: self.depth_bias,
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: self.module,
+                entry_point: Some(self.fragment_entry),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+}
+
+/// Blends `src * src.a + dst * (1 - src.a)` on colour.
+pub(crate) const ALPHA_BLEND: wgpu::BlendState = wgpu::BlendState {
+    color: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::SrcAlpha,
+        dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+        operation: wgpu::BlendOperation::Add,
+    },
+    alpha: wgpu::BlendComponent::REPLACE,
+};

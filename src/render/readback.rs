@@ -1,0 +1,77 @@
+//! Reading a rendered RGBA8 texture back to the CPU, natively and in a browser. In a browser
+//! nothing may block: on the WebGL2 backend the map callback fires only from `device.poll`,
+//! so poll, then yield to the event loop, until it has fired.
+
+use std::sync::{Arc, Mutex};
+
+use super::RenderError;
+
+/// The texture's pixels, 4 bytes each, rows tightly packed, top row first.
+pub async fn read_texture_rgba(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+) -> Result<Vec<u8>, RenderError> {
+    let (width, height) = (texture.width(), texture.height());
+    let row = 4 * width;
+    let padded_row =
+        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("readback"),
+        size: u64::from(padded_row) * u64::from(height),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("readback"),
+    });
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded_row),
+                rows_per_image: Some(height),
+            },
+        },
+        texture.size(),
+    );
+    queue.submit([encoder.finish()]);
+
+    let slice = buffer.slice(..);
+    let mapped = Arc::new(Mutex::new(None));
+    let slot = Arc::clone(&mapped);
+    slice.map_async(wgpu::MapMode::Read, move |result| {
+        *slot.lock().expect("not poisoned") = Some(result);
+    });
+    let result = loop {
+        wait_for_gpu(device).await;
+        if let Some(result) = mapped.lock().expect("not poisoned").take() {
+            break result;
+        }
+    };
+    result.map_err(|e| RenderError::Readback(e.to_string()))?;
+    let data = slice
+        .get_mapped_range()
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    let mut pixels = Vec::with_capacity((row * height) as usize);
+    for padded in data.chunks_exact(padded_row as usize) {
+        pixels.extend_from_slice(&padded[..row as usize]);
+    }
+    drop(data);
+    buffer.unmap();
+    Ok(pixels)
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+async fn wait_for_gpu(device: &wgpu::Device) {
+    // An error here is a lost device; the map callback then reports it.
+    let _ = device.poll(wgpu::PollType::wait_indefinitely());
+}
+
+#[cfg(target_arch = "wasm32")]
+async fn wait_for_gpu(device: &wgpu::Device) {
+    let _ = device.poll(wgpu::PollType::Poll);
+    crate::web::yield_to_event_loop().await;
+}

@@ -1,0 +1,114 @@
+//! `stencil`: Kilgard's planar reflection. Mark the floor's pixels in the stencil buffer, draw
+//! the whole scene mirrored about the floor plane only there (winding flipped, everything
+//! below the plane cut away), blend the floor over it, then draw the scene as it is.
+
+use super::pipeline::{PipelineSpec, ALPHA_BLEND};
+use super::scene_draw::{SceneDraw, ScenePipelines, FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
+use super::ReflectionMethod;
+
+const FLOOR_MARK: u32 = 1;
+
+pub(crate) struct StencilReflection {
+    mark_floor: wgpu::RenderPipeline,
+    solid_mirrored: wgpu::RenderPipeline,
+    screen_mirrored: wgpu::RenderPipeline,
+    blend_floor: wgpu::RenderPipeline,
+}
+
+impl StencilReflection {
+    pub fn new(
+        device: &wgpu::Device,
+        shared: &ScenePipelines,
+        target_format: wgpu::TextureFormat,
+    ) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("stencil.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::STENCIL.into()),
+        });
+        let stencil = |compare, pass_op| {
+            let face = wgpu::StencilFaceState {
+                compare,
+                fail_op: wgpu::StencilOperation::Keep,
+                depth_fail_op: wgpu::StencilOperation::Keep,
+                pass_op,
+            };
+            wgpu::StencilState {
+                front: face,
+                back: face,
+                read_mask: 0xff,
+                write_mask: 0xff,
+            }
+        };
+        let build = |spec: PipelineSpec| spec.build(device, shared.layout(), target_format);
+
+        let mut mark_floor = PipelineSpec::opaque(
+            "stencil: mark floor",
+            &module,
+            "vs_floor",
+            "fs_floor",
+            FLOOR_LAYOUT,
+        );
+        mark_floor.color_writes = wgpu::ColorWrites::empty();
+        mark_floor.depth_write = false;
+        mark_floor.stencil = stencil(
+            wgpu::CompareFunction::Always,
+            wgpu::StencilOperation::Replace,
+        );
+
+        let mirrored = |label, vertex_entry, fragment_entry, vertex_layout| {
+            let mut spec =
+                PipelineSpec::opaque(label, &module, vertex_entry, fragment_entry, vertex_layout);
+            spec.front_face = wgpu::FrontFace::Cw;
+            spec.stencil = stencil(wgpu::CompareFunction::Equal, wgpu::StencilOperation::Keep);
+            spec
+        };
+
+        // The floor lies in front of everything mirrored, so LessEqual passes wherever the
+        // floor is visible and writes the floor's depth for the real scene drawn after it.
+        let mut blend_floor = PipelineSpec::opaque(
+            "stencil: blend floor",
+            &module,
+            "vs_floor",
+            "fs_floor",
+            FLOOR_LAYOUT,
+        );
+        blend_floor.blend = Some(ALPHA_BLEND);
+        blend_floor.depth_compare = wgpu::CompareFunction::LessEqual;
+
+        Self {
+            mark_floor: build(mark_floor),
+            solid_mirrored: build(mirrored(
+                "stencil: solids mirrored",
+                "vs_solid",
+                "fs_solid_mirrored",
+                SOLID_LAYOUT,
+            )),
+            screen_mirrored: build(mirrored(
+                "stencil: screen mirrored",
+                "vs_screen",
+                "fs_screen_mirrored",
+                SCREEN_LAYOUT,
+            )),
+            blend_floor: build(blend_floor),
+        }
+    }
+}
+
+impl ReflectionMethod for StencilReflection {
+    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, scene: &SceneDraw<'_>) {
+        pass.set_stencil_reference(FLOOR_MARK);
+        pass.set_pipeline(&self.mark_floor);
+        scene.buffers.draw_floor(pass);
+
+        pass.set_bind_group(0, scene.mirrored_view, &[]);
+        pass.set_pipeline(&self.solid_mirrored);
+        scene.buffers.draw_solids(pass);
+        pass.set_pipeline(&self.screen_mirrored);
+        scene.buffers.draw_screen(pass);
+
+        pass.set_bind_group(0, scene.real_view, &[]);
+        pass.set_pipeline(&self.blend_floor);
+        scene.buffers.draw_floor(pass);
+        scene.draw_objects(pass);
+    }
+}

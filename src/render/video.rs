@@ -1,0 +1,240 @@
+//! The video texture: one texture holding the current video frame, sampled by the screen and
+//! by its reflection in the same rendered frame. It is written once per new video frame.
+
+/// sRGB-encoded: the sampler decodes to linear, the sRGB target encodes back, so an unlit
+/// screen shows the video's own sRGB values.
+pub const VIDEO_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// Why a video frame was not uploaded. The previous frame stays on the screen.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum VideoError {
+    /// The pixel data does not match the stated size.
+    #[error("a {width}x{height} RGBA frame needs {expected} bytes, got {actual}")]
+    WrongLength {
+        width: u32,
+        height: u32,
+        expected: usize,
+        actual: usize,
+    },
+    /// Zero, or larger than the device's largest texture.
+    #[error("a {width}x{height} video frame is outside 1..={max} pixels a side")]
+    BadSize { width: u32, height: u32, max: u32 },
+    /// The element has no frame to copy yet (`readyState` < HAVE_CURRENT_DATA).
+    #[error("the video has no frame yet (readyState {0})")]
+    NotReady(u16),
+    /// The element reports a media error.
+    #[error("the video failed to load or decode (MediaError code {code}: {message})")]
+    Media { code: u16, message: String },
+    /// A cross-origin video without CORS approval cannot be read into a texture.
+    #[error("the video at {0} is from another origin and was not loaded with CORS (set crossorigin=\"anonymous\" and serve it with Access-Control-Allow-Origin)")]
+    CrossOrigin(String),
+}
+
+pub struct VideoTexture {
+    layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    texture: wgpu::Texture,
+    bind_group: wgpu::BindGroup,
+    uploads: u64,
+}
+
+impl VideoTexture {
+    pub(crate) fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("video"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("video"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let texture = Self::create_texture(device, 1, 1);
+        let bind_group = Self::create_bind_group(device, &layout, &sampler, &texture);
+        let mut video = Self {
+            layout,
+            sampler,
+            texture,
+            bind_group,
+            uploads: 0,
+        };
+        // A dark grey placeholder until the first frame arrives.
+        video.write(queue, 1, 1, &[40, 40, 44, 255]);
+        video.uploads = 0;
+        video
+    }
+
+    fn create_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Texture {
+        device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("video frame"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: VIDEO_FORMAT,
+            // RENDER_ATTACHMENT: WebGPU's copyExternalImageToTexture requires it.
+            usage: wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_DST
+                | wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        })
+    }
+
+    fn create_bind_group(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        sampler: &wgpu::Sampler,
+        texture: &wgpu::Texture,
+    ) -> wgpu::BindGroup {
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("video"),
+            layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(sampler),
+                },
+            ],
+        })
+    }
+
+    pub(crate) fn bind_group_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.layout
+    }
+
+    pub(crate) fn bind_group(&self) -> &wgpu::BindGroup {
+        &self.bind_group
+    }
+
+    pub fn texture(&self) -> &wgpu::Texture {
+        &self.texture
+    }
+
+    /// Frames uploaded so far.
+    pub fn uploads(&self) -> u64 {
+        self.uploads
+    }
+
+    /// Makes the texture `width` x `height`, checked against the device's limit.
+    fn resize(&mut self, device: &wgpu::Device, width: u32, height: u32) -> Result<(), VideoError> {
+        let max = device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(VideoError::BadSize { width, height, max });
+        }
+        if self.texture.width() != width || self.texture.height() != height {
+            self.texture = Self::create_texture(device, width, height);
+            self.bind_group =
+                Self::create_bind_group(device, &self.layout, &self.sampler, &self.texture);
+        }
+        Ok(())
+    }
+
+    fn write(&mut self, queue: &wgpu::Queue, width: u32, height: u32, rgba: &[u8]) {
+        queue.write_texture(
+            self.texture.as_image_copy(),
+            rgba,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * width),
+                rows_per_image: Some(height),
+            },
+            self.texture.size(),
+        );
+        self.uploads += 1;
+    }
+
+    /// Uploads one frame of tightly packed sRGB RGBA8 pixels, top row first.
+    pub fn upload_rgba(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        width: u32,
+        height: u32,
+        rgba: &[u8],
+    ) -> Result<(), VideoError> {
+        let expected = 4 * width as usize * height as usize;
+        if rgba.len() != expected {
+            return Err(VideoError::WrongLength {
+                width,
+                height,
+                expected,
+                actual: rgba.len(),
+            });
+        }
+        self.resize(device, width, height)?;
+        self.write(queue, width, height, rgba);
+        Ok(())
+    }
+
+    /// Copies the element's current frame. Every condition under which the browser would
+    /// throw (and wgpu would panic on the exception) is checked first and returned as an error.
+    #[cfg(target_arch = "wasm32")]
+    pub fn upload_video_element(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        video: &web_sys::HtmlVideoElement,
+    ) -> Result<(), VideoError> {
+        if let Some(error) = video.error() {
+            return Err(VideoError::Media {
+                code: error.code(),
+                message: error.message(),
+            });
+        }
+        let ready = video.ready_state();
+        if ready < web_sys::HtmlMediaElement::HAVE_CURRENT_DATA {
+            return Err(VideoError::NotReady(ready));
+        }
+        if !crate::web::may_read_pixels(video) {
+            return Err(VideoError::CrossOrigin(video.current_src()));
+        }
+        let (width, height) = (video.video_width(), video.video_height());
+        self.resize(device, width, height)?;
+        queue.copy_external_image_to_texture(
+            &wgpu::CopyExternalImageSourceInfo {
+                source: wgpu::ExternalImageSource::HTMLVideoElement(video.clone()),
+                origin: wgpu::Origin2d::ZERO,
+                flip_y: false,
+            },
+            wgpu::CopyExternalImageDestInfo {
+                texture: &self.texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+                color_space: wgpu::PredefinedColorSpace::Srgb,
+                premultiplied_alpha: false,
+            },
+            self.texture.size(),
+        );
+        self.uploads += 1;
+        Ok(())
+    }
+}
