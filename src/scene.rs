@@ -19,9 +19,10 @@ pub const MAX_VERTEX_BUDGET: u32 = 4_000_000;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SceneError {
-    /// The text is not JSON of the scene's shape (unknown or missing field, wrong type).
-    #[error("scene JSON: {0}")]
-    Json(#[from] serde_json::Error),
+    /// The text is not JSON of the scene's shape (unknown or missing field, wrong type);
+    /// `path` names where, e.g. `floor.normal`.
+    #[error("scene JSON at `{path}`: {message}")]
+    Json { path: String, message: String },
     /// A number is NaN or infinite.
     #[error("scene field `{field}` is not a finite number")]
     NotFinite { field: String },
@@ -312,7 +313,12 @@ impl SceneMeshes {
 impl Scene {
     /// Parses and validates a scene description.
     pub fn from_json(text: &str) -> Result<Self, SceneError> {
-        let scene: Scene = serde_json::from_str(text)?;
+        let mut deserializer = serde_json::Deserializer::from_str(text);
+        let scene: Scene =
+            serde_path_to_error::deserialize(&mut deserializer).map_err(|e| SceneError::Json {
+                path: e.path().to_string(),
+                message: e.into_inner().to_string(),
+            })?;
         scene.validate()?;
         Ok(scene)
     }

@@ -413,7 +413,7 @@ impl App {
         });
         self.renderer
             .render(&view, (self.config.width, self.config.height));
-        texture.present();
+        self.gpu.queue.present(texture);
         Ok(())
     }
 

@@ -1,7 +1,4 @@
-//! Draws one frame of any method to a PNG on a native (software) adapter.
-//!
-//! `render --method geometric --size 1280x720 --eye 0,2,6 --look-at 0,1.4,-4 --out f.png --report`
-//! `render --dump-scene [--scene scene.json]`
+//! The `render` command line: parse, render one frame, write the PNG and the report.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -142,7 +139,7 @@ fn write_png(path: &PathBuf, (width, height): (u32, u32), rgba: &[u8]) -> Result
     writer.write_image_data(rgba).map_err(|e| fail(&e))
 }
 
-fn main() -> ExitCode {
+pub fn main() -> ExitCode {
     let args = Args::parse();
     match run(args) {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,211 @@
+//! The reflection geometry on its own: no GPU.
+#![cfg(not(target_arch = "wasm32"))]
+
+use glam::{Vec2, Vec3};
+use proptest::prelude::*;
+use video_reflection::geometry::{reflection_corners, reflection_polygon, Plane, Rect3};
+use video_reflection::scene::{Scene, PAPER_VERTEX_COUNT};
+
+fn vec3(range: std::ops::Range<f32>) -> impl Strategy<Value = Vec3> {
+    (range.clone(), range.clone(), range).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn unit_vector() -> impl Strategy<Value = Vec3> {
+    vec3(-1.0..1.0).prop_filter_map("non-zero", |v| v.try_normalize())
+}
+
+/// A plane, an eye and a point both strictly on the normal's side of it.
+fn pose() -> impl Strategy<Value = (Plane, Vec3, Vec3)> {
+    (
+        vec3(-10.0..10.0),
+        unit_vector(),
+        vec3(-10.0..10.0),
+        0.05f32..10.0,
+        vec3(-10.0..10.0),
+        0.05f32..10.0,
+    )
+        .prop_map(|(point, normal, eye, eye_height, p, p_height)| {
+            let plane = Plane::new(point, normal).unwrap();
+            let lift = |x: Vec3, h: f32| {
+                x - plane.signed_distance(x) * plane.normal() + h * plane.normal()
+            };
+            (plane, lift(eye, eye_height), lift(p, p_height))
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(5000))]
+
+    #[test]
+    fn corners_lie_on_the_plane_with_equal_angles((plane, eye, point) in pose()) {
+        let corners = reflection_corners(&plane, eye, &[point; 4]).expect("both above the plane");
+        let r = corners[0];
+        let scale = 1.0 + eye.length() + point.length() + plane.point().length();
+        prop_assert!(plane.signed_distance(r).abs() < 2e-5 * scale, "R is off the plane by {}", plane.signed_distance(r));
+        let n = plane.normal();
+        let (to_eye, to_point) = ((eye - r).normalize(), (point - r).normalize());
+        // Equal angles of incidence and reflection, both on the viewer's side.
+        prop_assert!((to_eye.dot(n) - to_point.dot(n)).abs() < 2e-3, "cosines {} vs {}", to_eye.dot(n), to_point.dot(n));
+        // The eye, the point and the normal at R lie in one plane (the plane of incidence).
+        prop_assert!(to_eye.cross(to_point).dot(n).abs() < 2e-3);
+    }
+
+    #[test]
+    fn mirror_matrix_is_a_reflection(point in vec3(-50.0..50.0), normal in unit_vector(), x in vec3(-50.0..50.0)) {
+        let plane = Plane::new(point, normal).unwrap();
+        let m = plane.mirror_from_world();
+        prop_assert!((m.determinant() + 1.0).abs() < 1e-4, "det {}", m.determinant());
+        let twice = m * m;
+        prop_assert!(twice.abs_diff_eq(glam::Mat4::IDENTITY, 1e-3), "M*M = {twice}");
+        let mirrored = m.transform_point3(x);
+        prop_assert!(mirrored.abs_diff_eq(plane.mirror_point(x), 1e-3));
+        prop_assert!((plane.signed_distance(mirrored) + plane.signed_distance(x)).abs() < 1e-3);
+    }
+
+    /// At any interior point of the reflection polygon, the interpolated projective
+    /// coordinates give exactly the (u, v) found by casting the eye's ray through that floor
+    /// point onto the mirrored screen.
+    #[test]
+    fn projective_coordinates_are_exact(
+        eye in (vec3(-5.0..5.0), 0.2f32..6.0).prop_map(|(v, h)| Vec3::new(v.x, h, v.z + 4.0)),
+        weights in prop::collection::vec(0.0f32..1.0, 9),
+    ) {
+        let scene = Scene::default();
+        let floor = Rect3::new(Vec3::ZERO, Vec3::Y, Vec2::splat(1000.0)).unwrap();
+        let corners = scene.screen.corners;
+        let polygon = reflection_polygon(&floor, eye, &corners).expect("visible reflection");
+        let total: f32 = weights.iter().take(polygon.vertices.len()).sum();
+        prop_assume!(total > 1e-3);
+        let (mut position, mut attribute) = (Vec3::ZERO, Vec3::ZERO);
+        for (v, w) in polygon.vertices.iter().zip(&weights) {
+            position += v.position * (w / total);
+            attribute += v.projective_uv * (w / total);
+        }
+        let uv = attribute.truncate() / attribute.z;
+        let expected = uv_by_ray(floor.plane(), eye, position, &corners);
+        prop_assert!(uv.abs_diff_eq(expected, 1e-3), "projective {uv} vs ray {expected}");
+    }
+}
+
+/// The (u, v) where the ray from the eye through `floor_point` meets the mirrored screen.
+fn uv_by_ray(plane: &Plane, eye: Vec3, floor_point: Vec3, corners: &[Vec3; 4]) -> Vec2 {
+    let [tl, tr, _, bl] = corners.map(|c| plane.mirror_point(c));
+    let normal = (tr - tl).cross(bl - tl);
+    let direction = floor_point - eye;
+    let t = (tl - eye).dot(normal) / direction.dot(normal);
+    let hit = eye + t * direction;
+    let (across, down) = (tr - tl, bl - tl);
+    Vec2::new(
+        (hit - tl).dot(across) / across.length_squared(),
+        (hit - tl).dot(down) / down.length_squared(),
+    )
+}
+
+#[test]
+fn plain_uv_interpolation_is_not_exact() {
+    // The teeth of the test above: the paper's plain (u, v) per corner misses by far more.
+    let scene = Scene::default();
+    let floor = Rect3::new(Vec3::ZERO, Vec3::Y, Vec2::splat(1000.0)).unwrap();
+    let eye = Vec3::new(-3.0, 0.6, 3.0);
+    let polygon = reflection_polygon(&floor, eye, &scene.screen.corners).unwrap();
+    let [a, b, c] = polygon.triangles().next().unwrap();
+    let position = (a.position + b.position + c.position) / 3.0;
+    let affine = (a.uv() + b.uv() + c.uv()) / 3.0;
+    let exact = uv_by_ray(floor.plane(), eye, position, &scene.screen.corners);
+    assert!(
+        affine.distance(exact) > 0.02,
+        "affine {affine} vs exact {exact}"
+    );
+}
+
+#[test]
+fn nothing_is_reflected_from_on_or_below_the_floor() {
+    let scene = Scene::default();
+    let floor = scene.floor_rect().unwrap();
+    for height in [0.0, -1e-6, -0.5, -10.0] {
+        let eye = Vec3::new(0.0, height, 4.0);
+        assert_eq!(
+            reflection_polygon(&floor, eye, &scene.screen.corners),
+            None,
+            "eye at {height}"
+        );
+        assert_eq!(
+            reflection_corners(floor.plane(), eye, &scene.screen.corners),
+            None
+        );
+    }
+}
+
+#[test]
+fn polygon_is_clipped_to_the_floor_and_to_the_screen_above_it() {
+    let scene = Scene::default();
+    // A floor ending 1 m in front of the back wall: the reflection is cut at its edge.
+    let floor = Rect3::new(Vec3::new(0.0, 0.0, 1.0), Vec3::Y, Vec2::new(12.0, 14.0)).unwrap();
+    let eye = Vec3::new(0.0, 2.0, 6.0);
+    let polygon = reflection_polygon(&floor, eye, &scene.screen.corners).unwrap();
+    for v in &polygon.vertices {
+        let local = floor.local(v.position);
+        assert!(
+            local.x.abs() <= 6.0 + 1e-4 && local.y.abs() <= 7.0 + 1e-4,
+            "{v:?} off the floor"
+        );
+        assert!(v.position.z >= -6.0 - 1e-4);
+    }
+    // A screen half below the floor: only its upper half (v <= 0.5) is reflected.
+    let mut corners = scene.screen.corners;
+    let half = (corners[0].y - corners[3].y) / 2.0;
+    corners
+        .iter_mut()
+        .for_each(|c| c.y -= corners_bottom(&scene) + half);
+    let floor = scene.floor_rect().unwrap();
+    let polygon = reflection_polygon(&floor, eye, &corners).unwrap();
+    for v in &polygon.vertices {
+        assert!(
+            v.uv().y <= 0.5 + 1e-4,
+            "{:?} shows the part below the floor",
+            v.uv()
+        );
+    }
+}
+
+fn corners_bottom(scene: &Scene) -> f32 {
+    scene.screen.corners[3].y
+}
+
+#[test]
+fn scene_vertex_count_follows_the_budget() {
+    for budget in [PAPER_VERTEX_COUNT, 100_000, 1_000_000] {
+        let scene = Scene {
+            vertex_budget: budget,
+            ..Scene::default()
+        };
+        let count = scene.meshes().vertex_count() as f64;
+        assert!(
+            (count / f64::from(budget) - 1.0).abs() < 0.01,
+            "{count} vertices for a budget of {budget}"
+        );
+    }
+}
+
+#[test]
+fn scene_json_round_trips_and_bad_fields_are_named() {
+    let scene = Scene::default();
+    assert_eq!(Scene::from_json(&scene.to_json_pretty()).unwrap(), scene);
+    let mut value: serde_json::Value = serde_json::from_str(&scene.to_json_pretty()).unwrap();
+    value["floor"]["reflectivity"] = 2.0.into();
+    let error = Scene::from_json(&value.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("floor.reflectivity"), "{error}");
+    value["floor"]["reflectivity"] = 0.5.into();
+    value["floor"]["normal"] = serde_json::json!([0.0, 0.0, 0.0]);
+    let error = Scene::from_json(&value.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("floor") && error.contains("normal"),
+        "{error}"
+    );
+    let error = Scene::from_json(r#"{"room": 3}"#).unwrap_err().to_string();
+    assert!(error.contains("room"), "{error}");
+}
