@@ -51,8 +51,9 @@ impl GeometricReflection {
             LAYOUT,
         );
         spec.blend = Some(ALPHA_BLEND);
-        // The polygon lies in the floor plane: pull it towards the eye so it wins the depth
-        // test against the floor it lies on, and loses against objects standing on the floor.
+        // The polygon lies in the floor plane: pulled towards the eye it wins the depth test
+        // against the floor it lies on. It is drawn before the objects, which then cover it
+        // where they stand in front (a bias alone would let it bleed over their feet).
         spec.depth_write = false;
         spec.depth_compare = wgpu::CompareFunction::LessEqual;
         spec.depth_bias = wgpu::DepthBiasState {
@@ -97,11 +98,11 @@ impl ReflectionMethod for GeometricReflection {
 
     fn draw(&self, pass: &mut wgpu::RenderPass<'_>, scene: &SceneDraw<'_>) {
         scene.draw_floor_opaque(pass);
-        scene.draw_objects(pass);
         if self.vertex_count > 0 {
             pass.set_pipeline(&self.pipeline);
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.draw(0..self.vertex_count, 0..1);
         }
+        scene.draw_objects(pass);
     }
 }

@@ -1,0 +1,298 @@
+//! Rendering on a native software adapter (lavapipe): the methods' pixels, read back.
+//!
+//! Metric for "matches": per-pixel mean absolute difference of sRGB 8-bit channels, over the
+//! reflected-screen region shrunk by 3 pixels (rasterisation of the region's edges differs
+//! between a mirrored render and a textured polygon). On failure the images and their
+//! difference are written to `target/test-output/` for people to look at.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use glam::{Vec2, Vec3};
+use video_reflection::geometry::{reflection_polygon, Camera};
+use video_reflection::headless::{render_to_rgba, Gpu};
+use video_reflection::{test_pattern, Method, Renderer, Scene};
+
+const SIZE: (u32, u32) = (480, 270);
+const PATTERN: (u32, u32) = (320, 180);
+
+fn gpu() -> &'static Gpu {
+    static GPU: OnceLock<Gpu> = OnceLock::new();
+    GPU.get_or_init(|| Gpu::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)"))
+}
+
+/// The room and the screen only: what both methods reflect alike.
+fn bare_scene() -> Scene {
+    Scene {
+        pillars: vec![],
+        benches: vec![],
+        ..Scene::default()
+    }
+}
+
+fn renderer(scene: Scene) -> Renderer {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(
+        &gpu.device,
+        &gpu.queue,
+        video_reflection::headless::TARGET_FORMAT,
+        scene,
+    )
+    .unwrap();
+    let pattern = test_pattern::frame_rgba(37, PATTERN.0, PATTERN.1);
+    renderer
+        .video_mut()
+        .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, &pattern)
+        .unwrap();
+    renderer
+}
+
+fn draw(renderer: &mut Renderer, method: Method) -> Vec<u8> {
+    renderer.set_method(method);
+    render_to_rgba(renderer, SIZE).unwrap()
+}
+
+fn pose(eye: [f32; 3], look_at: [f32; 3]) -> Camera {
+    Camera {
+        eye: Vec3::from(eye),
+        look_at: Vec3::from(look_at),
+        ..Scene::default().camera
+    }
+}
+
+/// Pixels at least `margin` inside the projected reflection polygon.
+fn reflection_mask(scene: &Scene, margin: f32) -> Vec<bool> {
+    let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);
+    let floor = scene.floor_rect().unwrap();
+    let Some(polygon) = reflection_polygon(&floor, scene.camera.eye, &scene.screen.corners) else {
+        return vec![false; (SIZE.0 * SIZE.1) as usize];
+    };
+    let points: Vec<Vec2> = polygon
+        .vertices
+        .iter()
+        .map(|v| {
+            scene
+                .camera
+                .project_to_pixels(v.position, size)
+                .expect("in front of the eye")
+        })
+        .collect();
+    let orientation = (points[1] - points[0])
+        .perp_dot(points[2] - points[0])
+        .signum();
+    (0..SIZE.1)
+        .flat_map(|y| (0..SIZE.0).map(move |x| Vec2::new(x as f32 + 0.5, y as f32 + 0.5)))
+        .map(|p| {
+            (0..points.len()).all(|i| {
+                let (a, b) = (points[i], points[(i + 1) % points.len()]);
+                orientation * (b - a).perp_dot(p - a) / (b - a).length() >= margin
+            })
+        })
+        .collect()
+}
+
+fn mean_abs_difference(a: &[u8], b: &[u8], mask: &[bool]) -> f64 {
+    let (mut sum, mut count) = (0u64, 0u64);
+    for ((pa, pb), &inside) in a.chunks_exact(4).zip(b.chunks_exact(4)).zip(mask) {
+        if inside {
+            sum += (0..3)
+                .map(|c| u64::from(pa[c].abs_diff(pb[c])))
+                .sum::<u64>();
+            count += 3;
+        }
+    }
+    assert!(count > 0, "the mask is empty");
+    sum as f64 / count as f64
+}
+
+fn max_abs_difference(a: &[u8], b: &[u8]) -> u8 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| x.abs_diff(*y))
+        .max()
+        .unwrap_or(0)
+}
+
+fn save_failure(name: &str, images: &[(&str, &[u8])]) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |suffix: &str, rgba: &[u8]| {
+        let file = std::fs::File::create(dir.join(format!("{name}-{suffix}.png"))).unwrap();
+        let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), SIZE.0, SIZE.1);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder
+            .write_header()
+            .unwrap()
+            .write_image_data(rgba)
+            .unwrap();
+    };
+    for (suffix, rgba) in images {
+        write(suffix, rgba);
+    }
+    if let [(_, a), (_, b), ..] = images {
+        let difference: Vec<u8> = a
+            .chunks_exact(4)
+            .zip(b.chunks_exact(4))
+            .flat_map(|(x, y)| {
+                let d = (0..3).map(|c| x[c].abs_diff(y[c])).max().unwrap();
+                [
+                    d.saturating_mul(8),
+                    d.saturating_mul(8),
+                    d.saturating_mul(8),
+                    255,
+                ]
+            })
+            .collect();
+        write("difference", &difference);
+    }
+    dir
+}
+
+const POSES: [([f32; 3], [f32; 3]); 5] = [
+    ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]),
+    ([-3.5, 1.2, 5.0], [0.5, 1.0, -5.0]),
+    ([4.0, 3.5, 4.0], [-1.0, 0.5, -5.0]),
+    ([0.5, 0.6, 2.0], [0.0, 1.0, -6.0]),
+    ([-1.0, 5.0, 6.5], [0.0, 0.0, -4.0]),
+];
+
+/// Mean absolute sRGB difference allowed inside the reflected screen.
+const MATCH_THRESHOLD: f64 = 1.0;
+
+#[test]
+fn geometric_matches_stencil_inside_the_reflected_screen() {
+    for (i, (eye, look_at)) in POSES.into_iter().enumerate() {
+        let mut scene = bare_scene();
+        scene.camera = pose(eye, look_at);
+        let mask = reflection_mask(&scene, 3.0);
+        let inside = mask.iter().filter(|&&m| m).count();
+        assert!(
+            inside > 500,
+            "pose {i}: only {inside} pixels of reflection in view"
+        );
+        let mut renderer = renderer(scene);
+        let stencil = draw(&mut renderer, Method::Stencil);
+        let geometric = draw(&mut renderer, Method::Geometric);
+        let error = mean_abs_difference(&stencil, &geometric, &mask);
+        println!("pose {i}: mean |stencil - geometric| = {error:.3} over {inside} pixels");
+        if error > MATCH_THRESHOLD {
+            let dir = save_failure(
+                &format!("pose{i}"),
+                &[("stencil", &stencil), ("geometric", &geometric)],
+            );
+            panic!(
+                "pose {i}: mean difference {error:.3} > {MATCH_THRESHOLD}; images in {}",
+                dir.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn none_shows_no_reflection() {
+    let scene = bare_scene();
+    let mask = reflection_mask(&scene, 3.0);
+    let mut renderer = renderer(scene.clone());
+    let none = draw(&mut renderer, Method::None);
+    let geometric = draw(&mut renderer, Method::Geometric);
+    let stencil = draw(&mut renderer, Method::Stencil);
+    // The reflection is there in both methods, and not in `none`...
+    assert!(mean_abs_difference(&none, &geometric, &mask) > 10.0);
+    assert!(mean_abs_difference(&none, &stencil, &mask) > 10.0);
+    // ...and `none` is exactly the floor a zero reflectivity gives.
+    let mut matte = scene;
+    matte.floor.reflectivity = 0.0;
+    let mut matte_renderer = renderer_with(matte);
+    for method in [Method::Geometric, Method::Stencil] {
+        let image = draw(&mut matte_renderer, method);
+        let worst = max_abs_difference(&none, &image);
+        if worst > 1 {
+            let dir = save_failure(
+                &format!("matte-{method}"),
+                &[("none", &none), (method.name(), &image)],
+            );
+            panic!(
+                "{method} with reflectivity 0 differs from none by {worst}; images in {}",
+                dir.display()
+            );
+        }
+    }
+}
+
+fn renderer_with(scene: Scene) -> Renderer {
+    renderer(scene)
+}
+
+#[test]
+fn eye_below_the_floor_shows_no_reflection() {
+    let mut scene = bare_scene();
+    scene.camera = pose([0.0, -1.0, 5.0], [0.0, 1.0, -5.0]);
+    let mut renderer = renderer(scene);
+    let none = draw(&mut renderer, Method::None);
+    for method in [Method::Geometric, Method::Stencil] {
+        let image = draw(&mut renderer, method);
+        assert_eq!(
+            max_abs_difference(&none, &image),
+            0,
+            "{method} draws something from below the floor"
+        );
+    }
+}
+
+#[test]
+fn occluders_on_the_floor_hide_the_geometric_reflection() {
+    // The default bench stands on the floor in front of the screen, over part of its
+    // reflection: where the bench is drawn, no reflection may show through it.
+    let scene = Scene::default();
+    let mask = reflection_mask(&scene, 1.0);
+    let mut renderer = renderer(scene.clone());
+    let none = draw(&mut renderer, Method::None);
+    let geometric = draw(&mut renderer, Method::Geometric);
+    let mut no_bench = scene;
+    no_bench.benches.clear();
+    let mut bare = renderer_with(no_bench);
+    let bare_none = draw(&mut bare, Method::None);
+    // Bench pixels: where the bench changes the `none` image.
+    let bench: Vec<bool> = none
+        .chunks_exact(4)
+        .zip(bare_none.chunks_exact(4))
+        .zip(&mask)
+        .map(|((a, b), &m)| m && (0..3).any(|c| a[c].abs_diff(b[c]) > 8))
+        .collect();
+    let count = bench.iter().filter(|&&b| b).count();
+    assert!(
+        count > 100,
+        "the bench covers only {count} pixels of the reflection"
+    );
+    let error = mean_abs_difference(&none, &geometric, &bench);
+    if error >= 0.5 {
+        let dir = save_failure("occluder", &[("none", &none), ("geometric", &geometric)]);
+        panic!("the reflection shows through the bench: mean difference {error:.3} over {count} pixels; images in {}", dir.display());
+    }
+}
+
+#[test]
+fn the_unlit_screen_shows_the_videos_srgb_values() {
+    let gpu = gpu();
+    let mut renderer = renderer(bare_scene());
+    let colour = [200u8, 100, 50, 255];
+    let frame: Vec<u8> = colour.iter().copied().cycle().take(4 * 64 * 36).collect();
+    renderer
+        .video_mut()
+        .upload_rgba(&gpu.device, &gpu.queue, 64, 36, &frame)
+        .unwrap();
+    let scene = renderer.scene().clone();
+    let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);
+    let centre = scene.screen.corners.iter().sum::<Vec3>() / 4.0;
+    let p = scene.camera.project_to_pixels(centre, size).unwrap();
+    for method in Method::ALL {
+        let image = draw(&mut renderer, method);
+        let i = 4 * (p.y as usize * SIZE.0 as usize + p.x as usize);
+        let pixel = &image[i..i + 3];
+        assert!(
+            pixel.iter().zip(colour).all(|(&a, b)| a.abs_diff(b) <= 1),
+            "{method}: screen shows {pixel:?}, the video is {colour:?}"
+        );
+    }
+}
