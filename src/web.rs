@@ -165,6 +165,9 @@ fn call_method(target: &JsValue, name: &str, args: &[&JsValue]) -> Option<JsValu
     function.apply(target, &args).ok()
 }
 
+/// `requestVideoFrameCallback`'s callback: (now, metadata).
+type FrameCallback = Closure<dyn FnMut(f64, JsValue)>;
+
 /// Tells when the video has a frame not yet uploaded, by `requestVideoFrameCallback` (one
 /// callback per presented frame); where that is missing, by a change of `currentTime`.
 struct FrameWatcher {
@@ -172,7 +175,7 @@ struct FrameWatcher {
     pending: Rc<Cell<bool>>,
     presented: Rc<Cell<u32>>,
     handle: Rc<Cell<u32>>,
-    callback: Rc<RefCell<Option<Closure<dyn FnMut(f64, JsValue)>>>>,
+    callback: Rc<RefCell<Option<FrameCallback>>>,
     last_time: f64,
 }
 

@@ -110,7 +110,8 @@ pub fn reflection_polygon(
 ) -> Option<ReflectionPolygon> {
     let plane = floor.plane();
     let d_eye = plane.signed_distance(eye);
-    if !(d_eye > 0.0) {
+    // NaN (a non-finite eye) reflects nothing either.
+    if d_eye.is_nan() || d_eye <= 0.0 {
         return None;
     }
     let uvs = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y];
