@@ -17,7 +17,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test web lint test-native test-web
+.PHONY: demo test setup setup-test web lint test-native test-web screenshots
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web
@@ -54,3 +54,10 @@ test-native:
 
 test-web: setup
 	cargo test --target $(WASM_TARGET) --test web
+
+## screenshots: the README's pictures, rendered natively on the software adapter
+screenshots: setup-test
+	mkdir -p docs
+	for m in stencil geometric; do \
+		cargo run --quiet --bin render -- --method $$m --size 640x360 --eye 0,2,6 --look-at 0,1.4,-4 --frame 120 --out docs/$$m.png; \
+	done

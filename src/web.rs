@@ -338,9 +338,17 @@ impl App {
         self.gpu.backend.name().into()
     }
 
+    /// The adapter's name; browsers often withhold it on WebGPU.
     #[wasm_bindgen(js_name = adapterName)]
     pub fn adapter_name(&self) -> String {
-        self.gpu.adapter.get_info().name
+        let info = self.gpu.adapter.get_info();
+        match (info.name.is_empty(), info.device_type) {
+            (false, _) => info.name,
+            (true, wgpu::DeviceType::Cpu) => {
+                "not disclosed by the browser (fallback adapter)".into()
+            }
+            (true, _) => "not disclosed by the browser".into(),
+        }
     }
 
     /// Every method's name, in the panel's order.

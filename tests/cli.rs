@@ -1,0 +1,201 @@
+//! The `render` command as scripts use it: its report, its scene dump, its errors.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::process::{Command, Output};
+
+use glam::{Mat4, Vec3, Vec4Swizzles};
+use serde_json::Value;
+
+fn render(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_render"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .expect("the render binary runs")
+}
+
+fn vec3(value: &Value) -> Vec3 {
+    let v: Vec<f32> = serde_json::from_value(value.clone()).unwrap();
+    Vec3::new(v[0], v[1], v[2])
+}
+
+fn out_path(name: &str) -> String {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name).display().to_string()
+}
+
+/// The corners recomputed from the dumped scene alone, with no code of the crate: mirror
+/// each screen corner in the floor, intersect the eye's line to it with the floor, project.
+fn independent_corners(
+    scene: &Value,
+    eye: Vec3,
+    look_at: Vec3,
+    (w, h): (f32, f32),
+) -> Vec<[f32; 2]> {
+    let b = vec3(&scene["floor"]["point"]);
+    let n = vec3(&scene["floor"]["normal"]).normalize();
+    let fov = scene["camera"]["fov_y_deg"].as_f64().unwrap() as f32;
+    let near = scene["camera"]["near"].as_f64().unwrap() as f32;
+    let far = scene["camera"]["far"].as_f64().unwrap() as f32;
+    let clip_from_world = Mat4::perspective_rh(fov.to_radians(), w / h, near, far)
+        * Mat4::look_at_rh(eye, look_at, Vec3::Y);
+    scene["screen"]["corners"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            let p = vec3(c);
+            let mirrored = p - 2.0 * (p - b).dot(n) * n;
+            let t = (b - eye).dot(n) / (mirrored - eye).dot(n);
+            let r = eye + t * (mirrored - eye);
+            let clip = clip_from_world * r.extend(1.0);
+            let ndc = clip.xy() / clip.w;
+            [(ndc.x + 1.0) / 2.0 * w, (1.0 - ndc.y) / 2.0 * h]
+        })
+        .collect()
+}
+
+#[test]
+fn reported_corners_agree_with_an_independent_computation() {
+    let dump = render(&["--dump-scene"]);
+    assert!(
+        dump.status.success(),
+        "{}",
+        String::from_utf8_lossy(&dump.stderr)
+    );
+    let scene: Value = serde_json::from_slice(&dump.stdout).unwrap();
+    for (eye, look_at) in [
+        ("0,2,6", "0,1.4,-4"),
+        ("-3,1,4", "1,0.5,-6"),
+        ("2.5,4,5", "0,0,-5"),
+    ] {
+        let out = out_path("cli-report.png");
+        let run = render(&[
+            "--method",
+            "geometric",
+            "--size",
+            "320x200",
+            "--eye",
+            eye,
+            "--look-at",
+            look_at,
+            "--out",
+            &out,
+            "--report",
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let stdout = String::from_utf8(run.stdout).unwrap();
+        let report: Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+        let reported: Vec<[f32; 2]> =
+            serde_json::from_value(report["reflection_corners_px"].clone()).unwrap();
+        let parse = |s: &str| {
+            Vec3::from_slice(
+                &s.split(',')
+                    .map(|v| v.parse().unwrap())
+                    .collect::<Vec<f32>>(),
+            )
+        };
+        let expected = independent_corners(&scene, parse(eye), parse(look_at), (320.0, 200.0));
+        for (r, e) in reported.iter().zip(&expected) {
+            assert!(
+                (r[0] - e[0]).abs() < 0.01 && (r[1] - e[1]).abs() < 0.01,
+                "eye {eye}: reported {r:?}, expected {e:?}"
+            );
+        }
+        assert!(
+            std::fs::metadata(&out).unwrap().len() > 1000,
+            "no PNG written"
+        );
+    }
+}
+
+#[test]
+fn no_reflection_reports_null_corners() {
+    let out = out_path("cli-below.png");
+    for args in [
+        vec!["--method", "geometric", "--eye", "0,-1,5"],
+        vec!["--method", "none", "--eye", "0,2,6"],
+    ] {
+        let mut all = args.clone();
+        all.extend([
+            "--size",
+            "64x36",
+            "--look-at",
+            "0,1,-5",
+            "--out",
+            &out,
+            "--report",
+        ]);
+        let run = render(&all);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let stdout = String::from_utf8(run.stdout).unwrap();
+        let report: Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+        assert_eq!(report["reflection_corners_px"], Value::Null, "{args:?}");
+    }
+}
+
+#[test]
+fn bad_input_gets_a_clear_error_and_no_panic() {
+    let bad_scene = out_path("cli-bad-scene.json");
+    let mut scene: Value = serde_json::from_slice(&render(&["--dump-scene"]).stdout).unwrap();
+    scene["floor"]["reflectivity"] = 3.0.into();
+    std::fs::write(&bad_scene, scene.to_string()).unwrap();
+    let not_json = out_path("cli-not-json.json");
+    std::fs::write(&not_json, "{ this is not json").unwrap();
+    let out = out_path("cli-bad.png");
+    let base = ["--size", "64x36", "--out", out.as_str()];
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--method", "mirror"], "mirror"),
+        (vec!["--method", "geometric", "--size", "0x36"], "size"),
+        (
+            vec!["--method", "geometric", "--eye", "1,2"],
+            "three numbers",
+        ),
+        (
+            vec!["--method", "geometric", "--eye", "1,nan,2"],
+            "not finite",
+        ),
+        (
+            vec![
+                "--method",
+                "geometric",
+                "--scene",
+                "/nonexistent/scene.json",
+            ],
+            "cannot read scene",
+        ),
+        (
+            vec!["--method", "geometric", "--scene", &bad_scene],
+            "floor.reflectivity",
+        ),
+        (
+            vec!["--method", "geometric", "--scene", &not_json],
+            "scene JSON",
+        ),
+        (
+            vec!["--method", "geometric", "--look-at", "0,2,6"],
+            "camera.look_at",
+        ),
+    ];
+    for (args, expected) in cases {
+        let mut all: Vec<&str> = base.to_vec();
+        all.extend(args.iter().copied());
+        let run = render(&all);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success(), "{args:?} succeeded");
+        assert!(
+            stderr.contains(expected),
+            "{args:?}: stderr does not name {expected:?}: {stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
+    }
+}
