@@ -5,6 +5,7 @@ use std::cell::{Cell, RefCell};
 use std::rc::Rc;
 use std::sync::{Arc, Mutex};
 
+use glam::{Vec2, Vec3};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{HtmlCanvasElement, HtmlVideoElement};
@@ -253,6 +254,9 @@ impl Drop for FrameWatcher {
 }
 
 /// The demo and embedding API: a renderer on a canvas, fed by a `<video>` element.
+///
+/// Every method that takes input checks it first and throws an `Error` naming the argument
+/// or scene field at fault; on error nothing changes.
 #[wasm_bindgen]
 pub struct App {
     renderer: Renderer,
@@ -262,12 +266,65 @@ pub struct App {
     canvas: HtmlCanvasElement,
     video: HtmlVideoElement,
     frames: FrameWatcher,
+    frames_drawn: u64,
     video_error: Option<String>,
     device_error: Arc<Mutex<Option<String>>>,
+    device_lost: Arc<Mutex<Option<String>>>,
 }
 
 fn js_error(message: impl std::fmt::Display) -> JsError {
     JsError::new(&message.to_string())
+}
+
+/// Reads `[x, y, z]` (an array or typed array of three finite numbers) named `name`.
+fn vec3_arg(value: &JsValue, name: &str) -> Result<Vec3, JsError> {
+    let shape = || {
+        js_error(format!(
+            "{name} must be an array of three numbers [x, y, z]"
+        ))
+    };
+    if !value.is_object() {
+        return Err(shape());
+    }
+    let length = js_sys::Reflect::get(value, &"length".into())
+        .ok()
+        .and_then(|l| l.as_f64());
+    if length != Some(3.0) {
+        return Err(shape());
+    }
+    let mut out = [0.0f32; 3];
+    for (i, slot) in out.iter_mut().enumerate() {
+        let item = js_sys::Reflect::get_u32(value, i as u32).unwrap_or(JsValue::UNDEFINED);
+        let number = item
+            .as_f64()
+            .ok_or_else(|| js_error(format!("{name}[{i}] is not a number")))?;
+        let single = number as f32;
+        if !number.is_finite() || !single.is_finite() {
+            return Err(js_error(format!(
+                "{name}[{i}] is {number}, not a finite number"
+            )));
+        }
+        *slot = single;
+    }
+    Ok(Vec3::from_array(out))
+}
+
+fn set_field(object: &js_sys::Object, key: &str, value: impl Into<JsValue>) {
+    let _ = js_sys::Reflect::set(object, &key.into(), &value.into());
+}
+
+fn vec_to_js(values: impl IntoIterator<Item = f32>) -> js_sys::Array {
+    values
+        .into_iter()
+        .map(|v| JsValue::from(v as f64))
+        .collect()
+}
+
+fn points_to_js(points: &[Vec2]) -> js_sys::Array {
+    points
+        .iter()
+        .map(|p| JsValue::from(vec_to_js([p.x, p.y])))
+        .collect()
 }
 
 #[wasm_bindgen]
@@ -291,6 +348,16 @@ impl App {
                     slot.get_or_insert_with(|| error.to_string());
                 }
             }));
+        let device_lost = Arc::new(Mutex::new(None));
+        let lost = Arc::clone(&device_lost);
+        gpu.device
+            .set_device_lost_callback(move |reason, message: String| {
+                if reason != wgpu::DeviceLostReason::Destroyed {
+                    if let Ok(mut slot) = lost.lock() {
+                        slot.get_or_insert(message);
+                    }
+                }
+            });
         let (width, height) = clamp_size(&gpu.device, canvas.width(), canvas.height());
         let capabilities = gpu.surface.get_capabilities(&gpu.adapter);
         let format = capabilities
@@ -328,8 +395,10 @@ impl App {
             view_format,
             canvas,
             video,
+            frames_drawn: 0,
             video_error: None,
             device_error,
+            device_lost,
         })
     }
 
@@ -367,6 +436,132 @@ impl App {
         Ok(())
     }
 
+    /// Moves the camera: `eye` and `lookAt` are `[x, y, z]` in the scene's units (y up);
+    /// `fovYDeg`, the vertical field of view, stays as it is when left out. A non-finite
+    /// number, a look-at point equal to the eye or a vertical view throws, naming the
+    /// argument, and keeps the previous camera.
+    #[wasm_bindgen(js_name = setCamera)]
+    pub fn set_camera(
+        &mut self,
+        eye: JsValue,
+        #[wasm_bindgen(js_name = lookAt)] look_at: JsValue,
+        #[wasm_bindgen(js_name = fovYDeg)] fov_y_deg: Option<f64>,
+    ) -> Result<(), JsError> {
+        let eye = vec3_arg(&eye, "eye")?;
+        let look_at = vec3_arg(&look_at, "lookAt")?;
+        let mut camera = self.renderer.scene().camera;
+        if let Some(fov) = fov_y_deg {
+            if !(fov.is_finite() && fov > 1.0 && fov < 179.0) {
+                return Err(js_error(format!(
+                    "fovYDeg is {fov}, outside (1, 179) degrees"
+                )));
+            }
+            camera.fov_y_deg = fov as f32;
+        }
+        let direction = look_at - eye;
+        if direction.length() <= 1e-6 {
+            return Err(js_error("lookAt is the same point as eye"));
+        }
+        if direction.normalize().y.abs() > 0.9999 {
+            return Err(js_error(
+                "lookAt is straight above or below eye: the camera's up is world +y, so the view cannot be vertical",
+            ));
+        }
+        camera.eye = eye;
+        camera.look_at = look_at;
+        self.renderer.set_camera(camera).map_err(js_error)
+    }
+
+    /// The camera: `{ eye: [x, y, z], lookAt: [x, y, z], fovYDeg, near, far }`.
+    pub fn camera(&self) -> js_sys::Object {
+        let camera = self.renderer.scene().camera;
+        let out = js_sys::Object::new();
+        set_field(&out, "eye", vec_to_js(camera.eye.to_array()));
+        set_field(&out, "lookAt", vec_to_js(camera.look_at.to_array()));
+        set_field(&out, "fovYDeg", camera.fov_y_deg as f64);
+        set_field(&out, "near", camera.near as f64);
+        set_field(&out, "far", camera.far as f64);
+        out
+    }
+
+    /// The fraction of the mirrored light the floor shows, in [0, 1].
+    pub fn reflectivity(&self) -> f64 {
+        self.renderer.scene().floor.reflectivity as f64
+    }
+
+    /// Sets the floor's reflectivity; outside [0, 1] (or not a number) throws and changes
+    /// nothing.
+    #[wasm_bindgen(js_name = setReflectivity)]
+    pub fn set_reflectivity(&mut self, reflectivity: f64) -> Result<(), JsError> {
+        if !(reflectivity.is_finite() && (0.0..=1.0).contains(&reflectivity)) {
+            return Err(js_error(format!(
+                "reflectivity is {reflectivity}, outside [0, 1]"
+            )));
+        }
+        let mut scene = self.renderer.scene().clone();
+        scene.floor.reflectivity = reflectivity as f32;
+        self.renderer.set_scene(scene).map_err(js_error)
+    }
+
+    /// The scene's `vertex_budget`: about how many vertices its meshes have.
+    #[wasm_bindgen(js_name = vertexBudget)]
+    pub fn vertex_budget(&self) -> u32 {
+        self.renderer.scene().vertex_budget
+    }
+
+    /// Regenerates the meshes for about `budget` vertices (the pillars' tessellation grows);
+    /// a budget that is not a whole number in [0, 4,000,000] throws and changes nothing.
+    #[wasm_bindgen(js_name = setVertexBudget)]
+    pub fn set_vertex_budget(&mut self, budget: f64) -> Result<(), JsError> {
+        if !(budget.is_finite() && budget >= 0.0 && budget.fract() == 0.0) {
+            return Err(js_error(format!(
+                "vertexBudget is {budget}, not a whole number of vertices"
+            )));
+        }
+        if budget > f64::from(crate::scene::MAX_VERTEX_BUDGET) {
+            return Err(js_error(format!(
+                "vertexBudget is {budget}, outside [0, {}]",
+                crate::scene::MAX_VERTEX_BUDGET
+            )));
+        }
+        let mut scene = self.renderer.scene().clone();
+        scene.vertex_budget = budget as u32;
+        self.renderer.set_scene(scene).map_err(js_error)
+    }
+
+    /// The vertices of the scene's meshes, drawn once per view.
+    #[wasm_bindgen(js_name = vertexCount)]
+    pub fn vertex_count(&self) -> f64 {
+        self.renderer.vertex_count() as f64
+    }
+
+    /// The whole scene as JSON (the format `setScene` takes; see `render --dump-scene`).
+    #[wasm_bindgen(js_name = sceneJson)]
+    pub fn scene_json(&self) -> String {
+        self.renderer.scene().to_json_pretty()
+    }
+
+    /// Replaces the scene by a JSON description; an error names the field at fault (e.g.
+    /// `floor.reflectivity is 3, outside [0, 1]`) and keeps the previous scene.
+    #[wasm_bindgen(js_name = setScene)]
+    pub fn set_scene(&mut self, json: &str) -> Result<(), JsError> {
+        let scene = Scene::from_json(json).map_err(js_error)?;
+        self.renderer.set_scene(scene).map_err(js_error)
+    }
+
+    /// Feeds the screen from another `<video>` element (its next frame is uploaded).
+    #[wasm_bindgen(js_name = setVideo)]
+    pub fn set_video(&mut self, video: HtmlVideoElement) {
+        self.frames = FrameWatcher::new(&video);
+        self.video = video;
+        self.video_error = None;
+    }
+
+    /// The `<video>` element that feeds the screen.
+    pub fn video(&self) -> HtmlVideoElement {
+        self.video.clone()
+    }
+
     /// Sets the drawing buffer's size in device pixels, clamped to [1, the adapter's limit].
     pub fn resize(&mut self, width: u32, height: u32) {
         let (width, height) = clamp_size(&self.gpu.device, width, height);
@@ -379,12 +574,18 @@ impl App {
         }
     }
 
+    /// The largest drawing buffer side the adapter allows.
+    #[wasm_bindgen(js_name = maxSize)]
+    pub fn max_size(&self) -> u32 {
+        self.gpu.device.limits().max_texture_dimension_2d
+    }
+
     /// Video frames uploaded so far: one per new frame the video presents.
     pub fn uploads(&self) -> f64 {
         self.renderer.video().uploads() as f64
     }
 
-    /// Frames the video element has presented since the app started (0 where the browser
+    /// Frames the current video element has presented since it was set (0 where the browser
     /// lacks `requestVideoFrameCallback`).
     #[wasm_bindgen(js_name = videoFramesPresented)]
     pub fn video_frames_presented(&self) -> u32 {
@@ -397,9 +598,64 @@ impl App {
         self.video_error.clone()
     }
 
+    /// The four reflection points of the screen's corners (top-left, top-right,
+    /// bottom-right, bottom-left) in drawing-buffer pixels, `[[x, y], ...]` (x right, y down),
+    /// unclipped; `null` when nothing is reflected.
+    #[wasm_bindgen(js_name = reflectionCornersPx)]
+    pub fn reflection_corners_px(&self) -> Option<js_sys::Array> {
+        self.renderer
+            .scene()
+            .reflection_corners_px(self.size())
+            .map(|corners| points_to_js(&corners))
+    }
+
+    /// The screen's four corners in drawing-buffer pixels, as `reflectionCornersPx`; `null`
+    /// when one is behind the eye.
+    #[wasm_bindgen(js_name = screenCornersPx)]
+    pub fn screen_corners_px(&self) -> Option<js_sys::Array> {
+        let scene = self.renderer.scene();
+        let size = self.size();
+        let px: Option<Vec<Vec2>> = scene
+            .screen
+            .corners
+            .iter()
+            .map(|&c| scene.camera.project_to_pixels(c, size))
+            .collect();
+        px.map(|corners| points_to_js(&corners))
+    }
+
+    /// A snapshot, as a plain object: `{ backend, adapter, method, width, height,
+    /// vertexCount, vertexBudget, reflectivity, framesDrawn, uploads, videoFramesPresented,
+    /// videoError }` (`videoError` is `null` when there is none).
+    pub fn stats(&self) -> js_sys::Object {
+        let out = js_sys::Object::new();
+        set_field(&out, "backend", self.backend());
+        set_field(&out, "adapter", self.adapter_name());
+        set_field(&out, "method", self.method());
+        set_field(&out, "width", self.config.width);
+        set_field(&out, "height", self.config.height);
+        set_field(&out, "vertexCount", self.vertex_count());
+        set_field(&out, "vertexBudget", self.vertex_budget());
+        set_field(&out, "reflectivity", self.reflectivity());
+        set_field(&out, "framesDrawn", self.frames_drawn as f64);
+        set_field(&out, "uploads", self.uploads());
+        set_field(&out, "videoFramesPresented", self.video_frames_presented());
+        set_field(
+            &out,
+            "videoError",
+            self.video_error
+                .as_deref()
+                .map_or(JsValue::NULL, JsValue::from),
+        );
+        out
+    }
+
     /// Uploads the video's new frame if it has one, draws, presents. Call once per
-    /// animation frame.
+    /// animation frame. Throws when the GPU reported an error or the device was lost.
     pub fn frame(&mut self) -> Result<(), JsError> {
+        if let Some(reason) = self.device_lost.lock().ok().and_then(|l| l.clone()) {
+            return Err(js_error(format!("the GPU device was lost: {reason}")));
+        }
         if let Some(error) = self.device_error.lock().ok().and_then(|mut e| e.take()) {
             return Err(js_error(format!("GPU error: {error}")));
         }
@@ -425,7 +681,20 @@ impl App {
         self.renderer
             .render(&view, (self.config.width, self.config.height));
         self.gpu.queue.present(texture);
+        self.frames_drawn += 1;
         Ok(())
+    }
+
+    /// Frees the GPU resources and stops watching the video. The object is unusable
+    /// afterwards; `App.create` on the same or another canvas starts again.
+    pub fn destroy(self) {
+        let App { renderer, gpu, .. } = self;
+        drop(renderer);
+        gpu.device.destroy();
+    }
+
+    fn size(&self) -> Vec2 {
+        Vec2::new(self.config.width as f32, self.config.height as f32)
     }
 
     fn upload_new_video_frame(&mut self) {

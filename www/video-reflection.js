@@ -1,0 +1,686 @@
+// video-reflection: the embeddable component. A room with a video screen on its back wall
+// and the video's reflection on a glossy floor, drawn by WebGPU (or WebGL2 where WebGPU is
+// missing) from a Rust/wasm renderer.
+//
+//   import { createVideoReflection } from './www/video-reflection.js';
+//   const view = await createVideoReflection(canvas, { video: 'clip.webm', method: 'geometric' });
+//   view.setReflectivity(0.6);
+//   view.destroy();
+//
+// Types: video-reflection.d.ts beside this file. Every setter checks its input and throws an
+// Error naming the argument or scene field at fault; on error nothing changes. Failures while
+// running (a video that does not load, a lost GPU context) are reported as 'error' /
+// 'videoerror' events and through options.onError; the scene keeps drawing where it can.
+
+import init, { App } from './pkg/video_reflection.js';
+
+let moduleReady = null;
+
+/** Loads and initialises the wasm module once (later calls share the first load). */
+export function loadModule(wasmUrl) {
+  if (!moduleReady) {
+    moduleReady = init(wasmUrl ? { module_or_path: wasmUrl } : undefined).catch((err) => {
+      moduleReady = null;
+      throw new Error(`could not load the WebAssembly module: ${errorText(err)}`);
+    });
+  }
+  return moduleReady;
+}
+
+/** The reflection methods, in their panel order (needs the module loaded). */
+export async function methods() {
+  await loadModule();
+  return Array.from(App.methods(), String);
+}
+
+export function errorText(err) {
+  if (err instanceof Error) {
+    const message = err.message || String(err);
+    return err.name && err.name !== 'Error' ? `${err.name}: ${message}` : message;
+  }
+  return String(err);
+}
+
+const MEDIA_ERRORS = {
+  1: 'loading was aborted',
+  2: 'a network error interrupted the download',
+  3: 'the video could not be decoded',
+  4: 'the format or the address is not supported',
+};
+
+function isCrossOrigin(url) {
+  if (url.protocol === 'blob:' || url.protocol === 'data:') return false;
+  return url.origin !== window.location.origin;
+}
+
+/**
+ * Why `video` failed to load `src`, in words a user can act on. Probes the address with
+ * fetch to tell a refused cross-origin request from an unreachable server, a missing file
+ * and a format the browser cannot play.
+ */
+export async function explainVideoFailure(video, src) {
+  const code = video?.error?.code;
+  const what = MEDIA_ERRORS[code] || (code ? `media error ${code}` : 'it did not load');
+  let url;
+  try {
+    url = new URL(src, window.location.href);
+  } catch {
+    return `"${src}" is not a valid address.`;
+  }
+  if (url.protocol === 'blob:' || url.protocol === 'data:') {
+    return `The video could not be played: ${what}. Try a WebM (VP8/VP9/AV1) or MP4 (H.264) file.`;
+  }
+  if (url.protocol !== 'http:' && url.protocol !== 'https:') {
+    return `The address ${url} uses ${url.protocol}, which a web page cannot load a video from: use http or https.`;
+  }
+  const probe = async (mode) => {
+    const controller = new AbortController();
+    const timer = setTimeout(() => controller.abort(), 8000);
+    try {
+      const response = await fetch(url, { mode, cache: 'no-store', signal: controller.signal });
+      return response;
+    } finally {
+      clearTimeout(timer);
+      controller.abort(); // only the headers are needed
+    }
+  };
+  try {
+    const response = await probe('cors');
+    if (!response.ok) {
+      return `The server answered ${response.status}${response.statusText ? ` ${response.statusText}` : ''} for ${url}: check the address.`;
+    }
+    const type = response.headers.get('content-type') || 'unknown type';
+    return `${url} was found (${type}), but this browser cannot play it: ${what}. Use WebM (VP8/VP9/AV1) or MP4 (H.264).`;
+  } catch {
+    // A network error, or a cross-origin answer without CORS approval: tell them apart.
+  }
+  if (isCrossOrigin(url)) {
+    try {
+      await probe('no-cors');
+      return (
+        `The server at ${url.origin} does not allow other sites to use its video: its answer has no ` +
+        'Access-Control-Allow-Origin header, so the browser will not let WebGPU/WebGL read the frames. ' +
+        'Download the video and open it as a local file, or serve it with "Access-Control-Allow-Origin: *".'
+      );
+    } catch {
+      // unreachable as well
+    }
+  }
+  return `Could not reach ${url}: the server is down, the address is wrong, or the network is offline.`;
+}
+
+/** A hidden <video> that stays rendered (Chromium pauses muted autoplay video it does not render). */
+function hiddenVideo() {
+  const video = document.createElement('video');
+  video.muted = true;
+  video.loop = true;
+  video.playsInline = true;
+  video.autoplay = true;
+  video.preload = 'auto';
+  video.setAttribute('aria-hidden', 'true');
+  video.tabIndex = -1;
+  Object.assign(video.style, {
+    position: 'fixed',
+    left: '0',
+    top: '0',
+    width: '1px',
+    height: '1px',
+    opacity: '0',
+    pointerEvents: 'none',
+    zIndex: '-1',
+  });
+  document.body.append(video);
+  return video;
+}
+
+/** Points `video` at `src`, asking for CORS where the address is on another origin. */
+export function setVideoSource(video, src) {
+  let url = null;
+  try {
+    url = new URL(src, window.location.href);
+  } catch {
+    // left to the element, which reports an error
+  }
+  if (url && isCrossOrigin(url)) video.crossOrigin = 'anonymous';
+  else video.removeAttribute('crossorigin');
+  video.srcObject = null;
+  video.src = src;
+  video.load();
+}
+
+const HISTORY = 240; // frames kept for the frame-time graph and the rates
+
+function toSize(size) {
+  if (size === undefined || size === null || size === 'fit') return 'fit';
+  if (Array.isArray(size) && size.length === 2 && size.every((n) => Number.isInteger(n) && n > 0)) {
+    return [size[0], size[1]];
+  }
+  throw new Error(`size must be "fit" or [width, height] in whole pixels, got ${JSON.stringify(size)}`);
+}
+
+/** A renderer on one canvas. Create with createVideoReflection(). */
+export class VideoReflection extends EventTarget {
+  #app = null;
+  #canvas;
+  #video;
+  #ownsVideo;
+  #options;
+  #raf = 0;
+  #running = false;
+  #destroyed = false;
+  #fatal = null;
+  #lost = false;
+  #rebuilding = null;
+  #size = 'fit';
+  #observer = null;
+  #listeners = new AbortController();
+  #videoListeners = new AbortController();
+  #samples = []; // { t, ms, uploads, presented }
+  #firstFrame = false;
+  #videoSrc = '';
+  #videoFailed = false;
+
+  /** Use createVideoReflection(). */
+  constructor(canvas, video, ownsVideo, options, src = '') {
+    super();
+    this.#videoSrc = src;
+    this.#canvas = canvas;
+    this.#video = video;
+    this.#ownsVideo = ownsVideo;
+    this.#options = options;
+  }
+
+  async _start(app) {
+    this.#app = app;
+    const o = this.#options;
+    this.#size = toSize(o.size);
+    if (o.scene !== undefined) this.setScene(o.scene);
+    if (o.method !== undefined) this.setMethod(o.method);
+    if (o.camera !== undefined) this.setCamera(o.camera);
+    if (o.reflectivity !== undefined) this.setReflectivity(o.reflectivity);
+    if (o.vertexBudget !== undefined) this.setVertexBudget(o.vertexBudget);
+    const signal = this.#listeners.signal;
+    this.#canvas.addEventListener(
+      'webglcontextlost',
+      (event) => {
+        event.preventDefault(); // lets the browser restore it
+        this.#lost = true;
+        this.#stopLoop();
+        this.#report('The WebGL context was lost; waiting for the browser to restore it…', null, false);
+      },
+      { signal },
+    );
+    this.#canvas.addEventListener(
+      'webglcontextrestored',
+      () => {
+        if (this.#lost && !this.#destroyed) this.#rebuild('the WebGL context was restored');
+      },
+      { signal },
+    );
+    this.#watchVideo();
+    this.#applySize();
+    if (o.autoplay !== false) this.#play();
+    if (o.autostart !== false) this.start();
+  }
+
+  // --- errors -------------------------------------------------------------
+
+  #report(message, error, fatal) {
+    if (fatal) this.#fatal = message;
+    const detail = { message, error, fatal };
+    this.dispatchEvent(new CustomEvent('error', { detail }));
+    if (this.#options.onError) {
+      try {
+        this.#options.onError(message, detail);
+      } catch (err) {
+        console.error(err);
+      }
+    } else {
+      console.error(`video-reflection: ${message}`);
+    }
+  }
+
+  #alive() {
+    if (this.#destroyed) throw new Error('this VideoReflection was destroyed; create a new one');
+    if (!this.#app) throw new Error('the renderer is restarting; try again in a moment');
+    return this.#app;
+  }
+
+  // --- video --------------------------------------------------------------
+
+  #watchVideo() {
+    this.#videoListeners.abort();
+    this.#videoListeners = new AbortController();
+    const video = this.#video;
+    const signal = this.#videoListeners.signal;
+    this.#videoFailed = false;
+    const source = () => this.#videoSrc || video.currentSrc || video.getAttribute('src') || '';
+    const onError = async () => {
+      if (this.#videoFailed || !video.error) return;
+      this.#videoFailed = true;
+      const src = source();
+      const message = src
+        ? await explainVideoFailure(video, src)
+        : `The video could not be played: ${MEDIA_ERRORS[video.error.code] || 'unknown error'}.`;
+      if (signal.aborted) return;
+      const detail = { message, src };
+      this.dispatchEvent(new CustomEvent('videoerror', { detail }));
+      this.#report(`${message} The room is drawn without it.`, video.error, false);
+    };
+    video.addEventListener('error', onError, { signal });
+    if (video.error) queueMicrotask(onError);
+    video.addEventListener(
+      'loadeddata',
+      () => {
+        this.#videoFailed = false;
+        this.dispatchEvent(new CustomEvent('videoready', { detail: { src: source() } }));
+      },
+      { signal },
+    );
+  }
+
+  #play() {
+    const video = this.#video;
+    const p = video.play?.();
+    if (p && p.catch) {
+      p.catch((err) => {
+        if (err?.name === 'AbortError' || video.error) return; // a new load, or reported as 'error'
+        // NotAllowedError (autoplay refused): start on the first gesture.
+        const gesture = new AbortController();
+        const retry = () => {
+          gesture.abort();
+          video.play().catch(() => {});
+        };
+        window.addEventListener('pointerdown', retry, { signal: gesture.signal });
+        window.addEventListener('keydown', retry, { signal: gesture.signal });
+        this.#listeners.signal.addEventListener('abort', () => gesture.abort());
+      });
+    }
+  }
+
+  /** The <video> element feeding the screen. */
+  get video() {
+    return this.#video;
+  }
+
+  /**
+   * Switches the video: a <video> element (yours: its playback is yours to control), a URL
+   * (played in the component's own hidden element), or a MediaStream (e.g. a webcam's).
+   * Resolves once the video has a frame; rejects with a specific explanation otherwise.
+   */
+  setVideo(source) {
+    const app = this.#alive();
+    let element;
+    if (source instanceof HTMLVideoElement) {
+      element = source;
+      this.#dropOwnedVideo();
+      this.#ownsVideo = false;
+      this.#videoSrc = '';
+    } else {
+      element = this.#ownsVideo ? this.#video : hiddenVideo();
+      this.#ownsVideo = true;
+      if (typeof MediaStream !== 'undefined' && source instanceof MediaStream) {
+        element.removeAttribute('src');
+        element.srcObject = source;
+        this.#videoSrc = '';
+      } else if (typeof source === 'string' && source.trim()) {
+        this.#videoSrc = source.trim();
+        setVideoSource(element, this.#videoSrc);
+      } else {
+        throw new Error('setVideo takes a <video> element, a URL string or a MediaStream');
+      }
+    }
+    this.#video = element;
+    app.setVideo(element);
+    this.#watchVideo();
+    const ready = new Promise((resolve, reject) => {
+      if (element.readyState >= 2) {
+        resolve(element);
+        return;
+      }
+      const signal = this.#videoListeners.signal;
+      this.addEventListener('videoready', () => resolve(element), { once: true, signal });
+      this.addEventListener('videoerror', (e) => reject(new Error(e.detail.message)), { once: true, signal });
+    });
+    ready.catch(() => {}); // also reported as an event; callers may ignore the promise
+    this.#play();
+    return ready;
+  }
+
+  #dropOwnedVideo() {
+    if (!this.#ownsVideo || !this.#video) return;
+    const video = this.#video;
+    video.pause();
+    video.removeAttribute('src');
+    video.srcObject = null;
+    video.load();
+    video.remove();
+  }
+
+  // --- size ---------------------------------------------------------------
+
+  /** 'fit' (the canvas's CSS size times devicePixelRatio, followed) or [width, height]. */
+  setSize(size) {
+    this.#alive();
+    this.#size = toSize(size);
+    this.#applySize();
+  }
+
+  /** Same as setSize([width, height]). */
+  resize(width, height) {
+    this.setSize([width, height]);
+  }
+
+  get size() {
+    return this.#size === 'fit' ? 'fit' : [...this.#size];
+  }
+
+  #applySize() {
+    if (this.#observer) {
+      this.#observer.disconnect();
+      this.#observer = null;
+    }
+    if (this.#size === 'fit') {
+      const update = () => {
+        if (!this.#app || this.#lost) return;
+        const dpr = window.devicePixelRatio || 1;
+        const max = this.#app.maxSize();
+        const w = Math.min(max, Math.max(1, Math.round(this.#canvas.clientWidth * dpr)));
+        const h = Math.min(max, Math.max(1, Math.round(this.#canvas.clientHeight * dpr)));
+        this.#app.resize(w, h);
+      };
+      update();
+      if (typeof ResizeObserver === 'function') {
+        this.#observer = new ResizeObserver(update);
+        this.#observer.observe(this.#canvas);
+      }
+    } else if (this.#app && !this.#lost) {
+      this.#app.resize(this.#size[0], this.#size[1]);
+    }
+  }
+
+  // --- the loop -------------------------------------------------------------
+
+  /** Starts drawing, once per animation frame (createVideoReflection starts it). */
+  start() {
+    this.#alive();
+    this.#running = true;
+    if (!this.#raf && !this.#fatal && !this.#lost) this.#raf = requestAnimationFrame((t) => this.#frame(t));
+  }
+
+  /** Stops drawing; the last frame stays on the canvas. */
+  stop() {
+    this.#running = false;
+    this.#stopLoop();
+  }
+
+  #stopLoop() {
+    if (this.#raf) cancelAnimationFrame(this.#raf);
+    this.#raf = 0;
+  }
+
+  /** Draws one frame now. */
+  renderFrame() {
+    const app = this.#alive();
+    const t0 = performance.now();
+    app.frame();
+    const ms = performance.now() - t0;
+    const s = this.#samples;
+    s.push({ t: t0, ms, uploads: app.uploads(), presented: app.videoFramesPresented() });
+    if (s.length > HISTORY) s.splice(0, s.length - HISTORY);
+    if (!this.#firstFrame) {
+      this.#firstFrame = true;
+      this.dispatchEvent(new CustomEvent('ready'));
+    }
+  }
+
+  #frame() {
+    this.#raf = 0;
+    if (!this.#running || this.#destroyed || this.#fatal || this.#lost || !this.#app) return;
+    try {
+      this.renderFrame();
+    } catch (err) {
+      const text = errorText(err);
+      if (err instanceof WebAssembly.RuntimeError) {
+        this.#report(`The renderer stopped on an internal error (${text}); reload the page.`, err, true);
+        return;
+      }
+      if (/device was lost/i.test(text)) {
+        this.#report(`${text}; restarting the renderer…`, err, false);
+        this.#rebuild('the GPU device was lost');
+        return;
+      }
+      this.#report(`Drawing failed: ${text}`, err, true);
+      return;
+    }
+    this.#raf = requestAnimationFrame((t) => this.#frame(t));
+  }
+
+  #rebuild(why) {
+    if (this.#rebuilding) return this.#rebuilding;
+    const old = this.#app;
+    let state = null;
+    try {
+      state = { method: old.method(), scene: old.sceneJson() };
+    } catch {
+      // keep the defaults
+    }
+    this.#app = null;
+    this.#stopLoop();
+    try {
+      old.destroy();
+    } catch {
+      // its GPU objects belonged to the lost context anyway
+    }
+    this.#rebuilding = App.create(this.#canvas, this.#video, this.#options.backend || undefined)
+      .then((app) => {
+        if (this.#destroyed) {
+          app.destroy();
+          return;
+        }
+        this.#app = app;
+        this.#lost = false;
+        if (state) {
+          try {
+            app.setScene(state.scene);
+            app.setMethod(state.method);
+          } catch {
+            // the new app's defaults
+          }
+        }
+        this.#applySize();
+        this.dispatchEvent(new CustomEvent('restored', { detail: { why } }));
+        if (this.#running) this.start();
+      })
+      .catch((err) => this.#report(`Could not restart the renderer after ${why}: ${errorText(err)}`, err, true))
+      .finally(() => {
+        this.#rebuilding = null;
+      });
+    return this.#rebuilding;
+  }
+
+  // --- the scene ------------------------------------------------------------
+
+  get backend() {
+    return this.#alive().backend();
+  }
+
+  get adapter() {
+    return this.#alive().adapterName();
+  }
+
+  /** The method names, in panel order. */
+  get methods() {
+    return Array.from(App.methods(), String);
+  }
+
+  get method() {
+    return this.#alive().method();
+  }
+
+  /** 'none', 'stencil', 'geometric', … (see .methods); effective on the next frame. */
+  setMethod(name) {
+    this.#alive().setMethod(String(name));
+  }
+
+  /** { eye: [x, y, z], lookAt: [x, y, z], fovYDeg, near, far } */
+  get camera() {
+    return this.#alive().camera();
+  }
+
+  /** setCamera({ eye, lookAt, fovYDeg? }) or setCamera(eye, lookAt, fovYDeg?). */
+  setCamera(eyeOrCamera, lookAt, fovYDeg) {
+    const app = this.#alive();
+    if (eyeOrCamera && !Array.isArray(eyeOrCamera) && !ArrayBuffer.isView(eyeOrCamera) && lookAt === undefined) {
+      const c = eyeOrCamera;
+      app.setCamera(c.eye, c.lookAt, c.fovYDeg ?? undefined);
+    } else {
+      app.setCamera(eyeOrCamera, lookAt, fovYDeg ?? undefined);
+    }
+  }
+
+  get reflectivity() {
+    return this.#alive().reflectivity();
+  }
+
+  /** The floor's reflectivity, in [0, 1]. */
+  setReflectivity(value) {
+    this.#alive().setReflectivity(Number(value));
+  }
+
+  get vertexBudget() {
+    return this.#alive().vertexBudget();
+  }
+
+  /** About how many vertices the scene has (the paper's is 10,494; up to 4,000,000). */
+  setVertexBudget(n) {
+    this.#alive().setVertexBudget(Number(n));
+  }
+
+  /** The scene as JSON text. */
+  sceneJson() {
+    return this.#alive().sceneJson();
+  }
+
+  /** Replaces the scene: JSON text or an object of the same shape. */
+  setScene(scene) {
+    const text = typeof scene === 'string' ? scene : JSON.stringify(scene);
+    this.#alive().setScene(text);
+  }
+
+  /** The reflection points of the screen's corners in drawing-buffer pixels, or null. */
+  reflectionCornersPx() {
+    return this.#alive().reflectionCornersPx() ?? null;
+  }
+
+  /** The screen's corners in drawing-buffer pixels, or null. */
+  screenCornersPx() {
+    return this.#alive().screenCornersPx() ?? null;
+  }
+
+  /**
+   * Live figures: the App's snapshot (backend, adapter, method, width, height, vertexCount,
+   * vertexBudget, reflectivity, framesDrawn, uploads, videoFramesPresented, videoError) plus
+   * fps, frameMs (mean time between frames), frameTimes (the last frames' intervals, ms),
+   * uploadsPerSecond and videoFramesPerSecond over the last second.
+   */
+  stats() {
+    const base = this.#alive().stats();
+    const s = this.#samples;
+    const out = { ...base, fps: 0, frameMs: 0, frameTimes: [], uploadsPerSecond: 0, videoFramesPerSecond: 0 };
+    for (let i = 1; i < s.length; i += 1) out.frameTimes.push(s[i].t - s[i - 1].t);
+    if (s.length >= 2) {
+      const last = s[s.length - 1];
+      let first = s.length - 2;
+      while (first > 0 && last.t - s[first - 1].t <= 1000) first -= 1;
+      const a = s[first];
+      const dt = (last.t - a.t) / 1000;
+      if (dt > 0) {
+        out.fps = (s.length - 1 - first) / dt;
+        out.frameMs = (dt * 1000) / (s.length - 1 - first);
+        out.uploadsPerSecond = Math.max(0, last.uploads - a.uploads) / dt;
+        out.videoFramesPerSecond = Math.max(0, last.presented - a.presented) / dt;
+      }
+    }
+    return out;
+  }
+
+  /** The underlying wasm App (advanced use; do not destroy it yourself). */
+  get app() {
+    return this.#app;
+  }
+
+  get destroyed() {
+    return this.#destroyed;
+  }
+
+  /** Frees the GPU resources, listeners and the component's own video. Idempotent. */
+  destroy() {
+    if (this.#destroyed) return;
+    this.#destroyed = true;
+    this.stop();
+    this.#listeners.abort();
+    this.#videoListeners.abort();
+    if (this.#observer) this.#observer.disconnect();
+    this.#observer = null;
+    const app = this.#app;
+    this.#app = null;
+    if (app) {
+      try {
+        app.destroy();
+      } catch {
+        // already gone
+      }
+    }
+    this.#dropOwnedVideo();
+    this.#samples = [];
+  }
+}
+
+/**
+ * Creates the renderer on `canvas` (an element or a selector).
+ * options.video: a <video> element, a URL, or a MediaStream (default: none: a grey screen
+ * until setVideo); backend: 'webgpu' | 'webgl2' (default: WebGPU when the browser gives an
+ * adapter, else WebGL2); method, camera, reflectivity, vertexBudget, scene: initial values;
+ * size: 'fit' (default) or [width, height]; autoplay (default true): play the video;
+ * autostart (default true): start drawing; onError(message, detail); wasmUrl.
+ */
+export async function createVideoReflection(canvas, options = {}) {
+  const target = typeof canvas === 'string' ? document.querySelector(canvas) : canvas;
+  if (!(target instanceof HTMLCanvasElement)) {
+    throw new Error(`createVideoReflection needs a <canvas> element, got ${canvas}`);
+  }
+  await loadModule(options.wasmUrl);
+  let video = options.video;
+  let owns = false;
+  let src = '';
+  if (!(video instanceof HTMLVideoElement)) {
+    const given = video;
+    video = hiddenVideo();
+    owns = true;
+    if (typeof MediaStream !== 'undefined' && given instanceof MediaStream) video.srcObject = given;
+    else if (typeof given === 'string' && given.trim()) {
+      src = given.trim();
+      setVideoSource(video, src);
+    } else if (given !== undefined && given !== null) {
+      video.remove();
+      throw new Error('options.video must be a <video> element, a URL string or a MediaStream');
+    }
+  }
+  let app;
+  try {
+    app = await App.create(target, video, options.backend || undefined);
+  } catch (err) {
+    if (owns) video.remove();
+    const which = options.backend ? ` with ${options.backend}` : '';
+    throw new Error(`could not start the renderer${which}: ${errorText(err)}`);
+  }
+  const view = new VideoReflection(target, video, owns, options, src);
+  try {
+    await view._start(app);
+  } catch (err) {
+    view.destroy();
+    throw err;
+  }
+  return view;
+}
