@@ -1,354 +1,579 @@
-// Entry point: loads the wasm renderer, wires the canvas, the hidden <video>, the
-// panel and the status line, and runs the requestAnimationFrame loop.
+// The demo page: the component (video-reflection.js) on the full-window canvas, the panel,
+// camera controls, video sources, and the page's state in the URL.
 //
-// URL parameters:  ?backend=webgpu|webgl2  (default: WebGPU if usable, else WebGL2)
-//                  ?method=<name>          (one of App.methods(); default: the app's)
+// URL parameters (all optional; a bad one is reported and its default used):
+//   backend=webgpu|webgl2   method=<App.methods()>   view=a|b
+//   eye=x,y,z&at=x,y,z      (a camera of your own; overrides view)
+//   res=fit|800x600|1024x768|1280x1024|1920x1080   verts=<vertex budget>   refl=<0..1>
 //
-// Once the first frame is drawn: window.videoReflection = { app, ready: true } and
-// document.body.dataset.ready = "1". A fatal error sets document.body.dataset.error.
+// For tests and the curious: window.videoReflection = { view, ready, state } and
+// document.body.dataset.ready = "1" once the first frame is drawn; a fatal error sets
+// document.body.dataset.error.
 
+import { createVideoReflection, errorText, explainVideoFailure, loadModule, setVideoSource } from './video-reflection.js';
 import { buildPanel } from './panel.js';
+import { attachOrbit } from './orbit.js';
 
-const PKG_URL = './pkg/video_reflection.js';
+const SAMPLE = 'www/media/sample.webm';
 const BACKENDS = ['webgpu', 'webgl2'];
-const BACKEND_NAMES = { webgpu: 'WebGPU', webgl2: 'WebGL2' };
+const RESOLUTIONS = [
+  { key: 'fit', label: 'Fit window' },
+  { key: '800x600', label: '800 × 600' },
+  { key: '1024x768', label: '1024 × 768' },
+  { key: '1280x1024', label: '1280 × 1024' },
+  { key: '1920x1080', label: '1920 × 1080' },
+];
+const COMPLEXITIES = [10494, 25000, 50000, 100000, 250000, 500000, 1000000];
+// The paper's two views: (a) only the reflection on the floor, the screen out of view;
+// (b) the screen and its reflection.
+const VIEWS = {
+  a: { eye: [0, 2, 4], lookAt: [0, 0, 1], label: '(a) Reflection', title: 'The paper’s view (a): looking down at the floor, only the reflection in view' },
+  b: { eye: [0, 2.2, 6], lookAt: [0, 0.8, -4], label: '(b) Screen + reflection', title: 'The paper’s view (b): the screen and its reflection' },
+};
+const DEFAULTS = { method: 'geometric', view: 'b', res: 'fit', verts: 10494, refl: 0.45 };
 
 const canvas = document.getElementById('scene');
+const stage = document.getElementById('stage');
 const video = document.getElementById('video');
 const panelBox = document.getElementById('panel');
-const statusEl = document.getElementById('status');
+const messagesBox = document.getElementById('messages');
+const loading = document.getElementById('loading');
+const loadingText = document.getElementById('loading-text');
 
-let App = null; // the wasm App class
-let app = null; // the current App instance
+let view = null; // the VideoReflection
 let panel = null;
-let backendParam = ''; // '' (automatic), 'webgpu' or 'webgl2'
-let rafId = 0;
-let ready = false;
 let fatal = false;
-let contextLost = false;
-let size = null; // last drawing-buffer size sent to app.resize: [w, h]
+const state = { ...DEFAULTS, camera: null, backend: '' };
 
-// --- Status line -------------------------------------------------------------
+// --- messages ------------------------------------------------------------------
 
-let statusKind = '';
-let panelMessage = ''; // the panel's last error, cleared by its next success
+const messages = new Map(); // key -> element
 
-function errorText(err) {
-  if (err instanceof Error) {
-    const message = err.message || String(err);
-    return err.name && err.name !== 'Error' ? `${err.name}: ${message}` : message;
+function showMessage(key, text, kind = 'warn') {
+  let item = messages.get(key);
+  if (!item) {
+    item = document.createElement('li');
+    item.dataset.key = key;
+    const body = document.createElement('span');
+    const close = document.createElement('button');
+    close.type = 'button';
+    close.className = 'close';
+    close.setAttribute('aria-label', 'Dismiss');
+    close.textContent = '×';
+    close.addEventListener('click', () => clearMessage(key));
+    item.append(body, close);
+    messages.set(key, item);
+    messagesBox.append(item);
   }
-  return String(err);
+  item.className = `message ${kind}`;
+  item.firstChild.textContent = text;
 }
 
-function setStatus(text, kind = 'info') {
-  statusEl.textContent = text;
-  statusEl.className = text ? `status ${kind}` : 'status';
-  statusKind = text ? kind : '';
-}
-
-// Non-fatal messages never hide a fatal one.
-function notify(text, kind = 'warn') {
-  if (!fatal) setStatus(text, kind);
+function clearMessage(key) {
+  const item = messages.get(key);
+  if (item) item.remove();
+  messages.delete(key);
 }
 
 function fail(text) {
   if (fatal) return;
   fatal = true;
-  setStatus(text, 'error');
+  showMessage('fatal', text, 'error');
   document.body.dataset.error = text;
-  stopLoop();
+  setLoading('');
   if (panel) panel.setEnabled(false);
   console.error(`video-reflection: ${text}`);
 }
 
-// --- Video -------------------------------------------------------------------
-
-const MEDIA_ERRORS = {
-  1: 'loading was aborted',
-  2: 'a network error occurred',
-  3: 'the video could not be decoded',
-  4: 'the video format or its address is not supported',
-};
-
-let videoErrorShown = false;
-
-function reportVideoError() {
-  if (videoErrorShown) return;
-  videoErrorShown = true;
-  const err = video.error;
-  const what = err ? MEDIA_ERRORS[err.code] || `error code ${err.code}` : 'unknown error';
-  const detail = err && err.message ? ` (${err.message})` : '';
-  const src = video.getAttribute('src') || video.currentSrc;
-  notify(`The video ${src} could not be played: ${what}${detail}. The room is drawn without it.`);
+function setLoading(text) {
+  loading.hidden = !text;
+  loadingText.textContent = text;
 }
 
-function startVideo() {
-  let playPromise;
-  try {
-    playPromise = video.play();
-  } catch (err) {
-    notify(`The video did not start: ${errorText(err)}`);
+// --- URL state -------------------------------------------------------------------
+
+function parseVec(text) {
+  const parts = String(text).split(',').map((s) => Number(s.trim()));
+  return parts.length === 3 && parts.every(Number.isFinite) ? parts : null;
+}
+
+const round = (n) => Math.round(n * 1000) / 1000;
+
+function readUrl() {
+  const params = new URLSearchParams(window.location.search);
+  const warnings = [];
+  const backend = (params.get('backend') || '').trim().toLowerCase();
+  if (backend && !BACKENDS.includes(backend)) {
+    warnings.push(`backend=${params.get('backend')} is not webgpu or webgl2; choosing automatically.`);
+  } else state.backend = backend;
+  if (params.has('method')) state.method = params.get('method').trim();
+  if (params.has('view')) {
+    const v = params.get('view').trim().toLowerCase();
+    if (Object.hasOwn(VIEWS, v)) state.view = v;
+    else warnings.push(`view=${params.get('view')} is not a or b; using view (b).`);
+  }
+  if (params.has('eye') || params.has('at')) {
+    const eye = parseVec(params.get('eye') ?? '');
+    const at = parseVec(params.get('at') ?? '');
+    if (eye && at) {
+      state.camera = { eye, lookAt: at };
+      state.view = 'custom';
+    } else warnings.push('eye= and at= must both be three numbers, x,y,z; using the preset view.');
+  }
+  if (params.has('res')) {
+    const r = params.get('res').trim().toLowerCase();
+    if (RESOLUTIONS.some((x) => x.key === r)) state.res = r;
+    else warnings.push(`res=${params.get('res')} is none of ${RESOLUTIONS.map((x) => x.key).join(', ')}; fitting the window.`);
+  }
+  if (params.has('verts')) {
+    const n = Number(params.get('verts'));
+    if (Number.isInteger(n) && n >= 0) state.verts = n;
+    else warnings.push(`verts=${params.get('verts')} is not a whole number of vertices; using 10,494.`);
+  }
+  if (params.has('refl')) {
+    const r = Number(params.get('refl'));
+    if (Number.isFinite(r) && r >= 0 && r <= 1) state.refl = r;
+    else warnings.push(`refl=${params.get('refl')} is outside 0..1; using ${DEFAULTS.refl}.`);
+  }
+  return warnings;
+}
+
+let urlTimer = 0;
+function writeUrl() {
+  clearTimeout(urlTimer);
+  urlTimer = setTimeout(() => {
+    const params = new URLSearchParams();
+    if (state.backend) params.set('backend', state.backend);
+    params.set('method', state.method);
+    if (state.view === 'custom' && state.camera) {
+      params.set('eye', state.camera.eye.map(round).join(','));
+      params.set('at', state.camera.lookAt.map(round).join(','));
+    } else params.set('view', state.view);
+    params.set('res', state.res);
+    params.set('verts', String(state.verts));
+    params.set('refl', String(round(state.refl)));
+    const url = `${window.location.pathname}?${params}${window.location.hash}`;
+    try {
+      history.replaceState(history.state, '', url);
+    } catch {
+      // not essential (a sandboxed frame)
+    }
+  }, 150);
+}
+
+// --- layout: the drawing buffer and the canvas's CSS size --------------------------
+
+function layoutCanvas() {
+  if (state.res === 'fit') {
+    canvas.style.width = '100%';
+    canvas.style.height = '100%';
     return;
   }
-  if (!playPromise) return;
-  playPromise.catch((err) => {
-    if (video.error || err.name === 'NotSupportedError') {
-      reportVideoError();
-      return;
+  const [w, h] = state.res.split('x').map(Number);
+  const k = Math.min(stage.clientWidth / w, stage.clientHeight / h);
+  canvas.style.width = `${Math.max(1, Math.floor(w * k))}px`;
+  canvas.style.height = `${Math.max(1, Math.floor(h * k))}px`;
+}
+
+// --- actions ---------------------------------------------------------------------
+
+function guarded(key, what, fn) {
+  try {
+    fn();
+    clearMessage(key);
+    return true;
+  } catch (err) {
+    showMessage(key, `${what}: ${errorText(err)}`, 'error');
+    return false;
+  }
+}
+
+function setMethod(name) {
+  if (guarded('method', `Could not switch to the "${name}" method`, () => view.setMethod(name))) {
+    state.method = name;
+    writeUrl();
+  }
+  panel.set({ method: view.method });
+}
+
+function applyCamera(camera, viewKey) {
+  const ok = guarded('camera', 'Could not move the camera', () => view.setCamera(camera));
+  if (ok) {
+    state.camera = { eye: [...camera.eye], lookAt: [...camera.lookAt] };
+    state.view = viewKey;
+    panel.set({ view: viewKey });
+    writeUrl();
+  }
+  return ok;
+}
+
+function setView(key) {
+  applyCamera(VIEWS[key], key);
+  lastPreset = key;
+}
+
+let lastPreset = 'b';
+function resetView() {
+  setView(lastPreset);
+}
+
+let reflectivityPending = null;
+function setReflectivity(value) {
+  // Coalesced to one scene update per animation frame while the slider moves.
+  const first = reflectivityPending === null;
+  reflectivityPending = value;
+  if (!first) return;
+  requestAnimationFrame(() => {
+    const v = reflectivityPending;
+    reflectivityPending = null;
+    if (guarded('reflectivity', 'Could not set the reflectivity', () => view.setReflectivity(v))) {
+      state.refl = v;
+      writeUrl();
     }
-    if (err.name === 'AbortError') return; // interrupted by a new load; not a failure
-    // Most likely NotAllowedError (autoplay blocked): retry on the first user gesture.
-    const message = `The video did not start playing (${errorText(err)}). Click or press a key to start it.`;
-    notify(message);
-    const gesture = new AbortController();
-    const retry = () => {
-      gesture.abort();
-      video.play().then(
-        () => {
-          if (statusEl.textContent === message) setStatus('');
-        },
-        (again) => notify(`The video still did not start: ${errorText(again)}`),
-      );
-    };
-    window.addEventListener('pointerdown', retry, { signal: gesture.signal });
-    window.addEventListener('keydown', retry, { signal: gesture.signal });
   });
 }
 
-video.addEventListener('error', reportVideoError);
-
-// --- Drawing-buffer size -----------------------------------------------------
-
-function clampDim(n) {
-  return Math.max(1, Math.round(Number.isFinite(n) ? n : 1));
+function setResolution(key) {
+  const size = key === 'fit' ? 'fit' : key.split('x').map(Number);
+  if (guarded('resolution', `Could not set the resolution ${key}`, () => view.setSize(size))) {
+    state.res = key;
+    layoutCanvas();
+    writeUrl();
+  }
+  panel.set({ resolution: state.res });
 }
 
-function cssSize() {
-  const dpr = window.devicePixelRatio || 1;
-  return [canvas.clientWidth * dpr, canvas.clientHeight * dpr];
+function setComplexity(n) {
+  setLoading(`Building the scene with ${n.toLocaleString('en-US')} vertices…`);
+  // Let the indicator paint before the (synchronous) mesh generation.
+  requestAnimationFrame(() =>
+    setTimeout(() => {
+      if (guarded('complexity', 'Could not change the scene complexity', () => view.setVertexBudget(n))) {
+        state.verts = n;
+        writeUrl();
+      }
+      panel.set({ complexity: view.vertexBudget });
+      setLoading('');
+    }, 0),
+  );
 }
 
-function applySize(w, h, force = false) {
-  const next = [clampDim(w), clampDim(h)];
-  if (!force && size && size[0] === next[0] && size[1] === next[1]) return;
-  size = next;
-  if (!app || fatal || contextLost) return;
-  try {
-    app.resize(next[0], next[1]);
-  } catch (err) {
-    fail(`Could not resize the drawing buffer to ${next[0]}×${next[1]}: ${errorText(err)}`);
+// --- video sources ------------------------------------------------------------------
+
+let webcamStream = null;
+let objectUrl = '';
+let sourceLabel = 'Sample video';
+let sourceName = '';
+let videoFailed = false;
+
+function releaseSource() {
+  if (webcamStream) {
+    for (const track of webcamStream.getTracks()) track.stop();
+    webcamStream = null;
+  }
+  if (objectUrl) {
+    URL.revokeObjectURL(objectUrl);
+    objectUrl = '';
   }
 }
 
-function watchSize() {
-  const update = () => applySize(...cssSize());
-  if (typeof ResizeObserver === 'function') new ResizeObserver(update).observe(canvas);
-  else window.addEventListener('resize', update);
-  // devicePixelRatio changes (zoom, another monitor) without a CSS-size change.
-  const watchRatio = () => {
-    const query = window.matchMedia(`(resolution: ${window.devicePixelRatio || 1}dppx)`);
-    query.addEventListener(
-      'change',
-      () => {
-        update();
-        watchRatio();
-      },
-      { once: true },
-    );
-  };
-  if (typeof window.matchMedia === 'function') watchRatio();
+function useSource(label, name, apply) {
+  releaseSource();
+  clearMessage('video');
+  videoFailed = false;
+  sourceLabel = label;
+  sourceName = name;
+  apply();
+  view.setVideo(video);
+  video.play().catch(() => {});
+  updateVideo();
 }
 
-// --- Frame loop --------------------------------------------------------------
-
-function markReady() {
-  ready = true;
-  window.videoReflection = { app, ready: true };
-  document.body.dataset.ready = '1';
-  if (statusKind === 'loading') setStatus('');
+function useSample() {
+  useSource('Sample video (www/media/sample.webm)', SAMPLE, () => {
+    video.loop = true;
+    setVideoSource(video, SAMPLE);
+  });
 }
 
-function frame(timestamp) {
-  rafId = 0;
-  if (!app || fatal || contextLost) return;
-  try {
-    app.frame();
-  } catch (err) {
-    fail(`Drawing failed: ${errorText(err)}`);
+function useFile(file) {
+  if (!file) return;
+  if (file.type && !file.type.startsWith('video/') && !file.type.startsWith('audio/')) {
+    showMessage('video', `"${file.name}" is not a video (${file.type}). Choose a WebM or MP4 file.`, 'error');
     return;
   }
-  if (panel) panel.tick(timestamp);
-  if (!ready) markReady();
-  rafId = requestAnimationFrame(frame);
+  useSource(`File: ${file.name}`, file.name, () => {
+    objectUrl = URL.createObjectURL(file);
+    setVideoSource(video, objectUrl);
+  });
 }
 
-function startLoop() {
-  if (!rafId) rafId = requestAnimationFrame(frame);
-}
-
-function stopLoop() {
-  if (rafId) cancelAnimationFrame(rafId);
-  rafId = 0;
-}
-
-// --- Renderer ----------------------------------------------------------------
-
-async function createApp() {
-  return App.create(canvas, video, backendParam || undefined);
-}
-
-function rememberMethod(name) {
-  const url = new URL(window.location.href);
-  if (url.searchParams.get('method') === name) return;
-  url.searchParams.set('method', name);
+function useUrl(url) {
+  let parsed;
   try {
-    history.replaceState(history.state, '', url);
+    parsed = new URL(url, window.location.href);
   } catch {
-    // Not essential (e.g. a sandboxed frame): the method still changed.
-  }
-}
-
-// WebGL context loss: wgpu does not recover by itself, so stop drawing, and
-// rebuild the App when the browser restores the context.
-canvas.addEventListener('webglcontextlost', (event) => {
-  event.preventDefault(); // allows the context to be restored
-  if (fatal || !app) return;
-  contextLost = true;
-  stopLoop();
-  notify('The WebGL context was lost; waiting for the browser to restore it…');
-});
-
-canvas.addEventListener('webglcontextrestored', () => {
-  if (!contextLost || fatal) return;
-  rebuild().catch((err) => fail(`Could not restart the renderer: ${errorText(err)}`));
-});
-
-async function rebuild() {
-  const old = app;
-  let method = null;
-  try {
-    method = old.method();
-  } catch {
-    // keep the new app's default
-  }
-  app = null;
-  try {
-    old.free();
-  } catch {
-    // its GPU objects belong to the lost context anyway
-  }
-  try {
-    app = await createApp();
-  } catch (err) {
-    fail(`Could not restart the renderer after the WebGL context was restored: ${errorText(err)}`);
+    showMessage('video', `"${url}" is not a valid address.`, 'error');
     return;
   }
-  if (method) {
-    try {
-      app.setMethod(method);
-    } catch {
-      // the new app keeps its default method; the panel shows it
-    }
-  }
-  contextLost = false;
-  applySize(...(size || cssSize()), true);
-  if (panel) panel.setApp(app);
-  if (ready) window.videoReflection = { app, ready: true };
-  setStatus('');
-  startLoop();
+  useSource(`URL: ${parsed}`, String(parsed), () => setVideoSource(video, String(parsed)));
 }
+
+async function useWebcam() {
+  if (!navigator.mediaDevices || !navigator.mediaDevices.getUserMedia) {
+    showMessage('video', 'The webcam needs a secure page (https, or http://localhost / 127.0.0.1) and a browser with getUserMedia.', 'error');
+    return;
+  }
+  let stream;
+  try {
+    stream = await navigator.mediaDevices.getUserMedia({ video: true, audio: false });
+  } catch (err) {
+    const reasons = {
+      NotAllowedError: 'permission to use the camera was refused (check the address bar or the site settings)',
+      NotFoundError: 'no camera was found',
+      NotReadableError: 'the camera is in use by another application or could not be started',
+      OverconstrainedError: 'the camera cannot give the requested picture',
+      SecurityError: 'the page is not allowed to use the camera',
+    };
+    showMessage('video', `Could not start the webcam: ${reasons[err.name] || errorText(err)}.`, 'error');
+    return;
+  }
+  useSource('Webcam', 'webcam', () => {
+    video.removeAttribute('src');
+    video.srcObject = stream;
+  });
+  webcamStream = stream;
+}
+
+async function onVideoError() {
+  if (!video.error || videoFailed) return;
+  videoFailed = true;
+  const src = objectUrl && video.currentSrc === objectUrl ? objectUrl : sourceName || video.currentSrc;
+  let text = await explainVideoFailure(video, src);
+  if (objectUrl && src === objectUrl) text = `"${sourceName}" could not be played: ${text.replace(/^The video could not be played: /, '')}`;
+  showMessage('video', `${text} The room is drawn without it.`, 'error');
+  updateVideo();
+}
+
+function updateVideo() {
+  if (!panel) return;
+  const loadingVideo = !videoFailed && !video.error && video.readyState < 2 && (video.currentSrc || video.srcObject);
+  panel.setVideo({
+    label: videoFailed ? `${sourceLabel} (failed)` : sourceLabel,
+    loading: Boolean(loadingVideo),
+    paused: video.paused,
+    loop: video.loop,
+    time: video.currentTime,
+    duration: video.srcObject ? Infinity : video.duration,
+  });
+}
+
+function togglePlay() {
+  if (video.paused) video.play().catch((err) => showMessage('video', `The video did not start: ${errorText(err)}`, 'warn'));
+  else video.pause();
+  updateVideo();
+}
+
+function watchVideoElement() {
+  video.addEventListener('error', onVideoError);
+  for (const type of ['loadstart', 'loadeddata', 'waiting', 'playing', 'pause', 'play', 'timeupdate', 'durationchange', 'seeked', 'emptied']) {
+    video.addEventListener(type, updateVideo);
+  }
+  video.addEventListener('loadeddata', () => clearMessage('video'));
+}
+
+// Drag and drop a file anywhere on the page.
+function watchDrops() {
+  let depth = 0;
+  const hasFiles = (e) => [...(e.dataTransfer?.types || [])].includes('Files');
+  window.addEventListener('dragenter', (e) => {
+    if (!hasFiles(e)) return;
+    depth += 1;
+    document.body.classList.add('dragging');
+  });
+  window.addEventListener('dragleave', () => {
+    depth = Math.max(0, depth - 1);
+    if (!depth) document.body.classList.remove('dragging');
+  });
+  window.addEventListener('dragover', (e) => {
+    if (hasFiles(e)) e.preventDefault();
+  });
+  window.addEventListener('drop', (e) => {
+    if (!hasFiles(e)) return;
+    e.preventDefault();
+    depth = 0;
+    document.body.classList.remove('dragging');
+    useFile(e.dataTransfer.files[0]);
+  });
+}
+
+// --- keyboard -----------------------------------------------------------------------
+
+function isTyping(target) {
+  if (!(target instanceof Element)) return false;
+  if (target.isContentEditable) return true;
+  if (target instanceof HTMLTextAreaElement || target instanceof HTMLSelectElement) return true;
+  if (target instanceof HTMLInputElement) return !['radio', 'checkbox', 'button', 'range', 'file'].includes(target.type);
+  return false;
+}
+
+function onKey(event, orbit) {
+  if (fatal || event.defaultPrevented || event.ctrlKey || event.altKey || event.metaKey) return;
+  if (isTyping(event.target)) return;
+  const key = event.key;
+  const step = 24; // px of drag per key press
+  const methods = view.methods;
+  let handled = true;
+  if (/^[1-9]$/.test(key) && !event.repeat) {
+    const name = methods[Number(key) - 1];
+    if (name) setMethod(name);
+    else handled = false;
+  } else if ((key === 'a' || key === 'A') && !event.repeat) setView('a');
+  else if ((key === 'b' || key === 'B') && !event.repeat) setView('b');
+  else if ((key === 'r' || key === 'R') && !event.repeat) resetView();
+  else if ((key === 'h' || key === 'H') && !event.repeat) togglePanel();
+  else if (key === ' ' && !(event.target instanceof HTMLButtonElement)) togglePlay();
+  else if (key.startsWith('Arrow')) {
+    // Range inputs use the arrows themselves.
+    if (event.target instanceof HTMLInputElement && event.target.type === 'range') return;
+    const dx = key === 'ArrowLeft' ? -step : key === 'ArrowRight' ? step : 0;
+    const dy = key === 'ArrowUp' ? -step : key === 'ArrowDown' ? step : 0;
+    if (event.shiftKey) orbit.pan(dx, dy);
+    else orbit.orbit(dx, dy);
+  } else if (key === '+' || key === '=' || key === 'PageUp') orbit.zoom(0.9);
+  else if (key === '-' || key === '_' || key === 'PageDown') orbit.zoom(1 / 0.9);
+  else handled = false;
+  if (handled) event.preventDefault();
+}
+
+function togglePanel() {
+  document.body.classList.toggle('hide-ui');
+}
+
+// --- start -----------------------------------------------------------------------------
 
 async function main() {
-  setStatus('Loading…', 'loading');
+  const warnings = readUrl();
+  setLoading('Loading the renderer (WebAssembly)…');
+  watchVideoElement();
+  sourceName = SAMPLE;
+  video.play().catch(() => {});
 
-  const params = new URLSearchParams(window.location.search);
-  backendParam = (params.get('backend') || '').trim().toLowerCase();
-  const methodParam = (params.get('method') || '').trim();
-  if (backendParam && !BACKENDS.includes(backendParam)) {
-    fail(
-      `Unknown backend "${params.get('backend')}" in the URL: use ?backend=webgpu or ?backend=webgl2, ` +
-        'or leave it out to pick one automatically.',
-    );
-    return;
-  }
-
-  startVideo();
-
-  let wasm;
   try {
-    wasm = await import(PKG_URL);
+    await loadModule();
   } catch (err) {
-    fail(
-      `Could not load the WebAssembly module (www/pkg/video_reflection.js): ${errorText(err)}. ` +
-        'Has it been built?',
-    );
+    fail(`${errorText(err)}. Has it been built (make web)?`);
     return;
   }
-  try {
-    await wasm.default();
-  } catch (err) {
-    fail(`Could not initialise the WebAssembly module: ${errorText(err)}`);
+  setLoading('Starting the GPU…');
+  if (!('gpu' in navigator) && !document.createElement('canvas').getContext('webgl2')) {
+    fail('This browser offers neither WebGPU nor WebGL2, so the scene cannot be drawn. Try a current Chrome, Edge, Firefox or Safari, and check that hardware acceleration is on.');
     return;
   }
-  App = wasm.App;
-
+  layoutCanvas();
   try {
-    app = await createApp();
-  } catch (err) {
-    const which = backendParam ? ` with ${BACKEND_NAMES[backendParam]}` : '';
-    fail(`Could not start the renderer${which}: ${errorText(err)}`);
-    return;
-  }
-
-  let methods;
-  try {
-    methods = Array.from(App.methods(), String);
-  } catch (err) {
-    fail(`Could not list the reflection methods: ${errorText(err)}`);
-    return;
-  }
-
-  let methodWarning = '';
-  if (methodParam) {
-    try {
-      app.setMethod(methodParam);
-    } catch (err) {
-      let current = '';
-      try {
-        current = app.method();
-      } catch {
-        // leave it unnamed
-      }
-      methodWarning =
-        `Unknown reflection method "${methodParam}" in the URL (${errorText(err)}); ` +
-        `available: ${methods.join(', ')}.` +
-        (current ? ` Using "${current}".` : '');
-    }
-  }
-
-  try {
-    panel = buildPanel(panelBox, app, {
-      methods,
-      onStatus: (text, kind) => {
-        if (text) {
-          panelMessage = text;
-          notify(text, kind);
-        } else if (!fatal && panelMessage && statusEl.textContent === panelMessage) {
-          setStatus('');
-        }
+    view = await createVideoReflection(canvas, {
+      video,
+      backend: state.backend || undefined,
+      size: state.res === 'fit' ? 'fit' : state.res.split('x').map(Number),
+      onError: (message, detail) => {
+        if (detail.kind === 'video') return; // the page explains video failures itself
+        if (detail.fatal) fail(message);
+        else showMessage('renderer', message, 'warn');
       },
-      onMethodChange: rememberMethod,
     });
   } catch (err) {
-    fail(`Could not build the control panel: ${errorText(err)}`);
+    const text = errorText(err);
+    const hint = /no GPU backend/i.test(text)
+      ? ' Neither WebGPU nor WebGL2 could start: check that hardware acceleration is enabled in the browser settings.'
+      : '';
+    fail(`Could not start: ${text}.${hint}`);
     return;
   }
+  view.addEventListener('restored', () => clearMessage('renderer'));
 
-  applySize(...cssSize(), true);
-  watchSize();
-  if (methodWarning) notify(methodWarning);
-  startLoop();
+  // Initial state from the URL; each part that fails is reported and left at its default.
+  if (!guarded('method', `Unknown reflection method "${state.method}" in the URL (available: ${view.methods.join(', ')})`, () => view.setMethod(state.method))) {
+    state.method = view.method;
+  }
+  if (state.refl !== DEFAULTS.refl && !guarded('reflectivity', 'refl in the URL', () => view.setReflectivity(state.refl))) state.refl = view.reflectivity;
+  state.refl = view.reflectivity;
+  if (state.verts !== view.vertexBudget) {
+    setLoading(`Building the scene with ${state.verts.toLocaleString('en-US')} vertices…`);
+    if (!guarded('complexity', 'verts in the URL', () => view.setVertexBudget(state.verts))) state.verts = view.vertexBudget;
+  }
+  const camera = state.view === 'custom' ? state.camera : VIEWS[state.view];
+  if (!guarded('camera', 'The camera in the URL', () => view.setCamera(camera))) {
+    state.view = 'b';
+    view.setCamera(VIEWS.b);
+  }
+  state.camera = { eye: view.camera.eye, lookAt: view.camera.lookAt };
+  if (state.view !== 'custom') lastPreset = state.view;
+
+  panel = buildPanel(panelBox, {
+    methods: view.methods,
+    resolutions: RESOLUTIONS,
+    complexities: COMPLEXITIES,
+    views: Object.entries(VIEWS).map(([key, v]) => ({ key, label: v.label, title: v.title, shortcut: key.toUpperCase() })),
+    on: {
+      method: setMethod,
+      view: setView,
+      reset: resetView,
+      reflectivity: setReflectivity,
+      resolution: setResolution,
+      complexity: setComplexity,
+      sample: useSample,
+      file: useFile,
+      url: useUrl,
+      webcam: useWebcam,
+      playPause: togglePlay,
+      seek: (t) => {
+        if (Number.isFinite(video.duration)) video.currentTime = t;
+      },
+      loop: (on) => {
+        video.loop = on;
+        updateVideo();
+      },
+      hide: togglePanel,
+    },
+  });
+  panel.set({ method: view.method, view: state.view, reflectivity: state.refl, resolution: state.res, complexity: view.vertexBudget });
+  updateVideo();
+
+  const orbit = attachOrbit(canvas, {
+    getCamera: () => (view && !view.destroyed ? view.camera : null),
+    setCamera: (c) => applyCamera(c, 'custom'),
+  });
+  window.addEventListener('keydown', (e) => onKey(e, orbit));
+  window.addEventListener('resize', layoutCanvas);
+  watchDrops();
+  for (const w of warnings) showMessage(`url-${w}`, `In the address: ${w}`, 'warn');
+  writeUrl();
+
+  let lastVideoError = null;
+  view.addEventListener('ready', () => {
+    setLoading('');
+    document.body.dataset.ready = '1';
+    window.videoReflection.ready = true;
+  });
+  // Per-frame panel updates ride on the component's own loop.
+  const tick = () => {
+    if (!view || view.destroyed) return;
+    if (!view.app) {
+      requestAnimationFrame(tick);
+      return;
+    }
+    const s = view.stats();
+    panel.setStats(s);
+    if (s.videoError !== lastVideoError) {
+      lastVideoError = s.videoError;
+      if (s.videoError) showMessage('upload', `The video's frames cannot be used: ${s.videoError}`, 'error');
+      else clearMessage('upload');
+    }
+    requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+  window.videoReflection = { view, ready: false, state, views: VIEWS };
 }
 
 main().catch((err) => fail(`Unexpected error while starting: ${errorText(err)}`));

@@ -1,219 +1,305 @@
-// Control panel: reflection-method radios, backend/adapter readout, live FPS and
-// video uploads per second. Plain DOM, no framework.
+// The control panel: plain DOM, no framework. It only shows controls and calls back; the
+// page (main.js) owns the state and the renderer.
 //
-//   const panel = buildPanel(container, app, { methods, onStatus, onMethodChange });
-//   panel.tick(rafTimestamp);   // once per frame, after app.frame()
-//   panel.setApp(newApp);       // after the renderer was rebuilt
-//   panel.setEnabled(false);    // after a fatal error
-//   panel.destroy();
+//   const panel = buildPanel(container, { methods, resolutions, complexities, views, on: {...} });
+//   panel.set({ method, view, reflectivity, resolution, complexity });   // reflect state
+//   panel.setVideo({ label, paused, time, duration, loop, loading });
+//   panel.setStats(stats);   // VideoReflection.stats()
+//   panel.setEnabled(false);
 
 const LABELS = {
   none: 'None',
   stencil: 'Stencil',
   geometric: 'Geometric',
+  'geometric-affine': 'Geometric (affine)',
 };
 
-const SAMPLE_MS = 500;
+const TITLES = {
+  none: 'No reflection: the floor alone',
+  stencil: "Kilgard's stencil reflection: the whole scene drawn again, mirrored",
+  geometric: 'Lee & Lee: the video frame mapped onto its reflected corners, perspective-correct',
+  'geometric-affine': "Lee & Lee as the paper has it: per-corner texture coordinates (affine)",
+};
 
-function labelFor(name) {
+export function labelFor(name) {
   if (Object.hasOwn(LABELS, name)) return LABELS[name];
   const words = String(name).replace(/[-_]+/g, ' ').trim();
   return words.charAt(0).toUpperCase() + words.slice(1);
 }
 
-function errorText(err) {
-  if (err instanceof Error) return err.message || err.name;
-  return String(err);
-}
-
 function el(tag, props = {}, children = []) {
   const node = document.createElement(tag);
   for (const [key, value] of Object.entries(props)) {
+    if (value === undefined || value === null || value === false) continue;
     if (key === 'text') node.textContent = value;
     else if (key === 'className') node.className = value;
-    else node.setAttribute(key, value);
+    else node.setAttribute(key, value === true ? '' : value);
   }
-  for (const child of children) node.append(child);
+  for (const child of children) if (child !== null && child !== undefined) node.append(child);
   return node;
 }
 
-// Keys that must not trigger shortcuts: the user is typing somewhere.
-function isTypingTarget(target) {
-  if (!(target instanceof Element)) return false;
-  if (target.isContentEditable) return true;
-  if (target instanceof HTMLTextAreaElement || target instanceof HTMLSelectElement) return true;
-  if (target instanceof HTMLInputElement) {
-    return !['radio', 'checkbox', 'button', 'submit', 'reset', 'range'].includes(target.type);
-  }
-  return false;
+function section(title, ...children) {
+  return el('fieldset', {}, [el('legend', { text: title }), ...children]);
 }
 
+function formatTime(seconds) {
+  if (!Number.isFinite(seconds)) return '–:––';
+  const s = Math.max(0, Math.floor(seconds));
+  return `${Math.floor(s / 60)}:${String(s % 60).padStart(2, '0')}`;
+}
+
+const GRAPH_MS = 100; // the graph's full height, ms
+
 /**
- * Builds the panel into `container` (its previous content is replaced).
  * @param {HTMLElement} container
- * @param {object} app  the wasm App
- * @param {object} [options]
- * @param {string[]} [options.methods]  defaults to App.methods() via app.constructor
- * @param {(text: string, kind?: string) => void} [options.onStatus]  shows a message
- * @param {(name: string) => void} [options.onMethodChange]  after a successful switch
+ * @param {object} o
+ * @param {string[]} o.methods
+ * @param {{key: string, label: string}[]} o.resolutions
+ * @param {number[]} o.complexities
+ * @param {{key: string, label: string, title: string, shortcut: string}[]} o.views
+ * @param {object} o.on  callbacks: method(name), view(key), reset(), reflectivity(v),
+ *   resolution(key), complexity(n), sample(), file(File), url(string), webcam(),
+ *   playPause(), seek(seconds), loop(bool), hide()
  */
-export function buildPanel(container, app, options = {}) {
-  const methods = Array.from(options.methods ?? app.constructor.methods(), String);
-  const onStatus = options.onStatus ?? ((text) => console.warn(text));
-  const onMethodChange = options.onMethodChange ?? (() => {});
+export function buildPanel(container, o) {
+  const on = o.on;
 
-  let current = app;
-  let lastError = false; // whether the status line holds one of our errors
-
-  // --- Reflection method -------------------------------------------------
-  const fieldset = el('fieldset');
-  fieldset.append(el('legend', { text: 'Reflection method' }));
-  const group = el('div', { className: 'methods' });
-  fieldset.append(group);
-
-  const inputs = new Map();
-  methods.forEach((name, i) => {
+  // --- method ---------------------------------------------------------------
+  const methodInputs = new Map();
+  const methodGroup = el('div', { className: 'choices', role: 'radiogroup' });
+  o.methods.forEach((name, i) => {
     const id = `method-${name.replace(/[^A-Za-z0-9_-]/g, '_')}`;
     const input = el('input', { type: 'radio', name: 'method', id, value: name });
-    const label = el('label', { for: id });
-    if (i < 9) {
-      input.setAttribute('aria-keyshortcuts', String(i + 1));
-      label.append(input, el('kbd', { 'aria-hidden': 'true', text: String(i + 1) }), labelFor(name));
-    } else {
-      label.append(input, labelFor(name));
-    }
-    input.addEventListener('change', () => {
-      if (input.checked) select(name);
-    });
-    inputs.set(name, input);
-    group.append(label);
+    const key = i < 9 ? String(i + 1) : null;
+    if (key) input.setAttribute('aria-keyshortcuts', key);
+    const label = el('label', { for: id, title: TITLES[name] || labelFor(name) }, [
+      input,
+      key ? el('kbd', { 'aria-hidden': 'true', text: key }) : null,
+      labelFor(name),
+    ]);
+    input.addEventListener('change', () => input.checked && on.method(name));
+    methodInputs.set(name, input);
+    methodGroup.append(label);
   });
 
-  // --- Readouts ------------------------------------------------------------
-  const backendOut = el('dd');
-  const adapterOut = el('dd');
-  const fpsOut = el('dd', { text: '–' });
-  const uploadsOut = el('dd', { text: '–' });
-  const info = el('dl', {}, [
-    el('dt', { text: 'Backend' }), backendOut,
-    el('dt', { text: 'Adapter' }), adapterOut,
-    el('dt', { text: 'Frames/s' }), fpsOut,
-    el('dt', { text: 'Uploads/s' }), uploadsOut,
+  // --- view -----------------------------------------------------------------
+  const viewButtons = new Map();
+  const viewRow = el('div', { className: 'buttons' });
+  for (const v of o.views) {
+    const button = el('button', { type: 'button', title: v.title, 'aria-keyshortcuts': v.shortcut, 'data-view': v.key }, [
+      el('kbd', { 'aria-hidden': 'true', text: v.shortcut }),
+      v.label,
+    ]);
+    button.addEventListener('click', () => on.view(v.key));
+    viewButtons.set(v.key, button);
+    viewRow.append(button);
+  }
+  const resetButton = el('button', { type: 'button', title: 'Back to the current preset view', 'aria-keyshortcuts': 'R', id: 'reset-view' }, [
+    el('kbd', { 'aria-hidden': 'true', text: 'R' }),
+    'Reset',
+  ]);
+  resetButton.addEventListener('click', () => on.reset());
+  viewRow.append(resetButton);
+  const viewHint = el('p', {
+    className: 'hint',
+    text: 'Drag to orbit · right-drag or Shift+drag to pan · wheel or pinch to zoom · arrow keys orbit, Shift+arrows pan, +/− zoom',
+  });
+
+  // --- floor, resolution, complexity -----------------------------------------
+  const reflectivity = el('input', { type: 'range', id: 'reflectivity', min: '0', max: '1', step: '0.01' });
+  const reflectivityOut = el('output', { for: 'reflectivity' });
+  reflectivity.addEventListener('input', () => {
+    reflectivityOut.textContent = Number(reflectivity.value).toFixed(2);
+    on.reflectivity(Number(reflectivity.value));
+  });
+
+  const resolution = el('select', { id: 'resolution', title: 'The drawing buffer size; the canvas is scaled to the window' });
+  for (const r of o.resolutions) resolution.append(el('option', { value: r.key, text: r.label }));
+  resolution.addEventListener('change', () => on.resolution(resolution.value));
+
+  const complexity = el('select', { id: 'complexity', title: 'About how many vertices the scene has (the pillars are tessellated finer)' });
+  const addComplexity = (n, note = '') =>
+    complexity.append(el('option', { value: String(n), text: `${n.toLocaleString('en-US')}${note}` }));
+  o.complexities.forEach((n, i) => addComplexity(n, i === 0 ? ' (paper)' : ''));
+  complexity.addEventListener('change', () => on.complexity(Number(complexity.value)));
+
+  const settings = el('div', { className: 'grid' }, [
+    el('label', { for: 'reflectivity', text: 'Reflectivity' }),
+    el('span', { className: 'slider' }, [reflectivity, reflectivityOut]),
+    el('label', { for: 'resolution', text: 'Resolution' }),
+    resolution,
+    el('label', { for: 'complexity', text: 'Vertices' }),
+    complexity,
   ]);
 
-  container.replaceChildren(fieldset, info);
-
-  function showIdentity() {
-    backendOut.textContent = safeCall(() => current.backend(), '?');
-    const adapter = safeCall(() => current.adapterName(), '');
-    adapterOut.textContent = adapter || 'unknown';
-  }
-
-  function safeCall(fn, fallback) {
-    try {
-      return fn();
-    } catch {
-      return fallback;
+  // --- video ----------------------------------------------------------------
+  const fileInput = el('input', { type: 'file', id: 'video-file', accept: 'video/*', className: 'visually-hidden' });
+  fileInput.addEventListener('change', () => {
+    const file = fileInput.files && fileInput.files[0];
+    if (file) on.file(file);
+    fileInput.value = '';
+  });
+  const sampleButton = el('button', { type: 'button', id: 'video-sample', text: 'Sample' });
+  sampleButton.addEventListener('click', () => on.sample());
+  const fileButton = el('label', { for: 'video-file', className: 'button', role: 'button', tabindex: '0', text: 'File…' });
+  fileButton.addEventListener('keydown', (e) => {
+    if (e.key === 'Enter' || e.key === ' ') {
+      e.preventDefault();
+      fileInput.click();
     }
-  }
+  });
+  const webcamButton = el('button', { type: 'button', id: 'video-webcam', text: 'Webcam' });
+  webcamButton.addEventListener('click', () => on.webcam());
+  const urlInput = el('input', { type: 'url', id: 'video-url', placeholder: 'https://…/video.webm', 'aria-label': 'Video address' });
+  const urlForm = el('form', { className: 'url' }, [urlInput, el('button', { type: 'submit', text: 'Load' })]);
+  urlForm.addEventListener('submit', (e) => {
+    e.preventDefault();
+    if (urlInput.value.trim()) on.url(urlInput.value.trim());
+  });
 
-  // Checks the radio of the app's current method.
-  function sync() {
-    const active = safeCall(() => current.method(), null);
-    for (const [name, input] of inputs) input.checked = name === active;
-  }
+  const playButton = el('button', { type: 'button', id: 'play', 'aria-keyshortcuts': 'Space', title: 'Play / pause (Space)', text: 'Pause' });
+  playButton.addEventListener('click', () => on.playPause());
+  const seek = el('input', { type: 'range', id: 'seek', min: '0', max: '1', step: 'any', value: '0', 'aria-label': 'Position in the video' });
+  let seeking = false;
+  seek.addEventListener('input', () => {
+    seeking = true;
+    on.seek(Number(seek.value));
+  });
+  seek.addEventListener('change', () => {
+    seeking = false;
+  });
+  const timeOut = el('output', { id: 'video-time', text: '–:–– / –:––' });
+  const loop = el('input', { type: 'checkbox', id: 'loop' });
+  loop.addEventListener('change', () => on.loop(loop.checked));
+  const videoLabel = el('p', { className: 'source', id: 'video-label' });
+  const videoLoading = el('span', { className: 'spinner small', hidden: true, 'aria-label': 'Loading the video' });
 
-  function select(name) {
-    try {
-      current.setMethod(name);
-    } catch (err) {
-      lastError = true;
-      onStatus(`Could not switch to the "${name}" reflection method: ${errorText(err)}`, 'error');
-      sync();
-      return;
-    }
-    if (lastError) {
-      lastError = false;
-      onStatus('');
-    }
-    const input = inputs.get(name);
-    if (input && !input.checked) input.checked = true;
-    onMethodChange(name);
-  }
+  const videoSection = section(
+    'Video',
+    el('div', { className: 'buttons' }, [sampleButton, fileButton, fileInput, webcamButton]),
+    urlForm,
+    el('div', { className: 'transport' }, [
+      playButton,
+      seek,
+      timeOut,
+      el('label', { for: 'loop', className: 'check' }, [loop, 'Loop']),
+    ]),
+    el('div', { className: 'source-row' }, [videoLoading, videoLabel]),
+    el('p', { className: 'hint', text: 'Or drop a video file anywhere on the page.' }),
+  );
 
-  // --- Keyboard shortcuts: 1..9 pick the n-th method -----------------------
-  function onKeyDown(event) {
-    if (event.defaultPrevented || event.repeat) return;
-    if (event.ctrlKey || event.altKey || event.metaKey) return;
-    if (fieldset.disabled || isTypingTarget(event.target)) return;
-    if (!/^[1-9]$/.test(event.key)) return;
-    const name = methods[Number(event.key) - 1];
-    if (name === undefined) return;
-    event.preventDefault();
-    select(name);
-  }
-  window.addEventListener('keydown', onKeyDown);
-
-  // --- FPS / uploads per second from rAF timestamps ------------------------
-  let sampleStart = null;
-  let sampleFrames = 0;
-  let sampleUploads = 0;
-
-  function resetSample() {
-    sampleStart = null;
-    sampleFrames = 0;
-  }
-
-  function tick(timestamp) {
-    const uploads = safeCall(() => current.uploads(), 0);
-    if (sampleStart === null) {
-      sampleStart = timestamp;
-      sampleFrames = 0;
-      sampleUploads = uploads;
-      return;
-    }
-    sampleFrames += 1;
-    const elapsed = timestamp - sampleStart;
-    if (elapsed < SAMPLE_MS) return;
-    const fps = (sampleFrames * 1000) / elapsed;
-    const ups = (Math.max(0, uploads - sampleUploads) * 1000) / elapsed;
-    fpsOut.textContent = fps.toFixed(fps < 10 ? 1 : 0);
-    uploadsOut.textContent = ups.toFixed(ups < 10 && ups > 0 ? 1 : 0);
-    sampleStart = timestamp;
-    sampleFrames = 0;
-    sampleUploads = uploads;
-  }
-
-  // A long gap (tab hidden, rAF paused) would show a bogus low rate: restart.
-  function onVisibility() {
-    if (document.visibilityState === 'visible') resetSample();
-  }
-  document.addEventListener('visibilitychange', onVisibility);
-
-  showIdentity();
-  sync();
-
-  return {
-    tick,
-    sync,
-    setApp(newApp) {
-      current = newApp;
-      resetSample();
-      showIdentity();
-      sync();
-    },
-    setEnabled(enabled) {
-      fieldset.disabled = !enabled;
-      if (!enabled) {
-        fpsOut.textContent = '–';
-        uploadsOut.textContent = '–';
-        resetSample();
-      }
-    },
-    destroy() {
-      window.removeEventListener('keydown', onKeyDown);
-      document.removeEventListener('visibilitychange', onVisibility);
-      container.replaceChildren();
-    },
+  // --- stats ------------------------------------------------------------------
+  const out = {};
+  const stat = (key, label) => {
+    out[key] = el('dd', { id: `stat-${key}`, text: '–' });
+    return [el('dt', { text: label }), out[key]];
   };
+  const graph = el('canvas', { className: 'graph', width: '240', height: '48', 'aria-label': 'Frame times over the last seconds', role: 'img' });
+  const stats = el('dl', { className: 'stats' }, [
+    ...stat('fps', 'Frames/s'),
+    ...stat('backend', 'Backend'),
+    ...stat('adapter', 'Adapter'),
+    ...stat('size', 'Drawing buffer'),
+    ...stat('vertices', 'Vertices'),
+    ...stat('uploads', 'Video uploads/s'),
+  ]);
+  const statsSection = section('Statistics', graph, stats);
+
+  // --- shell -----------------------------------------------------------------
+  const hideButton = el('button', { type: 'button', className: 'hide', title: 'Hide the panel (H)', 'aria-keyshortcuts': 'H', text: 'Hide' });
+  hideButton.addEventListener('click', () => on.hide());
+  const body = el('div', { className: 'panel-body' }, [
+    section('Reflection method', methodGroup),
+    section('View', viewRow, viewHint),
+    section('Scene', settings),
+    videoSection,
+    statsSection,
+    el('p', { className: 'hint keys', text: 'Keys: 1–9 method · A/B views · R reset · Space play/pause · H hide the panel' }),
+  ]);
+  const details = el('details', { open: true }, [
+    el('summary', {}, [el('span', { text: 'Video reflection' }), hideButton]),
+    body,
+  ]);
+  container.replaceChildren(details);
+  if (window.matchMedia && window.matchMedia('(max-width: 600px)').matches) details.open = false;
+
+  // --- updates -----------------------------------------------------------------
+  function set(state) {
+    if (state.method !== undefined) {
+      for (const [name, input] of methodInputs) input.checked = name === state.method;
+    }
+    if (state.view !== undefined) {
+      for (const [key, button] of viewButtons) button.setAttribute('aria-pressed', String(key === state.view));
+    }
+    if (state.reflectivity !== undefined && document.activeElement !== reflectivity) {
+      reflectivity.value = String(state.reflectivity);
+      reflectivityOut.textContent = Number(state.reflectivity).toFixed(2);
+    }
+    if (state.resolution !== undefined) resolution.value = state.resolution;
+    if (state.complexity !== undefined) {
+      const value = String(state.complexity);
+      if (![...complexity.options].some((opt) => opt.value === value)) addComplexity(state.complexity);
+      complexity.value = value;
+    }
+  }
+
+  function setVideo(v) {
+    if (v.label !== undefined) videoLabel.textContent = v.label;
+    if (v.loading !== undefined) videoLoading.hidden = !v.loading;
+    if (v.paused !== undefined) playButton.textContent = v.paused ? 'Play' : 'Pause';
+    if (v.loop !== undefined) loop.checked = v.loop;
+    const live = !Number.isFinite(v.duration);
+    seek.disabled = live;
+    if (!live && !seeking) {
+      seek.max = String(v.duration || 1);
+      seek.value = String(v.time || 0);
+    }
+    timeOut.textContent = live ? 'live' : `${formatTime(v.time)} / ${formatTime(v.duration)}`;
+  }
+
+  function drawGraph(times) {
+    const ctx = graph.getContext('2d');
+    if (!ctx) return;
+    const { width, height } = graph;
+    ctx.clearRect(0, 0, width, height);
+    ctx.fillStyle = 'rgba(255,255,255,0.06)';
+    ctx.fillRect(0, 0, width, height);
+    const y = (ms) => height - Math.min(1, ms / GRAPH_MS) * height;
+    ctx.strokeStyle = 'rgba(255,255,255,0.25)';
+    ctx.beginPath();
+    ctx.moveTo(0, y(1000 / 60) + 0.5);
+    ctx.lineTo(width, y(1000 / 60) + 0.5);
+    ctx.stroke();
+    const n = Math.min(times.length, width / 2);
+    const recent = times.slice(times.length - n);
+    recent.forEach((ms, i) => {
+      ctx.fillStyle = ms > 50 ? '#ff8a7a' : ms > 20 ? '#ffd27a' : '#7cc4ff';
+      ctx.fillRect(width - (n - i) * 2, y(ms), 2, height - y(ms));
+    });
+    const max = recent.length ? Math.max(...recent) : 0;
+    ctx.fillStyle = '#c9cbd3';
+    ctx.font = '10px ui-monospace, monospace';
+    ctx.fillText(`frame ms, max ${max.toFixed(0)} (line: 16.7)`, 4, 11);
+  }
+
+  let lastStats = 0;
+  function setStats(s) {
+    const now = performance.now();
+    if (now - lastStats < 250) return;
+    lastStats = now;
+    out.fps.textContent = s.fps ? `${s.fps.toFixed(s.fps < 10 ? 1 : 0)} (${s.frameMs.toFixed(1)} ms)` : '–';
+    out.backend.textContent = s.backend;
+    out.adapter.textContent = s.adapter || 'unknown';
+    out.size.textContent = `${s.width} × ${s.height}`;
+    out.vertices.textContent = Number(s.vertexCount).toLocaleString('en-US');
+    out.uploads.textContent = `${s.uploadsPerSecond.toFixed(1)} of ${s.videoFramesPerSecond.toFixed(1)} presented`;
+    drawGraph(s.frameTimes || []);
+  }
+
+  function setEnabled(enabled) {
+    for (const fieldset of body.querySelectorAll('fieldset')) fieldset.disabled = !enabled;
+  }
+
+  return { set, setVideo, setStats, setEnabled, element: details };
 }

@@ -179,6 +179,7 @@ export class VideoReflection extends EventTarget {
   #firstFrame = false;
   #videoSrc = '';
   #videoFailed = false;
+  #uploadError = null;
 
   /** Use createVideoReflection(). */
   constructor(canvas, video, ownsVideo, options, src = '') {
@@ -206,7 +207,7 @@ export class VideoReflection extends EventTarget {
         event.preventDefault(); // lets the browser restore it
         this.#lost = true;
         this.#stopLoop();
-        this.#report('The WebGL context was lost; waiting for the browser to restore it…', null, false);
+        this.#report('The WebGL context was lost; waiting for the browser to restore it…', null, false, 'context');
       },
       { signal },
     );
@@ -225,9 +226,11 @@ export class VideoReflection extends EventTarget {
 
   // --- errors -------------------------------------------------------------
 
-  #report(message, error, fatal) {
+  // kind: 'video' (the video failed; drawing goes on), 'context' (GPU context lost or being
+  // restored), 'gpu' (drawing failed), 'internal' (a bug: the renderer stopped).
+  #report(message, error, fatal, kind) {
     if (fatal) this.#fatal = message;
-    const detail = { message, error, fatal };
+    const detail = { message, error, fatal, kind };
     this.dispatchEvent(new CustomEvent('error', { detail }));
     if (this.#options.onError) {
       try {
@@ -265,7 +268,7 @@ export class VideoReflection extends EventTarget {
       if (signal.aborted) return;
       const detail = { message, src };
       this.dispatchEvent(new CustomEvent('videoerror', { detail }));
-      this.#report(`${message} The room is drawn without it.`, video.error, false);
+      this.#report(`${message} The room is drawn without it.`, video.error, false, 'video');
     };
     video.addEventListener('error', onError, { signal });
     if (video.error) queueMicrotask(onError);
@@ -432,6 +435,16 @@ export class VideoReflection extends EventTarget {
       this.#firstFrame = true;
       this.dispatchEvent(new CustomEvent('ready'));
     }
+    const uploadError = app.videoError() ?? null;
+    if (uploadError !== this.#uploadError) {
+      this.#uploadError = uploadError;
+      if (uploadError) this.#report(`The video's frames cannot be used: ${uploadError}`, null, false, 'video');
+    }
+  }
+
+  /** Whether a frame has been drawn (the 'ready' event has fired). */
+  get ready() {
+    return this.#firstFrame;
   }
 
   #frame() {
@@ -442,15 +455,15 @@ export class VideoReflection extends EventTarget {
     } catch (err) {
       const text = errorText(err);
       if (err instanceof WebAssembly.RuntimeError) {
-        this.#report(`The renderer stopped on an internal error (${text}); reload the page.`, err, true);
+        this.#report(`The renderer stopped on an internal error (${text}); reload the page.`, err, true, 'internal');
         return;
       }
       if (/device was lost/i.test(text)) {
-        this.#report(`${text}; restarting the renderer…`, err, false);
+        this.#report(`${text}; restarting the renderer…`, err, false, 'context');
         this.#rebuild('the GPU device was lost');
         return;
       }
-      this.#report(`Drawing failed: ${text}`, err, true);
+      this.#report(`Drawing failed: ${text}`, err, true, 'gpu');
       return;
     }
     this.#raf = requestAnimationFrame((t) => this.#frame(t));
@@ -492,7 +505,7 @@ export class VideoReflection extends EventTarget {
         this.dispatchEvent(new CustomEvent('restored', { detail: { why } }));
         if (this.#running) this.start();
       })
-      .catch((err) => this.#report(`Could not restart the renderer after ${why}: ${errorText(err)}`, err, true))
+      .catch((err) => this.#report(`Could not restart the renderer after ${why}: ${errorText(err)}`, err, true, 'context'))
       .finally(() => {
         this.#rebuilding = null;
       });
