@@ -9,6 +9,8 @@
 
 pub mod geometry;
 mod method;
+pub mod metrics;
+pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod shaders;

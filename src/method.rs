@@ -8,24 +8,36 @@ pub enum Method {
     None,
     /// Kilgard's stencil planar reflection: the whole scene drawn a second time, mirrored.
     Stencil,
-    /// Lee & Lee: the video frame drawn on the floor polygon where the screen is reflected.
+    /// Lee & Lee: the video frame drawn on the floor polygon where the screen is reflected,
+    /// with perspective-exact (projective) texture coordinates.
     Geometric,
+    /// The paper taken literally: the same polygon with plain (u, v) per vertex, interpolated
+    /// affinely, which warps the picture and breaks it along the triangles' diagonal.
+    GeometricAffine,
 }
 
 /// The name given is none of [`Method::ALL`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown reflection method {0:?}: expected one of none, stencil, geometric")]
+#[error(
+    "unknown reflection method {0:?}: expected one of none, stencil, geometric, geometric-affine"
+)]
 pub struct UnknownMethod(pub String);
 
 impl Method {
     /// Every method, in the order the panel lists them.
-    pub const ALL: [Method; 3] = [Method::None, Method::Stencil, Method::Geometric];
+    pub const ALL: [Method; 4] = [
+        Method::None,
+        Method::Stencil,
+        Method::Geometric,
+        Method::GeometricAffine,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
             Method::None => "none",
             Method::Stencil => "stencil",
             Method::Geometric => "geometric",
+            Method::GeometricAffine => "geometric-affine",
         }
     }
 

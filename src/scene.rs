@@ -12,6 +12,8 @@ use crate::geometry::{reflection_corners, Camera, PlaneError, Rect3};
 
 /// The vertex count of the paper's model.
 pub const PAPER_VERTEX_COUNT: u32 = 10_494;
+/// Linear RGB behind everything: what the open top of the room shows.
+pub const BACKGROUND: Vec3 = Vec3::new(0.02, 0.022, 0.03);
 /// The largest `vertex_budget` accepted.
 pub const MAX_VERTEX_BUDGET: u32 = 4_000_000;
 
@@ -70,6 +72,29 @@ pub struct Room {
     pub wall_color: Vec3,
 }
 
+impl Room {
+    /// The back, left and right walls, each counter-clockwise seen from inside the room.
+    pub fn walls(&self) -> [[Vec3; 4]; 3] {
+        let (hw, hd, h) = (self.width / 2.0, self.depth / 2.0, self.height);
+        let v = Vec3::new;
+        [
+            [
+                v(-hw, 0., -hd),
+                v(hw, 0., -hd),
+                v(hw, h, -hd),
+                v(-hw, h, -hd),
+            ],
+            [
+                v(-hw, 0., hd),
+                v(-hw, 0., -hd),
+                v(-hw, h, -hd),
+                v(-hw, h, hd),
+            ],
+            [v(hw, 0., -hd), v(hw, 0., hd), v(hw, h, hd), v(hw, h, -hd)],
+        ]
+    }
+}
+
 /// The reflecting floor: a rectangle of `size` centred on `point`, facing `normal`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -108,6 +133,48 @@ pub struct Bench {
     pub center: Vec3,
     pub size: Vec3,
     pub color: Vec3,
+}
+
+impl Bench {
+    /// The box's faces but the bottom one (it stands on the floor), each counter-clockwise
+    /// seen from outside.
+    pub fn faces(&self) -> [[Vec3; 4]; 5] {
+        let h = self.size * 0.5;
+        let c = self.center + Vec3::Y * h.y;
+        let corner = |x: f32, y: f32, z: f32| c + Vec3::new(x * h.x, y * h.y, z * h.z);
+        [
+            [
+                corner(-1., -1., 1.),
+                corner(1., -1., 1.),
+                corner(1., 1., 1.),
+                corner(-1., 1., 1.),
+            ],
+            [
+                corner(1., -1., -1.),
+                corner(-1., -1., -1.),
+                corner(-1., 1., -1.),
+                corner(1., 1., -1.),
+            ],
+            [
+                corner(1., -1., 1.),
+                corner(1., -1., -1.),
+                corner(1., 1., -1.),
+                corner(1., 1., 1.),
+            ],
+            [
+                corner(-1., -1., -1.),
+                corner(-1., -1., 1.),
+                corner(-1., 1., 1.),
+                corner(-1., 1., -1.),
+            ],
+            [
+                corner(-1., 1., 1.),
+                corner(1., 1., 1.),
+                corner(1., 1., -1.),
+                corner(-1., 1., -1.),
+            ],
+        ]
+    }
 }
 
 /// One directional light and an ambient term: colour = albedo (ambient + (1 - ambient) n.l).
@@ -217,42 +284,7 @@ impl Mesh {
     }
 
     fn push_box(&mut self, bench: &Bench) {
-        let h = bench.size * 0.5;
-        let c = bench.center + Vec3::Y * h.y;
-        let corner = |x: f32, y: f32, z: f32| c + Vec3::new(x * h.x, y * h.y, z * h.z);
-        let faces = [
-            [
-                corner(-1., -1., 1.),
-                corner(1., -1., 1.),
-                corner(1., 1., 1.),
-                corner(-1., 1., 1.),
-            ],
-            [
-                corner(1., -1., -1.),
-                corner(-1., -1., -1.),
-                corner(-1., 1., -1.),
-                corner(1., 1., -1.),
-            ],
-            [
-                corner(1., -1., 1.),
-                corner(1., -1., -1.),
-                corner(1., 1., -1.),
-                corner(1., 1., 1.),
-            ],
-            [
-                corner(-1., -1., -1.),
-                corner(-1., -1., 1.),
-                corner(-1., 1., 1.),
-                corner(-1., 1., -1.),
-            ],
-            [
-                corner(-1., 1., 1.),
-                corner(1., 1., 1.),
-                corner(1., 1., -1.),
-                corner(-1., 1., -1.),
-            ],
-        ];
-        for face in faces {
+        for face in bench.faces() {
             self.push_quad(face, bench.color);
         }
     }
@@ -465,35 +497,9 @@ impl Scene {
     /// parts, split into segments around and rings up.
     pub fn meshes(&self) -> SceneMeshes {
         let mut solids = Mesh::default();
-        let (hw, hd, h) = (
-            self.room.width / 2.0,
-            self.room.depth / 2.0,
-            self.room.height,
-        );
-        let wall = self.room.wall_color;
-        let v = Vec3::new;
-        solids.push_quad(
-            [
-                v(-hw, 0., -hd),
-                v(hw, 0., -hd),
-                v(hw, h, -hd),
-                v(-hw, h, -hd),
-            ],
-            wall,
-        );
-        solids.push_quad(
-            [
-                v(-hw, 0., hd),
-                v(-hw, 0., -hd),
-                v(-hw, h, -hd),
-                v(-hw, h, hd),
-            ],
-            wall,
-        );
-        solids.push_quad(
-            [v(hw, 0., -hd), v(hw, 0., hd), v(hw, h, hd), v(hw, h, -hd)],
-            wall,
-        );
+        for wall in self.room.walls() {
+            solids.push_quad(wall, self.room.wall_color);
+        }
         for bench in &self.benches {
             solids.push_box(bench);
         }

@@ -27,7 +27,17 @@ const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
 /// A fan over the polygon's vertices.
 const MAX_TRIANGLE_VERTICES: usize = 3 * (MAX_REFLECTION_VERTICES - 2);
 
+/// How the polygon's texture coordinates are interpolated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum TextureMapping {
+    /// (t u, t v, t) per vertex, divided per fragment: exact.
+    Projective,
+    /// (u, v, 1) per vertex: the paper's plain texture mapping, warped.
+    Affine,
+}
+
 pub(crate) struct GeometricReflection {
+    mapping: TextureMapping,
     pipeline: wgpu::RenderPipeline,
     vertices: wgpu::Buffer,
     vertex_count: u32,
@@ -38,6 +48,7 @@ impl GeometricReflection {
         device: &wgpu::Device,
         shared: &ScenePipelines,
         target_format: wgpu::TextureFormat,
+        mapping: TextureMapping,
     ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("geometric.wgsl"),
@@ -62,6 +73,7 @@ impl GeometricReflection {
             clamp: 0.0,
         };
         Self {
+            mapping,
             pipeline: spec.build(device, shared.layout(), target_format),
             vertices: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("geometric: reflection polygon"),
@@ -87,7 +99,11 @@ impl ReflectionMethod for GeometricReflection {
             .flatten()
             .map(|v| ReflectionVertex {
                 position: v.position.to_array(),
-                projective_uv: v.projective_uv.to_array(),
+                projective_uv: match self.mapping {
+                    TextureMapping::Projective => v.projective_uv,
+                    TextureMapping::Affine => v.uv().extend(1.0),
+                }
+                .to_array(),
             })
             .collect();
         self.vertex_count = triangles.len() as u32;

@@ -28,11 +28,11 @@ use scene_draw::{SceneBuffers, SceneDraw, ScenePipelines};
 /// The depth-stencil format every method draws with; the stencil method uses its stencil.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusStencil8;
 
-/// Behind the walls: what the open top of the room shows.
+/// Linear values: an sRGB target encodes them like any colour drawn.
 const CLEAR_COLOR: wgpu::Color = wgpu::Color {
-    r: 0.02,
-    g: 0.022,
-    b: 0.03,
+    r: crate::scene::BACKGROUND.x as f64,
+    g: crate::scene::BACKGROUND.y as f64,
+    b: crate::scene::BACKGROUND.z as f64,
     a: 1.0,
 };
 
@@ -113,6 +113,13 @@ fn build_method(
             device,
             pipelines,
             target_format,
+            geometric::TextureMapping::Projective,
+        )),
+        Method::GeometricAffine => Box::new(geometric::GeometricReflection::new(
+            device,
+            pipelines,
+            target_format,
+            geometric::TextureMapping::Affine,
         )),
     }
 }
@@ -286,6 +293,17 @@ impl Renderer {
 
     /// Draws one frame of the current method into `target`, of `size` pixels, and submits it.
     pub fn render(&mut self, target: &wgpu::TextureView, size: (u32, u32)) {
+        self.render_timed(target, size, None);
+    }
+
+    /// [`Renderer::render`], writing GPU timestamps at the start and end of the frame's one
+    /// pass (benchmarks; needs `Features::TIMESTAMP_QUERY`).
+    pub fn render_timed(
+        &mut self,
+        target: &wgpu::TextureView,
+        size: (u32, u32),
+        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let size = (size.0.max(1), size.1.max(1));
         let aspect = size.0 as f32 / size.1 as f32;
         let clip_from_world = self.scene.camera.clip_from_world(aspect);
@@ -336,7 +354,7 @@ impl Renderer {
                         store: wgpu::StoreOp::Discard,
                     }),
                 }),
-                timestamp_writes: None,
+                timestamp_writes,
                 occlusion_query_set: None,
                 multiview_mask: None,
             });

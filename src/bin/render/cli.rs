@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::Parser;
 use glam::{Vec2, Vec3};
 use video_reflection::headless::{render_to_rgba, Gpu};
+use video_reflection::reference::{ReferenceScene, VideoFrame};
 use video_reflection::{test_pattern, Method, Renderer, Scene};
 
 /// Draws one frame of a reflection method to a PNG (the camera's up is world +y).
@@ -33,6 +34,10 @@ struct Args {
     /// Where to write the PNG.
     #[arg(long, required_unless_present = "dump_scene")]
     out: Option<PathBuf>,
+    /// Draw the CPU ray-traced ground truth instead of the method (the report still
+    /// describes the method's corners).
+    #[arg(long)]
+    ground_truth: bool,
     /// Print a JSON report as the last line on stdout.
     #[arg(long)]
     report: bool,
@@ -103,7 +108,18 @@ fn run(args: Args) -> Result<(), String> {
         .video_mut()
         .upload_rgba(&gpu.device, &gpu.queue, pw, ph, &pattern)
         .map_err(|e| e.to_string())?;
-    let pixels = render_to_rgba(&mut renderer, size).map_err(|e| e.to_string())?;
+    let pixels = if args.ground_truth {
+        let video = VideoFrame {
+            width: pw,
+            height: ph,
+            rgba: &pattern,
+        };
+        ReferenceScene::new(renderer.scene())
+            .map_err(|e| e.to_string())?
+            .render(size, &video)
+    } else {
+        render_to_rgba(&mut renderer, size).map_err(|e| e.to_string())?
+    };
     write_png(out, size, &pixels)?;
     if args.report {
         let corners = match method {

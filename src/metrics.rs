@@ -1,0 +1,86 @@
+//! Image error metrics over a pixel mask: PSNR and SSIM (native and wasm), and NVIDIA FLIP
+//! (native: the `nv-flip` crate wraps the reference C++ implementation). Images are sRGB
+//! RGBA8, rows top first; the mask selects the pixels that count.
+
+/// Peak signal-to-noise ratio over the masked pixels' RGB channels, in dB (infinite when equal).
+pub fn psnr(reference: &[u8], test: &[u8], mask: &[bool]) -> f64 {
+    let (mut sum, mut count) = (0.0f64, 0usize);
+    for ((a, b), _) in reference
+        .chunks_exact(4)
+        .zip(test.chunks_exact(4))
+        .zip(mask)
+        .filter(|(_, &m)| m)
+    {
+        for c in 0..3 {
+            let d = f64::from(a[c]) - f64::from(b[c]);
+            sum += d * d;
+        }
+        count += 3;
+    }
+    if count == 0 || sum == 0.0 {
+        return f64::INFINITY;
+    }
+    10.0 * (255.0f64 * 255.0 / (sum / count as f64)).log10()
+}
+
+fn luma(image: &[u8], (width, height): (u32, u32)) -> image_compare::prelude::GrayImage {
+    let values = image
+        .chunks_exact(4)
+        .map(|p| {
+            (0.2126 * f32::from(p[0]) + 0.7152 * f32::from(p[1]) + 0.0722 * f32::from(p[2])).round()
+                as u8
+        })
+        .collect();
+    image_compare::prelude::GrayImage::from_raw(width, height, values).expect("size matches")
+}
+
+/// Mean structural similarity (image-compare's windowed SSIM on luma) over the masked pixels:
+/// 1 for identical images.
+pub fn ssim(reference: &[u8], test: &[u8], size: (u32, u32), mask: &[bool]) -> f64 {
+    let similarity = image_compare::gray_similarity_structure(
+        &image_compare::Algorithm::MSSIMSimple,
+        &luma(reference, size),
+        &luma(test, size),
+    )
+    .expect("same size");
+    // The per-pixel map, quantised to 1/255 and clamped to [0, 1] by image-compare.
+    let map = similarity.image.to_color_map().into_luma8();
+    let values: Vec<f64> = map
+        .pixels()
+        .zip(mask)
+        .filter(|(_, &m)| m)
+        .map(|(p, _)| f64::from(p[0]) / 255.0)
+        .collect();
+    if values.is_empty() {
+        return 1.0;
+    }
+    values.iter().sum::<f64>() / values.len() as f64
+}
+
+/// Mean FLIP error (0 = identical, 1 = maximal) over the masked pixels, at FLIP's default
+/// viewing condition (67 pixels per degree).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn flip(reference: &[u8], test: &[u8], (width, height): (u32, u32), mask: &[bool]) -> f64 {
+    let rgb = |image: &[u8]| -> Vec<u8> {
+        image
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect()
+    };
+    let error = nv_flip::flip(
+        nv_flip::FlipImageRgb8::with_data(width, height, &rgb(reference)),
+        nv_flip::FlipImageRgb8::with_data(width, height, &rgb(test)),
+        nv_flip::DEFAULT_PIXELS_PER_DEGREE,
+    )
+    .to_vec();
+    let values: Vec<f64> = error
+        .iter()
+        .zip(mask)
+        .filter(|(_, &m)| m)
+        .map(|(&e, _)| f64::from(e))
+        .collect();
+    if values.is_empty() {
+        return 0.0;
+    }
+    values.iter().sum::<f64>() / values.len() as f64
+}

@@ -1,0 +1,364 @@
+//! Ground truth: a ray tracer on the CPU, independent of the GPU path, that every method is
+//! scored against. One ray per pixel centre through the same camera; at the floor the ray is
+//! reflected exactly and traced again; the video is sampled with the same bilinear filter (on
+//! linear values, as an sRGB texture is); colours blend with the same reflectivity and are lit
+//! by the same model as `shaders/common.wgsl`. Pillars are true cylinders (the GPU draws their
+//! tessellation, a sub-pixel difference at the scene's budgets).
+
+use glam::{Vec2, Vec3};
+
+use crate::geometry::Rect3;
+use crate::scene::{Scene, BACKGROUND};
+
+/// One video frame: sRGB RGBA8, top row first.
+#[derive(Debug, Clone, Copy)]
+pub struct VideoFrame<'a> {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: &'a [u8],
+}
+
+impl VideoFrame<'_> {
+    /// Bilinear filtering of linear values with clamp-to-edge, at texture coordinate `uv`.
+    pub fn sample(&self, uv: Vec2) -> Vec3 {
+        let (w, h) = (self.width as i64, self.height as i64);
+        let x = uv.x * self.width as f32 - 0.5;
+        let y = uv.y * self.height as f32 - 0.5;
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let texel = |dx: i64, dy: i64| {
+            let tx = (x0 as i64 + dx).clamp(0, w - 1);
+            let ty = (y0 as i64 + dy).clamp(0, h - 1);
+            let i = 4 * (ty * w + tx) as usize;
+            Vec3::new(
+                srgb_to_linear(self.rgba[i]),
+                srgb_to_linear(self.rgba[i + 1]),
+                srgb_to_linear(self.rgba[i + 2]),
+            )
+        };
+        let top = texel(0, 0).lerp(texel(1, 0), fx);
+        let bottom = texel(0, 1).lerp(texel(1, 1), fx);
+        top.lerp(bottom, fy)
+    }
+}
+
+pub fn srgb_to_linear(c: u8) -> f32 {
+    let c = f32::from(c) / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+pub fn linear_to_srgb(l: f32) -> u8 {
+    let l = l.clamp(0.0, 1.0);
+    let s = if l <= 0.003_130_8 {
+        l * 12.92
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0).round() as u8
+}
+
+/// What a ray can hit: one-sided (front faces only, as the GPU culls back faces).
+#[derive(Debug, Clone, Copy)]
+enum Shape {
+    /// A parallelogram: corner, two edges; the front is `edge_u x edge_v`.
+    Quad {
+        corner: Vec3,
+        edge_u: Vec3,
+        edge_v: Vec3,
+    },
+    /// The outside of a vertical cylinder's side.
+    CylinderSide {
+        base: Vec3,
+        radius: f32,
+        height: f32,
+    },
+    /// A horizontal disc facing up.
+    Disc { centre: Vec3, radius: f32 },
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Surface {
+    Lit(Vec3),
+    Screen,
+}
+
+struct Hit {
+    distance: f32,
+    point: Vec3,
+    normal: Vec3,
+    surface: Surface,
+}
+
+/// The scene as ray-traceable shapes, built once.
+pub struct ReferenceScene<'a> {
+    scene: &'a Scene,
+    floor: Rect3,
+    shapes: Vec<(Shape, Surface)>,
+    light: Vec3,
+}
+
+impl<'a> ReferenceScene<'a> {
+    pub fn new(scene: &'a Scene) -> Result<Self, crate::SceneError> {
+        scene.validate()?;
+        let floor = scene.floor_rect()?;
+        let quad = |c: [Vec3; 4]| Shape::Quad {
+            corner: c[0],
+            edge_u: c[1] - c[0],
+            edge_v: c[3] - c[0],
+        };
+        let mut shapes = Vec::new();
+        for wall in scene.room.walls() {
+            shapes.push((quad(wall), Surface::Lit(scene.room.wall_color)));
+        }
+        for bench in &scene.benches {
+            for face in bench.faces() {
+                shapes.push((quad(face), Surface::Lit(bench.color)));
+            }
+        }
+        for p in &scene.pillars {
+            let side = Shape::CylinderSide {
+                base: p.base,
+                radius: p.radius,
+                height: p.height,
+            };
+            let cap = Shape::Disc {
+                centre: p.base + Vec3::Y * p.height,
+                radius: p.radius,
+            };
+            shapes.push((side, Surface::Lit(p.color)));
+            shapes.push((cap, Surface::Lit(p.color)));
+        }
+        // Top-left, bottom-left, top-right: the front (u x v) faces the viewer.
+        let [tl, tr, _, bl] = scene.screen.corners;
+        shapes.push((
+            Shape::Quad {
+                corner: tl,
+                edge_u: bl - tl,
+                edge_v: tr - tl,
+            },
+            Surface::Screen,
+        ));
+        Ok(Self {
+            scene,
+            floor,
+            shapes,
+            light: scene.light.direction.normalize_or(Vec3::Y),
+        })
+    }
+
+    fn lit(&self, albedo: Vec3, normal: Vec3) -> Vec3 {
+        let ambient = self.scene.light.ambient;
+        albedo * (ambient + (1.0 - ambient) * normal.dot(self.light).max(0.0))
+    }
+
+    fn floor_albedo(&self, world: Vec3) -> Vec3 {
+        let tile = world.x.floor() + world.z.floor();
+        let checker = tile - 2.0 * (tile * 0.5).floor();
+        self.scene.floor.color * (0.8 + 0.2 * checker)
+    }
+
+    fn screen_uv(&self, point: Vec3) -> Vec2 {
+        let [tl, tr, _, bl] = self.scene.screen.corners;
+        let (across, down) = (tr - tl, bl - tl);
+        Vec2::new(
+            (point - tl).dot(across) / across.length_squared(),
+            (point - tl).dot(down) / down.length_squared(),
+        )
+    }
+
+    fn nearest(&self, origin: Vec3, direction: Vec3, range: (f32, f32)) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        for &(shape, surface) in &self.shapes {
+            if let Some((distance, normal)) = intersect(shape, origin, direction) {
+                let within = distance > range.0 && distance < range.1;
+                if within && best.as_ref().is_none_or(|b| distance < b.distance) {
+                    best = Some(Hit {
+                        distance,
+                        point: origin + direction * distance,
+                        normal,
+                        surface,
+                    });
+                }
+            }
+        }
+        best
+    }
+
+    fn shade(&self, hit: &Hit, video: &VideoFrame) -> Vec3 {
+        match hit.surface {
+            Surface::Lit(albedo) => self.lit(albedo, hit.normal),
+            Surface::Screen => video.sample(self.screen_uv(hit.point)),
+        }
+    }
+
+    /// The floor hit along a ray, if the floor's front is in front of everything else.
+    fn floor_hit(&self, origin: Vec3, direction: Vec3) -> Option<(f32, Vec3)> {
+        let plane = self.floor.plane();
+        let facing = direction.dot(plane.normal());
+        if facing >= 0.0 {
+            return None;
+        }
+        let distance = -plane.signed_distance(origin) / facing;
+        let point = origin + direction * distance;
+        let local = self.floor.local(point);
+        let half = self.floor.half_size();
+        (local.x.abs() <= half.x && local.y.abs() <= half.y).then_some((distance, point))
+    }
+
+    /// The linear colour seen along a primary ray, hits limited to the ray distances
+    /// (near, far) that match the GPU's clip planes.
+    fn trace(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        near: f32,
+        far: f32,
+        video: &VideoFrame,
+    ) -> Vec3 {
+        let object = self.nearest(origin, direction, (near, far));
+        let floor = self.floor_hit(origin, direction).filter(|&(d, _)| {
+            d > near && d < far && object.as_ref().is_none_or(|o| d < o.distance)
+        });
+        match (floor, object) {
+            (Some((_, point)), _) => {
+                let plane = self.floor.plane();
+                let own = self.lit(self.floor_albedo(point), plane.normal());
+                let reflected_direction =
+                    direction - 2.0 * direction.dot(plane.normal()) * plane.normal();
+                let mirrored = self
+                    .nearest(point, reflected_direction, (1e-4, far))
+                    .map_or(BACKGROUND, |hit| self.shade(&hit, video));
+                let r = self.scene.floor.reflectivity;
+                own * (1.0 - r) + mirrored * r
+            }
+            (None, Some(hit)) => self.shade(&hit, video),
+            (None, None) => BACKGROUND,
+        }
+    }
+
+    /// Per pixel: whether the floor is what the eye sees there, and whether the floor's
+    /// mirror direction there meets the screen (the screen's reflection, occluders ignored).
+    pub fn regions(&self, size: (u32, u32)) -> Regions {
+        let mut regions = Regions::default();
+        let screen = self.shapes.last().expect("the screen is always there").0;
+        self.for_each_ray(size, |origin, direction, near, far| {
+            let object = self.nearest(origin, direction, (near, far));
+            let floor = self.floor_hit(origin, direction).filter(|&(d, _)| {
+                d > near && d < far && object.as_ref().is_none_or(|o| d < o.distance)
+            });
+            let reflects_screen = floor.is_some_and(|(_, point)| {
+                let n = self.floor.plane().normal();
+                intersect(screen, point, direction - 2.0 * direction.dot(n) * n).is_some()
+            });
+            regions.floor.push(floor.is_some());
+            regions.reflection.push(reflects_screen);
+        });
+        regions
+    }
+
+    /// Calls `f(origin, direction, near, far)` for each pixel centre's ray, rows top first.
+    fn for_each_ray(&self, size: (u32, u32), mut f: impl FnMut(Vec3, Vec3, f32, f32)) {
+        let camera = &self.scene.camera;
+        let world_from_clip = camera
+            .clip_from_world(size.0 as f32 / size.1 as f32)
+            .inverse();
+        let forward = (camera.look_at - camera.eye).normalize();
+        for y in 0..size.1 {
+            for x in 0..size.0 {
+                let ndc = Vec2::new(
+                    (x as f32 + 0.5) / size.0 as f32 * 2.0 - 1.0,
+                    1.0 - (y as f32 + 0.5) / size.1 as f32 * 2.0,
+                );
+                let direction =
+                    (world_from_clip.project_point3(ndc.extend(0.5)) - camera.eye).normalize();
+                // The clip planes bound view depth, not ray distance.
+                let cos = direction.dot(forward);
+                f(camera.eye, direction, camera.near / cos, camera.far / cos);
+            }
+        }
+    }
+
+    /// The whole image as sRGB RGBA8, top row first.
+    pub fn render(&self, size: (u32, u32), video: &VideoFrame) -> Vec<u8> {
+        let mut pixels = Vec::with_capacity(4 * (size.0 * size.1) as usize);
+        self.for_each_ray(size, |origin, direction, near, far| {
+            let colour = self.trace(origin, direction, near, far, video);
+            pixels.extend([
+                linear_to_srgb(colour.x),
+                linear_to_srgb(colour.y),
+                linear_to_srgb(colour.z),
+                255,
+            ]);
+        });
+        pixels
+    }
+}
+
+/// Pixel masks, rows top first.
+#[derive(Debug, Clone, Default)]
+pub struct Regions {
+    /// The floor is the visible surface.
+    pub floor: Vec<bool>,
+    /// The visible floor shows the screen's reflection.
+    pub reflection: Vec<bool>,
+}
+
+/// Distance along the ray and the front-facing normal, or `None`.
+fn intersect(shape: Shape, origin: Vec3, direction: Vec3) -> Option<(f32, Vec3)> {
+    match shape {
+        Shape::Quad {
+            corner,
+            edge_u,
+            edge_v,
+        } => {
+            let normal = edge_u.cross(edge_v).normalize();
+            let facing = direction.dot(normal);
+            if facing >= 0.0 {
+                return None;
+            }
+            let distance = (corner - origin).dot(normal) / facing;
+            let local = origin + direction * distance - corner;
+            let a = local.dot(edge_u) / edge_u.length_squared();
+            let b = local.dot(edge_v) / edge_v.length_squared();
+            ((0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b)).then_some((distance, normal))
+        }
+        Shape::CylinderSide {
+            base,
+            radius,
+            height,
+        } => {
+            let (o, d) = (
+                Vec2::new(origin.x - base.x, origin.z - base.z),
+                Vec2::new(direction.x, direction.z),
+            );
+            let (a, b, c) = (
+                d.length_squared(),
+                o.dot(d),
+                o.length_squared() - radius * radius,
+            );
+            let discriminant = b * b - a * c;
+            if a <= 0.0 || discriminant < 0.0 {
+                return None;
+            }
+            // The nearer root: the outside surface, seen from outside.
+            let distance = (-b - discriminant.sqrt()) / a;
+            let point = origin + direction * distance;
+            let up = point.y - base.y;
+            let normal = Vec3::new(point.x - base.x, 0.0, point.z - base.z) / radius;
+            (c > 0.0 && (0.0..=height).contains(&up)).then_some((distance, normal))
+        }
+        Shape::Disc { centre, radius } => {
+            if direction.y >= 0.0 {
+                return None;
+            }
+            let distance = (centre.y - origin.y) / direction.y;
+            let point = origin + direction * distance;
+            let inside = Vec2::new(point.x - centre.x, point.z - centre.z).length() <= radius;
+            inside.then_some((distance, Vec3::Y))
+        }
+    }
+}
