@@ -17,7 +17,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test web lint test-native test-web screenshots
+.PHONY: demo test setup setup-test web lint test-native test-web screenshots bench bench-quick wasm-size
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web
@@ -61,3 +61,23 @@ screenshots: setup-test
 	for m in stencil geometric; do \
 		cargo run --quiet --bin render -- --method $$m --size 640x360 --eye 0,2,6 --look-at 0,1.4,-4 --frame 120 --out docs/$$m.png; \
 	done
+
+## bench: the full matrix (methods x resolutions x complexity x views) on the software
+## adapter, written to docs/bench/ (results.json, results.csv, chart.svg, table.md), then the
+## release wasm's size
+bench: setup-test wasm-size
+	cargo run --release --bin bench -- --out-dir docs/bench
+
+## bench-quick: a few cells at 1280x1024; the last line is a JSON summary
+bench-quick: setup-test
+	cargo run --release --bin bench -- --quick --out-dir target/bench-quick
+
+## wasm-size: the release wasm optimised by binaryen's wasm-opt, raw and gzipped
+wasm-size: web
+	@command -v wasm-opt >/dev/null || $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y binaryen
+	mkdir -p docs/bench
+	wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
+		www/pkg/video_reflection_bg.wasm -o target/video_reflection_opt.wasm
+	@raw=$$(stat -c %s www/pkg/video_reflection_bg.wasm); opt=$$(stat -c %s target/video_reflection_opt.wasm); \
+	gz=$$(gzip -9 -c target/video_reflection_opt.wasm | wc -c); \
+	printf '{"wasm_bytes": %s, "wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}\n' $$raw $$opt $$gz | tee docs/bench/wasm-size.json

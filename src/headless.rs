@@ -40,6 +40,8 @@ impl Gpu {
             .ok_or_else(|| HeadlessError::NoAdapter("Vulkan lists no adapter".into()))?;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("headless"),
+            // For benchmarks, where the adapter has them.
+            required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
             required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
             ..Default::default()
         }))
