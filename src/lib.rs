@@ -7,6 +7,7 @@
 //! meshes), [`render`] (wgpu: one module per method), and platform glue apart from them:
 //! `headless` natively, `web` in a browser.
 
+pub mod bench;
 pub mod geometry;
 mod method;
 pub mod metrics;

@@ -2,8 +2,6 @@
 //! (the full matrix) and `make bench-quick`. Native, on the software adapter.
 
 #[cfg(not(target_arch = "wasm32"))]
-mod chart;
-#[cfg(not(target_arch = "wasm32"))]
 mod run;
 
 #[cfg(not(target_arch = "wasm32"))]

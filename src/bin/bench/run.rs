@@ -9,13 +9,16 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Parser;
-use glam::{DVec3, Vec2, Vec3};
-use serde::Serialize;
-use video_reflection::geometry::Camera;
+use plotters::prelude::IntoDrawingArea;
+use video_reflection::bench::{
+    camera, chart, corner_error_px, median, percentile, scenes, score, summarise, table3, to_csv,
+    Accuracy, Cell, Scores, Summary, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIDEO_FRAMES,
+    VIEWS,
+};
 use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
 use video_reflection::reference::{ReferenceScene, VideoFrame};
 use video_reflection::scene::PAPER_VERTEX_COUNT;
-use video_reflection::{metrics, test_pattern, Method, Renderer, Scene};
+use video_reflection::{test_pattern, Method, Renderer, Scene};
 
 #[derive(Parser)]
 #[command(name = "bench")]
@@ -32,91 +35,6 @@ struct Args {
     /// Where results.json, results.csv, chart.svg and table.md go.
     #[arg(long, default_value = "target/bench")]
     out_dir: PathBuf,
-}
-
-/// The paper's two views: (a) only the reflection of the video visible on the floor, (b) the
-/// video on the wall and its reflection.
-pub const VIEWS: [(&str, [f32; 3], [f32; 3]); 2] = [
-    ("a", [0.0, 0.8, 2.0], [0.0, 0.0, 0.6]),
-    ("b", [0.0, 2.0, 6.0], [0.0, 1.4, -4.0]),
-];
-const RESOLUTIONS: [(u32, u32); 4] = [(800, 600), (1024, 768), (1280, 1024), (1920, 1080)];
-const COMPLEXITIES: [u32; 3] = [PAPER_VERTEX_COUNT, 100_000, 1_000_000];
-const PATTERN: (u32, u32) = (640, 360);
-/// Distinct video frames cycled through, so every frame uploads new pixels.
-const VIDEO_FRAMES: u32 = 8;
-/// Timed frames are split into this many rounds, each running every method in turn.
-const ROUNDS: u32 = 4;
-
-#[derive(Debug, Clone, Serialize)]
-pub struct Cell {
-    pub method: String,
-    pub width: u32,
-    pub height: u32,
-    pub vertex_budget: u32,
-    pub vertices: usize,
-    pub view: String,
-    pub frames: u32,
-    pub frame_ms_median: f64,
-    pub frame_ms_p95: f64,
-    pub fps: f64,
-    pub gpu_ms_median: Option<f64>,
-    pub uploads_per_frame: f64,
-    pub accuracy: Accuracy,
-}
-
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct Accuracy {
-    /// Mean FLIP against the ground truth over the whole visible floor.
-    pub flip_floor: f64,
-    /// Mean FLIP over the visible floor where the screen is reflected.
-    pub flip_reflection: f64,
-    /// The same in the scene without pillars and bench: the method's own error, with no
-    /// mirrored occluder it cannot show.
-    pub flip_reflection_bare: f64,
-    pub psnr_reflection_db: f64,
-    pub ssim_reflection: f64,
-    /// Largest distance, in pixels, between a reflected corner as the method places it and
-    /// the exact one (computed in f64); `None` for `none`.
-    pub corner_error_px: Option<f64>,
-}
-
-#[derive(Debug, Serialize)]
-struct Summary {
-    geometric_over_none_frame_time_max: f64,
-    geometric_over_stencil_throughput_min: f64,
-    geometric_over_stencil_throughput_at_1m: Option<f64>,
-    uploads_per_video_frame: f64,
-    stencil_flip_floor_mean: f64,
-    geometric_flip_reflection_mean: f64,
-    geometric_flip_reflection_bare_mean: f64,
-    geometric_affine_flip_reflection_mean: f64,
-    corner_error_px_max: f64,
-    targets: Targets,
-}
-
-#[derive(Debug, Serialize)]
-struct Targets {
-    geometric_within_5_percent_of_none: bool,
-    throughput_at_least_1_30: bool,
-    throughput_at_1m_at_least_1_8: Option<bool>,
-    one_upload_per_video_frame: bool,
-    stencil_flip_floor_at_most_0_01: bool,
-    geometric_flip_reflection_at_most_0_02: bool,
-    corner_error_under_half_a_pixel: bool,
-}
-
-fn camera(view: &(&str, [f32; 3], [f32; 3])) -> Camera {
-    Camera {
-        eye: Vec3::from(view.1),
-        look_at: Vec3::from(view.2),
-        ..Scene::default().camera
-    }
-}
-
-fn percentile(sorted: &[f64], p: f64) -> f64 {
-    let index = ((sorted.len() - 1) as f64 * p).round() as usize;
-    sorted[index]
 }
 
 /// Two timestamps around the frame's pass, resolved and read back.
@@ -230,11 +148,6 @@ impl FrameLoop<'_> {
     }
 }
 
-fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    percentile(values, 0.5)
-}
-
 /// Every method's accuracy at one view and resolution.
 fn accuracy(
     gpu: &Gpu,
@@ -247,7 +160,7 @@ fn accuracy(
         height: PATTERN.1,
         rgba: pattern,
     };
-    let score = |scene: Scene| {
+    let scores_of = |scene: Scene| -> Vec<Scores> {
         let reference = ReferenceScene::new(&scene).expect("a valid scene");
         let truth = reference.render(size, &video);
         let regions = reference.regions(size);
@@ -257,86 +170,23 @@ fn accuracy(
             .video_mut()
             .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, pattern)
             .expect("the pattern fits");
-        Method::ALL.map(|method| {
-            renderer.set_method(method);
-            let image = render_to_rgba(&mut renderer, size).expect("readback");
-            (truth.clone(), image, regions.clone())
-        })
+        Method::ALL
+            .iter()
+            .map(|&method| {
+                renderer.set_method(method);
+                let image = render_to_rgba(&mut renderer, size).expect("readback");
+                score(&truth, &image, size, &regions)
+            })
+            .collect()
     };
-    let full = Scene {
-        camera: camera(view),
-        ..Scene::default()
-    };
-    let bare = Scene {
-        pillars: vec![],
-        benches: vec![],
-        ..full.clone()
-    };
+    let (full, bare) = scenes(view);
     let corner_error = corner_error_px(&full, size);
-    let scored_full = score(full);
-    let scored_bare = score(bare);
+    let (full, bare) = (scores_of(full), scores_of(bare));
     Method::ALL
         .iter()
-        .zip(scored_full.iter().zip(&scored_bare))
-        .map(
-            |(&method, ((truth, image, regions), (bare_truth, bare_image, bare_regions)))| {
-                (
-                    method,
-                    Accuracy {
-                        flip_floor: metrics::flip(truth, image, size, &regions.floor),
-                        flip_reflection: metrics::flip(truth, image, size, &regions.reflection),
-                        flip_reflection_bare: metrics::flip(
-                            bare_truth,
-                            bare_image,
-                            size,
-                            &bare_regions.reflection,
-                        ),
-                        psnr_reflection_db: metrics::psnr(truth, image, &regions.reflection),
-                        ssim_reflection: metrics::ssim(truth, image, size, &regions.reflection),
-                        corner_error_px: (method != Method::None).then_some(corner_error),
-                    },
-                )
-            },
-        )
+        .zip(full.iter().zip(&bare))
+        .map(|(&method, (full, bare))| (method, Accuracy::new(method, full, bare, corner_error)))
         .collect()
-}
-
-/// The corners as the renderer places them (the f32 closed form, projected) against the
-/// exact reflection points computed in f64 from the line of sight to the mirrored corner.
-fn corner_error_px(scene: &Scene, size: (u32, u32)) -> f64 {
-    let pixels = Vec2::new(size.0 as f32, size.1 as f32);
-    let Some(placed) = scene.reflection_corners_px(pixels) else {
-        return 0.0;
-    };
-    let (b, n) = (
-        scene.floor.point.as_dvec3(),
-        scene.floor.normal.as_dvec3().normalize(),
-    );
-    let eye = scene.camera.eye.as_dvec3();
-    let view = glam::DMat4::look_at_rh(eye, scene.camera.look_at.as_dvec3(), DVec3::Y);
-    let projection = glam::DMat4::perspective_rh(
-        f64::from(scene.camera.fov_y_deg).to_radians(),
-        f64::from(size.0) / f64::from(size.1),
-        f64::from(scene.camera.near),
-        f64::from(scene.camera.far),
-    );
-    scene
-        .screen
-        .corners
-        .iter()
-        .zip(placed)
-        .map(|(p, placed)| {
-            let p = p.as_dvec3();
-            let mirrored = p - 2.0 * (p - b).dot(n) * n;
-            let t = (b - eye).dot(n) / (mirrored - eye).dot(n);
-            let clip = projection * view * (eye + t * (mirrored - eye)).extend(1.0);
-            let exact = glam::DVec2::new(
-                (clip.x / clip.w + 1.0) / 2.0 * f64::from(size.0),
-                (1.0 - clip.y / clip.w) / 2.0 * f64::from(size.1),
-            );
-            exact.distance(placed.as_dvec2())
-        })
-        .fold(0.0, f64::max)
 }
 
 fn run(args: &Args) -> Result<(), String> {
@@ -461,75 +311,6 @@ fn run(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-fn summarise(cells: &[Cell]) -> Summary {
-    let find = |c: &Cell, method: &str| {
-        cells
-            .iter()
-            .find(|o| {
-                o.method == method
-                    && o.width == c.width
-                    && o.height == c.height
-                    && o.vertex_budget == c.vertex_budget
-                    && o.view == c.view
-            })
-            .expect("every method runs in every cell")
-    };
-    let geometric: Vec<&Cell> = cells.iter().filter(|c| c.method == "geometric").collect();
-    let over_none = geometric
-        .iter()
-        .map(|c| c.frame_ms_median / find(c, "none").frame_ms_median)
-        .fold(0.0, f64::max);
-    let throughput = |c: &&&Cell| find(c, "stencil").frame_ms_median / c.frame_ms_median;
-    let throughput_min = geometric
-        .iter()
-        .map(|c| throughput(&c))
-        .fold(f64::INFINITY, f64::min);
-    let at_1m = geometric
-        .iter()
-        .filter(|c| c.vertex_budget == 1_000_000)
-        .map(|c| throughput(&c))
-        .reduce(f64::min);
-    let frames: f64 = cells.iter().map(|c| f64::from(c.frames)).sum();
-    let uploads: f64 = cells
-        .iter()
-        .map(|c| c.uploads_per_frame * f64::from(c.frames))
-        .sum();
-    let mean = |method: &str, f: fn(&Accuracy) -> f64| {
-        let values: Vec<f64> = cells
-            .iter()
-            .filter(|c| c.method == method)
-            .map(|c| f(&c.accuracy))
-            .collect();
-        values.iter().sum::<f64>() / values.len() as f64
-    };
-    let corner_max = cells
-        .iter()
-        .filter_map(|c| c.accuracy.corner_error_px)
-        .fold(0.0, f64::max);
-    let stencil_flip_floor = mean("stencil", |a| a.flip_floor);
-    let geometric_flip = mean("geometric", |a| a.flip_reflection);
-    Summary {
-        geometric_over_none_frame_time_max: over_none,
-        geometric_over_stencil_throughput_min: throughput_min,
-        geometric_over_stencil_throughput_at_1m: at_1m,
-        uploads_per_video_frame: uploads / frames,
-        stencil_flip_floor_mean: stencil_flip_floor,
-        geometric_flip_reflection_mean: geometric_flip,
-        geometric_flip_reflection_bare_mean: mean("geometric", |a| a.flip_reflection_bare),
-        geometric_affine_flip_reflection_mean: mean("geometric-affine", |a| a.flip_reflection),
-        corner_error_px_max: corner_max,
-        targets: Targets {
-            geometric_within_5_percent_of_none: over_none <= 1.05,
-            throughput_at_least_1_30: throughput_min >= 1.30,
-            throughput_at_1m_at_least_1_8: at_1m.map(|t| t >= 1.8),
-            one_upload_per_video_frame: cells.iter().all(|c| c.uploads_per_frame == 1.0),
-            stencil_flip_floor_at_most_0_01: stencil_flip_floor <= 0.01,
-            geometric_flip_reflection_at_most_0_02: geometric_flip <= 0.02,
-            corner_error_under_half_a_pixel: corner_max < 0.5,
-        },
-    }
-}
-
 fn write_outputs(args: &Args, gpu: &Gpu, cells: &[Cell], summary: &Summary) -> Result<(), String> {
     let fail =
         |e: &dyn std::fmt::Display| format!("cannot write to {}: {e}", args.out_dir.display());
@@ -548,77 +329,16 @@ fn write_outputs(args: &Args, gpu: &Gpu, cells: &[Cell], summary: &Summary) -> R
         serde_json::to_string_pretty(&json).map_err(|e| fail(&e))?,
     )
     .map_err(|e| fail(&e))?;
-    let mut csv = String::from("method,width,height,vertex_budget,vertices,view,frames,frame_ms_median,frame_ms_p95,fps,gpu_ms_median,uploads_per_frame,flip_floor,flip_reflection,flip_reflection_bare,psnr_reflection_db,ssim_reflection,corner_error_px\n");
-    for c in cells {
-        let a = &c.accuracy;
-        let optional = |v: Option<f64>| v.map(|v| format!("{v:.6}")).unwrap_or_default();
-        csv += &format!(
-            "{},{},{},{},{},{},{},{:.4},{:.4},{:.3},{},{},{:.5},{:.5},{:.5},{:.3},{:.5},{}\n",
-            c.method,
-            c.width,
-            c.height,
-            c.vertex_budget,
-            c.vertices,
-            c.view,
-            c.frames,
-            c.frame_ms_median,
-            c.frame_ms_p95,
-            c.fps,
-            optional(c.gpu_ms_median),
-            c.uploads_per_frame,
-            a.flip_floor,
-            a.flip_reflection,
-            a.flip_reflection_bare,
-            a.psnr_reflection_db,
-            a.ssim_reflection,
-            optional(a.corner_error_px)
-        );
-    }
-    std::fs::write(path("results.csv"), csv).map_err(|e| fail(&e))?;
+    std::fs::write(path("results.csv"), to_csv(cells)).map_err(|e| fail(&e))?;
     std::fs::write(path("table.md"), table3(cells)).map_err(|e| fail(&e))?;
-    super::chart::draw(&path("chart.svg"), cells, &gpu.adapter_info.name).map_err(|e| fail(&e))?;
-    Ok(())
-}
-
-/// The paper's Table 3 (32-bit colour) beside our figures at the paper's vertex count.
-fn table3(cells: &[Cell]) -> String {
-    const PAPER: [((u32, u32), [f64; 4]); 3] = [
-        // stencil (a), stencil (b), proposed (a), proposed (b)
-        ((800, 600), [46.27, 30.14, 60.26, 60.28]),
-        ((1024, 768), [28.97, 19.68, 30.00, 29.99]),
-        ((1280, 1024), [15.03, 12.01, 26.57, 23.62]),
-    ];
-    let mut out = String::from(
-        "| resolution | view | paper stencil fps | paper proposed fps | paper ratio | our stencil fps | our geometric fps | our ratio |\n|---|---|---|---|---|---|---|---|\n",
+    let chart_path = path("chart.svg");
+    let svg = plotters_svg::SVGBackend::new(&chart_path, (1200, 560)).into_drawing_area();
+    let title = format!(
+        "Frame time against error, software rendering ({}); one point per method, resolution, complexity, view",
+        gpu.adapter_info.name
     );
-    for (size, paper) in PAPER {
-        for (v, view) in ["a", "b"].iter().enumerate() {
-            let fps = |method: &str| {
-                cells
-                    .iter()
-                    .find(|c| {
-                        c.method == method
-                            && (c.width, c.height) == size
-                            && c.view == *view
-                            && c.vertex_budget == PAPER_VERTEX_COUNT
-                    })
-                    .map(|c| c.fps)
-            };
-            let ours = match (fps("stencil"), fps("geometric")) {
-                (Some(s), Some(g)) => format!("{s:.1} | {g:.1} | {:.2}", g / s),
-                _ => "not measured | not measured | ".into(),
-            };
-            out += &format!(
-                "| {}x{} | ({view}) | {:.2} | {:.2} | {:.2} | {ours} |\n",
-                size.0,
-                size.1,
-                paper[v],
-                paper[2 + v],
-                paper[2 + v] / paper[v]
-            );
-        }
-    }
-    out
+    chart::draw(&svg, cells, &title).map_err(|e| fail(&e))?;
+    Ok(())
 }
 
 pub fn main() -> ExitCode {

@@ -1,11 +1,11 @@
-//! Frame time against error, one point per method and setting, with the Pareto frontier:
-//! two panels, error over the reflected screen and over the whole floor. Drawn with plotters.
+//! Frame time against error, one point per method and setting, with the Pareto frontier, in
+//! two panels: error over the reflected screen and over the whole floor. Drawn with plotters
+//! on any backend: SVG natively, a `<canvas>` in the page.
 
-use std::path::Path;
-
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::run::Cell;
+use super::{Accuracy, Cell};
 
 const METHODS: [(&str, RGBColor); 4] = [
     ("none", RGBColor(120, 120, 120)),
@@ -15,10 +15,10 @@ const METHODS: [(&str, RGBColor); 4] = [
 ];
 
 /// Which error a panel plots.
-type ErrorOf = fn(&Cell) -> f64;
+type ErrorOf = fn(&Accuracy) -> Option<f64>;
 
 /// The points no other point beats on both time and error, in order of time.
-fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     let mut sorted = points.to_vec();
     sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut frontier: Vec<(f64, f64)> = Vec::new();
@@ -30,24 +30,43 @@ fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     frontier
 }
 
-pub fn draw(path: &Path, cells: &[Cell], adapter: &str) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::new(path, (1200, 560)).into_drawing_area();
+/// The panels: FLIP where every cell has it (native), else 1 - SSIM (a browser).
+fn panels(cells: &[Cell]) -> [(&'static str, ErrorOf); 2] {
+    if cells.iter().all(|c| c.accuracy.flip_reflection.is_some()) {
+        [
+            ("mean FLIP over the reflected screen", |a| a.flip_reflection),
+            ("mean FLIP over the whole floor", |a| a.flip_floor),
+        ]
+    } else {
+        [
+            ("1 - SSIM over the reflected screen", |a| {
+                Some(1.0 - a.ssim_reflection)
+            }),
+            (
+                "PSNR over the reflected screen, dB (higher is better)",
+                |a| Some(a.psnr_reflection_db.min(60.0)),
+            ),
+        ]
+    }
+}
+
+pub fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    cells: &[Cell],
+    title: &str,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     root.fill(&WHITE)?;
-    let (title, body) = root.split_vertically(40);
-    title.titled(
-        &format!("Frame time against error, software rendering ({adapter}); one point per method, resolution, complexity, view"),
-        ("sans-serif", 16),
-    )?;
-    let panels = body.split_evenly((1, 2));
-    let metrics: [(&str, ErrorOf); 2] = [
-        ("mean FLIP over the reflected screen", |c| {
-            c.accuracy.flip_reflection
-        }),
-        ("mean FLIP over the whole floor", |c| c.accuracy.flip_floor),
-    ];
+    let (heading, body) = root.split_vertically(40);
+    heading.titled(title, ("sans-serif", 16))?;
     let max_time = cells.iter().map(|c| c.frame_ms_median).fold(1.0, f64::max) * 1.1;
-    for (panel, (label, metric)) in panels.iter().zip(metrics) {
-        let max_error = cells.iter().map(metric).fold(0.05, f64::max) * 1.1;
+    for (panel, (label, error_of)) in body.split_evenly((1, 2)).iter().zip(panels(cells)) {
+        let error = |c: &Cell| error_of(&c.accuracy).unwrap_or(f64::NAN);
+        let max_error = cells
+            .iter()
+            .map(error)
+            .filter(|e| e.is_finite())
+            .fold(0.05, f64::max)
+            * 1.1;
         let mut chart = ChartBuilder::on(panel)
             .caption(label, ("sans-serif", 15))
             .margin(12)
@@ -57,13 +76,13 @@ pub fn draw(path: &Path, cells: &[Cell], adapter: &str) -> Result<(), Box<dyn st
         chart
             .configure_mesh()
             .x_desc("median frame time, ms (log)")
-            .y_desc("error against ground truth")
+            .y_desc("against ground truth")
             .draw()?;
         for (method, colour) in METHODS {
             let points: Vec<(f64, f64)> = cells
                 .iter()
                 .filter(|c| c.method == method)
-                .map(|c| (c.frame_ms_median, metric(c)))
+                .map(|c| (c.frame_ms_median, error(c)))
                 .collect();
             chart
                 .draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))?
@@ -72,7 +91,8 @@ pub fn draw(path: &Path, cells: &[Cell], adapter: &str) -> Result<(), Box<dyn st
         }
         let all: Vec<(f64, f64)> = cells
             .iter()
-            .map(|c| (c.frame_ms_median, metric(c)))
+            .map(|c| (c.frame_ms_median, error(c)))
+            .filter(|p| p.1.is_finite())
             .collect();
         chart
             .draw_series(LineSeries::new(pareto(&all), BLACK.stroke_width(1)))?
@@ -84,6 +104,5 @@ pub fn draw(path: &Path, cells: &[Cell], adapter: &str) -> Result<(), Box<dyn st
             .background_style(WHITE.mix(0.8))
             .draw()?;
     }
-    root.present()?;
-    Ok(())
+    root.present()
 }

@@ -1,0 +1,341 @@
+//! The benchmark's matrix, records and summary, shared by the native `bench` binary and the
+//! browser's benchmark: what is measured and how it is scored, apart from how frames are
+//! timed on each platform.
+
+pub mod chart;
+
+use glam::{DVec3, Vec2, Vec3};
+use serde::Serialize;
+
+use crate::geometry::Camera;
+use crate::metrics;
+use crate::reference::Regions;
+use crate::scene::PAPER_VERTEX_COUNT;
+use crate::{Method, Scene};
+
+/// The paper's two views: (a) only the reflection of the video visible on the floor, (b) the
+/// video on the wall and its reflection.
+pub const VIEWS: [(&str, [f32; 3], [f32; 3]); 2] = [
+    ("a", [0.0, 0.8, 2.0], [0.0, 0.0, 0.6]),
+    ("b", [0.0, 2.0, 6.0], [0.0, 1.4, -4.0]),
+];
+pub const RESOLUTIONS: [(u32, u32); 4] = [(800, 600), (1024, 768), (1280, 1024), (1920, 1080)];
+pub const COMPLEXITIES: [u32; 3] = [PAPER_VERTEX_COUNT, 100_000, 1_000_000];
+pub const PATTERN: (u32, u32) = (640, 360);
+/// Distinct video frames cycled through, so every frame uploads new pixels.
+pub const VIDEO_FRAMES: u32 = 8;
+/// Timed frames are split into this many rounds, each running every method in turn.
+pub const ROUNDS: u32 = 4;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Cell {
+    pub method: String,
+    pub width: u32,
+    pub height: u32,
+    pub vertex_budget: u32,
+    pub vertices: usize,
+    pub view: String,
+    pub frames: u32,
+    pub frame_ms_median: f64,
+    pub frame_ms_p95: f64,
+    pub fps: f64,
+    pub gpu_ms_median: Option<f64>,
+    pub uploads_per_frame: f64,
+    pub accuracy: Accuracy,
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Accuracy {
+    /// Mean FLIP against the ground truth over the whole visible floor (native only).
+    pub flip_floor: Option<f64>,
+    /// Mean FLIP over the visible floor where the screen is reflected (native only).
+    pub flip_reflection: Option<f64>,
+    /// The same in the scene without pillars and bench: the method's own error, with no
+    /// mirrored occluder it cannot show (native only).
+    pub flip_reflection_bare: Option<f64>,
+    pub psnr_reflection_db: f64,
+    pub ssim_reflection: f64,
+    /// Largest distance, in pixels, between a reflected corner as the method places it and
+    /// the exact one (computed in f64); `None` for `none`.
+    pub corner_error_px: Option<f64>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct Summary {
+    geometric_over_none_frame_time_max: f64,
+    geometric_over_stencil_throughput_min: f64,
+    geometric_over_stencil_throughput_at_1m: Option<f64>,
+    uploads_per_video_frame: f64,
+    stencil_flip_floor_mean: f64,
+    geometric_flip_reflection_mean: f64,
+    geometric_flip_reflection_bare_mean: f64,
+    geometric_affine_flip_reflection_mean: f64,
+    corner_error_px_max: f64,
+    targets: Targets,
+}
+
+#[derive(Debug, Serialize)]
+pub struct Targets {
+    geometric_within_5_percent_of_none: bool,
+    throughput_at_least_1_30: bool,
+    throughput_at_1m_at_least_1_8: Option<bool>,
+    one_upload_per_video_frame: bool,
+    stencil_flip_floor_at_most_0_01: bool,
+    geometric_flip_reflection_at_most_0_02: bool,
+    corner_error_under_half_a_pixel: bool,
+}
+
+/// The camera of one of [`VIEWS`].
+pub fn camera(view: &(&str, [f32; 3], [f32; 3])) -> Camera {
+    Camera {
+        eye: Vec3::from(view.1),
+        look_at: Vec3::from(view.2),
+        ..Scene::default().camera
+    }
+}
+
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+    let index = ((sorted.len() - 1) as f64 * p).round() as usize;
+    sorted[index]
+}
+
+/// The median; sorts `values`.
+pub fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    percentile(values, 0.5)
+}
+
+/// The scene at one of [`VIEWS`], and the same without pillars and benches.
+pub fn scenes(view: &(&str, [f32; 3], [f32; 3])) -> (Scene, Scene) {
+    let full = Scene {
+        camera: camera(view),
+        ..Scene::default()
+    };
+    let bare = Scene {
+        pillars: vec![],
+        benches: vec![],
+        ..full.clone()
+    };
+    (full, bare)
+}
+
+impl Accuracy {
+    /// A method's accuracy from its scores in the full and the bare scene.
+    pub fn new(method: Method, full: &Scores, bare: &Scores, corner_error_px: f64) -> Self {
+        Self {
+            flip_floor: full.flip_floor,
+            flip_reflection: full.flip_reflection,
+            flip_reflection_bare: bare.flip_reflection,
+            psnr_reflection_db: full.psnr_reflection_db,
+            ssim_reflection: full.ssim_reflection,
+            corner_error_px: (method != Method::None).then_some(corner_error_px),
+        }
+    }
+}
+
+/// One method's image scored against the truth. FLIP where it is available (native).
+pub fn score(truth: &[u8], image: &[u8], size: (u32, u32), regions: &Regions) -> Scores {
+    #[cfg(not(target_arch = "wasm32"))]
+    let flip = |mask: &[bool]| Some(metrics::flip(truth, image, size, mask));
+    #[cfg(target_arch = "wasm32")]
+    let flip = |_: &[bool]| None;
+    Scores {
+        flip_floor: flip(&regions.floor),
+        flip_reflection: flip(&regions.reflection),
+        psnr_reflection_db: metrics::psnr(truth, image, &regions.reflection),
+        ssim_reflection: metrics::ssim(truth, image, size, &regions.reflection),
+    }
+}
+
+/// The scores of one image.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Scores {
+    pub flip_floor: Option<f64>,
+    pub flip_reflection: Option<f64>,
+    pub psnr_reflection_db: f64,
+    pub ssim_reflection: f64,
+}
+
+/// The corners as the renderer places them (the f32 closed form, projected) against the
+/// exact reflection points computed in f64 from the line of sight to the mirrored corner.
+pub fn corner_error_px(scene: &Scene, size: (u32, u32)) -> f64 {
+    let pixels = Vec2::new(size.0 as f32, size.1 as f32);
+    let Some(placed) = scene.reflection_corners_px(pixels) else {
+        return 0.0;
+    };
+    let (b, n) = (
+        scene.floor.point.as_dvec3(),
+        scene.floor.normal.as_dvec3().normalize(),
+    );
+    let eye = scene.camera.eye.as_dvec3();
+    let view = glam::DMat4::look_at_rh(eye, scene.camera.look_at.as_dvec3(), DVec3::Y);
+    let projection = glam::DMat4::perspective_rh(
+        f64::from(scene.camera.fov_y_deg).to_radians(),
+        f64::from(size.0) / f64::from(size.1),
+        f64::from(scene.camera.near),
+        f64::from(scene.camera.far),
+    );
+    scene
+        .screen
+        .corners
+        .iter()
+        .zip(placed)
+        .map(|(p, placed)| {
+            let p = p.as_dvec3();
+            let mirrored = p - 2.0 * (p - b).dot(n) * n;
+            let t = (b - eye).dot(n) / (mirrored - eye).dot(n);
+            let clip = projection * view * (eye + t * (mirrored - eye)).extend(1.0);
+            let exact = glam::DVec2::new(
+                (clip.x / clip.w + 1.0) / 2.0 * f64::from(size.0),
+                (1.0 - clip.y / clip.w) / 2.0 * f64::from(size.1),
+            );
+            exact.distance(placed.as_dvec2())
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The figures the targets are about, over all cells.
+pub fn summarise(cells: &[Cell]) -> Summary {
+    let find = |c: &Cell, method: &str| {
+        cells
+            .iter()
+            .find(|o| {
+                o.method == method
+                    && o.width == c.width
+                    && o.height == c.height
+                    && o.vertex_budget == c.vertex_budget
+                    && o.view == c.view
+            })
+            .expect("every method runs in every cell")
+    };
+    let geometric: Vec<&Cell> = cells.iter().filter(|c| c.method == "geometric").collect();
+    let over_none = geometric
+        .iter()
+        .map(|c| c.frame_ms_median / find(c, "none").frame_ms_median)
+        .fold(0.0, f64::max);
+    let throughput = |c: &&&Cell| find(c, "stencil").frame_ms_median / c.frame_ms_median;
+    let throughput_min = geometric
+        .iter()
+        .map(|c| throughput(&c))
+        .fold(f64::INFINITY, f64::min);
+    let at_1m = geometric
+        .iter()
+        .filter(|c| c.vertex_budget == 1_000_000)
+        .map(|c| throughput(&c))
+        .reduce(f64::min);
+    let frames: f64 = cells.iter().map(|c| f64::from(c.frames)).sum();
+    let uploads: f64 = cells
+        .iter()
+        .map(|c| c.uploads_per_frame * f64::from(c.frames))
+        .sum();
+    // NaN where the platform lacks the metric (FLIP in a browser).
+    let mean = |method: &str, f: fn(&Accuracy) -> Option<f64>| {
+        let values: Vec<f64> = cells
+            .iter()
+            .filter(|c| c.method == method)
+            .map(|c| f(&c.accuracy).unwrap_or(f64::NAN))
+            .collect();
+        values.iter().sum::<f64>() / values.len() as f64
+    };
+    let corner_max = cells
+        .iter()
+        .filter_map(|c| c.accuracy.corner_error_px)
+        .fold(0.0, f64::max);
+    let stencil_flip_floor = mean("stencil", |a| a.flip_floor);
+    let geometric_flip = mean("geometric", |a| a.flip_reflection);
+    Summary {
+        geometric_over_none_frame_time_max: over_none,
+        geometric_over_stencil_throughput_min: throughput_min,
+        geometric_over_stencil_throughput_at_1m: at_1m,
+        uploads_per_video_frame: uploads / frames,
+        stencil_flip_floor_mean: stencil_flip_floor,
+        geometric_flip_reflection_mean: geometric_flip,
+        geometric_flip_reflection_bare_mean: mean("geometric", |a| a.flip_reflection_bare),
+        geometric_affine_flip_reflection_mean: mean("geometric-affine", |a| a.flip_reflection),
+        corner_error_px_max: corner_max,
+        targets: Targets {
+            geometric_within_5_percent_of_none: over_none <= 1.05,
+            throughput_at_least_1_30: throughput_min >= 1.30,
+            throughput_at_1m_at_least_1_8: at_1m.map(|t| t >= 1.8),
+            one_upload_per_video_frame: cells.iter().all(|c| c.uploads_per_frame == 1.0),
+            stencil_flip_floor_at_most_0_01: stencil_flip_floor <= 0.01,
+            geometric_flip_reflection_at_most_0_02: geometric_flip <= 0.02,
+            corner_error_under_half_a_pixel: corner_max < 0.5,
+        },
+    }
+}
+
+/// The paper's Table 3 (32-bit colour) beside our figures at the paper's vertex count.
+pub fn table3(cells: &[Cell]) -> String {
+    const PAPER: [((u32, u32), [f64; 4]); 3] = [
+        // stencil (a), stencil (b), proposed (a), proposed (b)
+        ((800, 600), [46.27, 30.14, 60.26, 60.28]),
+        ((1024, 768), [28.97, 19.68, 30.00, 29.99]),
+        ((1280, 1024), [15.03, 12.01, 26.57, 23.62]),
+    ];
+    let mut out = String::from(
+        "| resolution | view | paper stencil fps | paper proposed fps | paper ratio | our stencil fps | our geometric fps | our ratio |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for (size, paper) in PAPER {
+        for (v, view) in ["a", "b"].iter().enumerate() {
+            let fps = |method: &str| {
+                cells
+                    .iter()
+                    .find(|c| {
+                        c.method == method
+                            && (c.width, c.height) == size
+                            && c.view == *view
+                            && c.vertex_budget == PAPER_VERTEX_COUNT
+                    })
+                    .map(|c| c.fps)
+            };
+            let ours = match (fps("stencil"), fps("geometric")) {
+                (Some(s), Some(g)) => format!("{s:.1} | {g:.1} | {:.2}", g / s),
+                _ => "not measured | not measured | ".into(),
+            };
+            out += &format!(
+                "| {}x{} | ({view}) | {:.2} | {:.2} | {:.2} | {ours} |\n",
+                size.0,
+                size.1,
+                paper[v],
+                paper[2 + v],
+                paper[2 + v] / paper[v]
+            );
+        }
+    }
+    out
+}
+
+/// The cells as CSV, one row per cell; optional figures are empty where missing.
+pub fn to_csv(cells: &[Cell]) -> String {
+    let mut csv = String::from(
+        "method,width,height,vertex_budget,vertices,view,frames,frame_ms_median,frame_ms_p95,fps,gpu_ms_median,\
+         uploads_per_frame,flip_floor,flip_reflection,flip_reflection_bare,psnr_reflection_db,ssim_reflection,corner_error_px\n",
+    );
+    let optional = |v: Option<f64>| v.map(|v| format!("{v:.6}")).unwrap_or_default();
+    for c in cells {
+        let a = &c.accuracy;
+        csv += &format!(
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.3},{},{},{},{},{},{:.3},{:.5},{}\n",
+            c.method,
+            c.width,
+            c.height,
+            c.vertex_budget,
+            c.vertices,
+            c.view,
+            c.frames,
+            c.frame_ms_median,
+            c.frame_ms_p95,
+            c.fps,
+            optional(c.gpu_ms_median),
+            c.uploads_per_frame,
+            optional(a.flip_floor),
+            optional(a.flip_reflection),
+            optional(a.flip_reflection_bare),
+            a.psnr_reflection_db,
+            a.ssim_reflection,
+            optional(a.corner_error_px)
+        );
+    }
+    csv
+}
