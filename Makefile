@@ -17,15 +17,16 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test web lint test-native test-web screenshots bench bench-quick wasm-size
+.PHONY: demo test setup setup-test setup-e2e web lint test-native test-web test-e2e screenshots bench bench-quick wasm-size
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web
 	@echo "Serving the demo at http://127.0.0.1:$(PORT)/  (Ctrl-C stops it)"
 	python3 -m http.server $(PORT) --bind 127.0.0.1
 
-## test: set up, then formatting, clippy (native and wasm32), native tests, browser tests
-test: setup-test lint test-native test-web
+## test: set up, then formatting, clippy (native and wasm32), native tests, browser tests,
+## end-to-end tests of the page and the component
+test: setup-test lint test-native test-web test-e2e
 
 setup:
 	@rustup target list --installed | grep -qx $(WASM_TARGET) || rustup target add $(WASM_TARGET)
@@ -54,6 +55,20 @@ test-native:
 
 test-web: setup
 	cargo test --target $(WASM_TARGET) --test web
+
+# playwright-core (no browser download: it drives Debian's /usr/bin/chromium) and pngjs, by
+# `npm ci` from package-lock.json, only when node_modules is missing or older than the lock.
+setup-e2e: setup-test
+	@node -e 'process.exit(Number(process.versions.node.split(".")[0]) >= 20 ? 0 : 1)' 2>/dev/null \
+		|| { echo "The end-to-end tests need Node.js 20 or newer with npm (playwright-core requires it)."; exit 1; }
+	@if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then \
+		npm ci --no-audit --no-fund; \
+	fi
+
+## test-e2e: the page, the component and embed.html in headless Chromium, on WebGPU and
+## WebGL2; screenshots go to target/e2e/
+test-e2e: setup-e2e web
+	node --test tests/e2e/page.test.js
 
 ## screenshots: the README's pictures, rendered natively on the software adapter
 screenshots: setup-test

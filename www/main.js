@@ -235,10 +235,13 @@ function setReflectivity(value) {
 
 function setResolution(key) {
   const size = key === 'fit' ? 'fit' : key.split('x').map(Number);
-  if (guarded('resolution', `Could not set the resolution ${key}`, () => view.setSize(size))) {
-    state.res = key;
+  const previous = state.res;
+  state.res = key;
+  layoutCanvas(); // first: 'fit' measures the canvas's CSS size
+  if (guarded('resolution', `Could not set the resolution ${key}`, () => view.setSize(size))) writeUrl();
+  else {
+    state.res = previous;
     layoutCanvas();
-    writeUrl();
   }
   panel.set({ resolution: state.res });
 }

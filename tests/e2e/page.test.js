@@ -5,7 +5,7 @@
 //
 // Run by `make test-e2e` (and `make test`). Screenshots go to target/e2e/.
 
-import { after, before, describe, test } from 'node:test';
+import { after, afterEach, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -14,7 +14,8 @@ import { serve } from './server.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const SAMPLE = path.join(ROOT, 'www/media/sample.webm');
-const VIEWPORT = { width: 480, height: 360 };
+// Wider than the phone breakpoint (600 px), so the panel starts open.
+const VIEWPORT = { width: 640, height: 400 };
 const BACKENDS = (process.env.E2E_BACKENDS || 'webgpu,webgl2').split(',');
 const EXPECTED = { webgpu: 'WebGPU', webgl2: 'WebGL2' };
 const T = { timeout: 180_000 };
@@ -34,8 +35,22 @@ after(async () => {
 
 // --- helpers -------------------------------------------------------------------------
 
-async function openPage(browser, query = '', viewport = VIEWPORT) {
+const openPages = new Set();
+
+async function newPage(browser, viewport = VIEWPORT) {
   const page = await browser.newPage({ viewport, deviceScaleFactor: 1 });
+  openPages.add(page);
+  page.on('close', () => openPages.delete(page));
+  return page;
+}
+
+// A failed test leaves no page behind to slow the next ones down (software rendering).
+afterEach(async () => {
+  await Promise.all([...openPages].map((p) => p.close().catch(() => {})));
+});
+
+async function openPage(browser, query = '', viewport = VIEWPORT) {
+  const page = await newPage(browser, viewport);
   const problems = [];
   page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
   page.problems = problems;
@@ -83,6 +98,12 @@ async function canvasPixels(page, name) {
   return decodePng(png);
 }
 
+/** Deep equality of number arrays within float32 rounding. */
+function near(actual, expected, message) {
+  assert.equal(actual.length, expected.length, message);
+  actual.forEach((a, i) => assert.ok(Math.abs(a - expected[i]) < 1e-5, `${message}: ${actual} vs ${expected}`));
+}
+
 async function regions(page) {
   return page.evaluate(() => ({
     reflection: window.videoReflection.view.reflectionCornersPx(),
@@ -116,7 +137,7 @@ for (const backend of BACKENDS) {
       assert.ok(brightness(img).std > 20, 'the canvas shows a scene, not a flat colour');
       assert.match(await page.textContent('#stat-backend'), new RegExp(EXPECTED[backend]));
       assert.equal(await page.textContent('#stat-vertices'), s.vertexCount.toLocaleString('en-US'));
-      assert.match(await page.textContent('#stat-size'), /480 × 360/);
+      assert.match(await page.textContent('#stat-size'), /640 × 400/);
       assert.deepEqual(await messages(page), []);
       assert.deepEqual(page.problems, []);
       await page.close();
@@ -142,8 +163,11 @@ for (const backend of BACKENDS) {
         assert.ok(d('none', name, inReflection) > 8, `${name} draws a reflection where none has none (${d('none', name, inReflection).toFixed(2)})`);
         assert.ok(d('none', name, onScreen) < 1.5, `${name} leaves the screen itself alone (${d('none', name, onScreen).toFixed(2)})`);
       }
+      // The stencil method also mirrors the bench and the walls into that region; the
+      // geometric method only the video. They agree far more than either agrees with none.
       const sg = d('stencil', 'geometric', inReflection);
-      assert.ok(sg < 4, `stencil and geometric agree inside the reflected screen (mean |diff| ${sg.toFixed(2)})`);
+      const ng = d('none', 'geometric', inReflection);
+      assert.ok(sg < 0.5 * ng, `stencil and geometric agree inside the reflected screen (${sg.toFixed(2)} vs none ${ng.toFixed(2)})`);
       // Keys 1..n pick the same methods.
       await page.keyboard.press('1');
       assert.equal(await page.evaluate(() => window.videoReflection.view.method), methods[0]);
@@ -162,8 +186,8 @@ for (const backend of BACKENDS) {
 
       await page.keyboard.press('a');
       let camera = await page.evaluate(() => window.videoReflection.view.camera);
-      assert.deepEqual(camera.eye, views.a.eye);
-      assert.deepEqual(camera.lookAt, views.a.lookAt);
+      near(camera.eye, views.a.eye, 'view (a) eye');
+      near(camera.lookAt, views.a.lookAt, 'view (a) look-at');
       let r = await regions(page);
       assert.ok(r.reflection.every(inImage), 'view (a): the whole reflection is in view');
       assert.ok(!r.screen || r.screen.every(([, y]) => y < 0), 'view (a): the screen is above the top edge');
@@ -176,7 +200,7 @@ for (const backend of BACKENDS) {
 
       await page.click('[data-view="b"]');
       camera = await page.evaluate(() => window.videoReflection.view.camera);
-      assert.deepEqual(camera.eye, views.b.eye);
+      near(camera.eye, views.b.eye, 'view (b) eye');
       r = await regions(page);
       assert.ok(r.reflection.every(inImage) && r.screen.every(inImage), 'view (b): screen and reflection in view');
       const b = await canvasPixels(page, `${backend}-view-b.png`);
@@ -185,13 +209,13 @@ for (const backend of BACKENDS) {
 
       // Orbit by dragging on the canvas.
       await page.keyboard.press('h');
-      await page.mouse.move(240, 180);
+      await page.mouse.move(420, 200);
       await page.mouse.down();
-      await page.mouse.move(300, 170, { steps: 4 });
+      await page.mouse.move(480, 190, { steps: 4 });
       await page.mouse.up();
       camera = await page.evaluate(() => window.videoReflection.view.camera);
       assert.notDeepEqual(camera.eye, views.b.eye, 'dragging orbits');
-      assert.deepEqual(camera.lookAt, views.b.lookAt, 'orbiting keeps the target');
+      near(camera.lookAt, views.b.lookAt, 'orbiting keeps the target');
       await page.waitForFunction(() => /eye=/.test(location.search));
       // Zoom by the wheel: closer to the target.
       const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.lookAt[i]));
@@ -207,7 +231,7 @@ for (const backend of BACKENDS) {
       // Reset.
       await page.keyboard.press('r');
       camera = await page.evaluate(() => window.videoReflection.view.camera);
-      assert.deepEqual(camera.eye, views.b.eye, 'R resets to the preset');
+      near(camera.eye, views.b.eye, 'R resets to the preset');
       await page.keyboard.press('h');
       await page.close();
     });
@@ -230,7 +254,10 @@ for (const backend of BACKENDS) {
       await frames(page, 1);
       s = await stats(page);
       assert.ok(Math.abs(s.vertexCount - 100000) / 100000 < 0.01, `about 100,000 vertices (${s.vertexCount})`);
-      await page.waitForFunction(() => /100,?\d{3}/.test(document.getElementById('stat-vertices').textContent));
+      await page.waitForFunction(
+        (n) => Number(document.getElementById('stat-vertices').textContent.replace(/,/g, '')) === n,
+        s.vertexCount,
+      );
 
       await page.locator('#reflectivity').fill('0.9');
       await page.waitForFunction(() => Math.abs(window.videoReflection.view.reflectivity - 0.9) < 1e-6);
@@ -297,8 +324,8 @@ for (const backend of BACKENDS) {
       assert.equal(s.vertexBudget, 50000);
       assert.ok(Math.abs(s.reflectivity - 0.7) < 1e-6);
       const camera = await page.evaluate(() => window.videoReflection.view.camera);
-      assert.deepEqual(camera.eye, [1, 2.5, 5]);
-      assert.deepEqual(camera.lookAt, [0, 1, -4]);
+      near(camera.eye, [1, 2.5, 5], 'eye from the URL');
+      near(camera.lookAt, [0, 1, -4], 'look-at from the URL');
       assert.equal(await page.isChecked('#method-stencil'), true);
       assert.equal(await page.inputValue('#resolution'), '800x600');
       assert.equal(await page.inputValue('#complexity'), '50000');
@@ -314,7 +341,7 @@ for (const backend of BACKENDS) {
       assert.deepEqual([s2.width, s2.height], [800, 600]);
       assert.equal(s2.vertexBudget, 50000);
       const views = await again.evaluate(() => window.videoReflection.views);
-      assert.deepEqual((await again.evaluate(() => window.videoReflection.view.camera)).eye, views.a.eye);
+      near((await again.evaluate(() => window.videoReflection.view.camera)).eye, views.a.eye, 'view (a) from the URL');
       // A bad parameter is reported, the rest still applies.
       await again.close();
       const bad = await openPage(browser, '?method=mirror&refl=3&method2=x');
@@ -378,7 +405,7 @@ for (const backend of BACKENDS) {
     });
 
     test('embed.html: two independent instances; destroy and create again', T, async () => {
-      const page = await browser.newPage({ viewport: { width: 720, height: 600 }, deviceScaleFactor: 1 });
+      const page = await newPage(browser, { width: 720, height: 600 });
       const problems = [];
       page.on('pageerror', (e) => problems.push(e.message));
       await page.goto(`${server.url}/www/embed.html`);
