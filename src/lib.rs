@@ -21,6 +21,8 @@ pub mod test_pattern;
 pub mod headless;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+#[cfg(target_arch = "wasm32")]
+pub mod web_bench;
 
 pub use method::{Method, UnknownMethod};
 pub use render::{RenderError, Renderer};

@@ -111,6 +111,8 @@ async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<Br
     let (device, queue) = adapter
         .request_device(&wgpu::DeviceDescriptor {
             label: Some(backend.name()),
+            // For the in-page benchmark, where the adapter has them.
+            required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
             required_limits: wgpu::Limits::downlevel_webgl2_defaults()
                 .using_resolution(adapter.limits()),
             ..Default::default()

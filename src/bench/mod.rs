@@ -5,7 +5,7 @@
 pub mod chart;
 
 use glam::{DVec3, Vec2, Vec3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::geometry::Camera;
 use crate::metrics;
@@ -27,7 +27,7 @@ pub const VIDEO_FRAMES: u32 = 8;
 /// Timed frames are split into this many rounds, each running every method in turn.
 pub const ROUNDS: u32 = 4;
 
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Cell {
     pub method: String,
     pub width: u32,
@@ -44,7 +44,7 @@ pub struct Cell {
     pub accuracy: Accuracy,
 }
 
-#[derive(Debug, Clone, Copy, Serialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 pub struct Accuracy {
     /// Mean FLIP against the ground truth over the whole visible floor (native only).
     pub flip_floor: Option<f64>,

@@ -20,7 +20,7 @@ use crate::geometry::Rect3;
 use crate::scene::{Scene, SceneError};
 use crate::Method;
 
-pub use readback::read_texture_rgba;
+pub use readback::{read_buffer, read_texture_rgba};
 pub use video::{VideoError, VideoTexture, VIDEO_FORMAT};
 
 use scene_draw::{SceneBuffers, SceneDraw, ScenePipelines};

@@ -39,6 +39,19 @@ pub async fn read_texture_rgba(
     );
     queue.submit([encoder.finish()]);
 
+    let data = read_buffer(device, &buffer).await?;
+    let mut pixels = Vec::with_capacity((row * height) as usize);
+    for padded in data.chunks_exact(padded_row as usize) {
+        pixels.extend_from_slice(&padded[..row as usize]);
+    }
+    Ok(pixels)
+}
+
+/// Maps a MAP_READ buffer once the GPU has finished writing it, and copies its bytes out.
+pub async fn read_buffer(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+) -> Result<Vec<u8>, RenderError> {
     let slice = buffer.slice(..);
     let mapped = Arc::new(Mutex::new(None));
     let slot = Arc::clone(&mapped);
@@ -52,16 +65,12 @@ pub async fn read_texture_rgba(
         }
     };
     result.map_err(|e| RenderError::Readback(e.to_string()))?;
-    let data = slice
+    let bytes = slice
         .get_mapped_range()
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    let mut pixels = Vec::with_capacity((row * height) as usize);
-    for padded in data.chunks_exact(padded_row as usize) {
-        pixels.extend_from_slice(&padded[..row as usize]);
-    }
-    drop(data);
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .to_vec();
     buffer.unmap();
-    Ok(pixels)
+    Ok(bytes)
 }
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -1,0 +1,460 @@
+//! The benchmark in a browser, on the live backend: the same matrix, scoring and summary as
+//! the native `bench` (see [`crate::bench`]), with PSNR and SSIM for accuracy (FLIP is native
+//! only). Nothing is paced by requestAnimationFrame: frames are submitted back to back in
+//! batches, each batch forced to finish by one readback; a batch's wall time, less the
+//! measured cost of an empty readback, over its frame count is the frame time. Per-frame GPU
+//! pass times come from timestamp queries where the adapter has them.
+
+use serde::Deserialize;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::HtmlVideoElement;
+
+use crate::bench::{
+    camera, chart, corner_error_px, median, percentile, scenes, score, summarise, to_csv, Accuracy,
+    Cell, Scores, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
+};
+use crate::reference::{ReferenceScene, VideoFrame};
+use crate::render::read_texture_rgba;
+use crate::scene::PAPER_VERTEX_COUNT;
+use crate::web::{connect, yield_to_event_loop, BrowserGpu};
+use crate::{test_pattern, Method, Renderer, Scene};
+
+/// Frames per batch between two forced finishes.
+const BATCH: u32 = 10;
+const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+#[derive(Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct Options {
+    /// "webgpu", "webgl2", or none for the best available.
+    backend: Option<String>,
+    /// 1280x1024 with 10,494 and 1,000,000 vertices only.
+    quick: bool,
+    frames: u32,
+    warmup: u32,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            backend: None,
+            quick: true,
+            frames: 100,
+            warmup: BATCH,
+        }
+    }
+}
+
+fn js_error(message: impl std::fmt::Display) -> JsError {
+    JsError::new(&message.to_string())
+}
+
+fn now_ms() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map_or_else(js_sys::Date::now, |p| p.now())
+}
+
+fn offscreen(gpu: &BrowserGpu, size: (u32, u32), usage: wgpu::TextureUsages) -> wgpu::Texture {
+    gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("benchmark target"),
+        size: wgpu::Extent3d {
+            width: size.0,
+            height: size.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: TARGET_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | usage,
+        view_formats: &[],
+    })
+}
+
+/// Timestamps around each frame's pass, two per frame of a batch.
+struct PassTimer {
+    queries: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    period_ns: f64,
+}
+
+impl PassTimer {
+    fn new(gpu: &BrowserGpu) -> Option<Self> {
+        if !gpu
+            .device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY)
+        {
+            return None;
+        }
+        Some(Self {
+            queries: gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("benchmark timestamps"),
+                ty: wgpu::QueryType::Timestamp,
+                count: 2 * BATCH,
+            }),
+            resolve: gpu.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("benchmark timestamps: resolve"),
+                size: 16 * u64::from(BATCH),
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
+            period_ns: f64::from(gpu.queue.get_timestamp_period()),
+        })
+    }
+}
+
+/// Runs the benchmark; resolves to `{ machine, summary, cells, csv }`. `onProgress(fraction,
+/// label)` is called as it goes.
+#[wasm_bindgen(js_name = runBenchmark)]
+pub async fn run_benchmark(
+    video: Option<HtmlVideoElement>,
+    options: JsValue,
+    on_progress: Option<js_sys::Function>,
+) -> Result<JsValue, JsError> {
+    let options: Options = if options.is_undefined() || options.is_null() {
+        Options::default()
+    } else {
+        let text = js_sys::JSON::stringify(&options)
+            .map_err(|_| js_error("benchmark options must be a plain object"))?;
+        serde_json::from_str(&String::from(text))
+            .map_err(|e| js_error(format!("benchmark options: {e}")))?
+    };
+    if options.frames < BATCH || options.frames > 10_000 {
+        return Err(js_error(format!(
+            "benchmark option `frames` must be within {BATCH}..=10000"
+        )));
+    }
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or_else(|| js_error("no document"))?;
+    let canvas: web_sys::HtmlCanvasElement = document
+        .create_element("canvas")
+        .map_err(|_| js_error("cannot create a canvas"))?
+        .dyn_into()
+        .map_err(|_| js_error("cannot create a canvas"))?;
+    let gpu = connect(&canvas, options.backend.as_deref())
+        .await
+        .map_err(js_error)?;
+    let mut bench = Benchmark {
+        timer: PassTimer::new(&gpu),
+        finish_probe: offscreen(&gpu, (1, 1), wgpu::TextureUsages::COPY_SRC),
+        gpu,
+        video,
+        pattern: test_pattern::frame_rgba(0, PATTERN.0, PATTERN.1),
+        on_progress,
+        done: 0,
+        total: 0,
+    };
+    let (resolutions, complexities): (&[(u32, u32)], &[u32]) = if options.quick {
+        (&[(1280, 1024)], &[PAPER_VERTEX_COUNT, 1_000_000])
+    } else {
+        (&RESOLUTIONS, &COMPLEXITIES)
+    };
+    bench.total = VIEWS.len() * resolutions.len() * (1 + complexities.len());
+    let mut accuracies = Vec::new();
+    for view in &VIEWS {
+        for &size in resolutions {
+            bench.progress(&format!(
+                "accuracy, view ({}), {}x{}",
+                view.0, size.0, size.1
+            ));
+            for entry in bench.accuracy(view, size).await? {
+                accuracies.push((view.0, size, entry.0, entry.1));
+            }
+        }
+    }
+    let empty_finish_ms = bench.empty_finish_ms().await?;
+    let mut cells = Vec::new();
+    for &budget in complexities {
+        for view in &VIEWS {
+            let scene = Scene {
+                vertex_budget: budget,
+                camera: camera(view),
+                ..Scene::default()
+            };
+            let mut renderer =
+                Renderer::new(&bench.gpu.device, &bench.gpu.queue, TARGET_FORMAT, scene)
+                    .map_err(js_error)?;
+            for &size in resolutions {
+                bench.progress(&format!(
+                    "timing {budget} vertices, view ({}), {}x{}",
+                    view.0, size.0, size.1
+                ));
+                let target = offscreen(&bench.gpu, size, wgpu::TextureUsages::empty());
+                let view_target = target.create_view(&Default::default());
+                let mut timings: Vec<(Vec<f64>, Vec<f64>)> =
+                    Method::ALL.iter().map(|_| (vec![], vec![])).collect();
+                for &method in &Method::ALL {
+                    renderer.set_method(method);
+                    bench
+                        .batch(&mut renderer, &view_target, size, options.warmup)
+                        .await?;
+                }
+                let batches = (options.frames / BATCH).div_ceil(ROUNDS);
+                for _ in 0..ROUNDS {
+                    for (&method, (wall, gpu_ms)) in Method::ALL.iter().zip(&mut timings) {
+                        renderer.set_method(method);
+                        for _ in 0..batches {
+                            let (batch_ms, pass_ms) = bench
+                                .batch(&mut renderer, &view_target, size, BATCH)
+                                .await?;
+                            wall.push(((batch_ms - empty_finish_ms) / f64::from(BATCH)).max(0.0));
+                            gpu_ms.extend(pass_ms);
+                        }
+                    }
+                }
+                for (&method, (wall, gpu_ms)) in Method::ALL.iter().zip(&mut timings) {
+                    let frame_ms_median = median(wall);
+                    let accuracy = accuracies
+                        .iter()
+                        .find(|(v, s, m, _)| *v == view.0 && *s == size && *m == method)
+                        .expect("measured above")
+                        .3;
+                    cells.push(Cell {
+                        method: method.name().into(),
+                        width: size.0,
+                        height: size.1,
+                        vertex_budget: budget,
+                        vertices: renderer.vertex_count(),
+                        view: view.0.into(),
+                        frames: wall.len() as u32 * BATCH,
+                        frame_ms_median,
+                        frame_ms_p95: percentile(wall, 0.95),
+                        fps: 1e3 / frame_ms_median,
+                        gpu_ms_median: (!gpu_ms.is_empty()).then(|| median(gpu_ms)),
+                        uploads_per_frame: 1.0,
+                        accuracy,
+                    });
+                }
+            }
+        }
+    }
+    let summary = summarise(&cells);
+    let info = bench.gpu.adapter.get_info();
+    let result = serde_json::json!({
+        "machine": {
+            "backend": bench.gpu.backend.name(),
+            "adapter": info.name,
+            "user_agent": web_sys::window().and_then(|w| w.navigator().user_agent().ok()),
+            "timing": if bench.timer.is_some() { "wall time per batch of 10 frames, less an empty readback; GPU pass time from timestamp queries" } else { "wall time per batch of 10 frames, less an empty readback" },
+            "video_source": if bench.video_ready() { "the page's <video>, uploaded every frame" } else { "the generated test pattern, uploaded every frame" },
+            "empty_readback_ms": empty_finish_ms,
+        },
+        "summary": summary,
+        "cells": cells,
+        "csv": to_csv(&cells),
+    });
+    js_sys::JSON::parse(&result.to_string()).map_err(|_| js_error("the results do not serialise"))
+}
+
+/// Draws the chart of `results` (as `runBenchmark` gave them) into the `<canvas>` with id
+/// `canvas_id`, with the same code as the native SVG chart.
+#[wasm_bindgen(js_name = drawBenchmarkChart)]
+pub fn draw_benchmark_chart(canvas_id: &str, results: JsValue) -> Result<(), JsError> {
+    let text = js_sys::JSON::stringify(&results)
+        .map_err(|_| js_error("results must be the object runBenchmark gave"))?;
+    let value: serde_json::Value = serde_json::from_str(&String::from(text)).map_err(js_error)?;
+    let cells: Vec<Cell> = serde_json::from_value(value["cells"].clone())
+        .map_err(|e| js_error(format!("results.cells: {e}")))?;
+    let backend = plotters_canvas::CanvasBackend::new(canvas_id)
+        .ok_or_else(|| js_error(format!("no <canvas id={canvas_id:?}>")))?;
+    use plotters::prelude::IntoDrawingArea;
+    let root = backend.into_drawing_area();
+    let title = format!(
+        "Frame time against error in this browser ({})",
+        value["machine"]["backend"].as_str().unwrap_or("?")
+    );
+    chart::draw(&root, &cells, &title).map_err(js_error)
+}
+
+/// Table 3 of the paper beside these results, as Markdown.
+#[wasm_bindgen(js_name = benchmarkTable)]
+pub fn benchmark_table(results: JsValue) -> Result<String, JsError> {
+    let text = js_sys::JSON::stringify(&results)
+        .map_err(|_| js_error("results must be the object runBenchmark gave"))?;
+    let value: serde_json::Value = serde_json::from_str(&String::from(text)).map_err(js_error)?;
+    let cells: Vec<Cell> = serde_json::from_value(value["cells"].clone())
+        .map_err(|e| js_error(format!("results.cells: {e}")))?;
+    Ok(crate::bench::table3(&cells))
+}
+
+struct Benchmark {
+    gpu: BrowserGpu,
+    timer: Option<PassTimer>,
+    finish_probe: wgpu::Texture,
+    video: Option<HtmlVideoElement>,
+    pattern: Vec<u8>,
+    on_progress: Option<js_sys::Function>,
+    done: usize,
+    total: usize,
+}
+
+impl Benchmark {
+    fn progress(&mut self, label: &str) {
+        if let Some(callback) = &self.on_progress {
+            let fraction = self.done as f64 / self.total.max(1) as f64;
+            let _ = callback.call2(&JsValue::NULL, &fraction.into(), &label.into());
+        }
+        self.done += 1;
+    }
+
+    fn video_ready(&self) -> bool {
+        self.video.as_ref().is_some_and(|v| {
+            v.error().is_none()
+                && v.ready_state() >= 2
+                && v.video_width() > 0
+                && crate::web::may_read_pixels(v)
+        })
+    }
+
+    /// One frame's upload: the page's video where it can be read, else the test pattern.
+    fn upload(&self, renderer: &mut Renderer) -> Result<(), JsError> {
+        let (device, queue) = (&self.gpu.device, &self.gpu.queue);
+        match (&self.video, self.video_ready()) {
+            (Some(video), true) => renderer
+                .video_mut()
+                .upload_video_element(device, queue, video),
+            _ => {
+                renderer
+                    .video_mut()
+                    .upload_rgba(device, queue, PATTERN.0, PATTERN.1, &self.pattern)
+            }
+        }
+        .map_err(js_error)
+    }
+
+    /// Waits until the GPU has finished everything submitted so far.
+    async fn finish(&self) -> Result<(), JsError> {
+        read_texture_rgba(&self.gpu.device, &self.gpu.queue, &self.finish_probe)
+            .await
+            .map_err(js_error)?;
+        Ok(())
+    }
+
+    /// The cost of a finish with nothing to wait for: the readback's own latency.
+    async fn empty_finish_ms(&self) -> Result<f64, JsError> {
+        let mut samples = Vec::new();
+        for _ in 0..8 {
+            let start = now_ms();
+            self.finish().await?;
+            samples.push(now_ms() - start);
+        }
+        Ok(median(&mut samples))
+    }
+
+    /// `frames` frames back to back, then a finish: the wall time, and each frame's pass time
+    /// where timestamps exist.
+    async fn batch(
+        &self,
+        renderer: &mut Renderer,
+        target: &wgpu::TextureView,
+        size: (u32, u32),
+        frames: u32,
+    ) -> Result<(f64, Vec<f64>), JsError> {
+        let start = now_ms();
+        for frame in 0..frames {
+            self.upload(renderer)?;
+            let writes = self.timer.as_ref().filter(|_| frame < BATCH).map(|t| {
+                wgpu::RenderPassTimestampWrites {
+                    query_set: &t.queries,
+                    beginning_of_pass_write_index: Some(2 * frame),
+                    end_of_pass_write_index: Some(2 * frame + 1),
+                }
+            });
+            renderer.render_timed(target, size, writes);
+        }
+        let pass_ms = match &self.timer {
+            Some(timer) if frames == BATCH => {
+                let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+                encoder.resolve_query_set(&timer.queries, 0..2 * BATCH, &timer.resolve, 0);
+                self.gpu.queue.submit([encoder.finish()]);
+                let ticks = read_buffer_u64(&self.gpu, &timer.resolve, 2 * BATCH as usize).await?;
+                ticks
+                    .chunks_exact(2)
+                    .map(|t| t[1].saturating_sub(t[0]) as f64 * timer.period_ns / 1e6)
+                    .collect()
+            }
+            _ => {
+                self.finish().await?;
+                Vec::new()
+            }
+        };
+        let wall = now_ms() - start;
+        yield_to_event_loop().await;
+        Ok((wall, pass_ms))
+    }
+
+    /// Every method's accuracy at one view and resolution, against the CPU ground truth.
+    async fn accuracy(
+        &self,
+        view: &(&str, [f32; 3], [f32; 3]),
+        size: (u32, u32),
+    ) -> Result<Vec<(Method, Accuracy)>, JsError> {
+        let (full, bare) = scenes(view);
+        let corner_error = corner_error_px(&full, size);
+        let full_scores = self.scores(full, size).await?;
+        let bare_scores = self.scores(bare, size).await?;
+        Ok(Method::ALL
+            .iter()
+            .zip(full_scores.iter().zip(&bare_scores))
+            .map(|(&method, (full, bare))| {
+                (method, Accuracy::new(method, full, bare, corner_error))
+            })
+            .collect())
+    }
+
+    async fn scores(&self, scene: Scene, size: (u32, u32)) -> Result<Vec<Scores>, JsError> {
+        let video = VideoFrame {
+            width: PATTERN.0,
+            height: PATTERN.1,
+            rgba: &self.pattern,
+        };
+        let reference = ReferenceScene::new(&scene).map_err(js_error)?;
+        let truth = reference.render(size, &video);
+        let regions = reference.regions(size);
+        yield_to_event_loop().await;
+        let (device, queue) = (&self.gpu.device, &self.gpu.queue);
+        let mut renderer = Renderer::new(device, queue, TARGET_FORMAT, scene).map_err(js_error)?;
+        renderer
+            .video_mut()
+            .upload_rgba(device, queue, PATTERN.0, PATTERN.1, &self.pattern)
+            .map_err(js_error)?;
+        let target = offscreen(&self.gpu, size, wgpu::TextureUsages::COPY_SRC);
+        let view = target.create_view(&Default::default());
+        let mut scores = Vec::new();
+        for &method in &Method::ALL {
+            renderer.set_method(method);
+            renderer.render(&view, size);
+            let image = read_texture_rgba(device, queue, &target)
+                .await
+                .map_err(js_error)?;
+            scores.push(score(&truth, &image, size, &regions));
+        }
+        Ok(scores)
+    }
+}
+
+/// Reads `count` u64 values from a COPY_SRC buffer.
+async fn read_buffer_u64(
+    gpu: &BrowserGpu,
+    source: &wgpu::Buffer,
+    count: usize,
+) -> Result<Vec<u64>, JsError> {
+    let size = 8 * count as u64;
+    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("benchmark timestamps: read"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(source, 0, &staging, 0, size);
+    gpu.queue.submit([encoder.finish()]);
+    let bytes = crate::render::read_buffer(&gpu.device, &staging)
+        .await
+        .map_err(js_error)?;
+    Ok(bytemuck::pod_collect_to_vec(&bytes))
+}
