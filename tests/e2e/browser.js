@@ -34,6 +34,11 @@ export async function launch(backend) {
   return chromium.launch({ executablePath: CHROMIUM, headless: true, args });
 }
 
+/** A browser with WebGL switched off and no WebGPU adapter: nothing to draw with. */
+export async function launchWithout3d() {
+  return chromium.launch({ executablePath: CHROMIUM, headless: true, args: [...COMMON, '--disable-webgl', '--disable-3d-apis'] });
+}
+
 /** Decodes a PNG buffer to { width, height, data: RGBA Uint8Array }. */
 export function decodePng(buffer) {
   const png = PNG.sync.read(buffer);

@@ -9,7 +9,7 @@ import { after, afterEach, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { launch, decodePng, saveScreenshot, meanDiff, brightness, insidePolygon } from './browser.js';
+import { launch, launchWithout3d as chromiumWithout3d, decodePng, saveScreenshot, meanDiff, brightness, insidePolygon } from './browser.js';
 import { serve } from './server.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
@@ -502,3 +502,46 @@ for (const backend of BACKENDS) {
     });
   });
 }
+
+describe('failures of the GPU', () => {
+  test('a lost WebGL context is reported, then rebuilt with the state kept', T, async () => {
+    if (!BACKENDS.includes('webgl2')) return;
+    const browser = await launch('webgl2');
+    try {
+      const page = await openPage(browser, '?method=stencil&refl=0.8');
+      await page.evaluate(() => {
+        const gl = document.getElementById('scene').getContext('webgl2');
+        window.loseContext = gl.getExtension('WEBGL_lose_context');
+        window.loseContext.loseContext();
+      });
+      await page.waitForFunction(() => /WebGL context was lost/.test(document.getElementById('messages').textContent));
+      await page.evaluate(() => window.loseContext.restoreContext());
+      await page.waitForFunction(() => !/WebGL context was lost/.test(document.getElementById('messages').textContent), null, { timeout: 60_000 });
+      await page.waitForFunction(() => window.videoReflection.view.app && window.videoReflection.view.stats().framesDrawn > 2, null, { timeout: 60_000 });
+      const s = await stats(page);
+      assert.equal(s.method, 'stencil');
+      assert.ok(Math.abs(s.reflectivity - 0.8) < 1e-6);
+      const img = await canvasPixels(page, 'webgl2-after-context-restore.png');
+      assert.ok(brightness(img).std > 20, 'drawing again');
+      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+    } finally {
+      await browser.close();
+    }
+  });
+
+  test('with neither WebGPU nor WebGL2 the page says so', T, async () => {
+    const browser = await chromiumWithout3d();
+    try {
+      const page = await newPage(browser);
+      await page.goto(`${server.url}/index.html`);
+      await page.waitForFunction(() => document.body.dataset.error, null, { timeout: 60_000 });
+      const error = await page.evaluate(() => document.body.dataset.error);
+      assert.match(error, /WebGPU/);
+      assert.match(error, /WebGL2/);
+      assert.ok(await page.isVisible('#messages .message.error'), 'shown on the page');
+      assert.equal(await page.isHidden('#loading'), true);
+    } finally {
+      await browser.close();
+    }
+  });
+});

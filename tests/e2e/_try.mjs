@@ -1,0 +1,14 @@
+import { launch } from '/work/main/tests/e2e/browser.js';
+import { serve } from '/work/main/tests/e2e/server.js';
+const server = await serve('/work/main');
+const browser = await launch(process.argv[2] || 'webgpu');
+const page = await browser.newPage();
+page.on('console', m => console.log('console:', m.type(), m.text()));
+page.on('pageerror', e => console.log('pageerror:', e.message));
+await page.goto(`${server.url}/www/benchmark.html?autorun=1&quick=1&frames=10`);
+const t0 = Date.now();
+await page.waitForFunction(() => window.benchmarkResult || window.benchmarkError, null, { polling: 1000, timeout: 0 });
+const r = await page.evaluate(() => window.benchmarkResult ? { s: window.benchmarkResult.summary, m: window.benchmarkResult.machine, c: window.benchmarkResult.cells.map(c => [c.method, c.view, c.vertex_budget, c.frame_ms_median.toFixed(2), c.gpu_ms_median, c.accuracy.psnr_reflection_db.toFixed(1), c.accuracy.ssim_reflection.toFixed(3)]) } : window.benchmarkError);
+console.log(JSON.stringify(r, null, 1), (Date.now() - t0) / 1000, 's');
+await page.screenshot({ path: '/tmp/out/bench-page.png', fullPage: true });
+await browser.close(); await server.close();

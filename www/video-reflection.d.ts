@@ -1,0 +1,161 @@
+// Types for video-reflection.js, the embeddable component. The wasm-bindgen output beside it
+// (pkg/video_reflection.d.ts) types the lower-level `App` this wraps.
+
+import type { App } from './pkg/video_reflection.js';
+
+/** A point or direction, [x, y, z], in the scene's units (metres; y up). */
+export type Vec3 = [number, number, number] | Float32Array | Float64Array;
+
+export interface Camera {
+  eye: Vec3;
+  lookAt: Vec3;
+  /** Vertical field of view in degrees, in (1, 179); kept when left out. */
+  fovYDeg?: number;
+}
+
+export interface CameraState {
+  eye: [number, number, number];
+  lookAt: [number, number, number];
+  fovYDeg: number;
+  near: number;
+  far: number;
+}
+
+/** 'fit': the canvas's CSS size times devicePixelRatio, followed as it changes. */
+export type Size = 'fit' | [width: number, height: number];
+
+/** 'none', 'stencil', 'geometric', and any method the build adds (see `methods`). */
+export type MethodName = 'none' | 'stencil' | 'geometric' | (string & {});
+
+export interface ErrorDetail {
+  message: string;
+  error: unknown;
+  /** true when drawing stopped. */
+  fatal: boolean;
+  /** 'video': the video failed (drawing goes on); 'context': GPU context lost or being
+   * restored; 'gpu': drawing failed; 'internal': a bug stopped the renderer. */
+  kind: 'video' | 'context' | 'gpu' | 'internal';
+}
+
+export interface Options {
+  /** A <video> element (yours), a URL (played muted and looping in the component's own
+   * hidden element), or a MediaStream such as a webcam's. Default: none (a grey screen). */
+  video?: HTMLVideoElement | string | MediaStream;
+  /** Default: WebGPU when the browser gives an adapter, else WebGL2. */
+  backend?: 'webgpu' | 'webgl2';
+  method?: MethodName;
+  camera?: Camera;
+  /** The floor's reflectivity, in [0, 1]. Default 0.45. */
+  reflectivity?: number;
+  /** About how many vertices the scene has: 10,494 (the paper's, default) to 4,000,000. */
+  vertexBudget?: number;
+  /** A whole scene: JSON text or an object of its shape (see sceneJson()). */
+  scene?: string | object;
+  /** Default 'fit'. */
+  size?: Size;
+  /** Play the video on start. Default true. */
+  autoplay?: boolean;
+  /** Start drawing on start. Default true. */
+  autostart?: boolean;
+  /** Called for every failure; default: console.error. */
+  onError?: (message: string, detail: ErrorDetail) => void;
+  /** Where the .wasm file is, if not beside pkg/video_reflection.js. */
+  wasmUrl?: string | URL;
+}
+
+export interface Stats {
+  backend: 'WebGPU' | 'WebGL2';
+  adapter: string;
+  method: MethodName;
+  /** The drawing buffer's size, in pixels. */
+  width: number;
+  height: number;
+  vertexCount: number;
+  vertexBudget: number;
+  reflectivity: number;
+  framesDrawn: number;
+  /** Video frames copied into the texture so far. */
+  uploads: number;
+  /** Frames the current video element has presented (requestVideoFrameCallback). */
+  videoFramesPresented: number;
+  /** Why the current video's frames cannot be used, or null. */
+  videoError: string | null;
+  /** Over the last second. */
+  fps: number;
+  /** Mean time between frames over the last second, ms. */
+  frameMs: number;
+  /** The last frames' intervals, ms, oldest first. */
+  frameTimes: number[];
+  uploadsPerSecond: number;
+  videoFramesPerSecond: number;
+}
+
+export type Point = [x: number, y: number];
+
+export declare class VideoReflection extends EventTarget {
+  readonly backend: 'WebGPU' | 'WebGL2';
+  readonly adapter: string;
+  readonly methods: MethodName[];
+  readonly method: MethodName;
+  readonly camera: CameraState;
+  readonly reflectivity: number;
+  readonly vertexBudget: number;
+  readonly size: Size;
+  readonly video: HTMLVideoElement;
+  /** Whether a frame has been drawn (the 'ready' event has fired). */
+  readonly ready: boolean;
+  readonly destroyed: boolean;
+  /** The underlying wasm App (advanced use; do not destroy it yourself). */
+  readonly app: App | null;
+
+  /** Effective on the next frame; an unknown name throws and changes nothing. */
+  setMethod(name: MethodName): void;
+  setCamera(camera: Camera): void;
+  setCamera(eye: Vec3, lookAt: Vec3, fovYDeg?: number): void;
+  setReflectivity(value: number): void;
+  setVertexBudget(vertices: number): void;
+  /** The whole scene as JSON text. */
+  sceneJson(): string;
+  /** Errors name the field at fault, e.g. "floor.reflectivity is 3, outside [0, 1]". */
+  setScene(scene: string | object): void;
+  /** Resolves once the new video has a frame; rejects with an explanation. */
+  setVideo(source: HTMLVideoElement | string | MediaStream): Promise<HTMLVideoElement>;
+  setSize(size: Size): void;
+  /** setSize([width, height]) */
+  resize(width: number, height: number): void;
+  stats(): Stats;
+  /** The reflection points of the screen's corners (TL, TR, BR, BL) in drawing-buffer pixels, or null. */
+  reflectionCornersPx(): [Point, Point, Point, Point] | null;
+  screenCornersPx(): [Point, Point, Point, Point] | null;
+  start(): void;
+  stop(): void;
+  /** Draws one frame now (e.g. after stop()). */
+  renderFrame(): void;
+  /** Frees the GPU resources, listeners and the component's own video; idempotent. */
+  destroy(): void;
+
+  addEventListener(type: 'ready', listener: (event: CustomEvent<void>) => void, options?: AddEventListenerOptions | boolean): void;
+  addEventListener(type: 'error', listener: (event: CustomEvent<ErrorDetail>) => void, options?: AddEventListenerOptions | boolean): void;
+  addEventListener(type: 'videoerror', listener: (event: CustomEvent<{ message: string; src: string }>) => void, options?: AddEventListenerOptions | boolean): void;
+  addEventListener(type: 'videoready', listener: (event: CustomEvent<{ src: string }>) => void, options?: AddEventListenerOptions | boolean): void;
+  addEventListener(type: 'restored', listener: (event: CustomEvent<{ why: string }>) => void, options?: AddEventListenerOptions | boolean): void;
+  addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: AddEventListenerOptions | boolean): void;
+}
+
+/** Starts the renderer on `canvas` (an element or a CSS selector). Rejects with a specific
+ * message when neither WebGPU nor WebGL2 can start. */
+export declare function createVideoReflection(canvas: HTMLCanvasElement | string, options?: Options): Promise<VideoReflection>;
+
+/** Loads the wasm module once; createVideoReflection calls it. */
+export declare function loadModule(wasmUrl?: string | URL): Promise<unknown>;
+
+/** The method names this build offers, in panel order. */
+export declare function methods(): Promise<MethodName[]>;
+
+/** Why `video` failed to load `src`, in words a user can act on (probes the address). */
+export declare function explainVideoFailure(video: HTMLVideoElement, src: string): Promise<string>;
+
+/** Points `video` at `src`, asking for CORS where the address is on another origin. */
+export declare function setVideoSource(video: HTMLVideoElement, src: string): void;
+
+export declare function errorText(error: unknown): string;
