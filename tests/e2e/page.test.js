@@ -495,6 +495,11 @@ for (const backend of BACKENDS) {
       await page.waitForSelector('#method-none', { state: 'visible' });
       const open = await page.locator('#panel').boundingBox();
       assert.ok(open.y >= 0 && open.y + open.height <= 760, 'the open panel is within the height');
+      const scene = await page.locator('#scene').boundingBox();
+      assert.ok(scene.y + scene.height <= open.y + 1 && scene.height >= 0.4 * 760, 'the scene stays visible above the panel');
+      await frames(page, 2);
+      const s = await stats(page);
+      assert.equal(s.height, Math.round(scene.height), 'the drawing buffer follows the canvas');
       await page.click('#method-none');
       assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'none');
       saveScreenshot(`${backend}-phone.png`, await page.screenshot());
