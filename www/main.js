@@ -255,7 +255,7 @@ function setComplexity(n) {
         state.verts = n;
         writeUrl();
       }
-      panel.set({ complexity: view.vertexBudget });
+      panel.set({ complexity: state.verts });
       setLoading('');
     }, 0),
   );
@@ -287,7 +287,11 @@ function useSource(label, name, apply) {
   sourceLabel = label;
   sourceName = name;
   apply();
-  view.setVideo(video);
+  try {
+    view.setVideo(video); // restarts the frame watcher on the same element
+  } catch {
+    // restarting after a lost context: the new renderer takes this element anyway
+  }
   video.play().catch(() => {});
   updateVideo();
 }
@@ -544,7 +548,7 @@ async function main() {
   updateVideo();
 
   const orbit = attachOrbit(canvas, {
-    getCamera: () => (view && !view.destroyed ? view.camera : null),
+    getCamera: () => (view && view.app ? view.camera : null), // null while restarting
     setCamera: (c) => applyCamera(c, 'custom'),
   });
   window.addEventListener('keydown', (e) => onKey(e, orbit));
