@@ -73,6 +73,9 @@ export async function explainVideoFailure(video, src) {
   if (url.protocol !== 'http:' && url.protocol !== 'https:') {
     return `The address ${url} uses ${url.protocol}, which a web page cannot load a video from: use http or https.`;
   }
+  if (window.location.protocol === 'https:' && url.protocol === 'http:') {
+    return `This page is served over https, so the browser refuses the plain-http address ${url} (mixed content): use an https address.`;
+  }
   const probe = async (mode) => {
     const controller = new AbortController();
     const timer = setTimeout(() => controller.abort(), 8000);
