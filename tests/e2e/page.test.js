@@ -8,6 +8,7 @@
 import { after, afterEach, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
+import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { launch, launchWithout3d as chromiumWithout3d, decodePng, saveScreenshot, meanDiff, brightness, insidePolygon } from './browser.js';
 import { serve } from './server.js';
@@ -405,6 +406,9 @@ for (const backend of BACKENDS) {
     });
 
     test('embed.html: two independent instances; destroy and create again', T, async () => {
+      const html = readFileSync(path.join(ROOT, 'www/embed.html'), 'utf8');
+      const script = html.slice(html.indexOf('<script type="module">'), html.indexOf('</script>'));
+      assert.ok(script.split('\n').length - 1 < 20, 'embed.html has under 20 lines of script');
       const page = await newPage(browser, { width: 720, height: 600 });
       const problems = [];
       page.on('pageerror', (e) => problems.push(e.message));
