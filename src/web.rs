@@ -352,12 +352,12 @@ impl App {
             }));
         let device_lost = Arc::new(Mutex::new(None));
         let lost = Arc::clone(&device_lost);
+        // Any loss, `destroy()` from outside included (`App::destroy` consumes the app, so
+        // its own never reaches `frame()`): the page rebuilds on a new device.
         gpu.device
             .set_device_lost_callback(move |reason, message: String| {
-                if reason != wgpu::DeviceLostReason::Destroyed {
-                    if let Ok(mut slot) = lost.lock() {
-                        slot.get_or_insert(message);
-                    }
+                if let Ok(mut slot) = lost.lock() {
+                    slot.get_or_insert(format!("{message} ({reason:?})"));
                 }
             });
         let (width, height) = clamp_size(&gpu.device, canvas.width(), canvas.height());

@@ -538,6 +538,38 @@ describe('failures of the GPU', () => {
     }
   });
 
+  test('a lost WebGPU device is reported, then rebuilt with the state kept', T, async () => {
+    if (!BACKENDS.includes('webgpu')) return;
+    const browser = await launch('webgpu');
+    try {
+      const page = await newPage(browser);
+      // Keep hold of the devices the page asks for, to destroy one from outside.
+      await page.addInitScript(() => {
+        window.gpuDevices = [];
+        const request = GPUAdapter.prototype.requestDevice;
+        GPUAdapter.prototype.requestDevice = async function requestDevice(...args) {
+          const device = await request.apply(this, args);
+          window.gpuDevices.push(device);
+          return device;
+        };
+      });
+      await page.goto(`${server.url}/index.html?method=none&verts=25000`);
+      await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 90_000 });
+      await page.evaluate(() => window.gpuDevices.at(-1).destroy());
+      await page.waitForFunction(() => window.gpuDevices.length === 2, null, { timeout: 60_000 });
+      await page.waitForFunction(() => window.videoReflection.view.app && window.videoReflection.view.stats().framesDrawn > 2, null, { timeout: 60_000 });
+      const s = await stats(page);
+      assert.equal(s.backend, 'WebGPU');
+      assert.equal(s.method, 'none');
+      assert.equal(s.vertexBudget, 25000);
+      const img = await canvasPixels(page, 'webgpu-after-device-loss.png');
+      assert.ok(brightness(img).std > 20, 'drawing again');
+      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+    } finally {
+      await browser.close();
+    }
+  });
+
   test('with neither WebGPU nor WebGL2 the page says so', T, async () => {
     const browser = await chromiumWithout3d();
     try {
