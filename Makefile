@@ -77,11 +77,15 @@ screenshots: setup-test
 		cargo run --quiet --bin render -- --method $$m --size 640x360 --eye 0,2,6 --look-at 0,1.4,-4 --frame 120 --out docs/$$m.png; \
 	done
 
-## bench: the full matrix (methods x resolutions x complexity x views) on the software
-## adapter, written to docs/bench/ (results.json, results.csv, chart.svg, table.md), then the
-## release wasm's size
-bench: setup-test wasm-size
+## bench: the full matrix (methods x resolutions x complexity x views) on the native software
+## adapter, written to docs/bench/ (results.json, results.csv, chart.svg, table.md); the release
+## wasm's size; then in headless Chromium on each backend the time to the first drawn frame and
+## the quick matrix (docs/bench/browser.json). BROWSER_FRAMES: timed frames per browser cell
+## (SwiftShader needs about a second per frame at 1,000,000 vertices).
+BROWSER_FRAMES ?= 20
+bench: setup-e2e wasm-size
 	cargo run --release --bin bench -- --out-dir docs/bench
+	node tests/e2e/bench.mjs --frames $(BROWSER_FRAMES) --out docs/bench
 
 ## bench-quick: a few cells at 1280x1024; the last line is a JSON summary
 bench-quick: setup-test
