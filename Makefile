@@ -17,7 +17,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-e2e web lint test-native test-web test-e2e screenshots bench bench-quick wasm-size
+.PHONY: demo test setup setup-test setup-e2e web lint test-native test-web test-e2e screenshots bench bench-quick wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web
@@ -90,6 +90,10 @@ bench: setup-e2e wasm-size
 ## bench-quick: a few cells at 1280x1024; the last line is a JSON summary
 bench-quick: setup-test
 	cargo run --release --bin bench -- --quick --out-dir target/bench-quick
+
+## failure-table: regenerate docs/failure-cases.md (the test checks it is current)
+failure-table:
+	UPDATE_FAILURE_TABLE=1 cargo test --test failure_cases
 
 ## wasm-size: the release wasm optimised by binaryen's wasm-opt, raw and gzipped
 wasm-size: web

@@ -156,13 +156,9 @@ pub struct Scores {
     pub ssim_reflection: f64,
 }
 
-/// The corners as the renderer places them (the f32 closed form, projected) against the
-/// exact reflection points computed in f64 from the line of sight to the mirrored corner.
-pub fn corner_error_px(scene: &Scene, size: (u32, u32)) -> f64 {
-    let pixels = Vec2::new(size.0 as f32, size.1 as f32);
-    let Some(placed) = scene.reflection_corners_px(pixels) else {
-        return 0.0;
-    };
+/// The reflected corners in pixels, computed in f64 from the line of sight to each mirrored
+/// corner, independently of the f32 closed form the renderer uses.
+pub fn exact_corners_px(scene: &Scene, size: (u32, u32)) -> [glam::DVec2; 4] {
     let (b, n) = (
         scene.floor.point.as_dvec3(),
         scene.floor.normal.as_dvec3().normalize(),
@@ -175,22 +171,28 @@ pub fn corner_error_px(scene: &Scene, size: (u32, u32)) -> f64 {
         f64::from(scene.camera.near),
         f64::from(scene.camera.far),
     );
-    scene
-        .screen
-        .corners
+    scene.screen.corners.map(|p| {
+        let p = p.as_dvec3();
+        let mirrored = p - 2.0 * (p - b).dot(n) * n;
+        let t = (b - eye).dot(n) / (mirrored - eye).dot(n);
+        let clip = projection * view * (eye + t * (mirrored - eye)).extend(1.0);
+        glam::DVec2::new(
+            (clip.x / clip.w + 1.0) / 2.0 * f64::from(size.0),
+            (1.0 - clip.y / clip.w) / 2.0 * f64::from(size.1),
+        )
+    })
+}
+
+/// The corners as the renderer places them (the f32 closed form, projected) against
+/// [`exact_corners_px`]: the largest distance in pixels.
+pub fn corner_error_px(scene: &Scene, size: (u32, u32)) -> f64 {
+    let Some(placed) = scene.reflection_corners_px(Vec2::new(size.0 as f32, size.1 as f32)) else {
+        return 0.0;
+    };
+    exact_corners_px(scene, size)
         .iter()
         .zip(placed)
-        .map(|(p, placed)| {
-            let p = p.as_dvec3();
-            let mirrored = p - 2.0 * (p - b).dot(n) * n;
-            let t = (b - eye).dot(n) / (mirrored - eye).dot(n);
-            let clip = projection * view * (eye + t * (mirrored - eye)).extend(1.0);
-            let exact = glam::DVec2::new(
-                (clip.x / clip.w + 1.0) / 2.0 * f64::from(size.0),
-                (1.0 - clip.y / clip.w) / 2.0 * f64::from(size.1),
-            );
-            exact.distance(placed.as_dvec2())
-        })
+        .map(|(exact, placed)| exact.distance(placed.as_dvec2()))
         .fold(0.0, f64::max)
 }
 

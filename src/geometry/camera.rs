@@ -24,6 +24,13 @@ impl Camera {
         200.0
     }
 
+    /// The view's up vector: world +y made perpendicular to the line of sight (the camera
+    /// has no roll).
+    pub fn up(&self) -> Vec3 {
+        let forward = (self.look_at - self.eye).normalize();
+        (Vec3::Y - Vec3::Y.dot(forward) * forward).normalize_or(Vec3::Z)
+    }
+
     pub fn view_from_world(&self) -> Mat4 {
         Mat4::look_at_rh(self.eye, self.look_at, Vec3::Y)
     }

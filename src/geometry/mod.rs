@@ -6,11 +6,13 @@
 
 mod camera;
 mod clip;
+mod paper;
 mod plane;
 mod reflection;
 
 pub use camera::Camera;
 pub use clip::{clip_polygon, Clippable};
+pub use paper::{paper_reflection_point, PaperFailure};
 pub use plane::{Plane, PlaneError, Rect3};
 pub use reflection::{
     reflection_corners, reflection_polygon, ReflectionPolygon, ReflectionVertex, ScreenVertex,
