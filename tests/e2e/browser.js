@@ -7,9 +7,11 @@ import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
+import { fileURLToPath } from 'node:url';
 
 export const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
-export const OUT_DIR = path.resolve(process.env.E2E_OUT || 'target/e2e');
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+export const OUT_DIR = process.env.E2E_OUT ? path.resolve(process.env.E2E_OUT) : path.join(ROOT, 'target/e2e');
 
 const COMMON = [
   '--enable-unsafe-swiftshader',
