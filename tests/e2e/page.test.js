@@ -489,6 +489,34 @@ for (const backend of BACKENDS) {
       await page.close();
     });
 
+    test('touch: one finger orbits, two fingers pinch to zoom', T, async () => {
+      const context = await browser.newContext({ viewport: { width: 640, height: 400 }, deviceScaleFactor: 1, hasTouch: true });
+      try {
+        const touch = await context.newPage();
+        await touch.goto(`${server.url}/index.html`);
+        await touch.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 90_000 });
+        await touch.keyboard.press('h');
+        const cdp = await context.newCDPSession(touch);
+        const send = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+        const camera = () => touch.evaluate(() => window.videoReflection.view.camera);
+        const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.lookAt[i]));
+        const c0 = await camera();
+        await send('touchStart', [[400, 200]]);
+        for (const x of [410, 430, 450]) await send('touchMove', [[x, 200]]);
+        await send('touchEnd', []);
+        const c1 = await camera();
+        assert.ok(Math.abs(c1.eye[0] - c0.eye[0]) > 0.1, 'one finger orbits');
+        near(c1.lookAt, c0.lookAt, 'about the same target');
+        await send('touchStart', [[380, 200], [420, 200]]);
+        for (const d of [30, 60, 90]) await send('touchMove', [[380 - d, 200], [420 + d, 200]]);
+        await send('touchEnd', []);
+        const c2 = await camera();
+        assert.ok(dist(c2) < 0.8 * dist(c1), `spreading two fingers zooms in (${dist(c1).toFixed(2)} -> ${dist(c2).toFixed(2)})`);
+      } finally {
+        await context.close();
+      }
+    });
+
     test('a phone viewport: the panel fits and opens', T, async () => {
       const page = await openPage(browser, '', { width: 390, height: 760 });
       const width = await page.evaluate(() => document.documentElement.scrollWidth);
