@@ -14,6 +14,8 @@ use crate::geometry::{reflection_corners, Camera, PlaneError, Rect3};
 pub const PAPER_VERTEX_COUNT: u32 = 10_494;
 /// Linear RGB behind everything: what the open top of the room shows.
 pub const BACKGROUND: Vec3 = Vec3::new(0.02, 0.022, 0.03);
+/// The largest magnitude of any number in a scene.
+pub const MAX_COORDINATE: f32 = 1e7;
 /// The largest `vertex_budget` accepted.
 pub const MAX_VERTEX_BUDGET: u32 = 4_000_000;
 
@@ -275,9 +277,11 @@ impl Mesh {
 
     /// A quad from corners counter-clockwise seen from the front.
     fn push_quad(&mut self, corners: [Vec3; 4], color: Vec3) {
+        // A face too small for single precision has no normal: it is then lit by the ambient
+        // term alone, never NaN.
         let normal = (corners[1] - corners[0])
             .cross(corners[3] - corners[0])
-            .normalize();
+            .normalize_or_zero();
         let first = corners.map(|c| self.push_vertex(c, normal, color))[0];
         self.indices
             .extend([0, 1, 2, 0, 2, 3].map(|offset| first + offset));
@@ -420,6 +424,19 @@ impl Scene {
                 field: field.clone(),
             });
         }
+        // Beyond this, single precision cannot tell a bench's faces apart.
+        if let Some((field, value)) = vectors.iter().find_map(|(field, values)| {
+            values
+                .iter()
+                .find(|v| v.abs() > MAX_COORDINATE)
+                .map(|v| (field, *v))
+        }) {
+            return Err(SceneError::OutOfRange {
+                field: field.clone(),
+                value: value.into(),
+                range: "[-1e7, 1e7]",
+            });
+        }
         let in_range = |field: &str, value: f32, ok: bool, range: &'static str| {
             if ok {
                 Ok(())
@@ -465,6 +482,15 @@ impl Scene {
                 p.height,
                 p.height > 0.0,
                 "(0, infinity)",
+            )?;
+        }
+        for (i, b) in self.benches.iter().enumerate() {
+            let smallest = b.size.min_element();
+            in_range(
+                &format!("benches[{i}].size"),
+                smallest,
+                smallest > 0.0,
+                "(0, infinity) in each axis",
             )?;
         }
         if self.camera.eye.distance(self.camera.look_at) <= f32::EPSILON {

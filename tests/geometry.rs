@@ -209,3 +209,141 @@ fn scene_json_round_trips_and_bad_fields_are_named() {
     let error = Scene::from_json(r#"{"room": 3}"#).unwrap_err().to_string();
     assert!(error.contains("room"), "{error}");
 }
+
+/// A floor of random orientation and size, and a random screen rectangle.
+fn floor_and_screen() -> impl Strategy<Value = (Rect3, [Vec3; 4])> {
+    (
+        vec3(-5.0..5.0),
+        unit_vector(),
+        (0.5f32..30.0, 0.5f32..30.0),
+        vec3(-8.0..8.0),
+        unit_vector(),
+        unit_vector(),
+        (0.01f32..8.0, 0.01f32..5.0),
+    )
+        .prop_filter_map(
+            "a rectangle",
+            |(point, normal, (w, d), centre, a, b, (sw, sh))| {
+                let floor = Rect3::new(point, normal, Vec2::new(w, d)).ok()?;
+                let across = a.normalize();
+                let down = (b - b.dot(across) * across).try_normalize()?;
+                let (x, y) = (across * sw / 2.0, down * sh / 2.0);
+                Some((
+                    floor,
+                    [
+                        centre - x - y,
+                        centre + x - y,
+                        centre + x + y,
+                        centre - x + y,
+                    ],
+                ))
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(10_000))]
+
+    /// Whatever the pose: every vertex sent to the GPU is finite, lies on the floor plane and
+    /// inside its bounds, shows a (u, v) inside the screen; nothing at all when the eye is on
+    /// or behind the mirror.
+    #[test]
+    fn the_polygon_is_always_finite_on_the_floor_and_absent_from_behind(
+        (floor, corners) in floor_and_screen(),
+        eye in vec3(-20.0..20.0),
+    ) {
+        let polygon = reflection_polygon(&floor, eye, &corners);
+        let plane = floor.plane();
+        if plane.signed_distance(eye) <= 0.0 {
+            prop_assert!(polygon.is_none(), "a reflection seen from behind the mirror");
+        }
+        for v in polygon.iter().flat_map(|p| &p.vertices) {
+            prop_assert!(v.position.is_finite() && v.projective_uv.is_finite(), "{v:?}");
+            prop_assert!(v.projective_uv.z > 0.0 && v.projective_uv.z <= 1.0 + 1e-5, "t = {}", v.projective_uv.z);
+            let scale = 1.0 + eye.length() + v.position.length();
+            prop_assert!(plane.signed_distance(v.position).abs() < 1e-4 * scale);
+            let local = floor.local(v.position).abs();
+            let half = floor.half_size();
+            prop_assert!(local.x <= half.x * (1.0 + 1e-4) + 1e-4 && local.y <= half.y * (1.0 + 1e-4) + 1e-4);
+            let uv = v.uv();
+            prop_assert!(uv.cmpge(Vec2::splat(-1e-3)).all() && uv.cmple(Vec2::splat(1.0 + 1e-3)).all(), "uv {uv}");
+        }
+    }
+
+    /// A small camera move gives a small change of the polygon, also when a move makes it
+    /// start or stop being clipped (no popping): measured as the Hausdorff distance between
+    /// the polygons on the floor.
+    #[test]
+    fn a_small_camera_move_moves_the_reflection_a_little(
+        eye in (vec3(-5.0..5.0), 0.3f32..5.0).prop_map(|(v, h)| Vec3::new(v.x, h, v.z + 2.0)),
+        nudge in unit_vector(),
+    ) {
+        let scene = Scene::default();
+        // A floor that ends under the reflection, so that clipping starts and stops.
+        let floor = Rect3::new(Vec3::new(0.0, 0.0, -1.0), Vec3::Y, Vec2::new(5.0, 6.0)).unwrap();
+        let step = 1e-3;
+        let a = reflection_polygon(&floor, eye, &scene.screen.corners);
+        let b = reflection_polygon(&floor, eye + nudge * step, &scene.screen.corners);
+        match (a, b) {
+            (Some(a), Some(b)) => {
+                let distance = hausdorff(&floor, &a.vertices, &b.vertices);
+                prop_assert!(distance < 0.05, "a move of {step} moved the reflection by {distance}");
+            }
+            (None, None) => {}
+            (a, b) => {
+                // Appearing or vanishing: only from a sliver.
+                let polygon = a.or(b).unwrap();
+                let area = polygon_area(&floor, &polygon.vertices);
+                prop_assert!(area < 1e-2, "a polygon of area {area} popped in or out");
+            }
+        }
+    }
+}
+
+fn local_points(
+    floor: &Rect3,
+    vertices: &[video_reflection::geometry::ReflectionVertex],
+) -> Vec<Vec2> {
+    vertices.iter().map(|v| floor.local(v.position)).collect()
+}
+
+fn polygon_area(floor: &Rect3, vertices: &[video_reflection::geometry::ReflectionVertex]) -> f32 {
+    let p = local_points(floor, vertices);
+    (0..p.len())
+        .map(|i| p[i].perp_dot(p[(i + 1) % p.len()]))
+        .sum::<f32>()
+        .abs()
+        / 2.0
+}
+
+/// The largest distance from a vertex of either polygon to the other polygon's boundary or
+/// inside (zero for points inside).
+fn hausdorff(
+    floor: &Rect3,
+    a: &[video_reflection::geometry::ReflectionVertex],
+    b: &[video_reflection::geometry::ReflectionVertex],
+) -> f32 {
+    let (a, b) = (local_points(floor, a), local_points(floor, b));
+    let to_polygon = |p: Vec2, poly: &[Vec2]| {
+        let orientation: f32 = (0..poly.len())
+            .map(|i| poly[i].perp_dot(poly[(i + 1) % poly.len()]))
+            .sum::<f32>()
+            .signum();
+        let inside = (0..poly.len()).all(|i| {
+            orientation * (poly[(i + 1) % poly.len()] - poly[i]).perp_dot(p - poly[i]) >= 0.0
+        });
+        if inside {
+            return 0.0;
+        }
+        (0..poly.len())
+            .map(|i| {
+                let (s, e) = (poly[i], poly[(i + 1) % poly.len()]);
+                let t = ((p - s).dot(e - s) / (e - s).length_squared().max(1e-12)).clamp(0.0, 1.0);
+                p.distance(s + t * (e - s))
+            })
+            .fold(f32::INFINITY, f32::min)
+    };
+    let one_way =
+        |from: &[Vec2], to: &[Vec2]| from.iter().map(|&p| to_polygon(p, to)).fold(0.0, f32::max);
+    one_way(&a, &b).max(one_way(&b, &a))
+}
