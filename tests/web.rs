@@ -45,6 +45,27 @@ async fn sleep_ms(ms: i32) {
     wasm_bindgen_futures::JsFuture::from(promise).await.unwrap();
 }
 
+/// The colour the browser itself shows for the video's centre: the element drawn on a 2D
+/// canvas and read back (the video's own YUV-to-RGB conversion included).
+fn colour_as_the_browser_shows_it(video: &HtmlVideoElement) -> [u8; 3] {
+    let probe = canvas(video.video_width(), video.video_height());
+    let context: CanvasRenderingContext2d = probe
+        .get_context("2d")
+        .unwrap()
+        .unwrap()
+        .dyn_into()
+        .unwrap();
+    context
+        .draw_image_with_html_video_element(video, 0.0, 0.0)
+        .unwrap();
+    let (x, y) = (
+        f64::from(video.video_width() / 2),
+        f64::from(video.video_height() / 2),
+    );
+    let data = context.get_image_data(x, y, 1.0, 1.0).unwrap().data();
+    [data[0], data[1], data[2]]
+}
+
 /// A playing `<video>` showing a solid `VIDEO_RGB` picture, with its source canvas (kept
 /// alive and repainted so the stream keeps producing frames).
 async fn solid_colour_video() -> (HtmlVideoElement, HtmlCanvasElement) {
@@ -174,18 +195,27 @@ async fn check_backend(backend: &str) {
         polygon.vertices.iter().map(|v| v.position).sum::<Vec3>() / polygon.vertices.len() as f32;
     let reflection = scene.camera.project_to_pixels(centroid, size).unwrap();
 
+    let shown = colour_as_the_browser_shows_it(&video);
+    // WebGL2's texImage2D of a video frame converts its YUV a little differently from the
+    // element's own drawing in Chromium's SwiftShader (seen: blue 54 for 50, after another
+    // WebGL2 video upload in the same page). A wrong transfer function (the washed-out or
+    // darkened picture) would be off by 25 or more.
+    let tolerance = if backend == "webgl2" { 6 } else { 2 };
+    assert!(
+        close(shown, VIDEO_RGB, 8),
+        "{backend}: the video element shows {shown:?} for {VIDEO_RGB:?}"
+    );
     let none = render_offscreen(&gpu, &mut renderer, Method::None).await;
     let floor = pixel(&none, reflection);
     let r = scene.floor.reflectivity;
-    let expected = [0, 1, 2].map(|c| {
-        to_srgb(r * to_linear(VIDEO_RGB[c]) + (1.0 - r) * to_linear(floor[c])).round() as u8
-    });
+    let expected = [0, 1, 2]
+        .map(|c| to_srgb(r * to_linear(shown[c]) + (1.0 - r) * to_linear(floor[c])).round() as u8);
     for method in Method::ALL {
         let image = render_offscreen(&gpu, &mut renderer, method).await;
         let screen = pixel(&image, screen_centre);
         assert!(
-            close(screen, VIDEO_RGB, 2),
-            "{backend} {method}: the screen shows {screen:?}, the video is {VIDEO_RGB:?}"
+            close(screen, shown, tolerance),
+            "{backend} {method}: the screen shows {screen:?}, the video element {shown:?}"
         );
         let reflected = pixel(&image, reflection);
         match method {
@@ -252,11 +282,8 @@ async fn app_draws_on_a_canvas(backend: &str) {
         app.set_method("mirror").is_err(),
         "an unknown method is refused"
     );
-    assert_eq!(
-        app.method(),
-        "geometric",
-        "a refused method changes nothing"
-    );
+    let last = App::methods().pop().unwrap();
+    assert_eq!(app.method(), last, "a refused method changes nothing");
 }
 
 #[wasm_bindgen_test]
@@ -267,4 +294,160 @@ async fn webgpu_app_draws_on_a_canvas() {
 #[wasm_bindgen_test]
 async fn webgl2_app_draws_on_a_canvas() {
     app_draws_on_a_canvas("webgl2").await;
+}
+
+/// Paints frame `n` of the test pattern (its number in the top band) on the source canvas.
+fn paint_pattern(context: &CanvasRenderingContext2d, n: u32, (width, height): (u32, u32)) {
+    let pixels = video_reflection::test_pattern::frame_rgba(n, width, height);
+    let image = web_sys::ImageData::new_with_u8_clamped_array_and_sh(
+        wasm_bindgen::Clamped(&pixels),
+        width,
+        height,
+    )
+    .unwrap();
+    context.put_image_data(&image, 0.0, 0.0).unwrap();
+}
+
+/// The frame numbers read back at the screen and at its reflection.
+fn read_numbers(image: &[u8], scene: &Scene, size: (u32, u32)) -> (u32, u32) {
+    let pixels = Vec2::new(size.0 as f32, size.1 as f32);
+    let [tl, tr, _, bl] = scene.screen.corners;
+    let plane = scene.floor_rect().unwrap();
+    let sample = |p: Vec3| {
+        let q = scene.camera.project_to_pixels(p, pixels).unwrap();
+        let i = 4 * (q.y as usize * size.0 as usize + q.x as usize);
+        [image[i], image[i + 1], image[i + 2]]
+    };
+    let points: Vec<Vec3> = video_reflection::test_pattern::frame_bit_centres()
+        .map(|(u, v)| tl + u * (tr - tl) + v * (bl - tl))
+        .collect();
+    let screen =
+        video_reflection::test_pattern::decode_frame_number(points.iter().map(|&p| sample(p)));
+    let reflected = points.iter().map(|&p| {
+        sample(
+            video_reflection::geometry::reflection_point(plane.plane(), scene.camera.eye, p)
+                .unwrap(),
+        )
+    });
+    (
+        screen,
+        video_reflection::test_pattern::decode_frame_number(reflected),
+    )
+}
+
+/// While a clip that encodes its frame number plays and then pauses, the number read at the
+/// screen and at its reflection is the same in every rendered frame, for both methods.
+async fn frame_sync(backend: &str) {
+    const SOURCE: (u32, u32) = (320, 180);
+    const TARGET: (u32, u32) = (640, 360);
+    let source = canvas(SOURCE.0, SOURCE.1);
+    let context: CanvasRenderingContext2d = source
+        .get_context("2d")
+        .unwrap()
+        .unwrap()
+        .dyn_into()
+        .unwrap();
+    paint_pattern(&context, 1, SOURCE);
+    let capture = js_sys::Reflect::get(&source, &"captureStream".into()).unwrap();
+    let stream = js_sys::Function::from(capture).call0(&source).unwrap();
+    let video: HtmlVideoElement = document()
+        .create_element("video")
+        .unwrap()
+        .dyn_into()
+        .unwrap();
+    video.set_muted(true);
+    video.set_src_object(Some(&stream.dyn_into().unwrap()));
+    let _ = video.play().map(wasm_bindgen_futures::JsFuture::from);
+    for _ in 0..200 {
+        if video.ready_state() >= 2 && video.video_width() > 0 {
+            break;
+        }
+        sleep_ms(25).await;
+    }
+    let gpu = connect(&canvas(8, 8), Some(backend)).await.unwrap();
+    let mut scene = bare_scene();
+    // A perfect mirror: the reflection shows the video's own black and white bits.
+    scene.floor.reflectivity = 1.0;
+    let mut renderer = Renderer::new(
+        &gpu.device,
+        &gpu.queue,
+        wgpu::TextureFormat::Rgba8UnormSrgb,
+        scene.clone(),
+    )
+    .unwrap();
+    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("frame sync target"),
+        size: wgpu::Extent3d {
+            width: TARGET.0,
+            height: TARGET.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8UnormSrgb,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&Default::default());
+    let mut seen = Vec::new();
+    for step in 0..16u32 {
+        if step == 10 {
+            video.pause().unwrap();
+        }
+        // The source keeps changing; a paused video must keep showing its last frame.
+        paint_pattern(&context, 100 + step, SOURCE);
+        sleep_ms(60).await;
+        renderer
+            .video_mut()
+            .upload_video_element(&gpu.device, &gpu.queue, &video)
+            .unwrap();
+        for method in [Method::Geometric, Method::Stencil] {
+            renderer.set_method(method);
+            renderer.render(&view, TARGET);
+            let image = read_texture_rgba(&gpu.device, &gpu.queue, &texture)
+                .await
+                .unwrap();
+            let (screen, reflection) = read_numbers(&image, &scene, TARGET);
+            assert_eq!(screen, reflection, "{backend} {method}, step {step}: the screen shows frame {screen}, its reflection {reflection}");
+            seen.push((step, screen));
+        }
+    }
+    let playing: Vec<u32> = seen
+        .iter()
+        .filter(|(s, _)| *s < 10)
+        .map(|&(_, n)| n)
+        .collect();
+    assert!(
+        playing.windows(2).all(|w| w[0] <= w[1]),
+        "{backend}: frame numbers went backwards while playing: {playing:?}"
+    );
+    assert!(
+        playing.last() > playing.first(),
+        "{backend}: the clip did not advance while playing: {playing:?}"
+    );
+    // Frame 1 is what the source showed before the loop began painting.
+    assert!(
+        playing.iter().all(|&n| n == 1 || (100..116).contains(&n)),
+        "{backend}: numbers outside the painted frames: {playing:?}"
+    );
+    let paused: Vec<u32> = seen
+        .iter()
+        .filter(|(s, _)| *s >= 11)
+        .map(|&(_, n)| n)
+        .collect();
+    assert!(
+        paused.windows(2).all(|w| w[0] == w[1]),
+        "{backend}: the picture changed while paused: {paused:?}"
+    );
+}
+
+#[wasm_bindgen_test]
+async fn webgpu_screen_and_reflection_show_the_same_frame() {
+    frame_sync("webgpu").await;
+}
+
+#[wasm_bindgen_test]
+async fn webgl2_screen_and_reflection_show_the_same_frame() {
+    frame_sync("webgl2").await;
 }

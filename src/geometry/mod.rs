@@ -15,6 +15,6 @@ pub use clip::{clip_polygon, Clippable};
 pub use paper::{paper_reflection_point, PaperFailure};
 pub use plane::{Plane, PlaneError, Rect3};
 pub use reflection::{
-    reflection_corners, reflection_polygon, ReflectionPolygon, ReflectionVertex, ScreenVertex,
-    MAX_REFLECTION_VERTICES,
+    reflection_corners, reflection_point, reflection_polygon, ReflectionPolygon, ReflectionVertex,
+    ScreenVertex, MAX_REFLECTION_VERTICES,
 };
