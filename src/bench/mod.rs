@@ -80,8 +80,9 @@ pub struct Targets {
     throughput_at_least_1_30: bool,
     throughput_at_1m_at_least_1_8: Option<bool>,
     one_upload_per_video_frame: bool,
-    stencil_flip_floor_at_most_0_01: bool,
-    geometric_flip_reflection_at_most_0_02: bool,
+    /// `None` where FLIP was not measured (a browser).
+    stencil_flip_floor_at_most_0_01: Option<bool>,
+    geometric_flip_reflection_at_most_0_02: Option<bool>,
     corner_error_under_half_a_pixel: bool,
 }
 
@@ -260,8 +261,10 @@ pub fn summarise(cells: &[Cell]) -> Summary {
             throughput_at_least_1_30: throughput_min >= 1.30,
             throughput_at_1m_at_least_1_8: at_1m.map(|t| t >= 1.8),
             one_upload_per_video_frame: cells.iter().all(|c| c.uploads_per_frame == 1.0),
-            stencil_flip_floor_at_most_0_01: stencil_flip_floor <= 0.01,
-            geometric_flip_reflection_at_most_0_02: geometric_flip <= 0.02,
+            stencil_flip_floor_at_most_0_01: (!stencil_flip_floor.is_nan())
+                .then_some(stencil_flip_floor <= 0.01),
+            geometric_flip_reflection_at_most_0_02: (!geometric_flip.is_nan())
+                .then_some(geometric_flip <= 0.02),
             corner_error_under_half_a_pixel: corner_max < 0.5,
         },
     }
