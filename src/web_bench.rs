@@ -185,8 +185,9 @@ pub async fn run_benchmark(
                 ));
                 let target = offscreen(&bench.gpu, size, wgpu::TextureUsages::empty());
                 let view_target = target.create_view(&Default::default());
-                let mut timings: Vec<(Vec<f64>, Vec<f64>)> =
-                    Method::ALL.iter().map(|_| (vec![], vec![])).collect();
+                // Per method: frame times, pass times, uploads counted by the video texture.
+                let mut timings: Vec<(Vec<f64>, Vec<f64>, u64)> =
+                    Method::ALL.iter().map(|_| (vec![], vec![], 0)).collect();
                 for &method in &Method::ALL {
                     renderer.set_method(method);
                     bench
@@ -195,18 +196,21 @@ pub async fn run_benchmark(
                 }
                 let batches = (options.frames / BATCH).div_ceil(ROUNDS);
                 for _ in 0..ROUNDS {
-                    for (&method, (wall, gpu_ms)) in Method::ALL.iter().zip(&mut timings) {
+                    for (&method, (wall, gpu_ms, uploads)) in Method::ALL.iter().zip(&mut timings) {
                         renderer.set_method(method);
                         for _ in 0..batches {
+                            let before = renderer.video().uploads();
                             let (batch_ms, pass_ms) = bench
                                 .batch(&mut renderer, &view_target, size, BATCH)
                                 .await?;
+                            *uploads += renderer.video().uploads() - before;
                             wall.push(((batch_ms - empty_finish_ms) / f64::from(BATCH)).max(0.0));
                             gpu_ms.extend(pass_ms);
                         }
                     }
                 }
-                for (&method, (wall, gpu_ms)) in Method::ALL.iter().zip(&mut timings) {
+                for (&method, (wall, gpu_ms, uploads)) in Method::ALL.iter().zip(&mut timings) {
+                    let frames = wall.len() as u32 * BATCH;
                     let frame_ms_median = median(wall);
                     let accuracy = accuracies
                         .iter()
@@ -220,12 +224,12 @@ pub async fn run_benchmark(
                         vertex_budget: budget,
                         vertices: renderer.vertex_count(),
                         view: view.0.into(),
-                        frames: wall.len() as u32 * BATCH,
+                        frames,
                         frame_ms_median,
                         frame_ms_p95: percentile(wall, 0.95),
                         fps: 1e3 / frame_ms_median,
                         gpu_ms_median: (!gpu_ms.is_empty()).then(|| median(gpu_ms)),
-                        uploads_per_frame: 1.0,
+                        uploads_per_frame: *uploads as f64 / f64::from(frames),
                         accuracy,
                     });
                 }
