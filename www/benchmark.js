@@ -3,7 +3,7 @@
 // (drawn by the same plotters code as the native SVG), the paper's Table 3 beside our
 // figures, and offers the JSON and CSV for download.
 //
-//   const bench = mountBenchmark(container, { video, backend, onStart, onEnd });
+//   const bench = mountBenchmark(container, { video, backend, onStart, onEnd, resultsIn, onDone });
 //   const results = await bench.run({ quick: true });
 
 import { errorText, loadModule } from './video-reflection.js';
@@ -35,12 +35,16 @@ function download(name, type, text) {
   return link;
 }
 
-export function mountBenchmark(container, { video = null, backend, onStart, onEnd } = {}) {
+/**
+ * `resultsIn`: where the chart and table go (default: under the button); `onDone(result)`
+ * runs after they are shown.
+ */
+export function mountBenchmark(container, { video = null, backend, onStart, onEnd, resultsIn, onDone } = {}) {
   const box = el('section', { className: 'benchmark' });
   box.setAttribute('aria-label', 'Benchmark');
   const preset = el('select', { id: 'bench-preset' });
-  preset.append(el('option', { value: 'quick' }, 'Quick: 1280x1024, 10,494 and 1,000,000 vertices'));
-  preset.append(el('option', { value: 'full' }, 'Full matrix: 4 resolutions x 3 complexities'));
+  preset.append(el('option', { value: 'quick' }, 'Quick: 1280x1024, 2 complexities'));
+  preset.append(el('option', { value: 'full' }, 'Full: 4 resolutions, 3 complexities'));
   const presetLabel = el('label', { htmlFor: 'bench-preset' }, 'Benchmark cells ');
   const button = el('button', { type: 'button', id: 'bench-run' }, 'Run benchmark');
   const progress = el('progress', { max: 1, value: 0, hidden: true });
@@ -48,7 +52,8 @@ export function mountBenchmark(container, { video = null, backend, onStart, onEn
   const status = el('p', { className: 'bench-status' });
   status.setAttribute('role', 'status');
   const results = el('div', { className: 'bench-results' });
-  box.append(presetLabel, preset, button, progress, status, results);
+  box.append(presetLabel, preset, button, progress, status);
+  (resultsIn || box).append(results);
   container.append(box);
 
   async function run({ quick = preset.value === 'quick', frames = 100 } = {}) {
@@ -79,6 +84,7 @@ export function mountBenchmark(container, { video = null, backend, onStart, onEn
       links.append(download('benchmark.json', 'application/json', JSON.stringify(result, null, 2)), ' ', download('benchmark.csv', 'text/csv', result.csv));
       results.append(links);
       window.benchmarkResult = result;
+      onDone?.(result);
       return result;
     } catch (err) {
       status.textContent = `The benchmark failed: ${errorText(err)}`;

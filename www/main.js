@@ -362,6 +362,35 @@ async function onVideoError() {
   updateVideo();
 }
 
+// The Benchmark action: the matrix on the live backend, the demo paused while it runs, the
+// chart and table in a dialog over the scene.
+function mountBenchmarkSection() {
+  const body = panelBox.querySelector('.panel-body');
+  if (!body) return;
+  const section = document.createElement('fieldset');
+  section.append(Object.assign(document.createElement('legend'), { textContent: 'Benchmark' }));
+  body.append(section);
+  const dialog = document.createElement('dialog');
+  dialog.className = 'bench-dialog';
+  dialog.setAttribute('aria-label', 'Benchmark results');
+  const close = Object.assign(document.createElement('button'), { type: 'button', textContent: 'Close' });
+  close.addEventListener('click', () => dialog.close());
+  dialog.append(close);
+  document.body.append(dialog);
+  import('./benchmark.js')
+    .then(({ mountBenchmark }) =>
+      mountBenchmark(section, {
+        video,
+        backend: view ? view.backend.toLowerCase() : undefined,
+        onStart: () => view && view.stop(),
+        onEnd: () => view && view.start(),
+        resultsIn: dialog,
+        onDone: () => dialog.showModal(),
+      }),
+    )
+    .catch((err) => showMessage('benchmark', `The benchmark could not be loaded: ${errorText(err)}`, 'warn'));
+}
+
 function updateVideo() {
   if (!panel) return;
   const loadingVideo = !videoFailed && !video.error && video.readyState < 2 && (video.currentSrc || video.srcObject);
@@ -546,6 +575,7 @@ async function main() {
   });
   panel.set({ method: view.method, view: state.view, reflectivity: state.refl, resolution: state.res, complexity: view.vertexBudget });
   updateVideo();
+  mountBenchmarkSection();
 
   const orbit = attachOrbit(canvas, {
     getCamera: () => (view && view.app ? view.camera : null), // null while restarting
