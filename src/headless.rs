@@ -1,7 +1,7 @@
 //! Native, offscreen rendering on whatever adapter Vulkan offers (lavapipe on the build
 //! machines): the `render` binary, the native tests and the benchmarks draw through this.
 
-use crate::render::{read_texture_rgba, RenderError, Renderer};
+use crate::render::{create_target, read_texture_rgba, RenderError, Renderer};
 
 /// The offscreen target format: sRGB, like the browser's canvas view.
 pub const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -57,20 +57,13 @@ impl Gpu {
 /// Draws one frame of the renderer's current method at `size` and reads it back as sRGB
 /// RGBA8, top row first.
 pub fn render_to_rgba(renderer: &mut Renderer, size: (u32, u32)) -> Result<Vec<u8>, RenderError> {
-    let texture = renderer.device().create_texture(&wgpu::TextureDescriptor {
-        label: Some("offscreen target"),
-        size: wgpu::Extent3d {
-            width: size.0,
-            height: size.1,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: TARGET_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let texture = create_target(
+        renderer.device(),
+        "offscreen target",
+        size,
+        TARGET_FORMAT,
+        wgpu::TextureUsages::COPY_SRC,
+    );
     renderer.render(&texture.create_view(&Default::default()), size);
     let (device, queue) = (renderer.device().clone(), renderer.queue().clone());
     pollster::block_on(read_texture_rgba(&device, &queue, &texture))

@@ -15,7 +15,7 @@ use crate::bench::{
     Cell, Scores, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
 };
 use crate::reference::{ReferenceScene, VideoFrame};
-use crate::render::read_texture_rgba;
+use crate::render::{create_target, read_texture_rgba};
 use crate::scene::PAPER_VERTEX_COUNT;
 use crate::web::{connect, yield_to_event_loop, BrowserGpu};
 use crate::{test_pattern, Method, Renderer, Scene};
@@ -57,20 +57,7 @@ fn now_ms() -> f64 {
 }
 
 fn offscreen(gpu: &BrowserGpu, size: (u32, u32), usage: wgpu::TextureUsages) -> wgpu::Texture {
-    gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("benchmark target"),
-        size: wgpu::Extent3d {
-            width: size.0,
-            height: size.1,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: TARGET_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | usage,
-        view_formats: &[],
-    })
+    create_target(&gpu.device, "benchmark target", size, TARGET_FORMAT, usage)
 }
 
 /// Timestamps around each frame's pass, two per frame of a batch.

@@ -6,7 +6,7 @@
 
 use glam::{Vec2, Vec3};
 use video_reflection::geometry::reflection_polygon;
-use video_reflection::render::read_texture_rgba;
+use video_reflection::render::{create_target, read_texture_rgba};
 use video_reflection::web::{connect, App, BrowserGpu};
 use video_reflection::{Method, Renderer, Scene};
 use wasm_bindgen::JsCast;
@@ -112,20 +112,13 @@ fn bare_scene() -> Scene {
 }
 
 async fn render_offscreen(gpu: &BrowserGpu, renderer: &mut Renderer, method: Method) -> Vec<u8> {
-    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("test target"),
-        size: wgpu::Extent3d {
-            width: SIZE.0,
-            height: SIZE.1,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8UnormSrgb,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let texture = create_target(
+        &gpu.device,
+        "test target",
+        SIZE,
+        wgpu::TextureFormat::Rgba8UnormSrgb,
+        wgpu::TextureUsages::COPY_SRC,
+    );
     renderer.set_method(method);
     renderer.render(&texture.create_view(&Default::default()), SIZE);
     read_texture_rgba(&gpu.device, &gpu.queue, &texture)
@@ -375,20 +368,13 @@ async fn frame_sync(backend: &str) {
         scene.clone(),
     )
     .unwrap();
-    let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("frame sync target"),
-        size: wgpu::Extent3d {
-            width: TARGET.0,
-            height: TARGET.1,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8UnormSrgb,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let texture = create_target(
+        &gpu.device,
+        "frame sync target",
+        TARGET,
+        wgpu::TextureFormat::Rgba8UnormSrgb,
+        wgpu::TextureUsages::COPY_SRC,
+    );
     let view = texture.create_view(&Default::default());
     let mut seen = Vec::new();
     for step in 0..16u32 {

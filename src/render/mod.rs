@@ -36,6 +36,30 @@ const CLEAR_COLOR: wgpu::Color = wgpu::Color {
     a: 1.0,
 };
 
+/// A single-sample 2D texture to draw into (a target, a depth buffer) of `size` pixels.
+pub fn create_target(
+    device: &wgpu::Device,
+    label: &str,
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: size.0,
+            height: size.1,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | usage,
+        view_formats: &[],
+    })
+}
+
 /// Why the renderer refused something.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -269,20 +293,13 @@ impl Renderer {
 
     fn depth_view(&mut self, size: (u32, u32)) -> &wgpu::TextureView {
         if self.depth.as_ref().is_none_or(|d| d.size != size) {
-            let texture = self.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("depth-stencil"),
-                size: wgpu::Extent3d {
-                    width: size.0,
-                    height: size.1,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: DEPTH_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                view_formats: &[],
-            });
+            let texture = create_target(
+                &self.device,
+                "depth-stencil",
+                size,
+                DEPTH_FORMAT,
+                wgpu::TextureUsages::empty(),
+            );
             self.depth = Some(DepthTarget {
                 view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
                 size,

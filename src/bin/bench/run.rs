@@ -17,6 +17,7 @@ use video_reflection::bench::{
 };
 use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
 use video_reflection::reference::{ReferenceScene, VideoFrame};
+use video_reflection::render::create_target;
 use video_reflection::scene::PAPER_VERTEX_COUNT;
 use video_reflection::{test_pattern, Method, Renderer, Scene};
 
@@ -234,20 +235,13 @@ fn run(args: &Args) -> Result<(), String> {
                     "bench: timing {budget} vertices, view ({}), {}x{}",
                     view.0, size.0, size.1
                 );
-                let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some("bench target"),
-                    size: wgpu::Extent3d {
-                        width: size.0,
-                        height: size.1,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: TARGET_FORMAT,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                    view_formats: &[],
-                });
+                let texture = create_target(
+                    &gpu.device,
+                    "bench target",
+                    size,
+                    TARGET_FORMAT,
+                    wgpu::TextureUsages::empty(),
+                );
                 let target = texture.create_view(&Default::default());
                 let mut timings: Vec<Timing> = Method::ALL
                     .iter()
