@@ -15,7 +15,7 @@ use crate::bench::{
     Cell, Scores, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
 };
 use crate::reference::{ReferenceScene, VideoFrame};
-use crate::render::{create_target, read_texture_rgba};
+use crate::render::{create_target, read_texture_rgba, PassTimestamps};
 use crate::scene::PAPER_VERTEX_COUNT;
 use crate::web::{connect, yield_to_event_loop, BrowserGpu};
 use crate::{test_pattern, Method, Renderer, Scene};
@@ -60,39 +60,6 @@ fn offscreen(gpu: &BrowserGpu, size: (u32, u32), usage: wgpu::TextureUsages) -> 
     create_target(&gpu.device, "benchmark target", size, TARGET_FORMAT, usage)
 }
 
-/// Timestamps around each frame's pass, two per frame of a batch.
-struct PassTimer {
-    queries: wgpu::QuerySet,
-    resolve: wgpu::Buffer,
-    period_ns: f64,
-}
-
-impl PassTimer {
-    fn new(gpu: &BrowserGpu) -> Option<Self> {
-        if !gpu
-            .device
-            .features()
-            .contains(wgpu::Features::TIMESTAMP_QUERY)
-        {
-            return None;
-        }
-        Some(Self {
-            queries: gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
-                label: Some("benchmark timestamps"),
-                ty: wgpu::QueryType::Timestamp,
-                count: 2 * BATCH,
-            }),
-            resolve: gpu.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("benchmark timestamps: resolve"),
-                size: 16 * u64::from(BATCH),
-                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                mapped_at_creation: false,
-            }),
-            period_ns: f64::from(gpu.queue.get_timestamp_period()),
-        })
-    }
-}
-
 /// Runs the benchmark; resolves to `{ machine, summary, cells, csv }`. `onProgress(fraction,
 /// label)` is called as it goes.
 #[wasm_bindgen(js_name = runBenchmark)]
@@ -126,7 +93,7 @@ pub async fn run_benchmark(
         .await
         .map_err(js_error)?;
     let mut bench = Benchmark {
-        timer: PassTimer::new(&gpu),
+        timer: PassTimestamps::new(&gpu.device, &gpu.queue, BATCH),
         finish_probe: offscreen(&gpu, (1, 1), wgpu::TextureUsages::COPY_SRC),
         gpu,
         video,
@@ -274,7 +241,7 @@ pub fn benchmark_table(results: JsValue) -> Result<String, JsError> {
 
 struct Benchmark {
     gpu: BrowserGpu,
-    timer: Option<PassTimer>,
+    timer: Option<PassTimestamps>,
     finish_probe: wgpu::Texture,
     video: Option<HtmlVideoElement>,
     pattern: Vec<u8>,
@@ -348,26 +315,18 @@ impl Benchmark {
         let start = now_ms();
         for frame in 0..frames {
             self.upload(renderer)?;
-            let writes = self.timer.as_ref().filter(|_| frame < BATCH).map(|t| {
-                wgpu::RenderPassTimestampWrites {
-                    query_set: &t.queries,
-                    beginning_of_pass_write_index: Some(2 * frame),
-                    end_of_pass_write_index: Some(2 * frame + 1),
-                }
-            });
+            let writes = self
+                .timer
+                .as_ref()
+                .filter(|t| frame < t.frames())
+                .map(|t| t.writes(frame));
             renderer.render_timed(target, size, writes);
         }
         let pass_ms = match &self.timer {
-            Some(timer) if frames == BATCH => {
-                let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-                encoder.resolve_query_set(&timer.queries, 0..2 * BATCH, &timer.resolve, 0);
-                self.gpu.queue.submit([encoder.finish()]);
-                let ticks = read_buffer_u64(&self.gpu, &timer.resolve, 2 * BATCH as usize).await?;
-                ticks
-                    .chunks_exact(2)
-                    .map(|t| t[1].saturating_sub(t[0]) as f64 * timer.period_ns / 1e6)
-                    .collect()
-            }
+            Some(timer) if frames == timer.frames() => timer
+                .read_ms(&self.gpu.device, &self.gpu.queue)
+                .await
+                .map_err(js_error)?,
             _ => {
                 self.finish().await?;
                 Vec::new()
@@ -426,26 +385,4 @@ impl Benchmark {
         }
         Ok(scores)
     }
-}
-
-/// Reads `count` u64 values from a COPY_SRC buffer.
-async fn read_buffer_u64(
-    gpu: &BrowserGpu,
-    source: &wgpu::Buffer,
-    count: usize,
-) -> Result<Vec<u64>, JsError> {
-    let size = 8 * count as u64;
-    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("benchmark timestamps: read"),
-        size,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = gpu.device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(source, 0, &staging, 0, size);
-    gpu.queue.submit([encoder.finish()]);
-    let bytes = crate::render::read_buffer(&gpu.device, &staging)
-        .await
-        .map_err(js_error)?;
-    Ok(bytemuck::pod_collect_to_vec(&bytes))
 }

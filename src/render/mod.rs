@@ -11,6 +11,7 @@ mod pipeline;
 mod readback;
 mod scene_draw;
 mod stencil;
+mod timing;
 mod video;
 
 use bytemuck::{Pod, Zeroable};
@@ -21,6 +22,7 @@ use crate::scene::{Scene, SceneError};
 use crate::Method;
 
 pub use readback::{read_buffer, read_texture_rgba};
+pub use timing::PassTimestamps;
 pub use video::{VideoError, VideoTexture, VIDEO_FORMAT};
 
 use scene_draw::{SceneBuffers, SceneDraw, ScenePipelines};

@@ -17,7 +17,7 @@ use video_reflection::bench::{
 };
 use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
 use video_reflection::reference::{ReferenceScene, VideoFrame};
-use video_reflection::render::create_target;
+use video_reflection::render::{create_target, PassTimestamps};
 use video_reflection::scene::PAPER_VERTEX_COUNT;
 use video_reflection::{test_pattern, Method, Renderer, Scene};
 
@@ -38,75 +38,6 @@ struct Args {
     out_dir: PathBuf,
 }
 
-/// Two timestamps around the frame's pass, resolved and read back.
-struct GpuTimer {
-    queries: wgpu::QuerySet,
-    resolve: wgpu::Buffer,
-    read: wgpu::Buffer,
-    period_ns: f64,
-}
-
-impl GpuTimer {
-    fn new(gpu: &Gpu) -> Option<Self> {
-        if !gpu
-            .device
-            .features()
-            .contains(wgpu::Features::TIMESTAMP_QUERY)
-        {
-            return None;
-        }
-        let buffer = |label, usage| {
-            gpu.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: 16,
-                usage,
-                mapped_at_creation: false,
-            })
-        };
-        Some(Self {
-            queries: gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
-                label: Some("frame timestamps"),
-                ty: wgpu::QueryType::Timestamp,
-                count: 2,
-            }),
-            resolve: buffer(
-                "timestamps: resolve",
-                wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            ),
-            read: buffer(
-                "timestamps: read",
-                wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            ),
-            period_ns: f64::from(gpu.queue.get_timestamp_period()),
-        })
-    }
-
-    fn writes(&self) -> wgpu::RenderPassTimestampWrites<'_> {
-        wgpu::RenderPassTimestampWrites {
-            query_set: &self.queries,
-            beginning_of_pass_write_index: Some(0),
-            end_of_pass_write_index: Some(1),
-        }
-    }
-
-    /// After the frame's submission: the pass's GPU time in milliseconds.
-    fn read_ms(&self, gpu: &Gpu) -> f64 {
-        let mut encoder = gpu.device.create_command_encoder(&Default::default());
-        encoder.resolve_query_set(&self.queries, 0..2, &self.resolve, 0);
-        encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
-        gpu.queue.submit([encoder.finish()]);
-        let slice = self.read.slice(..);
-        slice.map_async(wgpu::MapMode::Read, |_| {});
-        let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
-        let ticks: [u64; 2] = {
-            let data = slice.get_mapped_range().expect("mapped");
-            *bytemuck::from_bytes(&data[..16])
-        };
-        self.read.unmap();
-        ticks[1].saturating_sub(ticks[0]) as f64 * self.period_ns / 1e6
-    }
-}
-
 struct Timing {
     wall_ms: Vec<f64>,
     gpu_ms: Vec<f64>,
@@ -119,7 +50,7 @@ struct FrameLoop<'a> {
     target: &'a wgpu::TextureView,
     size: (u32, u32),
     video: &'a [Vec<u8>],
-    timer: Option<&'a GpuTimer>,
+    timer: Option<&'a PassTimestamps>,
 }
 
 impl FrameLoop<'_> {
@@ -135,14 +66,17 @@ impl FrameLoop<'_> {
                 .video_mut()
                 .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, pixels)
                 .expect("the pattern fits");
-            renderer.render_timed(self.target, self.size, self.timer.map(GpuTimer::writes));
+            renderer.render_timed(self.target, self.size, self.timer.map(|t| t.writes(0)));
             let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
             let wall = start.elapsed().as_secs_f64() * 1e3;
             if let Some(timing) = timing.as_deref_mut() {
                 timing.wall_ms.push(wall);
                 timing.uploads += renderer.video().uploads() - before;
                 if let Some(timer) = self.timer {
-                    timing.gpu_ms.push(timer.read_ms(gpu));
+                    timing.gpu_ms.extend(
+                        pollster::block_on(timer.read_ms(&gpu.device, &gpu.queue))
+                            .expect("timestamps read back"),
+                    );
                 }
             }
         }
@@ -192,7 +126,7 @@ fn accuracy(
 
 fn run(args: &Args) -> Result<(), String> {
     let gpu = Gpu::new().map_err(|e| e.to_string())?;
-    let timer = GpuTimer::new(&gpu);
+    let timer = PassTimestamps::new(&gpu.device, &gpu.queue, 1);
     eprintln!(
         "bench: adapter {:?} ({:?}), GPU timestamps: {}",
         gpu.adapter_info.name,
