@@ -11,8 +11,8 @@ use wasm_bindgen::JsCast;
 use web_sys::HtmlVideoElement;
 
 use crate::bench::{
-    camera, chart, corner_error_px, median, percentile, scenes, score, summarise, to_csv, Accuracy,
-    Cell, Scores, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
+    camera, chart, corner_error_px, median, scenes, score, summarise, to_csv, Accuracies, Accuracy,
+    Cell, Scores, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
 };
 use crate::reference::{ReferenceScene, VideoFrame};
 use crate::render::{create_target, read_texture_rgba, PassTimestamps};
@@ -108,7 +108,7 @@ pub async fn run_benchmark(
         (&RESOLUTIONS, &COMPLEXITIES)
     };
     bench.total = VIEWS.len() * resolutions.len() * (1 + complexities.len());
-    let mut accuracies = Vec::new();
+    let mut accuracies = Accuracies::default();
     for view in &VIEWS {
         for &size in resolutions {
             bench.progress(&format!(
@@ -116,7 +116,7 @@ pub async fn run_benchmark(
                 view.0, size.0, size.1
             ));
             for entry in bench.accuracy(view, size).await? {
-                accuracies.push((view.0, size, entry.0, entry.1));
+                accuracies.insert(view.0, size, entry.0, entry.1);
             }
         }
     }
@@ -139,9 +139,8 @@ pub async fn run_benchmark(
                 ));
                 let target = offscreen(&bench.gpu, size, wgpu::TextureUsages::empty());
                 let view_target = target.create_view(&Default::default());
-                // Per method: frame times, pass times, uploads counted by the video texture.
-                let mut timings: Vec<(Vec<f64>, Vec<f64>, u64)> =
-                    Method::ALL.iter().map(|_| (vec![], vec![], 0)).collect();
+                let mut timings: Vec<Timing> =
+                    Method::ALL.iter().map(|_| Timing::default()).collect();
                 for &method in &Method::ALL {
                     renderer.set_method(method);
                     bench
@@ -150,42 +149,26 @@ pub async fn run_benchmark(
                 }
                 let batches = (options.frames / BATCH).div_ceil(ROUNDS);
                 for _ in 0..ROUNDS {
-                    for (&method, (wall, gpu_ms, uploads)) in Method::ALL.iter().zip(&mut timings) {
+                    for (&method, timing) in Method::ALL.iter().zip(&mut timings) {
                         renderer.set_method(method);
                         for _ in 0..batches {
                             let before = renderer.video().uploads();
                             let (batch_ms, pass_ms) = bench
                                 .batch(&mut renderer, &view_target, size, BATCH)
                                 .await?;
-                            *uploads += renderer.video().uploads() - before;
-                            wall.push(((batch_ms - empty_finish_ms) / f64::from(BATCH)).max(0.0));
-                            gpu_ms.extend(pass_ms);
+                            timing.uploads += renderer.video().uploads() - before;
+                            timing
+                                .frame_ms
+                                .push(((batch_ms - empty_finish_ms) / f64::from(BATCH)).max(0.0));
+                            timing.frames += BATCH;
+                            timing.gpu_ms.extend(pass_ms);
                         }
                     }
                 }
-                for (&method, (wall, gpu_ms, uploads)) in Method::ALL.iter().zip(&mut timings) {
-                    let frames = wall.len() as u32 * BATCH;
-                    let frame_ms_median = median(wall);
-                    let accuracy = accuracies
-                        .iter()
-                        .find(|(v, s, m, _)| *v == view.0 && *s == size && *m == method)
-                        .expect("measured above")
-                        .3;
-                    cells.push(Cell {
-                        method: method.name().into(),
-                        width: size.0,
-                        height: size.1,
-                        vertex_budget: budget,
-                        vertices: renderer.vertex_count(),
-                        view: view.0.into(),
-                        frames,
-                        frame_ms_median,
-                        frame_ms_p95: percentile(wall, 0.95),
-                        fps: 1e3 / frame_ms_median,
-                        gpu_ms_median: (!gpu_ms.is_empty()).then(|| median(gpu_ms)),
-                        uploads_per_frame: *uploads as f64 / f64::from(frames),
-                        accuracy,
-                    });
+                for (&method, timing) in Method::ALL.iter().zip(&mut timings) {
+                    let accuracy = accuracies.get(view.0, size, method);
+                    let place = ((size, view.0), (budget, renderer.vertex_count()));
+                    cells.push(Cell::new(method, place.0, place.1, timing, accuracy));
                 }
             }
         }

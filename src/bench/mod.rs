@@ -106,6 +106,62 @@ pub fn median(values: &mut [f64]) -> f64 {
     percentile(values, 0.5)
 }
 
+/// What one method measured in one cell: frame times (per frame, or per frame of a batch),
+/// pass times from timestamp queries where there were any, and the uploads counted.
+#[derive(Debug, Clone, Default)]
+pub struct Timing {
+    pub frame_ms: Vec<f64>,
+    pub gpu_ms: Vec<f64>,
+    pub uploads: u64,
+    pub frames: u32,
+}
+
+/// Every method's accuracy by view and resolution, measured before the timing.
+#[derive(Debug, Default)]
+pub struct Accuracies(Vec<(String, (u32, u32), Method, Accuracy)>);
+
+impl Accuracies {
+    pub fn insert(&mut self, view: &str, size: (u32, u32), method: Method, accuracy: Accuracy) {
+        self.0.push((view.into(), size, method, accuracy));
+    }
+
+    pub fn get(&self, view: &str, size: (u32, u32), method: Method) -> Accuracy {
+        self.0
+            .iter()
+            .find(|(v, s, m, _)| v == view && *s == size && *m == method)
+            .expect("every view and size is scored before it is timed")
+            .3
+    }
+}
+
+impl Cell {
+    /// The record of `method` at `size`, `view` and `vertex_budget` (giving `vertices`).
+    pub fn new(
+        method: Method,
+        (size, view): ((u32, u32), &str),
+        (vertex_budget, vertices): (u32, usize),
+        timing: &mut Timing,
+        accuracy: Accuracy,
+    ) -> Self {
+        let frame_ms_median = median(&mut timing.frame_ms);
+        Self {
+            method: method.name().into(),
+            width: size.0,
+            height: size.1,
+            vertex_budget,
+            vertices,
+            view: view.into(),
+            frames: timing.frames,
+            frame_ms_median,
+            frame_ms_p95: percentile(&timing.frame_ms, 0.95),
+            fps: 1e3 / frame_ms_median,
+            gpu_ms_median: (!timing.gpu_ms.is_empty()).then(|| median(&mut timing.gpu_ms)),
+            uploads_per_frame: timing.uploads as f64 / f64::from(timing.frames.max(1)),
+            accuracy,
+        }
+    }
+}
+
 /// The scene at one of [`VIEWS`], and the same without pillars and benches.
 pub fn scenes(view: &(&str, [f32; 3], [f32; 3])) -> (Scene, Scene) {
     let full = Scene {

@@ -11,9 +11,8 @@ use std::time::Instant;
 use clap::Parser;
 use plotters::prelude::IntoDrawingArea;
 use video_reflection::bench::{
-    camera, chart, corner_error_px, median, percentile, scenes, score, summarise, table3, to_csv,
-    Accuracy, Cell, Scores, Summary, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIDEO_FRAMES,
-    VIEWS,
+    camera, chart, corner_error_px, scenes, score, summarise, table3, to_csv, Accuracies, Accuracy,
+    Cell, Scores, Summary, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIDEO_FRAMES, VIEWS,
 };
 use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
 use video_reflection::reference::{ReferenceScene, VideoFrame};
@@ -36,12 +35,6 @@ struct Args {
     /// Where results.json, results.csv, chart.svg and table.md go.
     #[arg(long, default_value = "target/bench")]
     out_dir: PathBuf,
-}
-
-struct Timing {
-    wall_ms: Vec<f64>,
-    gpu_ms: Vec<f64>,
-    uploads: u64,
 }
 
 /// What every frame of one cell draws with.
@@ -70,7 +63,8 @@ impl FrameLoop<'_> {
             let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
             let wall = start.elapsed().as_secs_f64() * 1e3;
             if let Some(timing) = timing.as_deref_mut() {
-                timing.wall_ms.push(wall);
+                timing.frame_ms.push(wall);
+                timing.frames += 1;
                 timing.uploads += renderer.video().uploads() - before;
                 if let Some(timer) = self.timer {
                     timing.gpu_ms.extend(
@@ -145,12 +139,12 @@ fn run(args: &Args) -> Result<(), String> {
     let video: Vec<Vec<u8>> = (0..VIDEO_FRAMES)
         .map(|f| test_pattern::frame_rgba(f, PATTERN.0, PATTERN.1))
         .collect();
-    let mut accuracies = Vec::new();
+    let mut accuracies = Accuracies::default();
     for view in &VIEWS {
         for &size in resolutions {
             eprintln!("bench: accuracy, view ({}), {}x{}", view.0, size.0, size.1);
             for (method, acc) in accuracy(&gpu, view, size, &video[0]) {
-                accuracies.push((view.0, size, method, acc));
+                accuracies.insert(view.0, size, method, acc);
             }
         }
     }
@@ -177,14 +171,8 @@ fn run(args: &Args) -> Result<(), String> {
                     wgpu::TextureUsages::empty(),
                 );
                 let target = texture.create_view(&Default::default());
-                let mut timings: Vec<Timing> = Method::ALL
-                    .iter()
-                    .map(|_| Timing {
-                        wall_ms: vec![],
-                        gpu_ms: vec![],
-                        uploads: 0,
-                    })
-                    .collect();
+                let mut timings: Vec<Timing> =
+                    Method::ALL.iter().map(|_| Timing::default()).collect();
                 let frame_loop = FrameLoop {
                     gpu: &gpu,
                     target: &target,
@@ -203,29 +191,9 @@ fn run(args: &Args) -> Result<(), String> {
                     }
                 }
                 for (&method, timing) in Method::ALL.iter().zip(&mut timings) {
-                    let frames = timing.wall_ms.len();
-                    let frame_ms_median = median(&mut timing.wall_ms);
-                    let accuracy = accuracies
-                        .iter()
-                        .find(|(v, s, m, _)| *v == view.0 && *s == size && *m == method)
-                        .expect("measured above")
-                        .3;
-                    cells.push(Cell {
-                        method: method.name().into(),
-                        width: size.0,
-                        height: size.1,
-                        vertex_budget: budget,
-                        vertices: renderer.vertex_count(),
-                        view: view.0.into(),
-                        frames: frames as u32,
-                        frame_ms_median,
-                        frame_ms_p95: percentile(&timing.wall_ms, 0.95),
-                        fps: 1e3 / frame_ms_median,
-                        gpu_ms_median: (!timing.gpu_ms.is_empty())
-                            .then(|| median(&mut timing.gpu_ms)),
-                        uploads_per_frame: timing.uploads as f64 / frames as f64,
-                        accuracy,
-                    });
+                    let accuracy = accuracies.get(view.0, size, method);
+                    let place = ((size, view.0), (budget, renderer.vertex_count()));
+                    cells.push(Cell::new(method, place.0, place.1, timing, accuracy));
                 }
             }
         }
