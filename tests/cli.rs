@@ -14,6 +14,18 @@ fn render(args: &[&str]) -> Output {
         .expect("the render binary runs")
 }
 
+/// Runs `render` with `args`, which must succeed, and parses the report on its last line.
+fn report(args: &[&str]) -> Value {
+    let run = render(args);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    serde_json::from_str(stdout.lines().last().unwrap()).unwrap()
+}
+
 fn vec3(value: &Value) -> Vec3 {
     let v: Vec<f32> = serde_json::from_value(value.clone()).unwrap();
     Vec3::new(v[0], v[1], v[2])
@@ -71,7 +83,7 @@ fn reported_corners_agree_with_an_independent_computation() {
         ("2.5,4,5", "0,0,-5"),
     ] {
         let out = out_path("cli-report.png");
-        let run = render(&[
+        let report = report(&[
             "--method",
             "geometric",
             "--size",
@@ -84,13 +96,6 @@ fn reported_corners_agree_with_an_independent_computation() {
             &out,
             "--report",
         ]);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-        let stdout = String::from_utf8(run.stdout).unwrap();
-        let report: Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
         let reported: Vec<[f32; 2]> =
             serde_json::from_value(report["reflection_corners_px"].clone()).unwrap();
         let parse = |s: &str| {
@@ -131,14 +136,7 @@ fn no_reflection_reports_null_corners() {
             &out,
             "--report",
         ]);
-        let run = render(&all);
-        assert!(
-            run.status.success(),
-            "{}",
-            String::from_utf8_lossy(&run.stderr)
-        );
-        let stdout = String::from_utf8(run.stdout).unwrap();
-        let report: Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+        let report = report(&all);
         assert_eq!(report["reflection_corners_px"], Value::Null, "{args:?}");
     }
 }

@@ -2,20 +2,16 @@
 //! on the GPU (exact for a planar mirror, apart from rasterisation).
 #![cfg(not(target_arch = "wasm32"))]
 
-use std::sync::OnceLock;
+mod common;
 
+use common::gpu;
 use glam::{Vec2, Vec3};
-use video_reflection::headless::{render_to_rgba, Gpu};
+use video_reflection::headless::render_to_rgba;
 use video_reflection::reference::{linear_to_srgb, srgb_to_linear, ReferenceScene, VideoFrame};
 use video_reflection::{metrics, test_pattern, Method, Renderer, Scene};
 
 const SIZE: (u32, u32) = (400, 240);
 const PATTERN: (u32, u32) = (320, 180);
-
-fn gpu() -> &'static Gpu {
-    static GPU: OnceLock<Gpu> = OnceLock::new();
-    GPU.get_or_init(|| Gpu::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)"))
-}
 
 fn pixel(image: &[u8], p: Vec2) -> [u8; 3] {
     let i = 4 * (p.y as usize * SIZE.0 as usize + p.x as usize);

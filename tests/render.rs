@@ -6,21 +6,18 @@
 //! difference are written to `target/test-output/` for people to look at.
 #![cfg(not(target_arch = "wasm32"))]
 
-use std::path::PathBuf;
-use std::sync::OnceLock;
+mod common;
 
+use std::path::PathBuf;
+
+use common::gpu;
 use glam::{Vec2, Vec3};
 use video_reflection::geometry::{reflection_polygon, Camera};
-use video_reflection::headless::{render_to_rgba, Gpu};
+use video_reflection::headless::render_to_rgba;
 use video_reflection::{test_pattern, Method, Renderer, Scene};
 
 const SIZE: (u32, u32) = (480, 270);
 const PATTERN: (u32, u32) = (320, 180);
-
-fn gpu() -> &'static Gpu {
-    static GPU: OnceLock<Gpu> = OnceLock::new();
-    GPU.get_or_init(|| Gpu::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)"))
-}
 
 /// The room and the screen only: what both methods reflect alike.
 fn bare_scene() -> Scene {

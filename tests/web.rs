@@ -79,8 +79,15 @@ async fn solid_colour_video() -> (HtmlVideoElement, HtmlCanvasElement) {
     let [r, g, b] = VIDEO_RGB;
     context.set_fill_style_str(&format!("rgb({r}, {g}, {b})"));
     context.fill_rect(0.0, 0.0, 160.0, 90.0);
-    let capture = js_sys::Reflect::get(&source, &"captureStream".into()).unwrap();
-    let stream = js_sys::Function::from(capture).call0(&source).unwrap();
+    let video = video_of_canvas(&source, || context.fill_rect(0.0, 0.0, 160.0, 90.0)).await;
+    (video, source)
+}
+
+/// A muted, playing `<video>` fed by `source`'s `captureStream()`, once it has a frame;
+/// `repaint` keeps the source producing frames while waiting.
+async fn video_of_canvas(source: &HtmlCanvasElement, repaint: impl Fn()) -> HtmlVideoElement {
+    let capture = js_sys::Reflect::get(source, &"captureStream".into()).unwrap();
+    let stream = js_sys::Function::from(capture).call0(source).unwrap();
     let video: HtmlVideoElement = document()
         .create_element("video")
         .unwrap()
@@ -92,9 +99,9 @@ async fn solid_colour_video() -> (HtmlVideoElement, HtmlCanvasElement) {
     let _ = video.play().map(wasm_bindgen_futures::JsFuture::from);
     for _ in 0..200 {
         if video.ready_state() >= 2 && video.video_width() > 0 {
-            return (video, source);
+            return video;
         }
-        context.fill_rect(0.0, 0.0, 160.0, 90.0);
+        repaint();
         sleep_ms(25).await;
     }
     panic!(
@@ -341,22 +348,7 @@ async fn frame_sync(backend: &str) {
         .dyn_into()
         .unwrap();
     paint_pattern(&context, 1, SOURCE);
-    let capture = js_sys::Reflect::get(&source, &"captureStream".into()).unwrap();
-    let stream = js_sys::Function::from(capture).call0(&source).unwrap();
-    let video: HtmlVideoElement = document()
-        .create_element("video")
-        .unwrap()
-        .dyn_into()
-        .unwrap();
-    video.set_muted(true);
-    video.set_src_object(Some(&stream.dyn_into().unwrap()));
-    let _ = video.play().map(wasm_bindgen_futures::JsFuture::from);
-    for _ in 0..200 {
-        if video.ready_state() >= 2 && video.video_width() > 0 {
-            break;
-        }
-        sleep_ms(25).await;
-    }
+    let video = video_of_canvas(&source, || paint_pattern(&context, 1, SOURCE)).await;
     let gpu = connect(&canvas(8, 8), Some(backend)).await.unwrap();
     let mut scene = bare_scene();
     // A perfect mirror: the reflection shows the video's own black and white bits.
