@@ -68,7 +68,7 @@ setup-e2e: setup-test
 ## test-e2e: the page, the component and embed.html in headless Chromium, on WebGPU and
 ## WebGL2; screenshots go to target/e2e/
 test-e2e: setup-e2e web
-	node --test tests/e2e/page.test.js
+	node --test --test-concurrency=1 tests/e2e/*.test.js
 
 ## screenshots: the README's pictures, rendered natively on the software adapter
 screenshots: setup-test
