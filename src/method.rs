@@ -14,22 +14,26 @@ pub enum Method {
     /// The paper taken literally: the same polygon with plain (u, v) per vertex, interpolated
     /// affinely, which warps the picture and breaks it along the triangles' diagonal.
     GeometricAffine,
+    /// The paper's equations (1)-(3) as printed, solved numerically, for the corners, mapped
+    /// projectively from those corners: right only for a level camera over a horizontal floor.
+    GeometricPaper,
 }
 
 /// The name given is none of [`Method::ALL`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error(
-    "unknown reflection method {0:?}: expected one of none, stencil, geometric, geometric-affine"
+    "unknown reflection method {0:?}: expected one of none, stencil, geometric, geometric-affine, geometric-paper"
 )]
 pub struct UnknownMethod(pub String);
 
 impl Method {
     /// Every method, in the order the panel lists them.
-    pub const ALL: [Method; 4] = [
+    pub const ALL: [Method; 5] = [
         Method::None,
         Method::Stencil,
         Method::Geometric,
         Method::GeometricAffine,
+        Method::GeometricPaper,
     ];
 
     pub fn name(self) -> &'static str {
@@ -38,6 +42,7 @@ impl Method {
             Method::Stencil => "stencil",
             Method::Geometric => "geometric",
             Method::GeometricAffine => "geometric-affine",
+            Method::GeometricPaper => "geometric-paper",
         }
     }
 

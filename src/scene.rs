@@ -242,6 +242,7 @@ impl Default for Scene {
                 fov_y_deg: 55.0,
                 near: 0.05,
                 far: 200.0,
+                roll_deg: 0.0,
             },
             vertex_budget: PAPER_VERTEX_COUNT,
         }
@@ -401,6 +402,7 @@ impl Scene {
             ("camera.fov_y_deg".into(), vec![self.camera.fov_y_deg]),
             ("camera.near".into(), vec![self.camera.near]),
             ("camera.far".into(), vec![self.camera.far]),
+            ("camera.roll_deg".into(), vec![self.camera.roll_deg]),
         ];
         for (i, c) in self.screen.corners.iter().enumerate() {
             vectors.push((format!("screen.corners[{i}]"), c.to_array().into()));
@@ -463,6 +465,8 @@ impl Scene {
         in_range("camera.near", near, near > 0.0, "(0, far)")?;
         let far = self.camera.far;
         in_range("camera.far", far, far > near, "(near, infinity)")?;
+        let roll = self.camera.roll_deg;
+        in_range("camera.roll_deg", roll, roll.abs() <= 180.0, "[-180, 180]")?;
         for (field, value) in [
             ("room.width", self.room.width),
             ("room.depth", self.room.depth),

@@ -12,7 +12,7 @@ use web_sys::HtmlVideoElement;
 
 use crate::bench::{
     camera, chart, corner_error_px, median, scenes, score, summarise, to_csv, Accuracies, Accuracy,
-    Cell, Scores, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
+    Cell, Scores, Timing, COMPLEXITIES, METHODS, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
 };
 use crate::reference::{ReferenceScene, VideoFrame};
 use crate::render::{create_target, read_texture_rgba, PassTimestamps};
@@ -139,9 +139,8 @@ pub async fn run_benchmark(
                 ));
                 let target = offscreen(&bench.gpu, size, wgpu::TextureUsages::empty());
                 let view_target = target.create_view(&Default::default());
-                let mut timings: Vec<Timing> =
-                    Method::ALL.iter().map(|_| Timing::default()).collect();
-                for &method in &Method::ALL {
+                let mut timings: Vec<Timing> = METHODS.iter().map(|_| Timing::default()).collect();
+                for &method in &METHODS {
                     renderer.set_method(method);
                     bench
                         .batch(&mut renderer, &view_target, size, options.warmup)
@@ -149,7 +148,7 @@ pub async fn run_benchmark(
                 }
                 let batches = (options.frames / BATCH).div_ceil(ROUNDS);
                 for _ in 0..ROUNDS {
-                    for (&method, timing) in Method::ALL.iter().zip(&mut timings) {
+                    for (&method, timing) in METHODS.iter().zip(&mut timings) {
                         renderer.set_method(method);
                         for _ in 0..batches {
                             let before = renderer.video().uploads();
@@ -165,7 +164,7 @@ pub async fn run_benchmark(
                         }
                     }
                 }
-                for (&method, timing) in Method::ALL.iter().zip(&mut timings) {
+                for (&method, timing) in METHODS.iter().zip(&mut timings) {
                     let accuracy = accuracies.get(view.0, size, method);
                     let place = ((size, view.0), (budget, renderer.vertex_count()));
                     cells.push(Cell::new(method, place.0, place.1, timing, accuracy));
@@ -330,7 +329,7 @@ impl Benchmark {
         let corner_error = corner_error_px(&full, size);
         let full_scores = self.scores(full, size).await?;
         let bare_scores = self.scores(bare, size).await?;
-        Ok(Method::ALL
+        Ok(METHODS
             .iter()
             .zip(full_scores.iter().zip(&bare_scores))
             .map(|(&method, (full, bare))| {
@@ -358,7 +357,7 @@ impl Benchmark {
         let target = offscreen(&self.gpu, size, wgpu::TextureUsages::COPY_SRC);
         let view = target.create_view(&Default::default());
         let mut scores = Vec::new();
-        for &method in &Method::ALL {
+        for &method in &METHODS {
             renderer.set_method(method);
             renderer.render(&view, size);
             let image = read_texture_rgba(device, queue, &target)

@@ -3,7 +3,9 @@
 
 use glam::{Vec2, Vec3};
 use proptest::prelude::*;
-use video_reflection::geometry::{reflection_corners, reflection_polygon, Plane, Rect3};
+use video_reflection::geometry::{
+    quad_projective_weights, reflection_corners, reflection_polygon, Plane, Rect3,
+};
 use video_reflection::scene::{Scene, PAPER_VERTEX_COUNT};
 
 fn vec3(range: std::ops::Range<f32>) -> impl Strategy<Value = Vec3> {
@@ -85,6 +87,38 @@ proptest! {
         let expected = uv_by_ray(floor.plane(), eye, position, &corners);
         prop_assert!(uv.abs_diff_eq(expected, 1e-3), "projective {uv} vs ray {expected}");
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// The weights `geometric-paper` computes from its four corners alone are those of the
+    /// exact map: fed the exact corners they equal the closed form's t_i up to one factor.
+    #[test]
+    fn quad_weights_reproduce_the_exact_projective_map(
+        eye in (vec3(-5.0..5.0), 0.2f32..6.0).prop_map(|(v, h)| Vec3::new(v.x, h, v.z + 4.0)),
+    ) {
+        let scene = Scene::default();
+        let floor = Rect3::new(Vec3::ZERO, Vec3::Y, Vec2::splat(1000.0)).unwrap();
+        let exact = reflection_polygon(&floor, eye, &scene.screen.corners).expect("visible reflection");
+        prop_assert_eq!(exact.vertices.len(), 4);
+        let quad = [0, 1, 2, 3].map(|i| exact.vertices[i].position);
+        let weights = quad_projective_weights(&quad).expect("a convex quad");
+        let ratios = [0, 1, 2, 3].map(|i| weights[i] / exact.vertices[i].projective_uv.z);
+        for ratio in ratios {
+            prop_assert!((ratio / ratios[0] - 1.0).abs() < 1e-3, "weights / t: {ratios:?}");
+        }
+    }
+}
+
+#[test]
+fn a_quad_that_is_not_convex_has_no_projective_weights() {
+    let square = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, 1.0), Vec3::Z];
+    assert_eq!(quad_projective_weights(&square), Some([2.0; 4]));
+    let dart = [Vec3::ZERO, Vec3::X, Vec3::new(0.2, 0.0, 0.2), Vec3::Z];
+    assert_eq!(quad_projective_weights(&dart), None);
+    let bow_tie = [Vec3::ZERO, Vec3::X, Vec3::Z, Vec3::new(1.0, 0.0, 1.0)];
+    assert_eq!(quad_projective_weights(&bow_tie), None);
 }
 
 /// The (u, v) where the ray from the eye through `floor_point` meets the mirrored screen.

@@ -12,6 +12,7 @@ const LABELS = {
   stencil: 'Stencil',
   geometric: 'Geometric',
   'geometric-affine': 'Geometric (affine)',
+  'geometric-paper': "Geometric (paper's equations)",
 };
 
 const TITLES = {
@@ -19,6 +20,7 @@ const TITLES = {
   stencil: "Kilgard's stencil reflection: the whole scene drawn again, mirrored",
   geometric: 'Lee & Lee: the video frame mapped onto its reflected corners, perspective-correct',
   'geometric-affine': "Lee & Lee as the paper has it: per-corner texture coordinates (affine)",
+  'geometric-paper': "Lee & Lee's equations (1)-(3) as printed, solved numerically: right only for a level camera over a level floor",
 };
 
 export function labelFor(name) {

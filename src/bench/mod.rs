@@ -4,7 +4,7 @@
 
 pub mod chart;
 
-use glam::{DVec3, Vec2, Vec3};
+use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::Camera;
@@ -85,6 +85,16 @@ pub struct Targets {
     geometric_flip_reflection_at_most_0_02: Option<bool>,
     corner_error_under_half_a_pixel: bool,
 }
+
+/// The methods the benchmark compares. `geometric-paper` is left out: it does the GPU work of
+/// `geometric-affine`, and where its corners go wrong is the subject of the failure table
+/// (`docs/failure-cases.md`).
+pub const METHODS: [Method; 4] = [
+    Method::None,
+    Method::Stencil,
+    Method::Geometric,
+    Method::GeometricAffine,
+];
 
 /// The camera of one of [`VIEWS`].
 pub fn camera(view: &(&str, [f32; 3], [f32; 3])) -> Camera {
@@ -221,7 +231,11 @@ pub fn exact_corners_px(scene: &Scene, size: (u32, u32)) -> [glam::DVec2; 4] {
         scene.floor.normal.as_dvec3().normalize(),
     );
     let eye = scene.camera.eye.as_dvec3();
-    let view = glam::DMat4::look_at_rh(eye, scene.camera.look_at.as_dvec3(), DVec3::Y);
+    let view = glam::DMat4::look_at_rh(
+        eye,
+        scene.camera.look_at.as_dvec3(),
+        scene.camera.up().as_dvec3(),
+    );
     let projection = glam::DMat4::perspective_rh(
         f64::from(scene.camera.fov_y_deg).to_radians(),
         f64::from(size.0) / f64::from(size.1),

@@ -1,7 +1,8 @@
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Mat4, Quat, Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
-/// A perspective camera whose up is world +y: right-handed, depth in [0, 1] as wgpu wants.
+/// A perspective camera, right-handed, depth in [0, 1] as wgpu wants. Level (no roll) its up
+/// is world +y made perpendicular to the line of sight; `roll_deg` turns it about that line.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Camera {
@@ -13,6 +14,14 @@ pub struct Camera {
     pub near: f32,
     #[serde(default = "Camera::default_far")]
     pub far: f32,
+    /// Rotation about the line of sight, in degrees, counter-clockwise as the viewer sees it
+    /// (the picture turns clockwise).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub roll_deg: f32,
+}
+
+fn is_zero(value: &f32) -> bool {
+    *value == 0.0
 }
 
 impl Camera {
@@ -24,15 +33,18 @@ impl Camera {
         200.0
     }
 
-    /// The view's up vector: world +y made perpendicular to the line of sight (the camera
-    /// has no roll).
+    /// The view's up vector: world +y made perpendicular to the line of sight (world -z when
+    /// looking straight down or up), turned by the roll.
     pub fn up(&self) -> Vec3 {
         let forward = (self.look_at - self.eye).normalize();
-        (Vec3::Y - Vec3::Y.dot(forward) * forward).normalize_or(Vec3::Z)
+        let level = (Vec3::Y - Vec3::Y.dot(forward) * forward).normalize_or(Vec3::NEG_Z);
+        // Counter-clockwise about the line of sight as the viewer sees it: a right-handed
+        // turn about -forward.
+        Quat::from_axis_angle(-forward, self.roll_deg.to_radians()) * level
     }
 
     pub fn view_from_world(&self) -> Mat4 {
-        Mat4::look_at_rh(self.eye, self.look_at, Vec3::Y)
+        Mat4::look_at_rh(self.eye, self.look_at, self.up())
     }
 
     pub fn clip_from_view(&self, aspect: f32) -> Mat4 {

@@ -12,9 +12,11 @@ mod reflection;
 
 pub use camera::Camera;
 pub use clip::{clip_polygon, Clippable};
-pub use paper::{paper_reflection_point, PaperFailure};
+pub use paper::{
+    paper_reflection_point, paper_reflection_polygon, quad_projective_weights, PaperFailure,
+};
 pub use plane::{Plane, PlaneError, Rect3};
 pub use reflection::{
-    reflection_corners, reflection_point, reflection_polygon, ReflectionPolygon, ReflectionVertex,
-    ScreenVertex, MAX_REFLECTION_VERTICES,
+    clip_to_floor, reflection_corners, reflection_point, reflection_polygon, ReflectionPolygon,
+    ReflectionVertex, ScreenVertex, CORNER_UVS, MAX_REFLECTION_VERTICES,
 };

@@ -13,7 +13,7 @@
 
 use glam::Vec3;
 
-use super::Plane;
+use super::{clip_to_floor, Plane, Rect3, ReflectionPolygon, ReflectionVertex, CORNER_UVS};
 
 /// Why the printed formulation gives no point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
@@ -98,4 +98,52 @@ pub fn paper_reflection_point(
         return Err(PaperFailure::NotConverged);
     }
     Ok(at(s))
+}
+
+/// The polygon the printed formulation draws: its four points R_i, clipped to the floor's
+/// rectangle, texture-mapped by the projective map of that quad onto the video (see
+/// [`quad_projective_weights`]), so that it differs from the exact polygon only by where its
+/// corners are. `Ok(None)` when the points lie wholly off the floor; an error when any corner
+/// has no point, in which case nothing is drawn.
+pub fn paper_reflection_polygon(
+    floor: &Rect3,
+    eye: Vec3,
+    up: Vec3,
+    corners: &[Vec3; 4],
+) -> Result<Option<ReflectionPolygon>, PaperFailure> {
+    let mut points = [Vec3::ZERO; 4];
+    for (point, &corner) in points.iter_mut().zip(corners) {
+        *point = paper_reflection_point(floor.plane(), eye, up, corner)?;
+    }
+    // A quad that is not convex has no such map: its (u, v) are then interpolated plainly.
+    let weights = quad_projective_weights(&points).unwrap_or([1.0; 4]);
+    let vertices = points
+        .iter()
+        .zip(CORNER_UVS)
+        .zip(weights)
+        .map(|((&position, uv), q)| ReflectionVertex {
+            position,
+            projective_uv: (uv * q).extend(q),
+        })
+        .collect();
+    Ok(clip_to_floor(floor, vertices))
+}
+
+/// Weights q_i for the corners of a planar quad such that (q_i u_i, q_i v_i, q_i), interpolated
+/// linearly and divided per fragment, is the projective map of the quad onto the unit square:
+/// q_i = (d_i + d_(i+2)) / d_(i+2), with d_i the distance from corner i to the point where the
+/// diagonals cross. `None` unless the quad is strictly convex.
+pub fn quad_projective_weights(quad: &[Vec3; 4]) -> Option<[f32; 4]> {
+    let (diagonal_0, diagonal_1) = (quad[2] - quad[0], quad[3] - quad[1]);
+    let normal = diagonal_0.cross(diagonal_1);
+    let area = normal.length_squared();
+    if area <= f32::EPSILON * diagonal_0.length_squared() * diagonal_1.length_squared() {
+        return None;
+    }
+    // The crossing is at quad[0] + a diagonal_0 = quad[1] + b diagonal_1.
+    let between = quad[1] - quad[0];
+    let a = between.cross(diagonal_1).dot(normal) / area;
+    let b = between.cross(diagonal_0).dot(normal) / area;
+    let inside = |f: f32| f > 0.0 && f < 1.0;
+    (inside(a) && inside(b)).then(|| [1.0 / (1.0 - a), 1.0 / (1.0 - b), 1.0 / a, 1.0 / b])
 }

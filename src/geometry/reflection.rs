@@ -9,6 +9,9 @@ use super::{clip_polygon, Clippable, Plane, Rect3};
 /// At most: 4 corners, +1 from the floor-plane clip, +1 per edge of the floor rectangle.
 pub const MAX_REFLECTION_VERTICES: usize = 9;
 
+/// The texture coordinates of the screen's corners, in the corners' order (top-left first).
+pub const CORNER_UVS: [Vec2; 4] = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y];
+
 /// A point of the screen with its texture coordinate ((0,0) top-left, (1,1) bottom-right).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScreenVertex {
@@ -114,10 +117,9 @@ pub fn reflection_polygon(
     if d_eye.is_nan() || d_eye <= 0.0 {
         return None;
     }
-    let uvs = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y];
     let screen: Vec<ScreenVertex> = corners
         .iter()
-        .zip(uvs)
+        .zip(CORNER_UVS)
         .map(|(&position, uv)| ScreenVertex { position, uv })
         .collect();
     let above = plane.clip(&screen);
@@ -136,6 +138,12 @@ pub fn reflection_polygon(
             }
         })
         .collect();
+    clip_to_floor(floor, on_floor)
+}
+
+/// The part of a convex polygon lying in the floor's plane that is inside its rectangle;
+/// `None` when less than a triangle is left.
+pub fn clip_to_floor(floor: &Rect3, polygon: Vec<ReflectionVertex>) -> Option<ReflectionPolygon> {
     let half = floor.half_size();
     let edges = [
         (Vec2::X, half.x),
@@ -143,7 +151,7 @@ pub fn reflection_polygon(
         (Vec2::Y, half.y),
         (Vec2::NEG_Y, half.y),
     ];
-    let clipped = edges.iter().fold(on_floor, |polygon, &(axis, limit)| {
+    let clipped = edges.iter().fold(polygon, |polygon, &(axis, limit)| {
         clip_polygon(&polygon, |v| limit - floor.local(v.position).dot(axis))
     });
     (clipped.len() >= 3).then_some(ReflectionPolygon { vertices: clipped })

@@ -8,7 +8,7 @@ use bytemuck::{Pod, Zeroable};
 use super::pipeline::{PipelineSpec, ALPHA_BLEND};
 use super::scene_draw::{SceneDraw, ScenePipelines};
 use super::{FrameInputs, ReflectionMethod};
-use crate::geometry::{reflection_polygon, MAX_REFLECTION_VERTICES};
+use crate::geometry::{paper_reflection_polygon, reflection_polygon, MAX_REFLECTION_VERTICES};
 
 /// Mirrors `ReflectionIn` in `shaders/geometric.wgsl`.
 #[repr(C)]
@@ -36,7 +36,18 @@ pub(crate) enum TextureMapping {
     Affine,
 }
 
+/// How the polygon's corners are found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum CornerSolver {
+    /// The exact closed form, clipped to the part of the screen above the floor.
+    ClosedForm,
+    /// The paper's equations (1)-(3) as printed, solved numerically: nothing is drawn when
+    /// any corner has no solution.
+    PrintedEquations,
+}
+
 pub(crate) struct GeometricReflection {
+    corners: CornerSolver,
     mapping: TextureMapping,
     pipeline: wgpu::RenderPipeline,
     vertices: wgpu::Buffer,
@@ -48,6 +59,7 @@ impl GeometricReflection {
         device: &wgpu::Device,
         shared: &ScenePipelines,
         target_format: wgpu::TextureFormat,
+        corners: CornerSolver,
         mapping: TextureMapping,
     ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -62,17 +74,15 @@ impl GeometricReflection {
             LAYOUT,
         );
         spec.blend = Some(ALPHA_BLEND);
-        // The polygon lies in the floor plane: pulled towards the eye it wins the depth test
-        // against the floor it lies on. It is drawn before the objects, which then cover it
-        // where they stand in front (a bias alone would let it bleed over their feet).
+        // The polygon lies on the floor, clipped to its rectangle, and is drawn right after
+        // the floor and before everything else: it needs no depth test at all, and the
+        // objects drawn after it cover it where they stand in front. A depth test against the
+        // coplanar floor would need a bias, and would still lose to rounding far from the
+        // origin (the scene 1e5 units away in `docs/failure-cases.md`).
         spec.depth_write = false;
-        spec.depth_compare = wgpu::CompareFunction::LessEqual;
-        spec.depth_bias = wgpu::DepthBiasState {
-            constant: -4,
-            slope_scale: -1.0,
-            clamp: 0.0,
-        };
+        spec.depth_compare = wgpu::CompareFunction::Always;
         Self {
+            corners,
             mapping,
             pipeline: spec.build(device, shared.layout(), target_format),
             vertices: device.create_buffer(&wgpu::BufferDescriptor {
@@ -88,11 +98,15 @@ impl GeometricReflection {
 
 impl ReflectionMethod for GeometricReflection {
     fn prepare(&mut self, queue: &wgpu::Queue, frame: &FrameInputs) {
-        let polygon = reflection_polygon(
-            frame.floor,
-            frame.scene.camera.eye,
-            &frame.scene.screen.corners,
-        );
+        let (camera, corners) = (&frame.scene.camera, &frame.scene.screen.corners);
+        let polygon = match self.corners {
+            CornerSolver::ClosedForm => reflection_polygon(frame.floor, camera.eye, corners),
+            CornerSolver::PrintedEquations => {
+                paper_reflection_polygon(frame.floor, camera.eye, camera.up(), corners)
+                    .ok()
+                    .flatten()
+            }
+        };
         let triangles: Vec<ReflectionVertex> = polygon
             .iter()
             .flat_map(|p| p.triangles())

@@ -25,6 +25,7 @@ pub use readback::{read_buffer, read_texture_rgba};
 pub use timing::PassTimestamps;
 pub use video::{VideoError, VideoTexture, VIDEO_FORMAT};
 
+use geometric::{CornerSolver, TextureMapping};
 use scene_draw::{SceneBuffers, SceneDraw, ScenePipelines};
 
 /// The depth-stencil format every method draws with; the stencil method uses its stencil.
@@ -139,13 +140,22 @@ fn build_method(
             device,
             pipelines,
             target_format,
-            geometric::TextureMapping::Projective,
+            CornerSolver::ClosedForm,
+            TextureMapping::Projective,
         )),
         Method::GeometricAffine => Box::new(geometric::GeometricReflection::new(
             device,
             pipelines,
             target_format,
-            geometric::TextureMapping::Affine,
+            CornerSolver::ClosedForm,
+            TextureMapping::Affine,
+        )),
+        Method::GeometricPaper => Box::new(geometric::GeometricReflection::new(
+            device,
+            pipelines,
+            target_format,
+            CornerSolver::PrintedEquations,
+            TextureMapping::Projective,
         )),
     }
 }

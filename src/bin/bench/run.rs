@@ -12,7 +12,8 @@ use clap::Parser;
 use plotters::prelude::IntoDrawingArea;
 use video_reflection::bench::{
     camera, chart, corner_error_px, scenes, score, summarise, table3, to_csv, Accuracies, Accuracy,
-    Cell, Scores, Summary, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIDEO_FRAMES, VIEWS,
+    Cell, Scores, Summary, Timing, COMPLEXITIES, METHODS, PATTERN, RESOLUTIONS, ROUNDS,
+    VIDEO_FRAMES, VIEWS,
 };
 use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
 use video_reflection::reference::{ReferenceScene, VideoFrame};
@@ -99,7 +100,7 @@ fn accuracy(
             .video_mut()
             .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, pattern)
             .expect("the pattern fits");
-        Method::ALL
+        METHODS
             .iter()
             .map(|&method| {
                 renderer.set_method(method);
@@ -111,7 +112,7 @@ fn accuracy(
     let (full, bare) = scenes(view);
     let corner_error = corner_error_px(&full, size);
     let (full, bare) = (scores_of(full), scores_of(bare));
-    Method::ALL
+    METHODS
         .iter()
         .zip(full.iter().zip(&bare))
         .map(|(&method, (full, bare))| (method, Accuracy::new(method, full, bare, corner_error)))
@@ -171,8 +172,7 @@ fn run(args: &Args) -> Result<(), String> {
                     wgpu::TextureUsages::empty(),
                 );
                 let target = texture.create_view(&Default::default());
-                let mut timings: Vec<Timing> =
-                    Method::ALL.iter().map(|_| Timing::default()).collect();
+                let mut timings: Vec<Timing> = METHODS.iter().map(|_| Timing::default()).collect();
                 let frame_loop = FrameLoop {
                     gpu: &gpu,
                     target: &target,
@@ -180,17 +180,17 @@ fn run(args: &Args) -> Result<(), String> {
                     video: &video,
                     timer: timer.as_ref(),
                 };
-                for &method in &Method::ALL {
+                for &method in &METHODS {
                     renderer.set_method(method);
                     frame_loop.run(&mut renderer, args.warmup, None);
                 }
                 for _ in 0..ROUNDS {
-                    for (&method, timing) in Method::ALL.iter().zip(&mut timings) {
+                    for (&method, timing) in METHODS.iter().zip(&mut timings) {
                         renderer.set_method(method);
                         frame_loop.run(&mut renderer, args.frames.div_ceil(ROUNDS), Some(timing));
                     }
                 }
-                for (&method, timing) in Method::ALL.iter().zip(&mut timings) {
+                for (&method, timing) in METHODS.iter().zip(&mut timings) {
                     let accuracy = accuracies.get(view.0, size, method);
                     let place = ((size, view.0), (budget, renderer.vertex_count()));
                     cells.push(Cell::new(method, place.0, place.1, timing, accuracy));
