@@ -523,6 +523,18 @@ impl Scene {
         Ok(())
     }
 
+    /// Whether [`Scene::meshes`] gives the same for both: only the camera, the light and the
+    /// floor's colour and reflectivity differ, which the renderer keeps in uniforms.
+    pub fn has_meshes_of(&self, other: &Scene) -> bool {
+        self.room == other.room
+            && self.benches == other.benches
+            && self.pillars == other.pillars
+            && self.vertex_budget == other.vertex_budget
+            && self.screen == other.screen
+            && (self.floor.point, self.floor.normal, self.floor.size)
+                == (other.floor.point, other.floor.normal, other.floor.size)
+    }
+
     /// Generates the meshes. The pillars share what `vertex_budget` leaves after the fixed
     /// parts, split into segments around and rings up.
     pub fn meshes(&self) -> SceneMeshes {

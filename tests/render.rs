@@ -293,3 +293,33 @@ fn the_unlit_screen_shows_the_videos_srgb_values() {
         );
     }
 }
+
+/// `set_scene` keeps the meshes when only uniforms change (reflectivity, light, camera) and
+/// rebuilds them when the geometry changes: either way the picture equals a renderer made
+/// with that scene from the start, pixel for pixel.
+#[test]
+fn a_changed_scene_draws_as_a_new_renderer_would() {
+    let mut reflective = Scene::default();
+    reflective.floor.reflectivity = 0.9;
+    reflective.light.ambient = 0.6;
+    let mut moved = Scene::default();
+    moved.benches[0].center.x -= 1.5;
+    assert!(reflective.has_meshes_of(&Scene::default()));
+    assert!(!moved.has_meshes_of(&Scene::default()));
+    for changed in [reflective, moved] {
+        let mut reused = renderer(Scene::default());
+        reused.set_scene(changed.clone()).unwrap();
+        let mut fresh = renderer(changed);
+        for method in [Method::Stencil, Method::Geometric] {
+            let (a, b) = (draw(&mut reused, method), draw(&mut fresh, method));
+            let largest = max_abs_difference(&a, &b);
+            if largest != 0 {
+                let path = save_failure("set-scene", &[("reused", &a), ("fresh", &b)]);
+                panic!(
+                    "{method}: differs by up to {largest}; see {}",
+                    path.display()
+                );
+            }
+        }
+    }
+}

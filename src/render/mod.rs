@@ -261,13 +261,17 @@ impl Renderer {
         &self.scene
     }
 
-    /// Replaces the scene; on error the previous scene stays.
+    /// Replaces the scene; on error the previous scene stays. The meshes are rebuilt only when
+    /// the geometry changed: a dragged reflectivity slider at a million vertices would
+    /// otherwise rebuild them every frame.
     pub fn set_scene(&mut self, scene: Scene) -> Result<(), RenderError> {
         scene.validate()?;
         let floor = scene.floor_rect()?;
-        let meshes = scene.meshes();
-        self.buffers = SceneBuffers::new(&self.device, &meshes);
-        self.vertex_count = meshes.vertex_count();
+        if !scene.has_meshes_of(&self.scene) {
+            let meshes = scene.meshes();
+            self.buffers = SceneBuffers::new(&self.device, &meshes);
+            self.vertex_count = meshes.vertex_count();
+        }
         self.floor = floor;
         self.scene = scene;
         Ok(())
