@@ -91,7 +91,7 @@ bench: setup-e2e wasm-size
 bench-quick: setup-test
 	cargo run --release --bin bench -- --quick --out-dir target/bench-quick
 
-## failure-table: regenerate docs/failure-cases.md (the test checks it is current)
+## failure-table: regenerate docs/failure-cases.md and .png (the test checks the .md is current)
 failure-table:
 	UPDATE_FAILURE_TABLE=1 cargo test --test failure_cases
 

@@ -341,11 +341,19 @@ fn save(stem: &str, what: &str, rgba: &[u8]) {
         .unwrap();
 }
 
-/// What each of [`PIXEL_METHODS`] draws in `scene`, against the ray tracer; `stem` names
-/// the images [`save`] writes.
-fn drawn(renderer: &mut Renderer, scene: &Scene, traced: &Scene, stem: &str) -> [Drawn; 4] {
+/// The images judged for one case: the truth, then [`PIXEL_METHODS`] in order.
+type Images = Vec<Vec<u8>>;
+
+/// What each of [`PIXEL_METHODS`] draws in `scene`, against the ray tracer, and the images;
+/// `stem` names the images [`save`] writes.
+fn drawn(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    traced: &Scene,
+    stem: &str,
+) -> ([Drawn; 4], Images) {
     if let Err(e) = renderer.set_scene(scene.clone()) {
-        return PIXEL_METHODS.map(|_| Drawn::Refused(e.to_string()));
+        return (PIXEL_METHODS.map(|_| Drawn::Refused(e.to_string())), vec![]);
     }
     let pattern = test_pattern::frame_rgba(5, PATTERN.0, PATTERN.1);
     let video = VideoFrame {
@@ -361,10 +369,12 @@ fn drawn(renderer: &mut Renderer, scene: &Scene, traced: &Scene, stem: &str) -> 
     let none = render_to_rgba(renderer, PIXEL_SIZE).unwrap();
     save(stem, "truth", &truth);
     save(stem, "none", &none);
-    PIXEL_METHODS.map(|method| {
+    let mut images = vec![truth.clone()];
+    let outcomes = PIXEL_METHODS.map(|method| {
         renderer.set_method(method);
         let image = render_to_rgba(renderer, PIXEL_SIZE).unwrap();
         save(stem, method.name(), &image);
+        images.push(image.clone());
         let pixels = 0..reflection.len();
         let wrong_outside = pixels
             .clone()
@@ -392,7 +402,65 @@ fn drawn(renderer: &mut Renderer, scene: &Scene, traced: &Scene, stem: &str) -> 
         } else {
             Drawn::Degraded(flip, wrong_outside)
         }
-    })
+    });
+    (outcomes, images)
+}
+
+/// The cases shown in `docs/failure-cases.png`, one row each.
+const SHOWN: [&str; 6] = [
+    "camera pitched 25° down",
+    "camera pitched 10° down and rolled 20°",
+    "vertical wall mirror",
+    "screen crossing the floor",
+    "an occluder between the screen and the floor",
+    "screen parallel to the floor, facing it",
+];
+
+/// Rows of images at half size, side by side: an RGBA picture `width` wide.
+#[derive(Default)]
+struct Sheet {
+    rgba: Vec<u8>,
+    width: u32,
+    rows: u32,
+}
+
+impl Sheet {
+    fn add_row(&mut self, images: &[Vec<u8>]) {
+        let (w, h) = (PIXEL_SIZE.0 / 2, PIXEL_SIZE.1 / 2);
+        self.width = w * images.len() as u32;
+        for y in 0..h {
+            for image in images {
+                for x in 0..w {
+                    // A 2x2 box filter, on the sRGB values (good enough to look at).
+                    for c in 0..4 {
+                        let at = |dx: u32, dy: u32| {
+                            u32::from(
+                                image
+                                    [(4 * ((2 * y + dy) * PIXEL_SIZE.0 + 2 * x + dx) + c) as usize],
+                            )
+                        };
+                        let sum = at(0, 0) + at(1, 0) + at(0, 1) + at(1, 1);
+                        self.rgba.push(((sum + 2) / 4) as u8);
+                    }
+                }
+            }
+        }
+        self.rows += 1;
+    }
+
+    fn write_png(&self, path: &std::path::Path) {
+        let file = std::fs::File::create(path).unwrap();
+        let height = self.rows * PIXEL_SIZE.1 / 2;
+        let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), self.width, height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_compression(png::Compression::Best);
+        encoder
+            .write_header()
+            .unwrap()
+            .write_image_data(&self.rgba)
+            .unwrap();
+    }
 }
 
 // --- the cases ---------------------------------------------------------------------------
@@ -749,7 +817,12 @@ none. The tracer works in single precision too: for the 1e5 row it traces the sa
 origin, which is the same picture.\n\n\
 | case | stencil | geometric | geometric-affine | geometric-paper |\n|---|---|---|---|---|\n";
 
-fn tables() -> (String, Vec<String>) {
+const SHEET_INTRO: &str = "## Some of them, seen\n\n\
+![truth, stencil, geometric, geometric-affine, geometric-paper](failure-cases.png)\n\n\
+Columns: the ray tracer's truth, then stencil, geometric, geometric-affine and geometric-paper,\n\
+at 160x90. Rows:\n\n";
+
+fn tables() -> (String, Vec<String>, Sheet) {
     let mut renderer = Renderer::new(
         &common::gpu().device,
         &common::gpu().queue,
@@ -769,7 +842,7 @@ fn tables() -> (String, Vec<String>) {
         )
         .unwrap();
     let (mut corners, mut pixels) = (String::from(CORNERS_INTRO), String::from(PIXELS_INTRO));
-    let mut mismatches = Vec::new();
+    let (mut mismatches, mut sheet) = (Vec::new(), Sheet::default());
     let mut check = |case: &str, method: &str, expected: &str, kind: &str, cell: &str| {
         if kind != expected {
             mismatches.push(format!("{case}, {method}: expected {expected}, got {cell}"));
@@ -785,7 +858,10 @@ fn tables() -> (String, Vec<String>) {
         }
         corners += &format!("| {} | {} | {} |\n", case.name, closed.cell(), paper.cell());
         let traced = case.traced.as_ref().unwrap_or(&case.scene);
-        let drawn = drawn(&mut renderer, &case.scene, traced, &format!("{index:02}"));
+        let (drawn, images) = drawn(&mut renderer, &case.scene, traced, &format!("{index:02}"));
+        if SHOWN.contains(&case.name) {
+            sheet.add_row(&images);
+        }
         for ((method, outcome), expected) in PIXEL_METHODS.iter().zip(&drawn).zip(case.pixels) {
             check(
                 case.name,
@@ -798,12 +874,21 @@ fn tables() -> (String, Vec<String>) {
         let cells: Vec<String> = drawn.iter().map(Drawn::cell).collect();
         pixels += &format!("| {} | {} |\n", case.name, cells.join(" | "));
     }
-    (format!("{INTRO}{corners}\n{pixels}"), mismatches)
+    let shown = SHOWN
+        .iter()
+        .enumerate()
+        .map(|(i, name)| format!("{}. {name}\n", i + 1))
+        .collect::<String>();
+    (
+        format!("{INTRO}{corners}\n{pixels}\n{SHEET_INTRO}{shown}"),
+        mismatches,
+        sheet,
+    )
 }
 
 #[test]
 fn every_case_has_its_stated_outcome_and_the_table_is_current() {
-    let (table, mismatches) = tables();
+    let (table, mismatches, sheet) = tables();
     println!("{table}");
     assert!(
         mismatches.is_empty(),
@@ -813,6 +898,7 @@ fn every_case_has_its_stated_outcome_and_the_table_is_current() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/failure-cases.md");
     if std::env::var_os("UPDATE_FAILURE_TABLE").is_some() {
         std::fs::write(&path, &table).unwrap();
+        sheet.write_png(&path.with_extension("png"));
     } else {
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         assert_eq!(
