@@ -94,6 +94,17 @@ async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<Br
             (adapter, surface)
         }
         Backend::WebGl2 => {
+            // wgpu asks for the context with only `antialias: false`, so the canvas keeps an
+            // alpha channel, and the renderer leaves alpha 0: the page composites the picture
+            // as if transparent (additively over what is behind it) and drawImage, toDataURL
+            // and captureStream of the canvas read black. Creating the context first, opaque,
+            // makes wgpu's getContext return this one (as on a restore after a loss).
+            let options = js_sys::Object::new();
+            set_field(&options, "antialias", false);
+            set_field(&options, "alpha", false);
+            canvas
+                .get_context_with_context_options("webgl2", &options)
+                .map_err(|e| format!("canvas.getContext(\"webgl2\") threw {e:?}"))?;
             // wgpu's WebGL2 backend finds an adapter only through a canvas surface.
             let surface = instance
                 .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))

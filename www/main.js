@@ -416,6 +416,37 @@ function watchVideoElement() {
     video.addEventListener(type, updateVideo);
   }
   video.addEventListener('loadeddata', () => clearMessage('video'));
+  watchPlayback();
+}
+
+// Playback that stops without an error: a download that stalls, the end with loop off. The
+// screen keeps the last frame the video showed (the texture is only written with new ones),
+// and the page says why it does not move.
+function watchPlayback() {
+  const say = (text, kind) => {
+    if (!video.error) showMessage('playback', text, kind);
+  };
+  let waitTimer = 0;
+  const clear = () => {
+    clearTimeout(waitTimer);
+    clearMessage('playback');
+  };
+  // Every seek waits a moment for its frame: only a wait that lasts is worth a message.
+  video.addEventListener('waiting', () => {
+    clearTimeout(waitTimer);
+    waitTimer = setTimeout(() => {
+      if (video.readyState < HTMLMediaElement.HAVE_FUTURE_DATA) {
+        say('The video is waiting for data (buffering); the screen shows its last frame until more arrives.', 'warn');
+      }
+    }, 500);
+  });
+  video.addEventListener('stalled', () => {
+    if (video.readyState < HTMLMediaElement.HAVE_FUTURE_DATA) {
+      say('The video’s download has stalled: no data has arrived for a few seconds. The screen shows its last frame; playback resumes when data comes.', 'warn');
+    }
+  });
+  video.addEventListener('ended', () => say('The video has ended; the screen shows its last frame. Play starts it again (or turn Loop on).', 'info'));
+  for (const type of ['playing', 'canplay', 'seeking', 'loadstart', 'emptied', 'error']) video.addEventListener(type, clear);
 }
 
 // Drag and drop a file anywhere on the page.
@@ -604,7 +635,9 @@ async function main() {
     panel.setStats(s);
     if (s.videoError !== lastVideoError) {
       lastVideoError = s.videoError;
-      if (s.videoError) showMessage('upload', `The video's frames cannot be used: ${s.videoError}`, 'error');
+      // A video that failed to load has its own message (onVideoError); this one is for
+      // frames the element has but the GPU cannot take.
+      if (s.videoError && !video.error) showMessage('upload', `The video's frames cannot be used: ${s.videoError}`, 'error');
       else clearMessage('upload');
     }
     requestAnimationFrame(tick);

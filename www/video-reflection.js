@@ -441,7 +441,8 @@ export class VideoReflection extends EventTarget {
     const uploadError = app.videoError() ?? null;
     if (uploadError !== this.#uploadError) {
       this.#uploadError = uploadError;
-      if (uploadError) this.#report(`The video's frames cannot be used: ${uploadError}`, null, false, 'video');
+      // A video that failed to load was reported by its 'error' event already.
+      if (uploadError && !this.#video.error) this.#report(`The video's frames cannot be used: ${uploadError}`, null, false, 'video');
     }
   }
 

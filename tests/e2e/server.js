@@ -1,6 +1,10 @@
 // A tiny static file server for the end-to-end tests: serves the repository root on
 // 127.0.0.1 at a free port, with byte ranges (so <video> can seek) and no CORS headers (so
 // a second server is "another origin that refuses").
+//
+// `/stall/<n>/<path>` serves <path> as a download that stops: the bytes of the range asked
+// for that lie before offset n, then nothing more, the connection held open (the headers
+// promise the whole range) until the client gives up or the server closes.
 
 import { createServer } from 'node:http';
 import { createReadStream, promises as fs } from 'node:fs';
@@ -15,9 +19,18 @@ const TYPES = {
   '.wasm': 'application/wasm',
   '.webm': 'video/webm',
   '.mp4': 'video/mp4',
+  '.mkv': 'video/x-matroska',
   '.png': 'image/png',
   '.ts': 'text/plain; charset=utf-8',
 };
+
+/** Sends bytes start..=end of `file`, or only those before `stallAt`, then holds the line. */
+function send(req, res, file, start, end, stallAt) {
+  if (req.method === 'HEAD') res.end();
+  else if (end < stallAt) createReadStream(file, { start, end }).pipe(res);
+  else if (start < stallAt) createReadStream(file, { start, end: stallAt - 1 }).pipe(res, { end: false });
+  // else: nothing at all; the response stays open
+}
 
 /** Starts serving `root`; resolves to { url, close() }. */
 export function serve(root) {
@@ -25,7 +38,9 @@ export function serve(root) {
   const server = createServer(async (req, res) => {
     try {
       const url = new URL(req.url, 'http://localhost');
-      const file = path.join(base, decodeURIComponent(url.pathname));
+      const stall = /^\/stall\/(\d+)(\/.*)$/.exec(url.pathname);
+      const stallAt = stall ? Number(stall[1]) : Infinity;
+      const file = path.join(base, decodeURIComponent(stall ? stall[2] : url.pathname));
       if (!file.startsWith(base)) {
         res.writeHead(403).end();
         return;
@@ -51,13 +66,11 @@ export function serve(root) {
           return;
         }
         res.writeHead(206, { ...headers, 'content-range': `bytes ${start}-${end}/${stat.size}`, 'content-length': end - start + 1 });
-        if (req.method === 'HEAD') res.end();
-        else createReadStream(target, { start, end }).pipe(res);
+        send(req, res, target, start, end, stallAt);
         return;
       }
       res.writeHead(200, { ...headers, 'content-length': stat.size });
-      if (req.method === 'HEAD') res.end();
-      else createReadStream(target).pipe(res);
+      send(req, res, target, 0, stat.size - 1, stallAt);
     } catch (err) {
       res.writeHead(500).end(String(err));
     }

@@ -1,0 +1,521 @@
+// Video faults in the demo page, on both backends (WebGPU and WebGL2), in Debian's Chromium:
+// an unsupported codec, a download that stalls, the end of the video, seeks, a resolution
+// change mid-stream, and frame sync (the screen and its reflection show the same video frame
+// in every rendered frame) while a clip plays, pauses, seeks and loops. (A 404 and a
+// cross-origin address without CORS are in page.test.js.)
+//
+// The clips are tests/e2e/media/*, made by make-clips.sh there. frame-numbers.webm shows
+// its frame number (10 fps, frames 0..59) as 8 black or white blocks (its top half); a probe
+// renders a frame, copies the canvas in the same task and reads the number back at the
+// screen and at its reflection, mapping the blocks' centres through the corners the App
+// reports (screenCornersPx, reflectionCornersPx: the reflection's corners are labelled by
+// the screen corner they mirror, so the mirroring needs no special case).
+//
+// Run: node --test tests/e2e/video-faults.test.js (E2E_BACKENDS=webgpu or webgl2 for one).
+
+import { after, afterEach, before, describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+import path from 'node:path';
+import { statSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { launch, saveScreenshot } from './browser.js';
+import { serve } from './server.js';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+const CLIP = '/tests/e2e/media/frame-numbers.webm';
+const CLIP_BYTES = statSync(path.join(ROOT, CLIP)).size;
+const FFV1 = '/tests/e2e/media/unsupported-ffv1.mkv';
+const FPS = 10;
+const LAST_FRAME = 59;
+const VIEWPORT = { width: 640, height: 400 };
+const BACKENDS = (process.env.E2E_BACKENDS || 'webgpu,webgl2').split(',');
+const T = { timeout: 120_000 };
+// A bit reads as 1 above mid-grey; a read whose samples come closer than this to mid-grey
+// (0..255, averaged over R, G, B) is ambiguous and fails the test.
+const MIN_MARGIN = 40;
+
+let server;
+before(async () => {
+  server = await serve(ROOT);
+});
+after(async () => {
+  await server?.close();
+});
+
+// --- the page -------------------------------------------------------------------------
+
+const openPages = new Set();
+afterEach(async () => {
+  await Promise.all([...openPages].map((p) => p.close().catch(() => {})));
+});
+
+/** The demo page, ready, with every pageerror and console error collected in page.problems. */
+async function openDemo(browser) {
+  const page = await browser.newPage({ viewport: VIEWPORT, deviceScaleFactor: 1 });
+  openPages.add(page);
+  page.on('close', () => openPages.delete(page));
+  page.problems = [];
+  page.on('pageerror', (e) => page.problems.push(`pageerror: ${e.message}`));
+  page.on('console', (m) => {
+    if (m.type() === 'error') page.problems.push(`console.error: ${m.text()}`);
+  });
+  await page.goto(`${server.url}/index.html?method=geometric`);
+  await page.waitForFunction(() => document.body.dataset.ready === '1' || document.body.dataset.error, null, { timeout: 90_000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+  await page.keyboard.press('h'); // the panel covers nothing of the canvas
+  await page.evaluate(installProbe);
+  return page;
+}
+
+const messages = (page) => page.$$eval('#messages .message', (items) => items.map((i) => i.textContent.replace(/×$/, '')));
+const framesDrawn = (page) => page.evaluate(() => window.videoReflection.view.stats().framesDrawn);
+
+/** Waits until `n` more frames have been drawn. */
+async function frames(page, n) {
+  const start = await framesDrawn(page);
+  await page.waitForFunction(`window.videoReflection.view.stats().framesDrawn >= ${start + n}`, null, { timeout: 60_000 });
+}
+
+const sleep = (page, ms) => page.evaluate((t) => new Promise((r) => setTimeout(r, t)), ms);
+
+/** Only the room's walls, the floor a perfect mirror: the reflection is the video itself. */
+async function bareRoom(page) {
+  await page.evaluate(() => {
+    const view = window.videoReflection.view;
+    const scene = JSON.parse(view.sceneJson());
+    Object.assign(scene, { pillars: [], benches: [] });
+    scene.floor.reflectivity = 1;
+    view.setScene(scene);
+  });
+}
+
+/** Loads `url` through the panel's address field. */
+async function loadUrl(page, url) {
+  await page.keyboard.press('h');
+  await page.fill('#video-url', url);
+  await page.press('#video-url', 'Enter');
+  await page.keyboard.press('h');
+}
+
+/** The frame-number clip, loaded through the panel, with its first frame on the screen. */
+async function loadClip(page, { loop }) {
+  await loadUrl(page, `${server.url}${CLIP}`);
+  await page.waitForFunction(() => document.getElementById('video').readyState >= 2, null, { timeout: 30_000 });
+  await page.evaluate((on) => {
+    if (document.getElementById('loop').checked !== on) document.getElementById('loop').click();
+  }, loop);
+  assert.equal(await page.evaluate(() => document.getElementById('video').loop), loop);
+  await frames(page, 2);
+}
+
+const video = (page) =>
+  page.evaluate(() => {
+    const v = document.getElementById('video');
+    return { t: v.currentTime, paused: v.paused, ended: v.ended, readyState: v.readyState, width: v.videoWidth, height: v.videoHeight };
+  });
+
+/** Seeks through the panel's slider; resolves once the element has presented a frame from
+ * the new time on (requestVideoFrameCallback's mediaTime, within a second of it: the
+ * callbacks come at animation frames, late when drawing is slow; the one for a seek can come
+ * before 'seeked'). Each seek here lands more than a second away from any frame playing. */
+async function seek(page, t) {
+  await page.evaluate(
+    (time) =>
+      new Promise((resolve, reject) => {
+        const v = document.getElementById('video');
+        const timer = setTimeout(() => reject(new Error(`no frame 10 s after seeking to ${time} (at ${v.currentTime}, readyState ${v.readyState})`)), 10_000);
+        let seeked = false;
+        let presented = false;
+        const done = () => seeked && presented && resolve(clearTimeout(timer));
+        v.addEventListener('seeked', () => done((seeked = true)), { once: true });
+        const onFrame = (_, meta) => {
+          if (meta.mediaTime >= time - 0.11 && meta.mediaTime <= time + 1) done((presented = true));
+          else v.requestVideoFrameCallback(onFrame);
+        };
+        v.requestVideoFrameCallback(onFrame);
+        const slider = document.getElementById('seek');
+        slider.value = String(time);
+        slider.dispatchEvent(new Event('input', { bubbles: true }));
+        slider.dispatchEvent(new Event('change', { bubbles: true }));
+      }),
+    t,
+  );
+}
+
+// --- the in-page probe ----------------------------------------------------------------
+
+// Runs in the page: window.probe.read() draws one frame (App.frame, as the loop does), copies
+// the canvas in the same task (before the browser presents it; both WebGPU and WebGL2
+// canvases are readable then) and samples it at texture coordinates (u, v) of the screen and
+// of its reflection, mapped through the homography of the quad's four corners.
+// probe.record(methods) draws and reads every animation frame (the component's own loop
+// stopped, so no frame goes unread), alternating the methods; probe.stop() returns the reads.
+function installProbe() {
+  const view = window.videoReflection.view;
+  const canvas = document.getElementById('scene');
+  const element = document.getElementById('video');
+  const copy = document.createElement('canvas');
+  const context = copy.getContext('2d', { willReadFrequently: true });
+  // The unit square's corners (0,0) (1,0) (1,1) (0,1) to quad = [tl, tr, br, bl] (Heckbert).
+  const homography = ([[x0, y0], [x1, y1], [x2, y2], [x3, y3]]) => {
+    const dx1 = x1 - x2, dx2 = x3 - x2, dx3 = x0 - x1 + x2 - x3;
+    const dy1 = y1 - y2, dy2 = y3 - y2, dy3 = y0 - y1 + y2 - y3;
+    const det = dx1 * dy2 - dx2 * dy1;
+    const g = (dx3 * dy2 - dx2 * dy3) / det;
+    const h = (dx1 * dy3 - dx3 * dy1) / det;
+    const [a, b, d, e] = [x1 - x0 + g * x1, x3 - x0 + h * x3, y1 - y0 + g * y1, y3 - y0 + h * y3];
+    return (u, v) => {
+      const w = g * u + h * v + 1;
+      return [(a * u + b * v + x0) / w, (d * u + e * v + y0) / w];
+    };
+  };
+  // The 3x3 mean around a pixel, sRGB.
+  const sample = (image, [x, y]) => {
+    const out = [0, 0, 0];
+    const cx = Math.round(x - 0.5), cy = Math.round(y - 0.5);
+    for (let j = -1; j <= 1; j += 1) {
+      for (let i = -1; i <= 1; i += 1) {
+        const px = Math.min(image.width - 1, Math.max(0, cx + i));
+        const py = Math.min(image.height - 1, Math.max(0, cy + j));
+        const k = 4 * (py * image.width + px);
+        for (let c = 0; c < 3; c += 1) out[c] += image.data[k + c] / 9;
+      }
+    }
+    return out.map(Math.round);
+  };
+  // The centres of the clip's 8 blocks, in its top half: bit b (0 = most significant) at
+  // column b % 4, row b / 4.
+  const BITS = Array.from({ length: 8 }, (_, b) => [((b % 4) + 0.5) / 4, (Math.floor(b / 4) + 0.5) / 4]);
+  const decode = (colours) => {
+    let n = 0;
+    let margin = 255;
+    for (const [r, g, b] of colours) {
+      const v = (r + g + b) / 3;
+      n = 2 * n + (v > 127.5 ? 1 : 0);
+      margin = Math.min(margin, Math.abs(v - 127.5));
+    }
+    return { n, margin };
+  };
+  const draw = () => {
+    view.renderFrame();
+    copy.width = canvas.width;
+    copy.height = canvas.height;
+    context.drawImage(canvas, 0, 0);
+    return context.getImageData(0, 0, copy.width, copy.height);
+  };
+  const at = (image, points) => {
+    const screen = homography(view.screenCornersPx());
+    const reflection = homography(view.reflectionCornersPx());
+    return {
+      screen: points.map(([u, v]) => sample(image, screen(u, v))),
+      reflection: points.map(([u, v]) => sample(image, reflection(u, v))),
+    };
+  };
+  // The number in the element's own picture (drawn on a 2D canvas), for comparison.
+  const own = document.createElement('canvas');
+  const ownContext = own.getContext('2d', { willReadFrequently: true });
+  const elementNumber = () => {
+    if (element.readyState < 2 || !element.videoWidth) return null;
+    [own.width, own.height] = [element.videoWidth, element.videoHeight];
+    ownContext.drawImage(element, 0, 0);
+    const image = ownContext.getImageData(0, 0, own.width, own.height);
+    return decode(BITS.map(([u, v]) => sample(image, [u * own.width, v * own.height]))).n;
+  };
+  const read = () => {
+    const image = draw();
+    const { screen, reflection } = at(image, BITS);
+    const s = decode(screen);
+    const r = decode(reflection);
+    return {
+      screen: s.n,
+      reflection: r.n,
+      margin: Math.min(s.margin, r.margin),
+      t: element.currentTime,
+      paused: element.paused,
+      seeking: element.seeking,
+      method: view.method,
+      framesDrawn: view.stats().framesDrawn,
+      element: elementNumber(),
+    };
+  };
+  let recording = null;
+  window.probe = {
+    read,
+    colours: (points) => at(draw(), points),
+    mark(label) {
+      if (recording) recording.marks.push({ label, at: recording.reads.length });
+    },
+    readsSinceMark: () => recording.reads.length - (recording.marks.at(-1)?.at ?? 0),
+    record(methods) {
+      view.stop();
+      recording = { reads: [], marks: [], errors: [] };
+      const run = recording;
+      const step = () => {
+        if (recording !== run) return;
+        try {
+          view.setMethod(methods[run.reads.length % methods.length]);
+          run.reads.push(read());
+        } catch (err) {
+          run.errors.push(String(err));
+        }
+        requestAnimationFrame(step);
+      };
+      requestAnimationFrame(step);
+    },
+    stop() {
+      const run = recording;
+      recording = null;
+      view.start();
+      return run;
+    },
+  };
+}
+
+const read = (page) => page.evaluate(() => window.probe.read());
+
+/** A read of the clip that is unambiguous, the same number at the screen and reflection. */
+async function readNumber(page, what) {
+  const r = await read(page);
+  assert.ok(r.margin >= MIN_MARGIN, `${what}: an ambiguous read (margin ${r.margin} < ${MIN_MARGIN}): ${JSON.stringify(r)}`);
+  assert.equal(r.reflection, r.screen, `${what}: the screen shows frame ${r.screen}, its reflection ${r.reflection}`);
+  return r;
+}
+
+/** The frame the clip shows at time t (its frames start at n / FPS). */
+const frameAt = (t) => Math.min(LAST_FRAME, Math.floor(t * FPS + 1e-6));
+
+// --- the tests, once per backend --------------------------------------------------------
+
+for (const backend of BACKENDS) {
+  describe(`video faults, ${backend}`, () => {
+    let browser;
+    before(async () => {
+      browser = await launch(backend);
+    });
+    after(async () => {
+      await browser?.close();
+    });
+
+    test('frame sync: the screen and its reflection show the same frame while the clip plays, pauses, seeks and loops', T, async () => {
+      const page = await openDemo(browser);
+      await bareRoom(page);
+      await loadClip(page, { loop: true });
+      // Half speed: on the software renderer a frame takes 100-200 ms to draw and read, and
+      // each video frame should be seen in a few of them.
+      await page.evaluate(() => {
+        const v = document.getElementById('video');
+        v.pause();
+        v.playbackRate = 0.5;
+      });
+      await seek(page, 0);
+      await page.evaluate(() => window.probe.record(['geometric', 'stencil']));
+      await page.evaluate(() => document.getElementById('video').play());
+      const mark = (label) => page.evaluate((l) => window.probe.mark(l), label);
+      const readsMore = (n) => page.waitForFunction((k) => window.probe.readsSinceMark() >= k, n, { timeout: 30_000 });
+      const until = (t) => page.waitForFunction((x) => document.getElementById('video').currentTime >= x, t, { timeout: 30_000 });
+      await until(0.8); // playing from the start
+      await mark('pause');
+      await page.evaluate(() => document.getElementById('video').pause());
+      await readsMore(6);
+      await mark('seek paused');
+      await seek(page, 2.35);
+      await mark('seeked paused');
+      await readsMore(5);
+      await mark('play');
+      await page.evaluate(() => document.getElementById('video').play());
+      await until(2.8);
+      await mark('seek playing');
+      await seek(page, 4.05);
+      await mark('seeked playing');
+      await until(4.6);
+      await mark('seek to the end');
+      await seek(page, 5.6);
+      await mark('looping');
+      await page.waitForFunction(() => document.getElementById('video').currentTime < 1, null, { timeout: 30_000 });
+      await readsMore(3);
+      const { reads, marks, errors } = await page.evaluate(() => window.probe.stop());
+      saveScreenshot(`${backend}-frame-sync.png`, await page.locator('#scene').screenshot());
+
+      assert.deepEqual(errors, [], 'drawing threw');
+      const phase = (label) => {
+        const i = marks.findIndex((m) => m.label === label);
+        return reads.slice(marks[i].at, i + 1 < marks.length ? marks[i + 1].at : reads.length);
+      };
+      const summary = marks.map((m, i) => `${m.label}: ${[...new Set(phase(m.label).map((r) => r.screen))].join(',')}`).join(' | ');
+      console.log(`${backend}: ${reads.length} frames read; ${summary}`);
+      assert.ok(reads.length >= 25, `frames kept coming (${reads.length} read)`);
+      // 1. Every rendered frame: the same, unambiguous number at the screen and its reflection.
+      const methods = new Set();
+      reads.forEach((r, i) => {
+        methods.add(r.method);
+        assert.ok(r.margin >= MIN_MARGIN, `frame ${i} (${r.method}): an ambiguous read, margin ${r.margin}`);
+        assert.equal(r.reflection, r.screen, `frame ${i} (${r.method}, t ${r.t.toFixed(3)}): the screen shows frame ${r.screen}, its reflection ${r.reflection}`);
+      });
+      assert.deepEqual([...methods].sort(), ['geometric', 'stencil']);
+      // 2. Playing from the start, the numbers advance and never go back.
+      const playing = reads.slice(0, marks[0].at).map((r) => r.screen);
+      assert.ok(playing.every((n, i) => i === 0 || n >= playing[i - 1]), `playing: went backwards: ${playing}`);
+      assert.ok(playing.at(-1) - playing[0] >= 5, `playing: the clip advanced (${playing[0]} -> ${playing.at(-1)})`);
+      // 3. Paused: one picture, the frame at currentTime.
+      const paused = phase('pause').slice(2);
+      assert.ok(paused.length >= 3 && paused.every((r) => r.screen === paused[0].screen), `paused: ${paused.map((r) => r.screen)}`);
+      assert.equal(paused[0].screen, frameAt(paused[0].t), `paused at t ${paused[0].t}`);
+      assert.equal(paused[0].screen, paused[0].element, 'paused: the frame the element shows');
+      // 4. Seeking while paused shows the frame at the new time (2.35 s: frame 23) and holds it.
+      const seekedPaused = phase('seeked paused').slice(1);
+      assert.ok(seekedPaused.length >= 3, 'frames were drawn after the seek');
+      for (const r of seekedPaused) assert.ok(r.screen === frameAt(2.35) && r.element === r.screen, `after the seek to 2.35 s: ${JSON.stringify(r)}`);
+      // 5. Seeking while playing: from the new time on, never the old frames.
+      const seekedPlaying = phase('seeked playing').slice(1);
+      assert.ok(seekedPlaying.every((r) => r.screen >= frameAt(4.05) && Math.abs(r.screen - frameAt(r.t)) <= 3), `after the seek to 4.05 s: ${seekedPlaying.map((r) => `${r.screen}@${r.t.toFixed(2)}`)}`);
+      // 6. The loop: from the last frames back to the first ones, once, and on from there.
+      const looping = reads.slice(marks.find((m) => m.label === 'looping').at - 1).map((r) => r.screen);
+      const wraps = looping.filter((n, i) => i > 0 && n < looping[i - 1]);
+      assert.equal(wraps.length, 1, `looping: one wrap from the end to the start: ${looping}`);
+      assert.ok(looping.some((n) => n >= LAST_FRAME - 3) && looping.at(-1) <= 12, `looping: ${looping}`);
+      assert.deepEqual(page.problems, []);
+    });
+
+    test('the end of the video (loop off): the last frame stays, the page says it ended, the scene keeps rendering', T, async () => {
+      const page = await openDemo(browser);
+      await bareRoom(page);
+      await loadClip(page, { loop: false });
+      await seek(page, 5.5);
+      await page.evaluate(() => document.getElementById('video').play());
+      await page.waitForFunction(() => document.getElementById('video').ended, null, { timeout: 10_000 });
+      await page.waitForFunction(() => /ended/i.test(document.getElementById('messages').textContent), null, { timeout: 5_000 });
+      const text = (await messages(page)).join(' ');
+      assert.match(text, /video has ended/i, text);
+      // The element presents its last frame around 'ended' (its frame callback can come a
+      // little after): within a second the screen shows it, and it stays.
+      await page.waitForFunction((n) => window.probe.read().screen === n, LAST_FRAME, { timeout: 1_000, polling: 100 });
+      const first = await readNumber(page, 'at the end');
+      assert.equal(first.screen, LAST_FRAME, 'the last frame stays on the screen');
+      assert.equal(first.element, LAST_FRAME, 'as the element itself shows it');
+      const before = await framesDrawn(page);
+      await sleep(page, 1000);
+      const later = await readNumber(page, 'a second after the end');
+      assert.equal(later.screen, LAST_FRAME);
+      assert.ok(later.framesDrawn >= before + 5, `the scene keeps rendering (${later.framesDrawn - before} frames in 1 s)`);
+      // Play starts it again, and the message goes.
+      await page.evaluate(() => document.getElementById('video').play());
+      await page.waitForFunction(() => !/ended/i.test(document.getElementById('messages').textContent), null, { timeout: 5_000 });
+      assert.deepEqual(page.problems, []);
+    });
+
+    test('a download that stalls: the page says it is waiting, the last good frame stays, the scene keeps rendering', T, async () => {
+      const page = await openDemo(browser);
+      await bareRoom(page);
+      // The first half of the file, then nothing.
+      const stallAt = Math.floor(CLIP_BYTES / 2);
+      await loadUrl(page, `${server.url}/stall/${stallAt}${CLIP}`);
+      await page.waitForFunction(() => /waiting for|stalled/i.test(document.getElementById('messages').textContent), null, { timeout: 30_000 });
+      const text = (await messages(page)).join(' ');
+      assert.match(text, /waiting for (more )?data|stalled/i, text);
+      const v = await video(page);
+      assert.ok(v.readyState <= 2, `playback is held up (readyState ${v.readyState})`);
+      const first = await readNumber(page, 'stalled');
+      assert.ok(first.screen >= 10, `a second or more played before the stall (frame ${first.screen})`);
+      assert.equal(first.screen, first.element, 'the screen shows the frame the element shows');
+      // The element's clock runs a little past its last decoded frame before it waits.
+      assert.ok(Math.abs(first.screen - frameAt(v.t)) <= 3, `the screen shows about the frame at currentTime ${v.t} (${first.screen})`);
+      await sleep(page, 1500);
+      const later = await readNumber(page, 'still stalled');
+      assert.equal(later.screen, first.screen, 'the last good frame stays');
+      assert.ok(later.framesDrawn >= first.framesDrawn + 5, `the scene keeps rendering (${later.framesDrawn - first.framesDrawn} frames)`);
+      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+      assert.deepEqual(page.problems, []);
+    });
+
+    test('an unsupported codec (FFV1 in Matroska): a clear message, the last good frame stays, the scene keeps rendering', T, async () => {
+      const page = await openDemo(browser);
+      await bareRoom(page);
+      await loadClip(page, { loop: true });
+      await page.evaluate(() => document.getElementById('video').pause());
+      await frames(page, 2);
+      const good = await readNumber(page, 'before');
+      await loadUrl(page, `${server.url}${FFV1}`);
+      await page.waitForSelector('#messages .message.error', { timeout: 30_000 });
+      const text = (await messages(page)).join(' ');
+      assert.match(text, /unsupported-ffv1\.mkv/, text);
+      assert.match(text, /cannot play it/, text);
+      assert.match(text, /WebM|MP4/, 'says which formats work');
+      assert.equal((await messages(page)).length, 1, `one message for one fault: ${text}`);
+      const v = await video(page);
+      const after = await readNumber(page, 'after the failure');
+      assert.equal(after.screen, good.screen, 'the last good frame stays on the screen');
+      await sleep(page, 500);
+      const later = await readNumber(page, 'later');
+      assert.ok(later.framesDrawn >= after.framesDrawn + 3, 'the scene keeps rendering');
+      assert.equal(v.width, 0, 'the element has no picture of its own');
+      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+      assert.deepEqual(page.problems, []);
+    });
+
+    test('a resolution change mid-stream: the video texture follows the new size, the picture is right, no validation error', T, async () => {
+      const page = await openDemo(browser);
+      await bareRoom(page);
+      // A canvas's captureStream() feeds the page's video element, as the webcam does; the
+      // canvas shows a 4x2 grid of colours and is resized while it streams.
+      await page.evaluate(() => {
+        const source = document.createElement('canvas');
+        const context = source.getContext('2d');
+        window.source = { canvas: source, palette: [] };
+        const paint = () => {
+          const { palette } = window.source;
+          const [w, h] = [source.width, source.height];
+          palette.forEach((colour, i) => {
+            context.fillStyle = `rgb(${colour})`;
+            context.fillRect(((i % 4) * w) / 4, (Math.floor(i / 4) * h) / 2, w / 4, h / 2);
+          });
+        };
+        window.source.show = (width, height, palette) => {
+          source.width = width;
+          source.height = height;
+          window.source.palette = palette;
+          paint();
+        };
+        window.source.timer = setInterval(paint, 30); // a stream gets a frame per paint
+        window.source.show(160, 90, [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 255], [255, 255, 0], [0, 255, 255], [255, 0, 255], [0, 0, 0]]);
+        const video = document.getElementById('video');
+        video.srcObject = source.captureStream();
+        video.play();
+        window.videoReflection.view.setVideo(video);
+      });
+      const CELLS = Array.from({ length: 8 }, (_, i) => [((i % 4) + 0.5) / 4, (Math.floor(i / 4) + 0.5) / 2]);
+      const palettes = [
+        [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 255], [255, 255, 0], [0, 255, 255], [255, 0, 255], [0, 0, 0]],
+        [[0, 0, 0], [255, 0, 255], [0, 255, 255], [255, 255, 0], [255, 255, 255], [0, 0, 255], [0, 255, 0], [255, 0, 0]],
+        [[255, 255, 0], [0, 0, 0], [255, 0, 0], [0, 255, 255], [0, 255, 0], [255, 255, 255], [255, 0, 255], [0, 0, 255]],
+      ];
+      // Up, with another aspect (4:1), then down to a small 4:3.
+      const sizes = [[160, 90], [640, 160], [64, 48]];
+      for (const [i, [width, height]] of sizes.entries()) {
+        await page.evaluate(([w, h, p]) => window.source.show(w, h, p), [width, height, palettes[i]]);
+        await page.waitForFunction(([w, h]) => {
+          const v = document.getElementById('video');
+          return v.videoWidth === w && v.videoHeight === h;
+        }, [width, height], { timeout: 10_000 });
+        await frames(page, 4);
+        const { screen, reflection } = await page.evaluate((cells) => window.probe.colours(cells), CELLS);
+        saveScreenshot(`${backend}-resolution-${width}x${height}.png`, await page.locator('#scene').screenshot());
+        // Each cell's centre shows its own colour: the whole new frame fills the screen,
+        // neither cropped to nor stretched from the old size. Allowed: 40 per channel (the
+        // stream's YUV 4:2:0 round trip and the texture filtering near small cells).
+        for (const [where, colours] of [['screen', screen], ['reflection', reflection]]) {
+          colours.forEach((c, k) => {
+            const expected = palettes[i][k];
+            const off = Math.max(...c.map((x, j) => Math.abs(x - expected[j])));
+            assert.ok(off <= 40, `${width}x${height}, ${where} cell ${k}: ${c} for ${expected} (off by ${off})`);
+          });
+        }
+      }
+      const s = await page.evaluate(() => window.videoReflection.view.stats());
+      assert.equal(s.videoError, null);
+      assert.ok(s.uploads >= 6, `frames were uploaded (${s.uploads})`);
+      assert.deepEqual(await messages(page), []);
+      await page.evaluate(() => clearInterval(window.source.timer));
+      assert.deepEqual(page.problems, [], 'no validation error or other error was logged');
+    });
+  });
+}
