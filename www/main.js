@@ -358,7 +358,7 @@ async function onVideoError() {
   const src = objectUrl && video.currentSrc === objectUrl ? objectUrl : sourceName || video.currentSrc;
   let text = await explainVideoFailure(video, src);
   if (objectUrl && src === objectUrl) text = `"${sourceName}" could not be played: ${text.replace(/^The video could not be played: /, '')}`;
-  showMessage('video', `${text} The room is drawn without it.`, 'error');
+  showMessage('video', `${text} The room is still drawn; the screen keeps its last picture.`, 'error');
   updateVideo();
 }
 

@@ -60,7 +60,10 @@ function isCrossOrigin(url) {
  */
 export async function explainVideoFailure(video, src) {
   const code = video?.error?.code;
-  const what = MEDIA_ERRORS[code] || (code ? `media error ${code}` : 'it did not load');
+  // The browser's own words, where it gives any (Chromium: "DEMUXER_ERROR_NO_SUPPORTED_STREAMS:
+  // FFmpegDemuxer: no supported streams"), name the codec or container at fault.
+  const said = video?.error?.message ? ` (the browser says: ${video.error.message})` : '';
+  const what = (MEDIA_ERRORS[code] || (code ? `media error ${code}` : 'it did not load')) + said;
   let url;
   try {
     url = new URL(src, window.location.href);
@@ -271,7 +274,7 @@ export class VideoReflection extends EventTarget {
       if (signal.aborted) return;
       const detail = { message, src };
       this.dispatchEvent(new CustomEvent('videoerror', { detail }));
-      this.#report(`${message} The room is drawn without it.`, video.error, false, 'video');
+      this.#report(`${message} The room is still drawn; the screen keeps its last picture.`, video.error, false, 'video');
     };
     video.addEventListener('error', onError, { signal });
     if (video.error) queueMicrotask(onError);

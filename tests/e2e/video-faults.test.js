@@ -440,6 +440,8 @@ for (const backend of BACKENDS) {
       assert.match(text, /unsupported-ffv1\.mkv/, text);
       assert.match(text, /cannot play it/, text);
       assert.match(text, /WebM|MP4/, 'says which formats work');
+      assert.match(text, /the browser says: .*no supported streams/i, 'passes on what the browser said');
+      assert.match(text, /screen keeps its last picture/, text);
       assert.equal((await messages(page)).length, 1, `one message for one fault: ${text}`);
       const v = await video(page);
       const after = await readNumber(page, 'after the failure');
