@@ -17,7 +17,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-e2e web lint test-native test-web test-e2e screenshots bench bench-quick wasm-size failure-table
+.PHONY: demo test setup setup-test setup-e2e web lint test-native test-web test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web
@@ -25,8 +25,8 @@ demo: web
 	python3 -m http.server $(PORT) --bind 127.0.0.1
 
 ## test: set up, then formatting, clippy (native and wasm32), native tests, browser tests,
-## end-to-end tests of the page and the component
-test: setup-test lint test-native test-web test-e2e
+## end-to-end tests of the page and the component, the one-minute soak
+test: setup-test lint test-native test-web test-e2e test-soak
 
 setup:
 	@rustup target list --installed | grep -qx $(WASM_TARGET) || rustup target add $(WASM_TARGET)
@@ -69,6 +69,17 @@ setup-e2e: setup-test
 ## WebGL2; screenshots go to target/e2e/
 test-e2e: setup-e2e web
 	node --test --test-concurrency=1 tests/e2e/*.test.js
+
+## soak: the demo plays in headless Chromium for SOAK_SECONDS (default 600: ten minutes, half
+## on WebGPU, half on WebGL2) while methods and views are switched; wasm memory, JS heap and
+## live GPU objects must stay within 5% after warm-up, with no error logged
+SOAK_SECONDS ?= 600
+soak: setup-e2e web
+	SOAK_SECONDS=$(SOAK_SECONDS) node tests/e2e/soak.mjs
+
+# The one-minute soak of `make test` (30 s a backend).
+test-soak: setup-e2e web
+	SOAK_SECONDS=60 node tests/e2e/soak.mjs
 
 ## screenshots: the README's pictures, rendered natively on the software adapter
 screenshots: setup-test

@@ -578,11 +578,15 @@ impl App {
     /// Sets the drawing buffer's size in device pixels, clamped to [1, the adapter's limit].
     pub fn resize(&mut self, width: u32, height: u32) {
         let (width, height) = clamp_size(&self.gpu.device, width, height);
+        // The element even when the surface has this size already: code outside may have
+        // changed its width or height (see `frame`).
+        if (self.canvas.width(), self.canvas.height()) != (width, height) {
+            self.canvas.set_width(width);
+            self.canvas.set_height(height);
+        }
         if (width, height) != (self.config.width, self.config.height) {
             self.config.width = width;
             self.config.height = height;
-            self.canvas.set_width(width);
-            self.canvas.set_height(height);
             self.gpu.surface.configure(&self.gpu.device, &self.config);
         }
     }
@@ -639,7 +643,8 @@ impl App {
 
     /// A snapshot, as a plain object: `{ backend, adapter, method, width, height,
     /// vertexCount, vertexBudget, reflectivity, framesDrawn, uploads, videoFramesPresented,
-    /// videoError }` (`videoError` is `null` when there is none).
+    /// videoError, wasmMemoryBytes }` (`videoError` is `null` when there is none;
+    /// `wasmMemoryBytes` is the module's linear memory, which only grows: a leak shows there).
     pub fn stats(&self) -> js_sys::Object {
         let out = js_sys::Object::new();
         set_field(&out, "backend", self.backend());
@@ -653,6 +658,11 @@ impl App {
         set_field(&out, "framesDrawn", self.frames_drawn as f64);
         set_field(&out, "uploads", self.uploads());
         set_field(&out, "videoFramesPresented", self.video_frames_presented());
+        set_field(
+            &out,
+            "wasmMemoryBytes",
+            (core::arch::wasm32::memory_size::<0>() * 65536) as f64,
+        );
         set_field(
             &out,
             "videoError",
@@ -671,6 +681,13 @@ impl App {
         }
         if let Some(error) = self.device_error.lock().ok().and_then(|mut e| e.take()) {
             return Err(js_error(format!("GPU error: {error}")));
+        }
+        // Code outside may set the canvas element's width or height (0 included): the
+        // surface follows, clamped. Otherwise WebGPU gives a texture of the element's size
+        // (none at 0x0: drawing stopped) and WebGL2 stretches the picture.
+        let element = (self.canvas.width(), self.canvas.height());
+        if element != (self.config.width, self.config.height) {
+            self.resize(element.0, element.1);
         }
         self.upload_new_video_frame();
         let texture = match self.gpu.surface.get_current_texture() {

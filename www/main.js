@@ -627,6 +627,11 @@ async function main() {
   // Per-frame panel updates ride on the component's own loop.
   const tick = () => {
     if (!view || view.destroyed) return;
+    // Hidden: nothing is drawn (the component stops too), so no panel updates either.
+    if (document.hidden) {
+      document.addEventListener('visibilitychange', () => requestAnimationFrame(tick), { once: true });
+      return;
+    }
     if (!view.app) {
       requestAnimationFrame(tick);
       return;

@@ -80,6 +80,8 @@ export interface Stats {
   videoFramesPresented: number;
   /** Why the current video's frames cannot be used, or null. */
   videoError: string | null;
+  /** The wasm module's linear memory, bytes (it only grows). */
+  wasmMemoryBytes: number;
   /** Over the last second. */
   fps: number;
   /** Mean time between frames over the last second, ms. */
@@ -127,6 +129,7 @@ export declare class VideoReflection extends EventTarget {
   /** The reflection points of the screen's corners (TL, TR, BR, BL) in drawing-buffer pixels, or null. */
   reflectionCornersPx(): [Point, Point, Point, Point] | null;
   screenCornersPx(): [Point, Point, Point, Point] | null;
+  /** Starts the requestAnimationFrame loop; nothing is drawn or uploaded while the tab is hidden. */
   start(): void;
   stop(): void;
   /** Draws one frame now (e.g. after stop()). */

@@ -224,6 +224,17 @@ export class VideoReflection extends EventTarget {
       },
       { signal },
     );
+    // A hidden tab draws nothing and uploads no video frame: browsers throttle
+    // requestAnimationFrame there, but not all stop it, and each frame would copy a video
+    // frame nobody sees. The loop resumes when the tab is visible again.
+    document.addEventListener(
+      'visibilitychange',
+      () => {
+        if (document.hidden) this.#stopLoop();
+        else if (this.#running && this.#app) this.start();
+      },
+      { signal },
+    );
     this.#watchVideo();
     this.#applySize();
     if (o.autoplay !== false) this.#play();
@@ -410,11 +421,15 @@ export class VideoReflection extends EventTarget {
 
   // --- the loop -------------------------------------------------------------
 
-  /** Starts drawing, once per animation frame (createVideoReflection starts it). */
+  /**
+   * Starts drawing, once per animation frame (createVideoReflection starts it). While the tab
+   * is hidden nothing is drawn or uploaded; drawing resumes when it is visible again.
+   */
   start() {
     this.#alive();
     this.#running = true;
-    if (!this.#raf && !this.#fatal && !this.#lost) this.#raf = requestAnimationFrame((t) => this.#frame(t));
+    // While hidden it only marks the loop running; visibilitychange starts it.
+    if (!this.#raf && !this.#fatal && !this.#lost && !document.hidden) this.#raf = requestAnimationFrame((t) => this.#frame(t));
   }
 
   /** Stops drawing; the last frame stays on the canvas. */
@@ -456,7 +471,7 @@ export class VideoReflection extends EventTarget {
 
   #frame() {
     this.#raf = 0;
-    if (!this.#running || this.#destroyed || this.#fatal || this.#lost || !this.#app) return;
+    if (!this.#running || this.#destroyed || this.#fatal || this.#lost || !this.#app || document.hidden) return;
     try {
       this.renderFrame();
     } catch (err) {

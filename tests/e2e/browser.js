@@ -110,3 +110,207 @@ export function insidePolygon(poly, margin = 0) {
     return edges.every((e) => sign * (e.dx * (py - e.y0) - e.dy * (px - e.x0)) >= margin);
   };
 }
+
+// --- stability instrumentation (canvas.test.js, soak.mjs) ---------------------------------
+
+/**
+ * An init script (`page.addInitScript(countGpuObjects)`) that counts the GPU objects the page
+ * holds: WebGPU textures, buffers, query sets and bind groups; WebGL2 textures, buffers,
+ * framebuffers, renderbuffers, vertex arrays, samplers and queries. An object is live from
+ * its create call until it is destroyed or deleted, or (WebGPU: wgpu drops its textures and
+ * buffers without `destroy()`, leaving them to the garbage collector) until it is collected,
+ * so measure after a forced GC (`gpuFigures`). It also tracks the texels of live textures
+ * and renderbuffers (WebGPU: the descriptor's size; WebGL2: level 0 of texStorage2D,
+ * texImage2D and renderbufferStorage) as a measure of GPU memory, and records WebGPU
+ * uncaptured (validation, out-of-memory) errors. Read by `window.__gpuObjects()` and
+ * `window.__gpuErrors`.
+ */
+export function countGpuObjects() {
+  const live = new Map(); // kind -> Map(id -> texels)
+  const ids = new WeakMap(); // object -> [kind, id]
+  const errors = [];
+  let next = 0;
+  const registry = new FinalizationRegistry(([kind, id]) => live.get(kind)?.delete(id));
+  const created = (kind, object, texels = 0) => {
+    if (!object || typeof object !== 'object') return object;
+    next += 1;
+    ids.set(object, [kind, next]);
+    if (!live.has(kind)) live.set(kind, new Map());
+    live.get(kind).set(next, texels);
+    registry.register(object, [kind, next]);
+    return object;
+  };
+  const released = (object) => {
+    const entry = object && ids.get(object);
+    if (entry) live.get(entry[0])?.delete(entry[1]);
+  };
+  const setTexels = (object, texels) => {
+    const entry = object && ids.get(object);
+    if (entry && live.get(entry[0])?.has(entry[1])) live.get(entry[0]).set(entry[1], texels);
+  };
+  const wrap = (proto, name, replace) => {
+    const original = proto && proto[name];
+    if (typeof original === 'function') proto[name] = replace(original);
+  };
+  if (globalThis.GPUDevice) {
+    const texels = (d) => {
+      const s = d?.size;
+      if (!s) return 0;
+      if (Array.isArray(s) || typeof s[Symbol.iterator] === 'function') {
+        const [w = 1, h = 1, l = 1] = [...s];
+        return w * h * l;
+      }
+      return (s.width ?? 1) * (s.height ?? 1) * (s.depthOrArrayLayers ?? 1);
+    };
+    wrap(GPUDevice.prototype, 'createTexture', (f) => function (d) { return created('texture', f.call(this, d), texels(d)); });
+    for (const [name, kind] of [['createBuffer', 'buffer'], ['createQuerySet', 'querySet'], ['createBindGroup', 'bindGroup']]) {
+      wrap(GPUDevice.prototype, name, (f) => function (...a) { return created(kind, f.apply(this, a)); });
+    }
+    for (const proto of [GPUTexture.prototype, GPUBuffer.prototype, globalThis.GPUQuerySet?.prototype]) {
+      wrap(proto, 'destroy', (f) => function (...a) { released(this); return f.apply(this, a); });
+    }
+    wrap(GPUAdapter.prototype, 'requestDevice', (f) => async function (...a) {
+      const device = await f.apply(this, a);
+      device.addEventListener('uncapturederror', (e) => errors.push(String(e.error?.message || e.error)));
+      return device;
+    });
+  }
+  if (globalThis.WebGL2RenderingContext) {
+    const proto = WebGL2RenderingContext.prototype;
+    for (const kind of ['Texture', 'Buffer', 'Framebuffer', 'Renderbuffer', 'VertexArray', 'Sampler', 'Query']) {
+      wrap(proto, `create${kind}`, (f) => function () { return created(kind.toLowerCase(), f.call(this)); });
+      wrap(proto, `delete${kind}`, (f) => function (o) { released(o); return f.call(this, o); });
+    }
+    // Texels: what is bound where, per context.
+    const bound = new WeakMap(); // gl -> { unit, textures: Map('unit:target' -> texture), renderbuffer }
+    const state = (gl) => {
+      if (!bound.has(gl)) bound.set(gl, { unit: 0, textures: new Map(), renderbuffer: null });
+      return bound.get(gl);
+    };
+    wrap(proto, 'activeTexture', (f) => function (unit) { state(this).unit = unit; return f.call(this, unit); });
+    wrap(proto, 'bindTexture', (f) => function (target, t) { state(this).textures.set(`${state(this).unit}:${target}`, t); return f.call(this, target, t); });
+    wrap(proto, 'bindRenderbuffer', (f) => function (target, r) { state(this).renderbuffer = r; return f.call(this, target, r); });
+    const boundTexture = (gl, target) => {
+      // Cube faces are bound as TEXTURE_CUBE_MAP.
+      const t = target >= 0x8515 && target <= 0x851a ? 0x8513 : target;
+      return state(gl).textures.get(`${state(gl).unit}:${t}`);
+    };
+    wrap(proto, 'texStorage2D', (f) => function (target, levels, format, w, h) { setTexels(boundTexture(this, target), w * h); return f.apply(this, arguments); });
+    wrap(proto, 'texStorage3D', (f) => function (target, levels, format, w, h, d) { setTexels(boundTexture(this, target), w * h * d); return f.apply(this, arguments); });
+    wrap(proto, 'texImage2D', (f) => function (target, level, format, w, h) {
+      if (level === 0 && arguments.length >= 9) setTexels(boundTexture(this, target), w * h);
+      return f.apply(this, arguments);
+    });
+    wrap(proto, 'renderbufferStorage', (f) => function (target, format, w, h) { setTexels(state(this).renderbuffer, w * h); return f.apply(this, arguments); });
+    wrap(proto, 'renderbufferStorageMultisample', (f) => function (target, samples, format, w, h) { setTexels(state(this).renderbuffer, w * h * Math.max(1, samples)); return f.apply(this, arguments); });
+  }
+  window.__gpuErrors = errors;
+  window.__gpuObjects = () => {
+    const out = { texels: 0 };
+    for (const [kind, objects] of live) {
+      out[kind] = objects.size;
+      for (const t of objects.values()) out.texels += t;
+    }
+    return out;
+  };
+}
+
+/**
+ * Memory and GPU objects of a page made with `countGpuObjects`, after forced garbage
+ * collections (twice, with a task between for the finalizers): `{ jsHeap, wasm, gpu }` with
+ * `jsHeap` the used V8 heap (CDP Runtime.getHeapUsage), `wasm` the module's linear memory
+ * (`stats().wasmMemoryBytes`) and `gpu` as `window.__gpuObjects()`. `cdp` is
+ * `page.context().newCDPSession(page)`; `expr` evaluates to the VideoReflection.
+ */
+export async function gpuFigures(page, cdp, expr = 'window.videoReflection.view') {
+  for (let i = 0; i < 2; i += 1) {
+    await cdp.send('HeapProfiler.collectGarbage');
+    await page.evaluate(() => new Promise((resolve) => setTimeout(resolve, 50)));
+  }
+  const { usedSize } = await cdp.send('Runtime.getHeapUsage');
+  const figures = await page.evaluate(`({ wasm: ${expr}.stats().wasmMemoryBytes, gpu: window.__gpuObjects() })`);
+  return { jsHeap: usedSize, ...figures };
+}
+
+/**
+ * Collects what a page reports going wrong: page errors, console errors, WebGL/WebGPU
+ * warnings about invalid calls, and (read at the time of the call) WebGPU uncaptured errors
+ * from `countGpuObjects`. Returns `async () => [messages]`.
+ */
+export function watchErrors(page) {
+  const problems = [];
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  page.on('console', (m) => {
+    const text = m.text();
+    if (m.type() === 'error' || /GL_INVALID|INVALID_(VALUE|OPERATION|ENUM|FRAMEBUFFER)|validation/i.test(text)) {
+      problems.push(`console.${m.type()}: ${text}`);
+    }
+  });
+  return async () => {
+    const gpu = await page.evaluate(() => window.__gpuErrors || []).catch(() => []);
+    return [...problems, ...gpu.map((e) => `GPU uncaptured error: ${e}`)];
+  };
+}
+
+/**
+ * Makes the page hidden or visible as a background tab would be: headless Chromium keeps
+ * every page visible whatever CDP says (window minimised, Page.setWebLifecycleState, focus
+ * emulation: checked), so this overrides document.hidden and document.visibilityState and
+ * fires visibilitychange, which is what the page's code reads.
+ */
+export async function setPageHidden(page, hidden) {
+  await page.evaluate((h) => {
+    if (h) {
+      Object.defineProperty(document, 'hidden', { configurable: true, get: () => true });
+      Object.defineProperty(document, 'visibilityState', { configurable: true, get: () => 'hidden' });
+    } else {
+      delete document.hidden;
+      delete document.visibilityState;
+    }
+    document.dispatchEvent(new Event('visibilitychange'));
+  }, hidden);
+}
+
+/**
+ * Opens the demo page at `url` with `countGpuObjects` and `watchErrors` installed and waits
+ * for its first frame; resolves to { page, cdp, errors } (errors: as `watchErrors`).
+ */
+export async function openDemo(browser, url, viewport = { width: 640, height: 400 }) {
+  const page = await browser.newPage({ viewport, deviceScaleFactor: 1 });
+  await page.addInitScript(countGpuObjects);
+  const errors = watchErrors(page);
+  await page.goto(url);
+  await page.waitForFunction(() => document.body.dataset.ready === '1' || document.body.dataset.error, null, { timeout: 90_000 });
+  const error = await page.evaluate(() => document.body.dataset.error);
+  if (error) {
+    await page.close();
+    throw new Error(`the page reported: ${error}`);
+  }
+  const cdp = await page.context().newCDPSession(page);
+  return { page, cdp, errors };
+}
+
+/** Waits until `n` more frames have been drawn by the VideoReflection `expr` evaluates to. */
+export async function waitFrames(page, n = 2, expr = 'window.videoReflection.view', timeout = 60_000) {
+  const start = await page.evaluate(`${expr}.stats().framesDrawn`);
+  await page.waitForFunction(`${expr}.stats().framesDrawn >= ${start + n}`, null, { timeout });
+}
+
+/**
+ * `gpuFigures` `n` times, `frames` frames apart, and the median of each figure: a single
+ * reading of a small heap moves by a few percent with JIT code and GC timing.
+ */
+export async function medianFigures(page, cdp, n = 3, frames = 5, expr = 'window.videoReflection.view') {
+  const samples = [];
+  for (let i = 0; i < n; i += 1) {
+    if (i) await waitFrames(page, frames, expr);
+    samples.push(await gpuFigures(page, cdp, expr));
+  }
+  const median = (values) => [...values].sort((a, b) => a - b)[Math.floor(values.length / 2)];
+  const kinds = new Set(samples.flatMap((s) => Object.keys(s.gpu)));
+  return {
+    jsHeap: median(samples.map((s) => s.jsHeap)),
+    wasm: median(samples.map((s) => s.wasm)),
+    gpu: Object.fromEntries([...kinds].map((k) => [k, median(samples.map((s) => s.gpu[k] ?? 0))])),
+  };
+}

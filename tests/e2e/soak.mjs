@@ -1,0 +1,135 @@
+// The soak (issue 5): the demo plays in headless Chromium while the methods and the views
+// are switched through the page's keys, on each backend in turn; wasm memory, the JS heap
+// and the live GPU objects are sampled (after forced garbage collections) and must stay flat
+// after a warm-up, and nothing may be logged as an error.
+//
+//   node tests/e2e/soak.mjs            # SOAK_SECONDS (default 600) split over the backends
+//   SOAK_SECONDS=60 node tests/e2e/soak.mjs   # the one-minute version `make test` runs
+//   SOAK_BACKENDS=webgl2 ...           # one backend
+//
+// Prints one JSON line per backend and exits non-zero when a figure leaves its tolerance.
+
+import { launch, gpuFigures, openDemo } from './browser.js';
+import { serve } from './server.js';
+
+const SECONDS = Number(process.env.SOAK_SECONDS || 600);
+const BACKENDS = (process.env.SOAK_BACKENDS || 'webgpu,webgl2').split(',');
+const SWITCH_MS = 1500; // one method switch (and a view switch every other time) this often
+// Warm-up: the first quarter (JIT feedback, allocator pools, the statistics' history filling).
+const WARMUP = 0.25;
+// Tolerances after warm-up: memory (wasm, JS heap, texels of live textures) within 5%; live
+// GPU objects of each kind within 5% or 2 objects, whichever is more.
+const MEMORY_TOLERANCE = 0.05;
+const OBJECT_TOLERANCE = 2;
+
+if (!(SECONDS > 0)) {
+  console.error(`SOAK_SECONDS=${process.env.SOAK_SECONDS} is not a positive number of seconds`);
+  process.exit(2);
+}
+
+const server = await serve(new URL('../..', import.meta.url).pathname);
+const failures = [];
+
+async function soak(backend, seconds) {
+  const browser = await launch(backend);
+  try {
+    const { page, cdp, errors } = await openDemo(browser, `${server.url}/index.html`, { width: 800, height: 600 });
+    let crashed = false;
+    page.on('crash', () => {
+      crashed = true;
+    });
+    const methods = await page.evaluate(() => window.videoReflection.view.methods);
+    const sampleMs = Math.max(2000, Math.min(15_000, (seconds * 1000) / 20));
+    const samples = [];
+    const sample = async (t) => {
+      const figures = await gpuFigures(page, cdp);
+      const s = await page.evaluate(() => {
+        const { framesDrawn, uploads, method } = window.videoReflection.view.stats();
+        return { framesDrawn, uploads, method };
+      });
+      samples.push({ t, ...figures, ...s });
+    };
+    const start = Date.now();
+    let switches = 0;
+    let nextSample = 0;
+    while (Date.now() - start < seconds * 1000 && !crashed) {
+      const t = Date.now() - start;
+      if (t >= nextSample) {
+        await sample(t);
+        nextSample += sampleMs;
+      }
+      // The page's own keys: 1-9 pick a method, A and B the paper's views.
+      await page.keyboard.press(String((switches % methods.length) + 1));
+      if (switches % 2 === 1) await page.keyboard.press(switches % 4 === 1 ? 'a' : 'b');
+      switches += 1;
+      await page.waitForTimeout(SWITCH_MS);
+    }
+    if (!crashed) await sample(Date.now() - start);
+    const problems = crashed ? ['the page crashed'] : await errors();
+
+    // Flat after warm-up. GPU objects: every later sample against the first one after it.
+    // Memory: medians of three successive samples against the first such median (a single
+    // reading of a 2-3 MB heap moves by a few percent with GC timing and JIT code).
+    const after = samples.filter((s) => s.t >= WARMUP * seconds * 1000);
+    const base = after[0] ?? samples[samples.length - 1];
+    const median3 = (i, key) => [after[i - 2], after[i - 1], after[i]].map((s) => s[key]).sort((a, b) => a - b)[1];
+    const baseMemory = after.length >= 3 ? { wasm: median3(2, 'wasm'), jsHeap: median3(2, 'jsHeap') } : base;
+    const deviation = {};
+    const check = (name, value, baseline, allowed) => {
+      const d = value - baseline;
+      if (!deviation[name] || Math.abs(d) > Math.abs(deviation[name].worst)) deviation[name] = { baseline, worst: d, allowed };
+      if (Math.abs(d) > allowed) problems.push(`${name}: ${value} against ${baseline} after warm-up (allowed ±${allowed})`);
+    };
+    for (let i = 2; i < after.length; i += 1) {
+      check('wasmBytes', median3(i, 'wasm'), baseMemory.wasm, MEMORY_TOLERANCE * baseMemory.wasm);
+      check('jsHeapBytes', median3(i, 'jsHeap'), baseMemory.jsHeap, MEMORY_TOLERANCE * baseMemory.jsHeap);
+    }
+    if (after.length < 3) problems.push(`only ${after.length} samples after warm-up: run longer`);
+    for (const s of after) {
+      for (const kind of new Set([...Object.keys(base.gpu), ...Object.keys(s.gpu)])) {
+        const [b, v] = [base.gpu[kind] ?? 0, s.gpu[kind] ?? 0];
+        check(`gpu.${kind}`, v, b, kind === 'texels' ? MEMORY_TOLERANCE * b : Math.max(OBJECT_TOLERANCE, MEMORY_TOLERANCE * b));
+      }
+    }
+    // Drawing and uploading went on between every two samples.
+    for (let i = 1; i < samples.length; i += 1) {
+      if (samples[i].framesDrawn <= samples[i - 1].framesDrawn) problems.push(`no frame drawn between ${samples[i - 1].t} ms and ${samples[i].t} ms`);
+      if (samples[i].uploads <= samples[i - 1].uploads) problems.push(`no video frame uploaded between ${samples[i - 1].t} ms and ${samples[i].t} ms`);
+    }
+    const last = samples[samples.length - 1];
+    const first = samples[0];
+    const report = {
+      backend,
+      seconds: Math.round((last.t - first.t) / 100) / 10,
+      warmupSeconds: Math.round(WARMUP * seconds * 10) / 10,
+      switches,
+      samples: samples.length,
+      framesDrawn: last.framesDrawn - first.framesDrawn,
+      uploads: last.uploads - first.uploads,
+      baseline: { wasmBytes: baseMemory.wasm, jsHeapBytes: baseMemory.jsHeap, gpu: base.gpu },
+      worstDeviation: Object.fromEntries(Object.entries(deviation).map(([k, v]) => [k, v.worst])),
+      worstDeviationPercent: Object.fromEntries(
+        Object.entries(deviation).map(([k, v]) => [k, v.baseline ? Math.round((1000 * v.worst) / v.baseline) / 10 : 0]),
+      ),
+      jsHeapSeries: samples.map((s) => s.jsHeap),
+      problems,
+    };
+    console.log(JSON.stringify(report));
+    for (const p of problems) failures.push(`${backend}: ${p}`);
+  } finally {
+    await browser.close();
+  }
+}
+
+try {
+  for (const backend of BACKENDS) await soak(backend, SECONDS / BACKENDS.length);
+} catch (err) {
+  failures.push(`the soak could not run: ${err.stack || err}`);
+} finally {
+  await server.close();
+}
+if (failures.length) {
+  console.error(`soak: FAILED\n  ${failures.join('\n  ')}`);
+  process.exit(1);
+}
+console.log(`soak: ok (${SECONDS} s over ${BACKENDS.join(', ')})`);
