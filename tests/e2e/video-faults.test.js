@@ -115,11 +115,18 @@ async function seek(page, t) {
         const timer = setTimeout(() => reject(new Error(`no frame 10 s after seeking to ${time} (at ${v.currentTime}, readyState ${v.readyState})`)), 10_000);
         let seeked = false;
         let presented = false;
-        const done = () => seeked && presented && resolve(clearTimeout(timer));
-        v.addEventListener('seeked', () => done((seeked = true)), { once: true });
+        const done = () => {
+          if (seeked && presented) resolve(clearTimeout(timer));
+        };
+        v.addEventListener('seeked', () => {
+          seeked = true;
+          done();
+        }, { once: true });
         const onFrame = (_, meta) => {
-          if (meta.mediaTime >= time - 0.11 && meta.mediaTime <= time + 1) done((presented = true));
-          else v.requestVideoFrameCallback(onFrame);
+          if (meta.mediaTime >= time - 0.11 && meta.mediaTime <= time + 1) {
+            presented = true;
+            done();
+          } else v.requestVideoFrameCallback(onFrame);
         };
         v.requestVideoFrameCallback(onFrame);
         const slider = document.getElementById('seek');
