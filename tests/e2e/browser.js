@@ -216,20 +216,64 @@ export function countGpuObjects() {
 }
 
 /**
+ * The page's JS heap from a heap snapshot (CDP HeapProfiler.takeHeapSnapshot, about 0.7 s
+ * for this page): `objects`, the self sizes of JavaScript values (objects, arrays, closures,
+ * strings, numbers, shapes), and `code`, compiled code and its metadata. V8's used-heap figure
+ * counts both, and `code` grows for minutes as more functions are optimised (this page draws
+ * only a few frames a second on a software GPU), so a leak of values is told by `objects`.
+ */
+export async function heapBreakdown(cdp) {
+  const chunks = [];
+  const collect = (e) => chunks.push(e.chunk);
+  cdp.on('HeapProfiler.addHeapSnapshotChunk', collect);
+  try {
+    await cdp.send('HeapProfiler.takeHeapSnapshot', { reportProgress: false });
+  } finally {
+    cdp.off('HeapProfiler.addHeapSnapshotChunk', collect);
+  }
+  const snapshot = JSON.parse(chunks.join(''));
+  const fields = snapshot.snapshot.meta.node_fields;
+  const types = snapshot.snapshot.meta.node_types[0];
+  const [type, size] = [fields.indexOf('type'), fields.indexOf('self_size')];
+  const out = { objects: 0, code: 0 };
+  for (let i = 0; i < snapshot.nodes.length; i += fields.length) {
+    const t = types[snapshot.nodes[i + type]];
+    if (t === 'code') out.code += snapshot.nodes[i + size];
+    // 'native' is Blink's and the wasm memory's (measured on its own); the rest are values.
+    else if (t !== 'native' && t !== 'synthetic' && t !== 'hidden') out.objects += snapshot.nodes[i + size];
+  }
+  return out;
+}
+
+/**
  * Memory and GPU objects of a page made with `countGpuObjects`, after forced garbage
- * collections (twice, with a task between for the finalizers): `{ jsHeap, wasm, gpu }` with
- * `jsHeap` the used V8 heap (CDP Runtime.getHeapUsage), `wasm` the module's linear memory
- * (`stats().wasmMemoryBytes`) and `gpu` as `window.__gpuObjects()`. `cdp` is
- * `page.context().newCDPSession(page)`; `expr` evaluates to the VideoReflection.
+ * collections (twice, with a task between for the finalizers): `{ jsHeap, jsObjects, jsCode,
+ * wasm, gpu }` with `jsHeap` V8's used heap (CDP Runtime.getHeapUsage), `jsObjects` and
+ * `jsCode` as `heapBreakdown`, `wasm` the module's linear memory (`stats().wasmMemoryBytes`)
+ * and `gpu` as `window.__gpuObjects()`. `cdp` is `page.context().newCDPSession(page)`; `expr`
+ * evaluates to the VideoReflection.
  */
 export async function gpuFigures(page, cdp, expr = 'window.videoReflection.view') {
   for (let i = 0; i < 2; i += 1) {
     await cdp.send('HeapProfiler.collectGarbage');
-    await page.evaluate(() => new Promise((resolve) => setTimeout(resolve, 50)));
+    await cdpEvaluate(cdp, 'new Promise((resolve) => setTimeout(resolve, 50))');
   }
   const { usedSize } = await cdp.send('Runtime.getHeapUsage');
-  const figures = await page.evaluate(`({ wasm: ${expr}.stats().wasmMemoryBytes, gpu: window.__gpuObjects() })`);
-  return { jsHeap: usedSize, ...figures };
+  const heap = await heapBreakdown(cdp);
+  const figures = await cdpEvaluate(cdp, `({ wasm: ${expr}.stats().wasmMemoryBytes, gpu: window.__gpuObjects() })`);
+  return { jsHeap: usedSize, jsObjects: heap.objects, jsCode: heap.code, ...figures };
+}
+
+/**
+ * Evaluates `expression` in the page through CDP and returns its value (promises awaited).
+ * For measurements: the same text each time reuses one compiled script, where
+ * playwright's `page.evaluate` leaves a little of its own on the heap per call (measured:
+ * about 40 kB over 30 calls), which would read as the page's growth.
+ */
+export async function cdpEvaluate(cdp, expression) {
+  const { result, exceptionDetails } = await cdp.send('Runtime.evaluate', { expression, awaitPromise: true, returnByValue: true });
+  if (exceptionDetails) throw new Error(`${expression}: ${exceptionDetails.exception?.description || exceptionDetails.text}`);
+  return result.value;
 }
 
 /**
@@ -310,6 +354,8 @@ export async function medianFigures(page, cdp, n = 3, frames = 5, expr = 'window
   const kinds = new Set(samples.flatMap((s) => Object.keys(s.gpu)));
   return {
     jsHeap: median(samples.map((s) => s.jsHeap)),
+    jsObjects: median(samples.map((s) => s.jsObjects)),
+    jsCode: median(samples.map((s) => s.jsCode)),
     wasm: median(samples.map((s) => s.wasm)),
     gpu: Object.fromEntries([...kinds].map((k) => [k, median(samples.map((s) => s.gpu[k] ?? 0))])),
   };

@@ -20,12 +20,15 @@ const VIEWPORT = { width: 640, height: 400 };
 const T = { timeout: 180_000 };
 // Thresholds. Pixels: mean absolute RGB difference (0-255) between the paused scene before
 // and after the size changes; a drawn scene has a brightness spread above 20 (a flat colour
-// has 0). Objects: live count per kind after the storm within 2 of before. Memory (wasm, JS
-// heap, texels of live textures; each the median of 3 readings after forced GCs): within 5%.
+// has 0). Objects: live count per kind after the storm within 2 of before. Memory (wasm, the
+// JS values on the heap, texels of live textures; each the median of 3 readings after forced
+// GCs): within 5%. V8's used heap, which also holds compiled code that grows as the JIT
+// optimises more of the page (see heapBreakdown in browser.js): within 10%.
 const SAME_PICTURE = 2;
 const SCENE_SPREAD = 20;
 const OBJECT_TOLERANCE = 2;
 const MEMORY_TOLERANCE = 0.05;
+const CODE_TOLERANCE = 0.1;
 const STORM = 200;
 
 let server;
@@ -100,12 +103,15 @@ for (const backend of BACKENDS) {
         [`setSize([limit + 1, 3])`, (m) => window.videoReflection.view.setSize([m + 1, 3]), [max, 3]],
         [`setSize([3, 4 x limit])`, (m) => window.videoReflection.view.setSize([3, 4 * m]), [3, max]],
         [
-          'the canvas laid out wider than the limit (fit)',
-          (m) => {
+          // A window wider than the limit in device pixels: the layout keeps the canvas
+          // inside the 640 px window, so the screen's pixel ratio makes it so.
+          'a 640 px wide canvas at devicePixelRatio 20 (fit)',
+          () => {
+            Object.defineProperty(window, 'devicePixelRatio', { configurable: true, get: () => 20 });
+            Object.assign(document.getElementById('scene').style, { width: '100%', height: '4px' });
             window.videoReflection.view.setSize('fit');
-            Object.assign(document.getElementById('scene').style, { width: `${m + 500}px`, height: '4px' });
           },
-          [max, 4],
+          [max, 80],
         ],
       ];
       for (const [what, apply, expected] of cases) {
@@ -118,6 +124,7 @@ for (const backend of BACKENDS) {
       }
       // Back to a normal size: the picture is the one from before.
       await page.evaluate(() => {
+        delete window.devicePixelRatio;
         Object.assign(document.getElementById('scene').style, { width: '100%', height: '100%' });
         window.videoReflection.view.setSize('fit');
       });
@@ -194,7 +201,8 @@ for (const backend of BACKENDS) {
       const within = (a, b) => b <= a * (1 + MEMORY_TOLERANCE);
       assert.ok(Math.abs(after.gpu.texels - before.gpu.texels) <= MEMORY_TOLERANCE * before.gpu.texels, `texels of live textures: ${before.gpu.texels} before, ${after.gpu.texels} after`);
       assert.ok(within(before.wasm, after.wasm), `wasm memory: ${before.wasm} bytes before, ${after.wasm} after`);
-      assert.ok(within(before.jsHeap, after.jsHeap), `JS heap: ${before.jsHeap} bytes before, ${after.jsHeap} after`);
+      assert.ok(within(before.jsObjects, after.jsObjects), `JS values on the heap: ${before.jsObjects} bytes before, ${after.jsObjects} after`);
+      assert.ok(after.jsHeap <= before.jsHeap * (1 + CODE_TOLERANCE), `V8's used heap: ${before.jsHeap} bytes before, ${after.jsHeap} after`);
       const img = await canvasPixels(page, `${backend}-after-storm.png`);
       assert.ok(brightness(img).std > SCENE_SPREAD, 'a scene is drawn after the storm');
     });

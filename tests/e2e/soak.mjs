@@ -9,7 +9,7 @@
 //
 // Prints one JSON line per backend and exits non-zero when a figure leaves its tolerance.
 
-import { launch, gpuFigures, openDemo } from './browser.js';
+import { cdpEvaluate, gpuFigures, launch, openDemo } from './browser.js';
 import { serve } from './server.js';
 
 const SECONDS = Number(process.env.SOAK_SECONDS || 600);
@@ -17,9 +17,12 @@ const BACKENDS = (process.env.SOAK_BACKENDS || 'webgpu,webgl2').split(',');
 const SWITCH_MS = 1500; // one method switch (and a view switch every other time) this often
 // Warm-up: the first quarter (JIT feedback, allocator pools, the statistics' history filling).
 const WARMUP = 0.25;
-// Tolerances after warm-up: memory (wasm, JS heap, texels of live textures) within 5%; live
-// GPU objects of each kind within 5% or 2 objects, whichever is more.
+// Tolerances after warm-up: memory (wasm, the JS values on the heap, texels of live textures)
+// within 5%; live GPU objects of each kind within 5% or 2 objects, whichever is more. V8's
+// used heap also holds compiled code, which grows for minutes as the JIT optimises more of
+// the page at a few frames a second (see heapBreakdown in browser.js): within 10%.
 const MEMORY_TOLERANCE = 0.05;
+const CODE_TOLERANCE = 0.1;
 const OBJECT_TOLERANCE = 2;
 
 if (!(SECONDS > 0)) {
@@ -43,10 +46,7 @@ async function soak(backend, seconds) {
     const samples = [];
     const sample = async (t) => {
       const figures = await gpuFigures(page, cdp);
-      const s = await page.evaluate(() => {
-        const { framesDrawn, uploads, method } = window.videoReflection.view.stats();
-        return { framesDrawn, uploads, method };
-      });
+      const s = await cdpEvaluate(cdp, '(({ framesDrawn, uploads, method }) => ({ framesDrawn, uploads, method }))(window.videoReflection.view.stats())');
       samples.push({ t, ...figures, ...s });
     };
     const start = Date.now();
@@ -73,7 +73,8 @@ async function soak(backend, seconds) {
     const after = samples.filter((s) => s.t >= WARMUP * seconds * 1000);
     const base = after[0] ?? samples[samples.length - 1];
     const median3 = (i, key) => [after[i - 2], after[i - 1], after[i]].map((s) => s[key]).sort((a, b) => a - b)[1];
-    const baseMemory = after.length >= 3 ? { wasm: median3(2, 'wasm'), jsHeap: median3(2, 'jsHeap') } : base;
+    const memoryKeys = ['wasm', 'jsObjects', 'jsHeap'];
+    const baseMemory = Object.fromEntries(memoryKeys.map((k) => [k, after.length >= 3 ? median3(2, k) : base[k]]));
     const deviation = {};
     const check = (name, value, baseline, allowed) => {
       const d = value - baseline;
@@ -82,7 +83,8 @@ async function soak(backend, seconds) {
     };
     for (let i = 2; i < after.length; i += 1) {
       check('wasmBytes', median3(i, 'wasm'), baseMemory.wasm, MEMORY_TOLERANCE * baseMemory.wasm);
-      check('jsHeapBytes', median3(i, 'jsHeap'), baseMemory.jsHeap, MEMORY_TOLERANCE * baseMemory.jsHeap);
+      check('jsObjectBytes', median3(i, 'jsObjects'), baseMemory.jsObjects, MEMORY_TOLERANCE * baseMemory.jsObjects);
+      check('jsHeapBytes', median3(i, 'jsHeap'), baseMemory.jsHeap, CODE_TOLERANCE * baseMemory.jsHeap);
     }
     if (after.length < 3) problems.push(`only ${after.length} samples after warm-up: run longer`);
     for (const s of after) {
@@ -106,12 +108,12 @@ async function soak(backend, seconds) {
       samples: samples.length,
       framesDrawn: last.framesDrawn - first.framesDrawn,
       uploads: last.uploads - first.uploads,
-      baseline: { wasmBytes: baseMemory.wasm, jsHeapBytes: baseMemory.jsHeap, gpu: base.gpu },
+      baseline: { wasmBytes: baseMemory.wasm, jsObjectBytes: baseMemory.jsObjects, jsHeapBytes: baseMemory.jsHeap, gpu: base.gpu },
       worstDeviation: Object.fromEntries(Object.entries(deviation).map(([k, v]) => [k, v.worst])),
       worstDeviationPercent: Object.fromEntries(
         Object.entries(deviation).map(([k, v]) => [k, v.baseline ? Math.round((1000 * v.worst) / v.baseline) / 10 : 0]),
       ),
-      jsHeapSeries: samples.map((s) => s.jsHeap),
+      series: Object.fromEntries(['jsHeap', 'jsObjects', 'jsCode'].map((k) => [k, samples.map((s) => s[k])])),
       problems,
     };
     console.log(JSON.stringify(report));
