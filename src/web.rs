@@ -438,6 +438,21 @@ impl App {
         Method::ALL.iter().map(|m| m.name().to_owned()).collect()
     }
 
+    /// The paper's two views, the cameras the benchmark measures: `[{ key, eye, lookAt }]`.
+    #[wasm_bindgen(js_name = paperViews)]
+    pub fn paper_views() -> js_sys::Array {
+        crate::bench::VIEWS
+            .iter()
+            .map(|(key, eye, look_at)| {
+                let view = js_sys::Object::new();
+                set_field(&view, "key", *key);
+                set_field(&view, "eye", vec_to_js(*eye));
+                set_field(&view, "lookAt", vec_to_js(*look_at));
+                JsValue::from(view)
+            })
+            .collect()
+    }
+
     pub fn method(&self) -> String {
         self.renderer.method().name().into()
     }

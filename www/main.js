@@ -10,7 +10,7 @@
 // document.body.dataset.ready = "1" once the first frame is drawn; a fatal error sets
 // document.body.dataset.error.
 
-import { createVideoReflection, errorText, explainVideoFailure, loadModule, setVideoSource } from './video-reflection.js';
+import { createVideoReflection, errorText, explainVideoFailure, loadModule, paperViews, setVideoSource } from './video-reflection.js';
 import { buildPanel } from './panel.js';
 import { attachOrbit } from './orbit.js';
 
@@ -25,10 +25,11 @@ const RESOLUTIONS = [
 ];
 const COMPLEXITIES = [10494, 25000, 50000, 100000, 250000, 500000, 1000000];
 // The paper's two views: (a) only the reflection on the floor, the screen out of view;
-// (b) the screen and its reflection.
+// (b) the screen and its reflection. Their cameras come from the module (paperViews()), so
+// that the page shows what the benchmark measures.
 const VIEWS = {
-  a: { eye: [0, 2, 4], lookAt: [0, 0, 1], label: '(a) Reflection', title: 'The paper’s view (a): looking down at the floor, only the reflection in view' },
-  b: { eye: [0, 2.2, 6], lookAt: [0, 0.8, -4], label: '(b) Screen + reflection', title: 'The paper’s view (b): the screen and its reflection' },
+  a: { label: '(a) Reflection', title: 'The paper’s view (a): looking down at the floor, only the reflection in view' },
+  b: { label: '(b) Screen + reflection', title: 'The paper’s view (b): the screen and its reflection' },
 };
 const DEFAULTS = { method: 'geometric', view: 'b', res: 'fit', verts: 10494, refl: 0.45 };
 
@@ -528,6 +529,7 @@ async function main() {
 
   try {
     await loadModule();
+    for (const { key, eye, lookAt } of await paperViews()) Object.assign(VIEWS[key], { eye, lookAt });
   } catch (err) {
     fail(`${errorText(err)}. Has it been built (make web)?`);
     return;

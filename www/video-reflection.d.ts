@@ -155,6 +155,9 @@ export declare function loadModule(wasmUrl?: string | URL): Promise<unknown>;
 /** The method names this build offers, in panel order. */
 export declare function methods(): Promise<MethodName[]>;
 
+/** The paper's two views, the cameras the benchmark measures. */
+export declare function paperViews(): Promise<{ key: 'a' | 'b'; eye: [number, number, number]; lookAt: [number, number, number] }[]>;
+
 /** Why `video` failed to load `src`, in words a user can act on (probes the address). */
 export declare function explainVideoFailure(video: HTMLVideoElement, src: string): Promise<string>;
 

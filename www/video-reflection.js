@@ -33,6 +33,12 @@ export async function methods() {
   return Array.from(App.methods(), String);
 }
 
+/** The paper's two views, as the benchmark measures them: [{ key, eye, lookAt }]. */
+export async function paperViews() {
+  await loadModule();
+  return Array.from(App.paperViews(), (v) => ({ key: v.key, eye: Array.from(v.eye), lookAt: Array.from(v.lookAt) }));
+}
+
 export function errorText(err) {
   if (err instanceof Error) {
     const message = err.message || String(err);
