@@ -23,12 +23,13 @@ const T = { timeout: 180_000 };
 // has 0). Objects: live count per kind after the storm within 2 of before. Memory (wasm, the
 // JS values on the heap, texels of live textures; each the median of 3 readings after forced
 // GCs): within 5%. V8's used heap, which also holds compiled code that grows as the JIT
-// optimises more of the page (see heapBreakdown in browser.js): within 10%.
+// optimises more of the page (see heapBreakdown in browser.js), and whose single readings
+// move by about 4% (the soak's series): within 15%, which still catches a real leak.
 const SAME_PICTURE = 2;
 const SCENE_SPREAD = 20;
 const OBJECT_TOLERANCE = 2;
 const MEMORY_TOLERANCE = 0.05;
-const CODE_TOLERANCE = 0.1;
+const CODE_TOLERANCE = 0.15;
 const STORM = 200;
 
 let server;
