@@ -161,8 +161,18 @@ fn build_method(
 }
 
 struct DepthTarget {
+    texture: wgpu::Texture,
     view: wgpu::TextureView,
     size: (u32, u32),
+}
+
+/// On WebGPU a dropped texture keeps its memory until JavaScript collects the object: a
+/// storm of resizes would hold hundreds of megabytes. Destroying it frees it at once (after
+/// the work already submitted).
+impl Drop for DepthTarget {
+    fn drop(&mut self) {
+        self.texture.destroy();
+    }
 }
 
 /// Draws the scene with the chosen method. Pipelines for every method are built at creation,
@@ -318,6 +328,7 @@ impl Renderer {
             );
             self.depth = Some(DepthTarget {
                 view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
+                texture,
                 size,
             });
         }

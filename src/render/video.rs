@@ -39,6 +39,13 @@ pub struct VideoTexture {
     uploads: u64,
 }
 
+/// See `DepthTarget`'s `Drop`: the frame's memory is freed with the renderer, not later.
+impl Drop for VideoTexture {
+    fn drop(&mut self) {
+        self.texture.destroy();
+    }
+}
+
 impl VideoTexture {
     pub(crate) fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -150,9 +157,14 @@ impl VideoTexture {
             return Err(VideoError::BadSize { width, height, max });
         }
         if self.texture.width() != width || self.texture.height() != height {
-            self.texture = Self::create_texture(device, width, height);
+            let old = std::mem::replace(
+                &mut self.texture,
+                Self::create_texture(device, width, height),
+            );
             self.bind_group =
                 Self::create_bind_group(device, &self.layout, &self.sampler, &self.texture);
+            // Freed now rather than when JavaScript collects it (WebGPU).
+            old.destroy();
         }
         Ok(())
     }

@@ -188,6 +188,11 @@ for (const backend of BACKENDS) {
       const started = Date.now();
       const changes = await storm(STORM, 12345);
       await settle();
+      // Before any forced GC: the textures a resize replaces are destroyed at once, not left
+      // to the garbage collector (on WebGPU, 200 dropped depth textures once held ~376 MB).
+      const unforced = await page.evaluate(() => window.__gpuObjects());
+      const textures = [before.gpu.texture ?? 0, unforced.texture ?? 0];
+      assert.ok(textures[1] - textures[0] <= OBJECT_TOLERANCE, `live textures without a GC: ${textures[0]} before, ${textures[1]} after the storm`);
       // Two in three steps wait for a frame, and those nearly all change the size.
       assert.ok(changes >= STORM / 2, `the drawing buffer changed size ${changes} times`);
       const stormMs = Date.now() - started;
