@@ -541,32 +541,80 @@ for (const backend of BACKENDS) {
 }
 
 describe('failures of the GPU', () => {
-  test('a lost WebGL context is reported, then rebuilt with the state kept', T, async () => {
+  // Losses in a row, so that a leak per rebuild would show; the wasm memory after the last
+  // must equal that after the first (it grows in 64 KiB pages and never shrinks).
+  const LOSSES = 3;
+  // Not a speed target (software rendering, a shared machine): a bound that catches a hang.
+  const RESTORE_BOUND_MS = 20_000;
+  const CAMERA = { eye: [1.5, 2.5, 5], lookAt: [0, 1, -4] };
+
+  /** Sets a custom camera and checks that the video uploads frames. */
+  async function prepare(page) {
+    await page.evaluate((c) => window.videoReflection.view.setCamera(c), CAMERA);
+    await page.waitForFunction(() => window.videoReflection.view.stats().uploads >= 2, null, { timeout: 30_000 });
+  }
+
+  /**
+   * Loses the GPU by `lose` (run in the page), waits for the rebuild and returns the time from
+   * `restore` to the first frame drawn again, and the state after it.
+   */
+  async function loseAndRestore(page, lose, restore) {
+    await page.evaluate(lose);
+    const ms = await page.evaluate(async (source) => {
+      const view = window.videoReflection.view;
+      const restored = new Promise((resolve) => view.addEventListener('restored', resolve, { once: true }));
+      const start = performance.now();
+      await new Function(`return (${source})()`)();
+      await restored;
+      while (!(view.app && view.stats().framesDrawn > 0)) await new Promise((r) => requestAnimationFrame(r));
+      return performance.now() - start;
+    }, restore.toString());
+    const uploads = (await stats(page)).uploads;
+    await page.waitForFunction((n) => window.videoReflection.view.stats().uploads > n + 1, uploads, { timeout: 30_000 });
+    return { ms, stats: await stats(page), camera: await page.evaluate(() => window.videoReflection.view.camera) };
+  }
+
+  function assertKept(after, expected) {
+    for (const [key, value] of Object.entries(expected)) assert.deepEqual(after.stats[key], value, key);
+    for (const k of ['eye', 'lookAt']) {
+      after.camera[k].forEach((v, i) => assert.ok(Math.abs(v - CAMERA[k][i]) < 1e-5, `camera ${k} kept: ${after.camera[k]}`));
+    }
+    assert.ok(after.ms < RESTORE_BOUND_MS, `drawing again ${after.ms.toFixed(0)} ms after the restore`);
+  }
+
+  test('a lost WebGL context is reported, then rebuilt with method, camera and video kept, and no leak', T, async () => {
     if (!BACKENDS.includes('webgl2')) return;
     const browser = await launch('webgl2');
     try {
       const page = await openPage(browser, '?method=stencil&refl=0.8');
-      await page.evaluate(() => {
-        const gl = document.getElementById('scene').getContext('webgl2');
-        window.loseContext = gl.getExtension('WEBGL_lose_context');
-        window.loseContext.loseContext();
-      });
-      await page.waitForFunction(() => /WebGL context was lost/.test(document.getElementById('messages').textContent));
-      await page.evaluate(() => window.loseContext.restoreContext());
-      await page.waitForFunction(() => !/WebGL context was lost/.test(document.getElementById('messages').textContent), null, { timeout: 60_000 });
-      await page.waitForFunction(() => window.videoReflection.view.app && window.videoReflection.view.stats().framesDrawn > 2, null, { timeout: 60_000 });
-      const s = await stats(page);
-      assert.equal(s.method, 'stencil');
-      assert.ok(Math.abs(s.reflectivity - 0.8) < 1e-6);
+      await prepare(page);
+      const rounds = [];
+      for (let i = 0; i < LOSSES; i += 1) {
+        const lose = () => {
+          const gl = document.getElementById('scene').getContext('webgl2');
+          window.loseContext = gl.getExtension('WEBGL_lose_context');
+          window.loseContext.loseContext();
+        };
+        await page.evaluate(lose);
+        await page.waitForFunction(() => /WebGL context was lost/.test(document.getElementById('messages').textContent));
+        const round = await loseAndRestore(page, () => {}, () => window.loseContext.restoreContext());
+        await page.waitForFunction(() => !/WebGL context was lost/.test(document.getElementById('messages').textContent), null, { timeout: 10_000 });
+        assertKept(round, { method: 'stencil', backend: 'WebGL2' });
+        assert.ok(Math.abs(round.stats.reflectivity - 0.8) < 1e-6);
+        rounds.push(round);
+      }
+      console.log(`# WebGL2 context restores: ${rounds.map((r) => `${r.ms.toFixed(0)} ms`).join(', ')} to the first frame; wasm ${rounds.map((r) => r.stats.wasmMemoryBytes).join(', ')} bytes`);
+      assert.equal(rounds.at(-1).stats.wasmMemoryBytes, rounds[0].stats.wasmMemoryBytes, 'wasm memory flat across rebuilds');
       const img = await canvasPixels(page, 'webgl2-after-context-restore.png');
       assert.ok(brightness(img).std > 20, 'drawing again');
       assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+      assert.deepEqual(page.problems, []);
     } finally {
       await browser.close();
     }
   });
 
-  test('a lost WebGPU device is reported, then rebuilt with the state kept', T, async () => {
+  test('a lost WebGPU device is reported, then rebuilt with method, camera and video kept, and no leak', T, async () => {
     if (!BACKENDS.includes('webgpu')) return;
     const browser = await launch('webgpu');
     try {
@@ -583,13 +631,17 @@ describe('failures of the GPU', () => {
       });
       await page.goto(`${server.url}/index.html?method=none&verts=25000`);
       await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 90_000 });
-      await page.evaluate(() => window.gpuDevices.at(-1).destroy());
-      await page.waitForFunction(() => window.gpuDevices.length === 2, null, { timeout: 60_000 });
-      await page.waitForFunction(() => window.videoReflection.view.app && window.videoReflection.view.stats().framesDrawn > 2, null, { timeout: 60_000 });
-      const s = await stats(page);
-      assert.equal(s.backend, 'WebGPU');
-      assert.equal(s.method, 'none');
-      assert.equal(s.vertexBudget, 25000);
+      await prepare(page);
+      const rounds = [];
+      for (let i = 0; i < LOSSES; i += 1) {
+        // The loss and the restore are one: the page rebuilds by itself.
+        const round = await loseAndRestore(page, () => {}, () => window.gpuDevices.at(-1).destroy());
+        assert.equal(await page.evaluate(() => window.gpuDevices.length), i + 2, 'a new device each time');
+        assertKept(round, { method: 'none', backend: 'WebGPU', vertexBudget: 25000 });
+        rounds.push(round);
+      }
+      console.log(`# WebGPU device rebuilds: ${rounds.map((r) => `${r.ms.toFixed(0)} ms`).join(', ')} to the first frame; wasm ${rounds.map((r) => r.stats.wasmMemoryBytes).join(', ')} bytes`);
+      assert.equal(rounds.at(-1).stats.wasmMemoryBytes, rounds[0].stats.wasmMemoryBytes, 'wasm memory flat across rebuilds');
       const img = await canvasPixels(page, 'webgpu-after-device-loss.png');
       assert.ok(brightness(img).std > 20, 'drawing again');
       assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
