@@ -341,6 +341,22 @@ pub struct SceneMeshes {
 }
 
 impl SceneMeshes {
+    /// The same meshes with `origin` moved to (0, 0, 0). Far from the world's origin, single
+    /// precision on the GPU cannot tell nearby points apart (differences of large numbers):
+    /// positions relative to a point near the scene keep their precision.
+    pub fn relative_to(mut self, origin: Vec3) -> Self {
+        if origin != Vec3::ZERO {
+            for v in &mut self.solids.vertices {
+                v.position = (Vec3::from(v.position) - origin).to_array();
+            }
+            self.floor = self.floor.map(|c| c - origin);
+            self.screen = self.screen.map(|c| c - origin);
+        }
+        self
+    }
+}
+
+impl SceneMeshes {
     /// Every vertex drawn once per view: the scene's complexity.
     pub fn vertex_count(&self) -> usize {
         self.solids.vertices.len() + self.floor.len() + self.screen.len()

@@ -586,17 +586,22 @@ fn cases() -> Vec<Case> {
     let mut inside = view(-10.0, 0.0);
     inside.pillars = Scene::default().pillars;
     inside.camera.eye = Vec3::new(-4.5, 2.0, 1.0);
-    // The room's walls stay at the origin, beyond the far plane; the tracer traces the scene
-    // where it was, with walls as far away, which is the same picture in single precision.
-    let mut near_origin = view(-10.0, 0.0);
-    near_origin.room.width = 1e4;
-    near_origin.room.depth = 1e4;
+    // The room's walls stay at the origin, beyond the far plane; the tracer (single precision
+    // too) traces the same scene moved back to the origin, with walls as far away.
     let mut far = view(-10.0, 0.0);
     let offset = Vec3::new(1e5, 0.0, 1e5);
-    far.floor.point += offset;
-    far.screen.corners.iter_mut().for_each(|c| *c += offset);
-    far.camera.eye += offset;
-    far.camera.look_at += offset;
+    let shift = |scene: &mut Scene, by: Vec3| {
+        scene.floor.point += by;
+        scene.screen.corners.iter_mut().for_each(|c| *c += by);
+        scene.camera.eye += by;
+        scene.camera.look_at += by;
+    };
+    shift(&mut far, offset);
+    // Moved back, exactly (differences of nearby floats), the numbers as rounded out there.
+    let mut near_origin = far.clone();
+    shift(&mut near_origin, -offset);
+    near_origin.room.width = 1e4;
+    near_origin.room.depth = 1e4;
     let mut tiny = view(-10.0, 0.0);
     let centre = tiny.screen.corners.iter().sum::<Vec3>() / 4.0;
     tiny.screen
@@ -770,7 +775,7 @@ fn cases() -> Vec<Case> {
                 "scene 1e5 units from the origin",
                 far,
                 ["degraded", "wrong"],
-                ["correct", "degraded", "degraded", "declines"],
+                ["correct", "correct", "degraded", "degraded"],
             )
         },
         case(
@@ -813,8 +818,9 @@ ignored in choosing them, so a mirrored occluder counts against a method that ca
 Correct: mean FLIP there at most 0.05 and at most 40 pixels elsewhere drawn wrongly (24/255\n\
 further from the truth than with no reflection); declines: none of the reflection drawn (fewer\n\
 than 12 pixels of it to see counts as none); wrong: a reflection drawn where the truth has\n\
-none. The tracer works in single precision too: for the 1e5 row it traces the same scene at the\n\
-origin, which is the same picture.\n\n\
+none. The tracer works in single precision too: for the 1e5 row it traces the same scene moved\n\
+back to the origin. The renderer works relative to the floor's centre (its render origin), so\n\
+its 1e5 row is not the corners table's, which computes in world coordinates.\n\n\
 | case | stencil | geometric | geometric-affine | geometric-paper |\n|---|---|---|---|---|\n";
 
 const SHEET_INTRO: &str = "## Some of them, seen\n\n\

@@ -15,7 +15,7 @@ mod timing;
 mod video;
 
 use bytemuck::{Pod, Zeroable};
-use glam::Mat4;
+use glam::{Mat4, Vec3};
 
 use crate::geometry::Rect3;
 use crate::scene::{Scene, SceneError};
@@ -160,6 +160,13 @@ fn build_method(
     }
 }
 
+/// The point drawn as (0, 0, 0) on the GPU: the floor's centre, rounded to even coordinates
+/// so that the floor's tiles (whose parity follows the position) stay where they are. Zero for
+/// a scene near the origin, where nothing changes.
+fn render_origin(scene: &Scene) -> Vec3 {
+    (scene.floor.point / 2.0).round() * 2.0
+}
+
 struct DepthTarget {
     texture: wgpu::Texture,
     view: wgpu::TextureView,
@@ -182,6 +189,8 @@ pub struct Renderer {
     queue: wgpu::Queue,
     scene: Scene,
     floor: Rect3,
+    /// The point that is (0, 0, 0) on the GPU: see [`render_origin`].
+    origin: Vec3,
     vertex_count: usize,
     pipelines: ScenePipelines,
     buffers: SceneBuffers,
@@ -235,7 +244,8 @@ impl Renderer {
         let floor = scene.floor_rect()?;
         let video = VideoTexture::new(device, queue);
         let pipelines = ScenePipelines::new(device, target_format, video.bind_group_layout());
-        let meshes = scene.meshes();
+        let origin = render_origin(&scene);
+        let meshes = scene.meshes().relative_to(origin);
         let buffers = SceneBuffers::new(device, &meshes);
         let methods = Method::ALL
             .iter()
@@ -249,6 +259,7 @@ impl Renderer {
             vertex_count: meshes.vertex_count(),
             scene,
             floor,
+            origin,
             pipelines,
             buffers,
             video,
@@ -278,7 +289,8 @@ impl Renderer {
         scene.validate()?;
         let floor = scene.floor_rect()?;
         if !scene.has_meshes_of(&self.scene) {
-            let meshes = scene.meshes();
+            self.origin = render_origin(&scene);
+            let meshes = scene.meshes().relative_to(self.origin);
             self.buffers = SceneBuffers::new(&self.device, &meshes);
             self.vertex_count = meshes.vertex_count();
         }
@@ -317,6 +329,23 @@ impl Renderer {
         &self.queue
     }
 
+    /// The camera, the screen and the floor (what the uniforms and the methods read) relative
+    /// to the render origin.
+    fn relative_frame(&self) -> (Scene, Rect3) {
+        if self.origin == Vec3::ZERO {
+            return (self.scene.clone(), self.floor);
+        }
+        let mut scene = self.scene.clone();
+        scene.camera.eye -= self.origin;
+        scene.camera.look_at -= self.origin;
+        scene.screen.corners = scene.screen.corners.map(|c| c - self.origin);
+        scene.floor.point -= self.origin;
+        let floor = scene
+            .floor_rect()
+            .expect("the floor's normal and size are unchanged");
+        (scene, floor)
+    }
+
     fn depth_view(&mut self, size: (u32, u32)) -> &wgpu::TextureView {
         if self.depth.as_ref().is_none_or(|d| d.size != size) {
             let texture = create_target(
@@ -350,21 +379,19 @@ impl Renderer {
     ) {
         let size = (size.0.max(1), size.1.max(1));
         let aspect = size.0 as f32 / size.1 as f32;
-        let clip_from_world = self.scene.camera.clip_from_world(aspect);
-        let mirror_from_world = self.floor.plane().mirror_from_world();
-        let real = ViewUniforms::new(&self.scene, &self.floor, clip_from_world);
-        let mirrored = ViewUniforms::new(
-            &self.scene,
-            &self.floor,
-            clip_from_world * mirror_from_world,
-        );
+        // Everything the GPU sees is relative to the render origin, like the meshes.
+        let (scene, floor) = self.relative_frame();
+        let clip_from_world = scene.camera.clip_from_world(aspect);
+        let mirror_from_world = floor.plane().mirror_from_world();
+        let real = ViewUniforms::new(&scene, &floor, clip_from_world);
+        let mirrored = ViewUniforms::new(&scene, &floor, clip_from_world * mirror_from_world);
         self.queue
             .write_buffer(&self.real_view.buffer, 0, bytemuck::bytes_of(&real));
         self.queue
             .write_buffer(&self.mirrored_view.buffer, 0, bytemuck::bytes_of(&mirrored));
         let frame = FrameInputs {
-            scene: &self.scene,
-            floor: &self.floor,
+            scene: &scene,
+            floor: &floor,
         };
         let method = &mut self.methods[self.method.index()];
         method.prepare(&self.queue, &frame);
