@@ -242,6 +242,7 @@ function installProbe() {
       if (recording) recording.marks.push({ label, at: recording.reads.length });
     },
     readsSinceMark: () => recording.reads.length - (recording.marks.at(-1)?.at ?? 0),
+    lastScreen: () => recording.reads.at(-1)?.screen,
     record(methods) {
       view.stop();
       recording = { reads: [], marks: [], errors: [] };
@@ -327,8 +328,10 @@ for (const backend of BACKENDS) {
       await mark('seek to the end');
       await seek(page, 5.6);
       await mark('looping');
-      await page.waitForFunction(() => document.getElementById('video').currentTime < 1, null, { timeout: 30_000 });
-      await readsMore(3);
+      // The element's currentTime returns to 0 before the first frame is decoded again, so
+      // wait for the wrapped frame itself to reach the screen, then a few frames more.
+      await page.waitForFunction(() => window.probe.lastScreen() <= 12, null, { timeout: 30_000 });
+      await readsMore((await page.evaluate(() => window.probe.readsSinceMark())) + 3);
       const { reads, marks, errors } = await page.evaluate(() => window.probe.stop());
       saveScreenshot(`${backend}-frame-sync.png`, await page.locator('#scene').screenshot());
 
