@@ -18,7 +18,7 @@ use video_reflection::bench::exact_corners_px;
 use video_reflection::geometry::{
     paper_reflection_point, paper_reflection_polygon, reflection_polygon, ReflectionPolygon,
 };
-use video_reflection::headless::{render_to_rgba, TARGET_FORMAT};
+use video_reflection::headless::render_to_rgba;
 use video_reflection::reference::{ReferenceScene, VideoFrame};
 use video_reflection::{metrics, test_pattern, Method, Renderer, Scene};
 
@@ -167,7 +167,8 @@ fn closed_form(scene: &Scene) -> Outcome {
                 && v.uv().is_finite()
         })
     };
-    match (truth(scene), polygon) {
+    let truth = truth(scene);
+    match (truth, polygon) {
         (Truth::Whole | Truth::PartlyOffFloor, Some(p)) => {
             let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);
             let placed = scene
@@ -180,7 +181,7 @@ fn closed_form(scene: &Scene) -> Outcome {
                 .map(|(e, p)| e.distance(p.as_dvec2()))
                 .fold(0.0, f64::max);
             match by_error(error) {
-                Outcome::Correct(_) if truth(scene) == Truth::PartlyOffFloor && on_floor(&p) => {
+                Outcome::Correct(_) if truth == Truth::PartlyOffFloor && on_floor(&p) => {
                     Outcome::Clipped("the floor's bounds")
                 }
                 outcome => outcome,
@@ -344,10 +345,11 @@ fn save(stem: &str, what: &str, rgba: &[u8]) {
 /// The images judged for one case: the truth, then [`PIXEL_METHODS`] in order.
 type Images = Vec<Vec<u8>>;
 
-/// What each of [`PIXEL_METHODS`] draws in `scene`, against the ray tracer, and the images;
-/// `stem` names the images [`save`] writes.
+/// What each of [`PIXEL_METHODS`] draws in `scene`, showing `video`, against the ray tracer,
+/// and the images; `stem` names the images [`save`] writes.
 fn drawn(
     renderer: &mut Renderer,
+    video: &VideoFrame,
     scene: &Scene,
     traced: &Scene,
     stem: &str,
@@ -355,55 +357,57 @@ fn drawn(
     if let Err(e) = renderer.set_scene(scene.clone()) {
         return (PIXEL_METHODS.map(|_| Drawn::Refused(e.to_string())), vec![]);
     }
-    let pattern = test_pattern::frame_rgba(5, PATTERN.0, PATTERN.1);
-    let video = VideoFrame {
-        width: PATTERN.0,
-        height: PATTERN.1,
-        rgba: &pattern,
-    };
     let reference = ReferenceScene::new(traced).unwrap();
-    let truth = reference.render(PIXEL_SIZE, &video);
+    let truth = reference.render(PIXEL_SIZE, video);
     let reflection = reference.regions(PIXEL_SIZE).reflection;
-    let reflected = reflection.iter().filter(|&&r| r).count();
     renderer.set_method(Method::None);
     let none = render_to_rgba(renderer, PIXEL_SIZE).unwrap();
     save(stem, "truth", &truth);
     save(stem, "none", &none);
-    let mut images = vec![truth.clone()];
+    let mut images = Vec::with_capacity(1 + PIXEL_METHODS.len());
     let outcomes = PIXEL_METHODS.map(|method| {
         renderer.set_method(method);
         let image = render_to_rgba(renderer, PIXEL_SIZE).unwrap();
         save(stem, method.name(), &image);
-        images.push(image.clone());
-        let pixels = 0..reflection.len();
-        let wrong_outside = pixels
-            .clone()
-            .filter(|&i| !reflection[i])
-            .filter(|&i| difference(&image, &truth, i) > difference(&none, &truth, i) + WRONG_LEVEL)
-            .count();
-        if reflected < MIN_PIXELS {
-            return if wrong_outside > MAX_WRONG_PIXELS {
-                Drawn::Wrong(wrong_outside)
-            } else {
-                Drawn::Declines(true)
-            };
-        }
-        let changed: f64 = pixels
-            .filter(|&i| reflection[i])
-            .map(|i| f64::from(difference(&image, &none, i)))
-            .sum::<f64>()
-            / reflected as f64;
-        if changed < 1.0 {
-            return Drawn::Declines(false);
-        }
-        let flip = metrics::flip(&truth, &image, PIXEL_SIZE, &reflection);
-        if flip <= CORRECT_FLIP && wrong_outside <= MAX_WRONG_PIXELS {
-            Drawn::Correct(flip)
-        } else {
-            Drawn::Degraded(flip, wrong_outside)
-        }
+        let outcome = judge(&image, &truth, &none, &reflection);
+        images.push(image);
+        outcome
     });
+    images.insert(0, truth);
     (outcomes, images)
+}
+
+/// One method's `image` against the `truth`, with `none` (no reflection) as the baseline,
+/// over the pixels where the floor shows the screen's reflection.
+fn judge(image: &[u8], truth: &[u8], none: &[u8], reflection: &[bool]) -> Drawn {
+    let reflected = reflection.iter().filter(|&&r| r).count();
+    let pixels = 0..reflection.len();
+    let wrong_outside = pixels
+        .clone()
+        .filter(|&i| !reflection[i])
+        .filter(|&i| difference(image, truth, i) > difference(none, truth, i) + WRONG_LEVEL)
+        .count();
+    if reflected < MIN_PIXELS {
+        return if wrong_outside > MAX_WRONG_PIXELS {
+            Drawn::Wrong(wrong_outside)
+        } else {
+            Drawn::Declines(true)
+        };
+    }
+    let changed: f64 = pixels
+        .filter(|&i| reflection[i])
+        .map(|i| f64::from(difference(image, none, i)))
+        .sum::<f64>()
+        / reflected as f64;
+    if changed < 1.0 {
+        return Drawn::Declines(false);
+    }
+    let flip = metrics::flip(truth, image, PIXEL_SIZE, reflection);
+    if flip <= CORRECT_FLIP && wrong_outside <= MAX_WRONG_PIXELS {
+        Drawn::Correct(flip)
+    } else {
+        Drawn::Degraded(flip, wrong_outside)
+    }
 }
 
 /// The cases shown in `docs/failure-cases.png`, one row each.
@@ -829,24 +833,13 @@ Columns: the ray tracer's truth, then stencil, geometric, geometric-affine and g
 at 160x90. Rows:\n\n";
 
 fn tables() -> (String, Vec<String>, Sheet) {
-    let mut renderer = Renderer::new(
-        &common::gpu().device,
-        &common::gpu().queue,
-        TARGET_FORMAT,
-        Scene::default(),
-    )
-    .unwrap();
     let pattern = test_pattern::frame_rgba(5, PATTERN.0, PATTERN.1);
-    renderer
-        .video_mut()
-        .upload_rgba(
-            &common::gpu().device,
-            &common::gpu().queue,
-            PATTERN.0,
-            PATTERN.1,
-            &pattern,
-        )
-        .unwrap();
+    let video = VideoFrame {
+        width: PATTERN.0,
+        height: PATTERN.1,
+        rgba: &pattern,
+    };
+    let mut renderer = common::renderer_showing(Scene::default(), PATTERN, &pattern);
     let (mut corners, mut pixels) = (String::from(CORNERS_INTRO), String::from(PIXELS_INTRO));
     let (mut mismatches, mut sheet) = (Vec::new(), Sheet::default());
     let mut check = |case: &str, method: &str, expected: &str, kind: &str, cell: &str| {
@@ -864,7 +857,8 @@ fn tables() -> (String, Vec<String>, Sheet) {
         }
         corners += &format!("| {} | {} | {} |\n", case.name, closed.cell(), paper.cell());
         let traced = case.traced.as_ref().unwrap_or(&case.scene);
-        let (drawn, images) = drawn(&mut renderer, &case.scene, traced, &format!("{index:02}"));
+        let stem = format!("{index:02}");
+        let (drawn, images) = drawn(&mut renderer, &video, &case.scene, traced, &stem);
         if SHOWN.contains(&case.name) {
             sheet.add_row(&images);
         }

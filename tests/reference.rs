@@ -4,11 +4,11 @@
 
 mod common;
 
-use common::gpu;
+use common::renderer_showing;
 use glam::{Vec2, Vec3};
 use video_reflection::headless::render_to_rgba;
 use video_reflection::reference::{linear_to_srgb, srgb_to_linear, ReferenceScene, VideoFrame};
-use video_reflection::{metrics, test_pattern, Method, Renderer, Scene};
+use video_reflection::{metrics, test_pattern, Method, Scene};
 
 const SIZE: (u32, u32) = (400, 240);
 const PATTERN: (u32, u32) = (320, 180);
@@ -82,18 +82,7 @@ fn stencil_agrees_with_the_ground_truth_over_the_floor() {
         let reference = ReferenceScene::new(&scene).unwrap();
         let truth = reference.render(SIZE, &video);
         let regions = reference.regions(SIZE);
-        let gpu = gpu();
-        let mut renderer = Renderer::new(
-            &gpu.device,
-            &gpu.queue,
-            video_reflection::headless::TARGET_FORMAT,
-            scene,
-        )
-        .unwrap();
-        renderer
-            .video_mut()
-            .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, &pattern)
-            .unwrap();
+        let mut renderer = renderer_showing(scene, PATTERN, &pattern);
         for method in Method::ALL {
             renderer.set_method(method);
             let image = render_to_rgba(&mut renderer, SIZE).unwrap();

@@ -10,7 +10,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::gpu;
+use common::renderer_showing;
 use glam::{Vec2, Vec3};
 use video_reflection::geometry::{reflection_polygon, Camera};
 use video_reflection::headless::render_to_rgba;
@@ -28,21 +28,13 @@ fn bare_scene() -> Scene {
     }
 }
 
-fn renderer(scene: Scene) -> Renderer {
-    let gpu = gpu();
-    let mut renderer = Renderer::new(
-        &gpu.device,
-        &gpu.queue,
-        video_reflection::headless::TARGET_FORMAT,
+/// A renderer of `scene` showing test-pattern frame 37.
+fn pattern_renderer(scene: Scene) -> Renderer {
+    renderer_showing(
         scene,
+        PATTERN,
+        &test_pattern::frame_rgba(37, PATTERN.0, PATTERN.1),
     )
-    .unwrap();
-    let pattern = test_pattern::frame_rgba(37, PATTERN.0, PATTERN.1);
-    renderer
-        .video_mut()
-        .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, &pattern)
-        .unwrap();
-    renderer
 }
 
 fn draw(renderer: &mut Renderer, method: Method) -> Vec<u8> {
@@ -168,7 +160,7 @@ fn geometric_matches_stencil_inside_the_reflected_screen() {
             inside > 500,
             "pose {i}: only {inside} pixels of reflection in view"
         );
-        let mut renderer = renderer(scene);
+        let mut renderer = pattern_renderer(scene);
         let stencil = draw(&mut renderer, Method::Stencil);
         let geometric = draw(&mut renderer, Method::Geometric);
         let error = mean_abs_difference(&stencil, &geometric, &mask);
@@ -190,7 +182,7 @@ fn geometric_matches_stencil_inside_the_reflected_screen() {
 fn none_shows_no_reflection() {
     let scene = bare_scene();
     let mask = reflection_mask(&scene, 3.0);
-    let mut renderer = renderer(scene.clone());
+    let mut renderer = pattern_renderer(scene.clone());
     let none = draw(&mut renderer, Method::None);
     let geometric = draw(&mut renderer, Method::Geometric);
     let stencil = draw(&mut renderer, Method::Stencil);
@@ -200,7 +192,7 @@ fn none_shows_no_reflection() {
     // ...and `none` is exactly the floor a zero reflectivity gives.
     let mut matte = scene;
     matte.floor.reflectivity = 0.0;
-    let mut matte_renderer = renderer_with(matte);
+    let mut matte_renderer = pattern_renderer(matte);
     for method in [Method::Geometric, Method::Stencil] {
         let image = draw(&mut matte_renderer, method);
         let worst = max_abs_difference(&none, &image);
@@ -217,15 +209,11 @@ fn none_shows_no_reflection() {
     }
 }
 
-fn renderer_with(scene: Scene) -> Renderer {
-    renderer(scene)
-}
-
 #[test]
 fn eye_below_the_floor_shows_no_reflection() {
     let mut scene = bare_scene();
     scene.camera = pose([0.0, -1.0, 5.0], [0.0, 1.0, -5.0]);
-    let mut renderer = renderer(scene);
+    let mut renderer = pattern_renderer(scene);
     let none = draw(&mut renderer, Method::None);
     for method in [Method::Geometric, Method::Stencil] {
         let image = draw(&mut renderer, method);
@@ -243,12 +231,12 @@ fn occluders_on_the_floor_hide_the_geometric_reflection() {
     // reflection: where the bench is drawn, no reflection may show through it.
     let scene = Scene::default();
     let mask = reflection_mask(&scene, 1.0);
-    let mut renderer = renderer(scene.clone());
+    let mut renderer = pattern_renderer(scene.clone());
     let none = draw(&mut renderer, Method::None);
     let geometric = draw(&mut renderer, Method::Geometric);
     let mut no_bench = scene;
     no_bench.benches.clear();
-    let mut bare = renderer_with(no_bench);
+    let mut bare = pattern_renderer(no_bench);
     let bare_none = draw(&mut bare, Method::None);
     // Bench pixels: where the bench changes the `none` image.
     let bench: Vec<bool> = none
@@ -271,14 +259,9 @@ fn occluders_on_the_floor_hide_the_geometric_reflection() {
 
 #[test]
 fn the_unlit_screen_shows_the_videos_srgb_values() {
-    let gpu = gpu();
-    let mut renderer = renderer(bare_scene());
     let colour = [200u8, 100, 50, 255];
     let frame: Vec<u8> = colour.iter().copied().cycle().take(4 * 64 * 36).collect();
-    renderer
-        .video_mut()
-        .upload_rgba(&gpu.device, &gpu.queue, 64, 36, &frame)
-        .unwrap();
+    let mut renderer = renderer_showing(bare_scene(), (64, 36), &frame);
     let scene = renderer.scene().clone();
     let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);
     let centre = scene.screen.corners.iter().sum::<Vec3>() / 4.0;
@@ -307,9 +290,9 @@ fn a_changed_scene_draws_as_a_new_renderer_would() {
     assert!(reflective.has_meshes_of(&Scene::default()));
     assert!(!moved.has_meshes_of(&Scene::default()));
     for changed in [reflective, moved] {
-        let mut reused = renderer(Scene::default());
+        let mut reused = pattern_renderer(Scene::default());
         reused.set_scene(changed.clone()).unwrap();
-        let mut fresh = renderer(changed);
+        let mut fresh = pattern_renderer(changed);
         for method in [Method::Stencil, Method::Geometric] {
             let (a, b) = (draw(&mut reused, method), draw(&mut fresh, method));
             let largest = max_abs_difference(&a, &b);

@@ -2,10 +2,22 @@
 
 use std::sync::OnceLock;
 
-use video_reflection::headless::Gpu;
+use video_reflection::headless::{Gpu, TARGET_FORMAT};
+use video_reflection::{Renderer, Scene};
 
 /// One device on the native (software) adapter for all tests of a binary.
 pub fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
     GPU.get_or_init(|| Gpu::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)"))
+}
+
+/// A renderer of `scene` on [`gpu`] whose video texture holds the `size` pixel frame `rgba`.
+pub fn renderer_showing(scene: Scene, (width, height): (u32, u32), rgba: &[u8]) -> Renderer {
+    let gpu = gpu();
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue, TARGET_FORMAT, scene).unwrap();
+    renderer
+        .video_mut()
+        .upload_rgba(&gpu.device, &gpu.queue, width, height, rgba)
+        .unwrap();
+    renderer
 }
