@@ -14,6 +14,8 @@ mod stencil;
 mod timing;
 mod video;
 
+use std::borrow::Cow;
+
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
@@ -165,6 +167,23 @@ fn build_method(
 /// a scene near the origin, where nothing changes.
 fn render_origin(scene: &Scene) -> Vec3 {
     (scene.floor.point / 2.0).round() * 2.0
+}
+
+/// The camera, the screen and the floor (what the uniforms and the methods read) relative to
+/// `origin`; borrowed as they are when it is zero (the usual case: no copy per frame).
+fn relative_frame<'a>(scene: &'a Scene, floor: &Rect3, origin: Vec3) -> (Cow<'a, Scene>, Rect3) {
+    if origin == Vec3::ZERO {
+        return (Cow::Borrowed(scene), *floor);
+    }
+    let mut scene = scene.clone();
+    scene.camera.eye -= origin;
+    scene.camera.look_at -= origin;
+    scene.screen.corners = scene.screen.corners.map(|c| c - origin);
+    scene.floor.point -= origin;
+    let floor = scene
+        .floor_rect()
+        .expect("the floor's normal and size are unchanged");
+    (Cow::Owned(scene), floor)
 }
 
 struct DepthTarget {
@@ -329,23 +348,6 @@ impl Renderer {
         &self.queue
     }
 
-    /// The camera, the screen and the floor (what the uniforms and the methods read) relative
-    /// to the render origin.
-    fn relative_frame(&self) -> (Scene, Rect3) {
-        if self.origin == Vec3::ZERO {
-            return (self.scene.clone(), self.floor);
-        }
-        let mut scene = self.scene.clone();
-        scene.camera.eye -= self.origin;
-        scene.camera.look_at -= self.origin;
-        scene.screen.corners = scene.screen.corners.map(|c| c - self.origin);
-        scene.floor.point -= self.origin;
-        let floor = scene
-            .floor_rect()
-            .expect("the floor's normal and size are unchanged");
-        (scene, floor)
-    }
-
     fn depth_view(&mut self, size: (u32, u32)) -> &wgpu::TextureView {
         if self.depth.as_ref().is_none_or(|d| d.size != size) {
             let texture = create_target(
@@ -380,7 +382,7 @@ impl Renderer {
         let size = (size.0.max(1), size.1.max(1));
         let aspect = size.0 as f32 / size.1 as f32;
         // Everything the GPU sees is relative to the render origin, like the meshes.
-        let (scene, floor) = self.relative_frame();
+        let (scene, floor) = relative_frame(&self.scene, &self.floor, self.origin);
         let clip_from_world = scene.camera.clip_from_world(aspect);
         let mirror_from_world = floor.plane().mirror_from_world();
         let real = ViewUniforms::new(&scene, &floor, clip_from_world);
