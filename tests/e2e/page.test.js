@@ -555,11 +555,11 @@ describe('failures of the GPU', () => {
   }
 
   /**
-   * Loses the GPU by `lose` (run in the page), waits for the rebuild and returns the time from
-   * `restore` to the first frame drawn again, and the state after it.
+   * Runs `restore` in the page (what brings the GPU back, or loses it where the page rebuilds
+   * by itself), waits for the rebuild and returns the time from `restore` to the first frame
+   * drawn again, and the state after it.
    */
-  async function loseAndRestore(page, lose, restore) {
-    await page.evaluate(lose);
+  async function restoreAndTime(page, restore) {
     const ms = await page.evaluate(async (source) => {
       const view = window.videoReflection.view;
       const restored = new Promise((resolve) => view.addEventListener('restored', resolve, { once: true }));
@@ -590,14 +590,13 @@ describe('failures of the GPU', () => {
       await prepare(page);
       const rounds = [];
       for (let i = 0; i < LOSSES; i += 1) {
-        const lose = () => {
+        await page.evaluate(() => {
           const gl = document.getElementById('scene').getContext('webgl2');
           window.loseContext = gl.getExtension('WEBGL_lose_context');
           window.loseContext.loseContext();
-        };
-        await page.evaluate(lose);
+        });
         await page.waitForFunction(() => /WebGL context was lost/.test(document.getElementById('messages').textContent));
-        const round = await loseAndRestore(page, () => {}, () => window.loseContext.restoreContext());
+        const round = await restoreAndTime(page, () => window.loseContext.restoreContext());
         await page.waitForFunction(() => !/WebGL context was lost/.test(document.getElementById('messages').textContent), null, { timeout: 10_000 });
         assertKept(round, { method: 'stencil', backend: 'WebGL2' });
         assert.ok(Math.abs(round.stats.reflectivity - 0.8) < 1e-6);
@@ -635,7 +634,7 @@ describe('failures of the GPU', () => {
       const rounds = [];
       for (let i = 0; i < LOSSES; i += 1) {
         // The loss and the restore are one: the page rebuilds by itself.
-        const round = await loseAndRestore(page, () => {}, () => window.gpuDevices.at(-1).destroy());
+        const round = await restoreAndTime(page, () => window.gpuDevices.at(-1).destroy());
         assert.equal(await page.evaluate(() => window.gpuDevices.length), i + 2, 'a new device each time');
         assertKept(round, { method: 'none', backend: 'WebGPU', vertexBudget: 25000 });
         rounds.push(round);
