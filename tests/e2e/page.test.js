@@ -10,7 +10,7 @@ import assert from 'node:assert/strict';
 import path from 'node:path';
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { launch, launchWithout3d as chromiumWithout3d, decodePng, saveScreenshot, meanDiff, brightness, insidePolygon } from './browser.js';
+import { launch, launchWithout3d as chromiumWithout3d, decodePng, saveScreenshot, meanDiff, brightness, insidePolygon, waitFrames } from './browser.js';
 import { serve } from './server.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
@@ -62,12 +62,6 @@ async function openPage(browser, query = '', viewport = VIEWPORT) {
   return page;
 }
 
-/** Waits until `n` more frames have been drawn by window.videoReflection.view. */
-async function frames(page, n = 2, expr = 'window.videoReflection.view') {
-  const start = await page.evaluate(`${expr}.stats().framesDrawn`);
-  await page.waitForFunction(`${expr}.stats().framesDrawn >= ${start + n}`, null, { timeout: 60_000 });
-}
-
 async function stats(page) {
   return page.evaluate(() => {
     const s = window.videoReflection.view.stats();
@@ -85,14 +79,14 @@ async function pauseVideo(page) {
   if ((await page.textContent('#play')).trim() === 'Pause') await page.click('#play');
   await page.waitForFunction(() => document.getElementById('video').paused);
   await page.evaluate(() => new Promise((r) => setTimeout(r, 300)));
-  await frames(page, 2);
+  await waitFrames(page, 2);
 }
 
 /** The canvas as pixels, with the panel hidden (H) so it covers nothing. */
 async function canvasPixels(page, name) {
   const hidden = await page.evaluate(() => document.body.classList.contains('hide-ui'));
   if (!hidden) await page.keyboard.press('h');
-  await frames(page, 2);
+  await waitFrames(page, 2);
   const png = await page.locator('#scene').screenshot();
   if (!hidden) await page.keyboard.press('h');
   if (name) saveScreenshot(name, png);
@@ -130,7 +124,7 @@ for (const backend of BACKENDS) {
       assert.equal(s.backend, EXPECTED[backend], 'picked the backend by itself');
       assert.deepEqual([s.width, s.height], [VIEWPORT.width, VIEWPORT.height], 'fit window: the drawing buffer is the CSS size');
       assert.ok(s.framesDrawn >= 1);
-      await frames(page, 3);
+      await waitFrames(page, 3);
       const after = await stats(page);
       assert.ok(after.uploads > s.uploads || after.uploads >= 3, `video frames are uploaded (${s.uploads} -> ${after.uploads})`);
       assert.equal(await page.isHidden('#loading'), true, 'the loading indicator is gone');
@@ -228,7 +222,7 @@ for (const backend of BACKENDS) {
       await page.keyboard.press('Shift+ArrowLeft');
       camera = await page.evaluate(() => window.videoReflection.view.camera);
       assert.notDeepEqual(camera.lookAt, views.b.lookAt, 'Shift+arrow pans');
-      await frames(page, 1);
+      await waitFrames(page, 1);
       // Reset.
       await page.keyboard.press('r');
       camera = await page.evaluate(() => window.videoReflection.view.camera);
@@ -245,14 +239,14 @@ for (const backend of BACKENDS) {
       const box = await page.locator('#scene').boundingBox();
       assert.ok(Math.abs(box.width / box.height - 800 / 600) < 0.01, 'the canvas keeps the buffer aspect');
       assert.ok(box.width <= VIEWPORT.width + 0.5 && box.height <= VIEWPORT.height + 0.5, 'and fits the window');
-      await frames(page, 1);
+      await waitFrames(page, 1);
       await page.selectOption('#resolution', 'fit');
       s = await stats(page);
       assert.deepEqual([s.width, s.height], [VIEWPORT.width, VIEWPORT.height]);
 
       await page.selectOption('#complexity', '100000');
       await page.waitForFunction(() => window.videoReflection.view.vertexBudget === 100000);
-      await frames(page, 1);
+      await waitFrames(page, 1);
       s = await stats(page);
       assert.ok(Math.abs(s.vertexCount - 100000) / 100000 < 0.01, `about 100,000 vertices (${s.vertexCount})`);
       await page.waitForFunction(
@@ -273,7 +267,7 @@ for (const backend of BACKENDS) {
       await page.setInputFiles('#video-file', SAMPLE);
       await page.waitForFunction(() => document.getElementById('video').currentSrc.startsWith('blob:'));
       await page.waitForFunction(() => document.getElementById('video').readyState >= 2);
-      await frames(page, 3);
+      await waitFrames(page, 3);
       const s = await stats(page);
       assert.ok(s.uploads > before, 'frames of the file are uploaded');
       assert.equal(s.videoError, null);
@@ -283,7 +277,7 @@ for (const backend of BACKENDS) {
       await page.click('#video-webcam');
       await page.waitForFunction(() => document.getElementById('video').srcObject && document.getElementById('video').readyState >= 2, null, { timeout: 30_000 });
       const u0 = (await stats(page)).uploads;
-      await frames(page, 4);
+      await waitFrames(page, 4);
       assert.ok((await stats(page)).uploads > u0, 'webcam frames are uploaded');
       assert.match(await page.textContent('#video-label'), /Webcam/);
       await page.click('#video-sample');
@@ -300,7 +294,7 @@ for (const backend of BACKENDS) {
       assert.match(text, /404/, text);
       assert.match(text, /no-such-video\.webm/);
       const s0 = await stats(page);
-      await frames(page, 3);
+      await waitFrames(page, 3);
       const img = await canvasPixels(page, `${backend}-broken-url.png`);
       assert.ok(brightness(img).std > 20, 'the room is still drawn');
       assert.ok((await stats(page)).framesDrawn >= s0.framesDrawn + 3);
@@ -311,7 +305,7 @@ for (const backend of BACKENDS) {
       await page.waitForFunction(() => /Access-Control-Allow-Origin/.test(document.getElementById('messages').textContent), null, { timeout: 30_000 });
       text = (await messages(page)).join(' ');
       assert.match(text, /does not allow other sites/);
-      await frames(page, 2);
+      await waitFrames(page, 2);
       assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
       await page.close();
     });
@@ -400,7 +394,7 @@ for (const backend of BACKENDS) {
       assert.match(result.method, /mirror/);
       assert.equal(result.methodKept, 'geometric');
       assert.equal(result.verticesKept, true);
-      await frames(page, 2);
+      await waitFrames(page, 2);
       assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
       await page.close();
     });
@@ -529,7 +523,7 @@ for (const backend of BACKENDS) {
       assert.ok(open.y >= 0 && open.y + open.height <= 760, 'the open panel is within the height');
       const scene = await page.locator('#scene').boundingBox();
       assert.ok(scene.y + scene.height <= open.y + 1 && scene.height >= 0.4 * 760, 'the scene stays visible above the panel');
-      await frames(page, 2);
+      await waitFrames(page, 2);
       const s = await stats(page);
       assert.equal(s.height, Math.round(scene.height), 'the drawing buffer follows the canvas');
       await page.click('#method-none');
