@@ -16,6 +16,7 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, HtmlVideoElement};
 wasm_bindgen_test_configure!(run_in_browser);
 
 const SIZE: (u32, u32) = (320, 180);
+const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 /// The video's colour, sRGB.
 const VIDEO_RGB: [u8; 3] = [200, 100, 50];
 
@@ -118,16 +119,27 @@ fn bare_scene() -> Scene {
     }
 }
 
-async fn render_offscreen(gpu: &BrowserGpu, renderer: &mut Renderer, method: Method) -> Vec<u8> {
+/// A renderer of `scene` for sRGB targets, the kind `render_offscreen` makes.
+fn srgb_renderer(gpu: &BrowserGpu, scene: Scene) -> Renderer {
+    Renderer::new(&gpu.device, &gpu.queue, TARGET_FORMAT, scene).unwrap()
+}
+
+/// Draws one frame with `method` into a new `size` target and reads it back as RGBA rows.
+async fn render_offscreen(
+    gpu: &BrowserGpu,
+    renderer: &mut Renderer,
+    method: Method,
+    size: (u32, u32),
+) -> Vec<u8> {
     let texture = create_target(
         &gpu.device,
         "test target",
-        SIZE,
-        wgpu::TextureFormat::Rgba8UnormSrgb,
+        size,
+        TARGET_FORMAT,
         wgpu::TextureUsages::COPY_SRC,
     );
     renderer.set_method(method);
-    renderer.render(&texture.create_view(&Default::default()), SIZE);
+    renderer.render(&texture.create_view(&Default::default()), size);
     read_texture_rgba(&gpu.device, &gpu.queue, &texture)
         .await
         .unwrap()
@@ -167,13 +179,7 @@ async fn check_backend(backend: &str) {
         .unwrap();
     assert_eq!(gpu.backend.name().to_lowercase(), backend);
     let scene = bare_scene();
-    let mut renderer = Renderer::new(
-        &gpu.device,
-        &gpu.queue,
-        wgpu::TextureFormat::Rgba8UnormSrgb,
-        scene.clone(),
-    )
-    .unwrap();
+    let mut renderer = srgb_renderer(&gpu, scene.clone());
     renderer
         .video_mut()
         .upload_video_element(&gpu.device, &gpu.queue, &video)
@@ -205,13 +211,13 @@ async fn check_backend(backend: &str) {
         close(shown, VIDEO_RGB, 8),
         "{backend}: the video element shows {shown:?} for {VIDEO_RGB:?}"
     );
-    let none = render_offscreen(&gpu, &mut renderer, Method::None).await;
+    let none = render_offscreen(&gpu, &mut renderer, Method::None, SIZE).await;
     let floor = pixel(&none, reflection);
     let r = scene.floor.reflectivity;
     let expected = [0, 1, 2]
         .map(|c| to_srgb(r * to_linear(shown[c]) + (1.0 - r) * to_linear(floor[c])).round() as u8);
     for method in Method::ALL {
-        let image = render_offscreen(&gpu, &mut renderer, method).await;
+        let image = render_offscreen(&gpu, &mut renderer, method, SIZE).await;
         let screen = pixel(&image, screen_centre);
         assert!(
             close(screen, shown, tolerance),
@@ -353,21 +359,7 @@ async fn frame_sync(backend: &str) {
     let mut scene = bare_scene();
     // A perfect mirror: the reflection shows the video's own black and white bits.
     scene.floor.reflectivity = 1.0;
-    let mut renderer = Renderer::new(
-        &gpu.device,
-        &gpu.queue,
-        wgpu::TextureFormat::Rgba8UnormSrgb,
-        scene.clone(),
-    )
-    .unwrap();
-    let texture = create_target(
-        &gpu.device,
-        "frame sync target",
-        TARGET,
-        wgpu::TextureFormat::Rgba8UnormSrgb,
-        wgpu::TextureUsages::COPY_SRC,
-    );
-    let view = texture.create_view(&Default::default());
+    let mut renderer = srgb_renderer(&gpu, scene.clone());
     let mut seen = Vec::new();
     for step in 0..16u32 {
         if step == 10 {
@@ -381,11 +373,7 @@ async fn frame_sync(backend: &str) {
             .upload_video_element(&gpu.device, &gpu.queue, &video)
             .unwrap();
         for method in [Method::Geometric, Method::Stencil] {
-            renderer.set_method(method);
-            renderer.render(&view, TARGET);
-            let image = read_texture_rgba(&gpu.device, &gpu.queue, &texture)
-                .await
-                .unwrap();
+            let image = render_offscreen(&gpu, &mut renderer, method, TARGET).await;
             let (screen, reflection) = read_numbers(&image, &scene, TARGET);
             assert_eq!(screen, reflection, "{backend} {method}, step {step}: the screen shows frame {screen}, its reflection {reflection}");
             seen.push((step, screen));
