@@ -10,7 +10,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 export const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
+export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 export const OUT_DIR = process.env.E2E_OUT ? path.resolve(process.env.E2E_OUT) : path.join(ROOT, 'target/e2e');
 
 const COMMON = [
@@ -332,6 +332,20 @@ export async function openDemo(browser, url, viewport = { width: 640, height: 40
   }
   const cdp = await page.context().newCDPSession(page);
   return { page, cdp, errors };
+}
+
+/**
+ * The demo's canvas as pixels (decodePng's), with the panel hidden (H) while it is taken so
+ * it covers nothing; saved as `name` under OUT_DIR when given.
+ */
+export async function canvasPixels(page, name) {
+  const hidden = await page.evaluate(() => document.body.classList.contains('hide-ui'));
+  if (!hidden) await page.keyboard.press('h');
+  await waitFrames(page, 2);
+  const png = await page.locator('#scene').screenshot();
+  if (!hidden) await page.keyboard.press('h');
+  if (name) saveScreenshot(name, png);
+  return decodePng(png);
 }
 
 /** Waits until `n` more frames have been drawn by the VideoReflection `expr` evaluates to. */

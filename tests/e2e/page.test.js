@@ -5,50 +5,29 @@
 //
 // Run by `make test-e2e` (and `make test`). Screenshots go to target/e2e/.
 
-import { after, afterEach, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
-import { launch, launchWithout3d as chromiumWithout3d, decodePng, saveScreenshot, meanDiff, brightness, insidePolygon, waitFrames } from './browser.js';
-import { serve } from './server.js';
+import { launch, launchWithout3d as chromiumWithout3d, canvasPixels, ROOT, saveScreenshot, meanDiff, brightness, insidePolygon, waitFrames } from './browser.js';
+import { BACKENDS, closePagesAfterEach, describeEachBackend, serveRepository } from './suite.js';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const SAMPLE = path.join(ROOT, 'www/media/sample.webm');
 // Wider than the phone breakpoint (600 px), so the panel starts open.
 const VIEWPORT = { width: 640, height: 400 };
-const BACKENDS = (process.env.E2E_BACKENDS || 'webgpu,webgl2').split(',');
 const EXPECTED = { webgpu: 'WebGPU', webgl2: 'WebGL2' };
 const T = { timeout: 180_000 };
 
-let server; // the page's origin
-let other; // a second origin that sends no CORS headers
-
-before(async () => {
-  server = await serve(ROOT);
-  other = await serve(ROOT);
-});
-
-after(async () => {
-  await server?.close();
-  await other?.close();
-});
+const server = serveRepository(); // the page's origin
+const other = serveRepository(); // a second origin that sends no CORS headers
 
 // --- helpers -------------------------------------------------------------------------
 
-const openPages = new Set();
+const keepPage = closePagesAfterEach();
 
 async function newPage(browser, viewport = VIEWPORT) {
-  const page = await browser.newPage({ viewport, deviceScaleFactor: 1 });
-  openPages.add(page);
-  page.on('close', () => openPages.delete(page));
-  return page;
+  return keepPage(await browser.newPage({ viewport, deviceScaleFactor: 1 }));
 }
-
-// A failed test leaves no page behind to slow the next ones down (software rendering).
-afterEach(async () => {
-  await Promise.all([...openPages].map((p) => p.close().catch(() => {})));
-});
 
 async function openPage(browser, query = '', viewport = VIEWPORT) {
   const page = await newPage(browser, viewport);
@@ -82,17 +61,6 @@ async function pauseVideo(page) {
   await waitFrames(page, 2);
 }
 
-/** The canvas as pixels, with the panel hidden (H) so it covers nothing. */
-async function canvasPixels(page, name) {
-  const hidden = await page.evaluate(() => document.body.classList.contains('hide-ui'));
-  if (!hidden) await page.keyboard.press('h');
-  await waitFrames(page, 2);
-  const png = await page.locator('#scene').screenshot();
-  if (!hidden) await page.keyboard.press('h');
-  if (name) saveScreenshot(name, png);
-  return decodePng(png);
-}
-
 /** Deep equality of number arrays within float32 rounding. */
 function near(actual, expected, message) {
   assert.equal(actual.length, expected.length, message);
@@ -108,431 +76,422 @@ async function regions(page) {
 
 // --- the tests, once per backend ------------------------------------------------------
 
-for (const backend of BACKENDS) {
-  describe(`${backend}`, () => {
-    let browser;
-    before(async () => {
-      browser = await launch(backend);
-    });
-    after(async () => {
-      await browser?.close();
-    });
+describeEachBackend('page', (backend, browser) => {
 
-    test('the page loads and draws its first frame', T, async () => {
-      const page = await openPage(browser);
-      const s = await stats(page);
-      assert.equal(s.backend, EXPECTED[backend], 'picked the backend by itself');
-      assert.deepEqual([s.width, s.height], [VIEWPORT.width, VIEWPORT.height], 'fit window: the drawing buffer is the CSS size');
-      assert.ok(s.framesDrawn >= 1);
-      await waitFrames(page, 3);
-      const after = await stats(page);
-      assert.ok(after.uploads > s.uploads || after.uploads >= 3, `video frames are uploaded (${s.uploads} -> ${after.uploads})`);
-      assert.equal(await page.isHidden('#loading'), true, 'the loading indicator is gone');
-      const img = await canvasPixels(page, `${backend}-first-frame.png`);
-      assert.ok(brightness(img).std > 20, 'the canvas shows a scene, not a flat colour');
-      assert.match(await page.textContent('#stat-backend'), new RegExp(EXPECTED[backend]));
-      assert.equal(await page.textContent('#stat-vertices'), s.vertexCount.toLocaleString('en-US'));
-      assert.match(await page.textContent('#stat-size'), /640 × 400/);
-      assert.deepEqual(await messages(page), []);
-      assert.deepEqual(page.problems, []);
-      await page.close();
-    });
-
-    test('each method, chosen in the panel, changes the reflection region as expected', T, async () => {
-      const page = await openPage(browser);
-      await pauseVideo(page);
-      const methods = await page.evaluate(() => window.videoReflection.view.methods);
-      assert.ok(methods.includes('none') && methods.includes('stencil') && methods.includes('geometric'));
-      const { reflection, screen } = await regions(page);
-      assert.ok(reflection && screen, 'the default view shows the screen and its reflection');
-      const images = {};
-      for (const name of methods) {
-        await page.click(`#method-${name}`);
-        assert.equal(await page.evaluate(() => window.videoReflection.view.method), name);
-        images[name] = await canvasPixels(page, `${backend}-${name}.png`);
-      }
-      const inReflection = insidePolygon(reflection, 4);
-      const onScreen = insidePolygon(screen, 4);
-      const d = (a, b, mask) => meanDiff(images[a], images[b], mask);
-      for (const name of methods.filter((m) => m !== 'none')) {
-        assert.ok(d('none', name, inReflection) > 8, `${name} draws a reflection where none has none (${d('none', name, inReflection).toFixed(2)})`);
-        assert.ok(d('none', name, onScreen) < 1.5, `${name} leaves the screen itself alone (${d('none', name, onScreen).toFixed(2)})`);
-      }
-      // The stencil method also mirrors the bench and the walls into that region; the
-      // geometric method only the video. They agree far more than either agrees with none.
-      const sg = d('stencil', 'geometric', inReflection);
-      const ng = d('none', 'geometric', inReflection);
-      assert.ok(sg < 0.5 * ng, `stencil and geometric agree inside the reflected screen (${sg.toFixed(2)} vs none ${ng.toFixed(2)})`);
-      // Keys 1..n pick the same methods.
-      await page.keyboard.press('1');
-      assert.equal(await page.evaluate(() => window.videoReflection.view.method), methods[0]);
-      await page.keyboard.press(String(methods.indexOf('geometric') + 1));
-      assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'geometric');
-      assert.equal(await page.isChecked('#method-geometric'), true);
-      await page.close();
-    });
-
-    test('the preset views render, and mouse and keys move the camera', T, async () => {
-      const page = await openPage(browser);
-      await pauseVideo(page);
-      const views = await page.evaluate(() => window.videoReflection.views);
-      const size = [VIEWPORT.width, VIEWPORT.height];
-      const inImage = ([x, y]) => x >= 0 && y >= 0 && x <= size[0] && y <= size[1];
-
-      await page.keyboard.press('a');
-      let camera = await page.evaluate(() => window.videoReflection.view.camera);
-      near(camera.eye, views.a.eye, 'view (a) eye');
-      near(camera.lookAt, views.a.lookAt, 'view (a) look-at');
-      let r = await regions(page);
-      assert.ok(r.reflection.every(inImage), 'view (a): the whole reflection is in view');
-      assert.ok(!r.screen || r.screen.every(([, y]) => y < 0), 'view (a): the screen is above the top edge');
-      const aGeo = await canvasPixels(page, `${backend}-view-a-geometric.png`);
-      await page.click('#method-none');
-      const aNone = await canvasPixels(page, `${backend}-view-a-none.png`);
-      const da = meanDiff(aGeo, aNone, insidePolygon(r.reflection, 4));
-      assert.ok(da > 8, `view (a) shows the reflection (${da.toFixed(2)})`);
-      await page.click('#method-geometric');
-
-      await page.click('[data-view="b"]');
-      camera = await page.evaluate(() => window.videoReflection.view.camera);
-      near(camera.eye, views.b.eye, 'view (b) eye');
-      r = await regions(page);
-      assert.ok(r.reflection.every(inImage) && r.screen.every(inImage), 'view (b): screen and reflection in view');
-      const b = await canvasPixels(page, `${backend}-view-b.png`);
-      assert.ok(meanDiff(aGeo, b) > 5, 'the two views differ');
-      assert.match(await page.evaluate(() => location.search), /view=b/);
-
-      // Orbit by dragging on the canvas.
-      await page.keyboard.press('h');
-      await page.mouse.move(420, 200);
-      await page.mouse.down();
-      await page.mouse.move(480, 190, { steps: 4 });
-      await page.mouse.up();
-      camera = await page.evaluate(() => window.videoReflection.view.camera);
-      assert.notDeepEqual(camera.eye, views.b.eye, 'dragging orbits');
-      near(camera.lookAt, views.b.lookAt, 'orbiting keeps the target');
-      await page.waitForFunction(() => /eye=/.test(location.search));
-      // Zoom by the wheel: closer to the target.
-      const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.lookAt[i]));
-      const before = dist(camera);
-      await page.mouse.wheel(0, -200);
-      camera = await page.evaluate(() => window.videoReflection.view.camera);
-      assert.ok(dist(camera) < before, 'the wheel zooms in');
-      // Pan by Shift+arrow: target moves.
-      await page.keyboard.press('Shift+ArrowLeft');
-      camera = await page.evaluate(() => window.videoReflection.view.camera);
-      assert.notDeepEqual(camera.lookAt, views.b.lookAt, 'Shift+arrow pans');
-      await waitFrames(page, 1);
-      // Reset.
-      await page.keyboard.press('r');
-      camera = await page.evaluate(() => window.videoReflection.view.camera);
-      near(camera.eye, views.b.eye, 'R resets to the preset');
-      await page.keyboard.press('h');
-      await page.close();
-    });
-
-    test('resolution, complexity and reflectivity from the panel', T, async () => {
-      const page = await openPage(browser);
-      await page.selectOption('#resolution', '800x600');
-      let s = await stats(page);
-      assert.deepEqual([s.width, s.height], [800, 600]);
-      const box = await page.locator('#scene').boundingBox();
-      assert.ok(Math.abs(box.width / box.height - 800 / 600) < 0.01, 'the canvas keeps the buffer aspect');
-      assert.ok(box.width <= VIEWPORT.width + 0.5 && box.height <= VIEWPORT.height + 0.5, 'and fits the window');
-      await waitFrames(page, 1);
-      await page.selectOption('#resolution', 'fit');
-      s = await stats(page);
-      assert.deepEqual([s.width, s.height], [VIEWPORT.width, VIEWPORT.height]);
-
-      await page.selectOption('#complexity', '100000');
-      await page.waitForFunction(() => window.videoReflection.view.vertexBudget === 100000);
-      await waitFrames(page, 1);
-      s = await stats(page);
-      assert.ok(Math.abs(s.vertexCount - 100000) / 100000 < 0.01, `about 100,000 vertices (${s.vertexCount})`);
-      await page.waitForFunction(
-        (n) => Number(document.getElementById('stat-vertices').textContent.replace(/,/g, '')) === n,
-        s.vertexCount,
-      );
-
-      await page.locator('#reflectivity').fill('0.9');
-      await page.waitForFunction(() => Math.abs(window.videoReflection.view.reflectivity - 0.9) < 1e-6);
-      await page.waitForFunction(() => /refl=0\.9/.test(location.search));
-      assert.deepEqual(await messages(page), []);
-      await page.close();
-    });
-
-    test('a local file and the webcam play on the screen', T, async () => {
-      const page = await openPage(browser);
-      const before = (await stats(page)).uploads;
-      await page.setInputFiles('#video-file', SAMPLE);
-      await page.waitForFunction(() => document.getElementById('video').currentSrc.startsWith('blob:'));
-      await page.waitForFunction(() => document.getElementById('video').readyState >= 2);
-      await waitFrames(page, 3);
-      const s = await stats(page);
-      assert.ok(s.uploads > before, 'frames of the file are uploaded');
-      assert.equal(s.videoError, null);
-      assert.match(await page.textContent('#video-label'), /File: sample\.webm/);
-      assert.deepEqual(await messages(page), []);
-
-      await page.click('#video-webcam');
-      await page.waitForFunction(() => document.getElementById('video').srcObject && document.getElementById('video').readyState >= 2, null, { timeout: 30_000 });
-      const u0 = (await stats(page)).uploads;
-      await waitFrames(page, 4);
-      assert.ok((await stats(page)).uploads > u0, 'webcam frames are uploaded');
-      assert.match(await page.textContent('#video-label'), /Webcam/);
-      await page.click('#video-sample');
-      await page.waitForFunction(() => /sample\.webm$/.test(document.getElementById('video').currentSrc));
-      await page.close();
-    });
-
-    test('a broken or refused URL is explained and the scene keeps rendering', T, async () => {
-      const page = await openPage(browser);
-      await page.fill('#video-url', `${server.url}/www/media/no-such-video.webm`);
-      await page.press('#video-url', 'Enter');
-      await page.waitForSelector('#messages .message.error', { timeout: 30_000 });
-      let text = (await messages(page)).join(' ');
-      assert.match(text, /404/, text);
-      assert.match(text, /no-such-video\.webm/);
-      const s0 = await stats(page);
-      await waitFrames(page, 3);
-      const img = await canvasPixels(page, `${backend}-broken-url.png`);
-      assert.ok(brightness(img).std > 20, 'the room is still drawn');
-      assert.ok((await stats(page)).framesDrawn >= s0.framesDrawn + 3);
-
-      // Another origin that sends no Access-Control-Allow-Origin.
-      await page.fill('#video-url', `${other.url}/www/media/sample.webm`);
-      await page.press('#video-url', 'Enter');
-      await page.waitForFunction(() => /Access-Control-Allow-Origin/.test(document.getElementById('messages').textContent), null, { timeout: 30_000 });
-      text = (await messages(page)).join(' ');
-      assert.match(text, /does not allow other sites/);
-      await waitFrames(page, 2);
-      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
-      await page.close();
-    });
-
-    test('the page state round-trips through the URL', T, async () => {
-      const query = '?method=stencil&eye=1,2.5,5&at=0,1,-4&res=800x600&verts=50000&refl=0.7';
-      const page = await openPage(browser, query);
-      const s = await stats(page);
-      assert.equal(s.method, 'stencil');
-      assert.deepEqual([s.width, s.height], [800, 600]);
-      assert.equal(s.vertexBudget, 50000);
-      assert.ok(Math.abs(s.reflectivity - 0.7) < 1e-6);
-      const camera = await page.evaluate(() => window.videoReflection.view.camera);
-      near(camera.eye, [1, 2.5, 5], 'eye from the URL');
-      near(camera.lookAt, [0, 1, -4], 'look-at from the URL');
-      assert.equal(await page.isChecked('#method-stencil'), true);
-      assert.equal(await page.inputValue('#resolution'), '800x600');
-      assert.equal(await page.inputValue('#complexity'), '50000');
-      // Change it in the panel; the new URL reproduces the new state in a fresh page.
-      await page.click('#method-none');
-      await page.keyboard.press('a');
-      await page.waitForFunction(() => /method=none/.test(location.search) && /view=a/.test(location.search));
-      const url = await page.evaluate(() => location.href);
-      await page.close();
-      const again = await openPage(browser, new URL(url).search);
-      const s2 = await stats(again);
-      assert.equal(s2.method, 'none');
-      assert.deepEqual([s2.width, s2.height], [800, 600]);
-      assert.equal(s2.vertexBudget, 50000);
-      const views = await again.evaluate(() => window.videoReflection.views);
-      near((await again.evaluate(() => window.videoReflection.view.camera)).eye, views.a.eye, 'view (a) from the URL');
-      // A bad parameter is reported, the rest still applies.
-      await again.close();
-      const bad = await openPage(browser, '?method=mirror&refl=3&method2=x');
-      const text = (await messages(bad)).join(' ');
-      assert.match(text, /mirror/);
-      assert.match(text, /refl=3/);
-      assert.equal((await stats(bad)).method, 'geometric');
-      await bad.close();
-    });
-
-    test('the API checks its input and keeps the previous state', T, async () => {
-      const page = await openPage(browser);
-      const result = await page.evaluate(() => {
-        const v = window.videoReflection.view;
-        const vertices = v.stats().vertexCount;
-        const attempt = (fn) => {
-          try {
-            fn();
-            return 'no error';
-          } catch (e) {
-            return e.message;
-          }
-        };
-        const camera = v.camera;
-        return {
-          nan: attempt(() => v.setCamera([NaN, 1, 1], [0, 1, 0])),
-          inf: attempt(() => v.setCamera([0, 1, 1], [0, Infinity, 0])),
-          shape: attempt(() => v.setCamera([0, 1], [0, 1, 0])),
-          same: attempt(() => v.setCamera([0, 1, 1], [0, 1, 1])),
-          kept: JSON.stringify(v.camera) === JSON.stringify(camera),
-          refl: attempt(() => v.setReflectivity(1.5)),
-          reflKept: v.reflectivity,
-          budget: attempt(() => v.setVertexBudget(-3)),
-          scene: attempt(() => v.setScene('{"room": 1}')),
-          sceneField: attempt(() => {
-            const s = JSON.parse(v.sceneJson());
-            s.floor.reflectivity = 3;
-            v.setScene(s);
-          }),
-          method: attempt(() => v.setMethod('mirror')),
-          methodKept: v.method,
-          verticesKept: v.stats().vertexCount === vertices,
-        };
-      });
-      assert.match(result.nan, /eye\[0\]/);
-      assert.match(result.inf, /lookAt\[1\]/);
-      assert.match(result.shape, /eye must be an array of three numbers/);
-      assert.match(result.same, /lookAt is the same point as eye/);
-      assert.equal(result.kept, true);
-      assert.match(result.refl, /reflectivity is 1\.5, outside \[0, 1\]/);
-      assert.ok(Math.abs(result.reflKept - 0.45) < 1e-6);
-      assert.match(result.budget, /vertexBudget/);
-      assert.match(result.scene, /room/);
-      assert.match(result.sceneField, /floor\.reflectivity/);
-      assert.match(result.method, /mirror/);
-      assert.equal(result.methodKept, 'geometric');
-      assert.equal(result.verticesKept, true);
-      await waitFrames(page, 2);
-      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
-      await page.close();
-    });
-
-    test('embed.html: two independent instances; destroy and create again', T, async () => {
-      const html = readFileSync(path.join(ROOT, 'www/embed.html'), 'utf8');
-      const script = html.slice(html.indexOf('<script type="module">'), html.indexOf('</script>'));
-      assert.ok(script.split('\n').length - 1 < 20, 'embed.html has under 20 lines of script');
-      const page = await newPage(browser, { width: 720, height: 600 });
-      const problems = [];
-      page.on('pageerror', (e) => problems.push(e.message));
-      await page.goto(`${server.url}/www/embed.html`);
-      await page.waitForFunction(() => window.embedded && window.embedded.every((v) => v.stats().framesDrawn > 2 && v.stats().uploads > 1), null, { timeout: 90_000 });
-      const info = await page.evaluate(() => window.embedded.map((v) => ({ ...v.stats(), frameTimes: 0, camera: v.camera })));
-      assert.equal(info[0].backend, EXPECTED[backend]);
-      assert.equal(info[1].backend, EXPECTED[backend]);
-      assert.deepEqual([info[0].method, info[1].method], ['geometric', 'stencil']);
-      assert.notDeepEqual(info[0].camera.eye, info[1].camera.eye);
-      assert.ok(Math.abs(info[1].reflectivity - 0.7) < 1e-6 && Math.abs(info[0].reflectivity - 0.45) < 1e-6);
-      saveScreenshot(`${backend}-embed.png`, await page.screenshot());
-
-      // Independent: changing one leaves the other.
-      const after = await page.evaluate(() => {
-        const [a, b] = window.embedded;
-        a.setMethod('none');
-        a.setReflectivity(0.1);
-        return [a.method, b.method, b.reflectivity];
-      });
-      assert.deepEqual(after.slice(0, 2), ['none', 'stencil']);
-      assert.ok(Math.abs(after[2] - 0.7) < 1e-6);
-
-      // Destroy the first; the second keeps drawing; create again on the same canvas and
-      // on a new one.
-      const result = await page.evaluate(async () => {
-        const { createVideoReflection } = await import('./video-reflection.js');
-        const [a, b] = window.embedded;
-        a.destroy();
-        a.destroy(); // idempotent
-        let usable;
-        try {
-          a.setMethod('stencil');
-          usable = 'still usable';
-        } catch (e) {
-          usable = e.message;
-        }
-        const n = b.stats().framesDrawn;
-        const wait = (pred) =>
-          new Promise((resolve, reject) => {
-            const t0 = performance.now();
-            const step = () => {
-              if (pred()) resolve();
-              else if (performance.now() - t0 > 60000) reject(new Error('timed out'));
-              else setTimeout(step, 50);
-            };
-            step();
-          });
-        await wait(() => b.stats().framesDrawn >= n + 2);
-        const again = await createVideoReflection('#a', { video: 'media/sample.webm', method: 'stencil' });
-        await wait(() => again.stats().framesDrawn >= 3 && again.stats().uploads >= 1);
-        const canvas = document.createElement('canvas');
-        canvas.style.cssText = 'width: 200px; height: 120px';
-        document.body.append(canvas);
-        const fresh = await createVideoReflection(canvas, { video: 'media/sample.webm' });
-        await wait(() => fresh.stats().framesDrawn >= 3);
-        const videosBefore = document.querySelectorAll('video').length;
-        fresh.destroy();
-        const videosAfter = document.querySelectorAll('video').length;
-        await wait(() => b.stats().framesDrawn >= n + 6);
-        return {
-          usable,
-          again: again.stats().framesDrawn,
-          againMethod: again.method,
-          fresh: fresh.destroyed,
-          videosBefore,
-          videosAfter,
-          b: b.stats().framesDrawn - n,
-        };
-      });
-      assert.match(result.usable, /destroyed/);
-      assert.ok(result.again >= 3);
-      assert.equal(result.againMethod, 'stencil');
-      assert.equal(result.fresh, true);
-      assert.equal(result.videosAfter, result.videosBefore - 1, 'destroy removes the component’s own video');
-      assert.ok(result.b >= 6, 'the other instance kept drawing');
-      assert.deepEqual(problems, []);
-      await page.close();
-    });
-
-    test('touch: one finger orbits, two fingers pinch to zoom', T, async () => {
-      const context = await browser.newContext({ viewport: { width: 640, height: 400 }, deviceScaleFactor: 1, hasTouch: true });
-      try {
-        const touch = await context.newPage();
-        await touch.goto(`${server.url}/index.html`);
-        await touch.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 90_000 });
-        await touch.keyboard.press('h');
-        const cdp = await context.newCDPSession(touch);
-        const send = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
-        const camera = () => touch.evaluate(() => window.videoReflection.view.camera);
-        const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.lookAt[i]));
-        const c0 = await camera();
-        await send('touchStart', [[400, 200]]);
-        for (const x of [410, 430, 450]) await send('touchMove', [[x, 200]]);
-        await send('touchEnd', []);
-        const c1 = await camera();
-        assert.ok(Math.abs(c1.eye[0] - c0.eye[0]) > 0.1, 'one finger orbits');
-        near(c1.lookAt, c0.lookAt, 'about the same target');
-        await send('touchStart', [[380, 200], [420, 200]]);
-        for (const d of [30, 60, 90]) await send('touchMove', [[380 - d, 200], [420 + d, 200]]);
-        await send('touchEnd', []);
-        const c2 = await camera();
-        assert.ok(dist(c2) < 0.8 * dist(c1), `spreading two fingers zooms in (${dist(c1).toFixed(2)} -> ${dist(c2).toFixed(2)})`);
-      } finally {
-        await context.close();
-      }
-    });
-
-    test('a phone viewport: the panel fits and opens', T, async () => {
-      const page = await openPage(browser, '', { width: 390, height: 760 });
-      const width = await page.evaluate(() => document.documentElement.scrollWidth);
-      assert.ok(width <= 390, `no horizontal scrolling (${width})`);
-      const panel = await page.locator('#panel').boundingBox();
-      assert.ok(panel.x >= 0 && panel.x + panel.width <= 390, 'the panel is within the width');
-      await page.click('#panel summary');
-      await page.waitForSelector('#method-none', { state: 'visible' });
-      const open = await page.locator('#panel').boundingBox();
-      assert.ok(open.y >= 0 && open.y + open.height <= 760, 'the open panel is within the height');
-      const scene = await page.locator('#scene').boundingBox();
-      assert.ok(scene.y + scene.height <= open.y + 1 && scene.height >= 0.4 * 760, 'the scene stays visible above the panel');
-      await waitFrames(page, 2);
-      const s = await stats(page);
-      assert.equal(s.height, Math.round(scene.height), 'the drawing buffer follows the canvas');
-      await page.click('#method-none');
-      assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'none');
-      saveScreenshot(`${backend}-phone.png`, await page.screenshot());
-      await page.close();
-    });
+  test('the page loads and draws its first frame', T, async () => {
+    const page = await openPage(browser());
+    const s = await stats(page);
+    assert.equal(s.backend, EXPECTED[backend], 'picked the backend by itself');
+    assert.deepEqual([s.width, s.height], [VIEWPORT.width, VIEWPORT.height], 'fit window: the drawing buffer is the CSS size');
+    assert.ok(s.framesDrawn >= 1);
+    await waitFrames(page, 3);
+    const after = await stats(page);
+    assert.ok(after.uploads > s.uploads || after.uploads >= 3, `video frames are uploaded (${s.uploads} -> ${after.uploads})`);
+    assert.equal(await page.isHidden('#loading'), true, 'the loading indicator is gone');
+    const img = await canvasPixels(page, `${backend}-first-frame.png`);
+    assert.ok(brightness(img).std > 20, 'the canvas shows a scene, not a flat colour');
+    assert.match(await page.textContent('#stat-backend'), new RegExp(EXPECTED[backend]));
+    assert.equal(await page.textContent('#stat-vertices'), s.vertexCount.toLocaleString('en-US'));
+    assert.match(await page.textContent('#stat-size'), /640 × 400/);
+    assert.deepEqual(await messages(page), []);
+    assert.deepEqual(page.problems, []);
+    await page.close();
   });
-}
+
+  test('each method, chosen in the panel, changes the reflection region as expected', T, async () => {
+    const page = await openPage(browser());
+    await pauseVideo(page);
+    const methods = await page.evaluate(() => window.videoReflection.view.methods);
+    assert.ok(methods.includes('none') && methods.includes('stencil') && methods.includes('geometric'));
+    const { reflection, screen } = await regions(page);
+    assert.ok(reflection && screen, 'the default view shows the screen and its reflection');
+    const images = {};
+    for (const name of methods) {
+      await page.click(`#method-${name}`);
+      assert.equal(await page.evaluate(() => window.videoReflection.view.method), name);
+      images[name] = await canvasPixels(page, `${backend}-${name}.png`);
+    }
+    const inReflection = insidePolygon(reflection, 4);
+    const onScreen = insidePolygon(screen, 4);
+    const d = (a, b, mask) => meanDiff(images[a], images[b], mask);
+    for (const name of methods.filter((m) => m !== 'none')) {
+      assert.ok(d('none', name, inReflection) > 8, `${name} draws a reflection where none has none (${d('none', name, inReflection).toFixed(2)})`);
+      assert.ok(d('none', name, onScreen) < 1.5, `${name} leaves the screen itself alone (${d('none', name, onScreen).toFixed(2)})`);
+    }
+    // The stencil method also mirrors the bench and the walls into that region; the
+    // geometric method only the video. They agree far more than either agrees with none.
+    const sg = d('stencil', 'geometric', inReflection);
+    const ng = d('none', 'geometric', inReflection);
+    assert.ok(sg < 0.5 * ng, `stencil and geometric agree inside the reflected screen (${sg.toFixed(2)} vs none ${ng.toFixed(2)})`);
+    // Keys 1..n pick the same methods.
+    await page.keyboard.press('1');
+    assert.equal(await page.evaluate(() => window.videoReflection.view.method), methods[0]);
+    await page.keyboard.press(String(methods.indexOf('geometric') + 1));
+    assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'geometric');
+    assert.equal(await page.isChecked('#method-geometric'), true);
+    await page.close();
+  });
+
+  test('the preset views render, and mouse and keys move the camera', T, async () => {
+    const page = await openPage(browser());
+    await pauseVideo(page);
+    const views = await page.evaluate(() => window.videoReflection.views);
+    const size = [VIEWPORT.width, VIEWPORT.height];
+    const inImage = ([x, y]) => x >= 0 && y >= 0 && x <= size[0] && y <= size[1];
+
+    await page.keyboard.press('a');
+    let camera = await page.evaluate(() => window.videoReflection.view.camera);
+    near(camera.eye, views.a.eye, 'view (a) eye');
+    near(camera.lookAt, views.a.lookAt, 'view (a) look-at');
+    let r = await regions(page);
+    assert.ok(r.reflection.every(inImage), 'view (a): the whole reflection is in view');
+    assert.ok(!r.screen || r.screen.every(([, y]) => y < 0), 'view (a): the screen is above the top edge');
+    const aGeo = await canvasPixels(page, `${backend}-view-a-geometric.png`);
+    await page.click('#method-none');
+    const aNone = await canvasPixels(page, `${backend}-view-a-none.png`);
+    const da = meanDiff(aGeo, aNone, insidePolygon(r.reflection, 4));
+    assert.ok(da > 8, `view (a) shows the reflection (${da.toFixed(2)})`);
+    await page.click('#method-geometric');
+
+    await page.click('[data-view="b"]');
+    camera = await page.evaluate(() => window.videoReflection.view.camera);
+    near(camera.eye, views.b.eye, 'view (b) eye');
+    r = await regions(page);
+    assert.ok(r.reflection.every(inImage) && r.screen.every(inImage), 'view (b): screen and reflection in view');
+    const b = await canvasPixels(page, `${backend}-view-b.png`);
+    assert.ok(meanDiff(aGeo, b) > 5, 'the two views differ');
+    assert.match(await page.evaluate(() => location.search), /view=b/);
+
+    // Orbit by dragging on the canvas.
+    await page.keyboard.press('h');
+    await page.mouse.move(420, 200);
+    await page.mouse.down();
+    await page.mouse.move(480, 190, { steps: 4 });
+    await page.mouse.up();
+    camera = await page.evaluate(() => window.videoReflection.view.camera);
+    assert.notDeepEqual(camera.eye, views.b.eye, 'dragging orbits');
+    near(camera.lookAt, views.b.lookAt, 'orbiting keeps the target');
+    await page.waitForFunction(() => /eye=/.test(location.search));
+    // Zoom by the wheel: closer to the target.
+    const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.lookAt[i]));
+    const before = dist(camera);
+    await page.mouse.wheel(0, -200);
+    camera = await page.evaluate(() => window.videoReflection.view.camera);
+    assert.ok(dist(camera) < before, 'the wheel zooms in');
+    // Pan by Shift+arrow: target moves.
+    await page.keyboard.press('Shift+ArrowLeft');
+    camera = await page.evaluate(() => window.videoReflection.view.camera);
+    assert.notDeepEqual(camera.lookAt, views.b.lookAt, 'Shift+arrow pans');
+    await waitFrames(page, 1);
+    // Reset.
+    await page.keyboard.press('r');
+    camera = await page.evaluate(() => window.videoReflection.view.camera);
+    near(camera.eye, views.b.eye, 'R resets to the preset');
+    await page.keyboard.press('h');
+    await page.close();
+  });
+
+  test('resolution, complexity and reflectivity from the panel', T, async () => {
+    const page = await openPage(browser());
+    await page.selectOption('#resolution', '800x600');
+    let s = await stats(page);
+    assert.deepEqual([s.width, s.height], [800, 600]);
+    const box = await page.locator('#scene').boundingBox();
+    assert.ok(Math.abs(box.width / box.height - 800 / 600) < 0.01, 'the canvas keeps the buffer aspect');
+    assert.ok(box.width <= VIEWPORT.width + 0.5 && box.height <= VIEWPORT.height + 0.5, 'and fits the window');
+    await waitFrames(page, 1);
+    await page.selectOption('#resolution', 'fit');
+    s = await stats(page);
+    assert.deepEqual([s.width, s.height], [VIEWPORT.width, VIEWPORT.height]);
+
+    await page.selectOption('#complexity', '100000');
+    await page.waitForFunction(() => window.videoReflection.view.vertexBudget === 100000);
+    await waitFrames(page, 1);
+    s = await stats(page);
+    assert.ok(Math.abs(s.vertexCount - 100000) / 100000 < 0.01, `about 100,000 vertices (${s.vertexCount})`);
+    await page.waitForFunction(
+      (n) => Number(document.getElementById('stat-vertices').textContent.replace(/,/g, '')) === n,
+      s.vertexCount,
+    );
+
+    await page.locator('#reflectivity').fill('0.9');
+    await page.waitForFunction(() => Math.abs(window.videoReflection.view.reflectivity - 0.9) < 1e-6);
+    await page.waitForFunction(() => /refl=0\.9/.test(location.search));
+    assert.deepEqual(await messages(page), []);
+    await page.close();
+  });
+
+  test('a local file and the webcam play on the screen', T, async () => {
+    const page = await openPage(browser());
+    const before = (await stats(page)).uploads;
+    await page.setInputFiles('#video-file', SAMPLE);
+    await page.waitForFunction(() => document.getElementById('video').currentSrc.startsWith('blob:'));
+    await page.waitForFunction(() => document.getElementById('video').readyState >= 2);
+    await waitFrames(page, 3);
+    const s = await stats(page);
+    assert.ok(s.uploads > before, 'frames of the file are uploaded');
+    assert.equal(s.videoError, null);
+    assert.match(await page.textContent('#video-label'), /File: sample\.webm/);
+    assert.deepEqual(await messages(page), []);
+
+    await page.click('#video-webcam');
+    await page.waitForFunction(() => document.getElementById('video').srcObject && document.getElementById('video').readyState >= 2, null, { timeout: 30_000 });
+    const u0 = (await stats(page)).uploads;
+    await waitFrames(page, 4);
+    assert.ok((await stats(page)).uploads > u0, 'webcam frames are uploaded');
+    assert.match(await page.textContent('#video-label'), /Webcam/);
+    await page.click('#video-sample');
+    await page.waitForFunction(() => /sample\.webm$/.test(document.getElementById('video').currentSrc));
+    await page.close();
+  });
+
+  test('a broken or refused URL is explained and the scene keeps rendering', T, async () => {
+    const page = await openPage(browser());
+    await page.fill('#video-url', `${server.url}/www/media/no-such-video.webm`);
+    await page.press('#video-url', 'Enter');
+    await page.waitForSelector('#messages .message.error', { timeout: 30_000 });
+    let text = (await messages(page)).join(' ');
+    assert.match(text, /404/, text);
+    assert.match(text, /no-such-video\.webm/);
+    const s0 = await stats(page);
+    await waitFrames(page, 3);
+    const img = await canvasPixels(page, `${backend}-broken-url.png`);
+    assert.ok(brightness(img).std > 20, 'the room is still drawn');
+    assert.ok((await stats(page)).framesDrawn >= s0.framesDrawn + 3);
+
+    // Another origin that sends no Access-Control-Allow-Origin.
+    await page.fill('#video-url', `${other.url}/www/media/sample.webm`);
+    await page.press('#video-url', 'Enter');
+    await page.waitForFunction(() => /Access-Control-Allow-Origin/.test(document.getElementById('messages').textContent), null, { timeout: 30_000 });
+    text = (await messages(page)).join(' ');
+    assert.match(text, /does not allow other sites/);
+    await waitFrames(page, 2);
+    assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+    await page.close();
+  });
+
+  test('the page state round-trips through the URL', T, async () => {
+    const query = '?method=stencil&eye=1,2.5,5&at=0,1,-4&res=800x600&verts=50000&refl=0.7';
+    const page = await openPage(browser(), query);
+    const s = await stats(page);
+    assert.equal(s.method, 'stencil');
+    assert.deepEqual([s.width, s.height], [800, 600]);
+    assert.equal(s.vertexBudget, 50000);
+    assert.ok(Math.abs(s.reflectivity - 0.7) < 1e-6);
+    const camera = await page.evaluate(() => window.videoReflection.view.camera);
+    near(camera.eye, [1, 2.5, 5], 'eye from the URL');
+    near(camera.lookAt, [0, 1, -4], 'look-at from the URL');
+    assert.equal(await page.isChecked('#method-stencil'), true);
+    assert.equal(await page.inputValue('#resolution'), '800x600');
+    assert.equal(await page.inputValue('#complexity'), '50000');
+    // Change it in the panel; the new URL reproduces the new state in a fresh page.
+    await page.click('#method-none');
+    await page.keyboard.press('a');
+    await page.waitForFunction(() => /method=none/.test(location.search) && /view=a/.test(location.search));
+    const url = await page.evaluate(() => location.href);
+    await page.close();
+    const again = await openPage(browser(), new URL(url).search);
+    const s2 = await stats(again);
+    assert.equal(s2.method, 'none');
+    assert.deepEqual([s2.width, s2.height], [800, 600]);
+    assert.equal(s2.vertexBudget, 50000);
+    const views = await again.evaluate(() => window.videoReflection.views);
+    near((await again.evaluate(() => window.videoReflection.view.camera)).eye, views.a.eye, 'view (a) from the URL');
+    // A bad parameter is reported, the rest still applies.
+    await again.close();
+    const bad = await openPage(browser(), '?method=mirror&refl=3&method2=x');
+    const text = (await messages(bad)).join(' ');
+    assert.match(text, /mirror/);
+    assert.match(text, /refl=3/);
+    assert.equal((await stats(bad)).method, 'geometric');
+    await bad.close();
+  });
+
+  test('the API checks its input and keeps the previous state', T, async () => {
+    const page = await openPage(browser());
+    const result = await page.evaluate(() => {
+      const v = window.videoReflection.view;
+      const vertices = v.stats().vertexCount;
+      const attempt = (fn) => {
+        try {
+          fn();
+          return 'no error';
+        } catch (e) {
+          return e.message;
+        }
+      };
+      const camera = v.camera;
+      return {
+        nan: attempt(() => v.setCamera([NaN, 1, 1], [0, 1, 0])),
+        inf: attempt(() => v.setCamera([0, 1, 1], [0, Infinity, 0])),
+        shape: attempt(() => v.setCamera([0, 1], [0, 1, 0])),
+        same: attempt(() => v.setCamera([0, 1, 1], [0, 1, 1])),
+        kept: JSON.stringify(v.camera) === JSON.stringify(camera),
+        refl: attempt(() => v.setReflectivity(1.5)),
+        reflKept: v.reflectivity,
+        budget: attempt(() => v.setVertexBudget(-3)),
+        scene: attempt(() => v.setScene('{"room": 1}')),
+        sceneField: attempt(() => {
+          const s = JSON.parse(v.sceneJson());
+          s.floor.reflectivity = 3;
+          v.setScene(s);
+        }),
+        method: attempt(() => v.setMethod('mirror')),
+        methodKept: v.method,
+        verticesKept: v.stats().vertexCount === vertices,
+      };
+    });
+    assert.match(result.nan, /eye\[0\]/);
+    assert.match(result.inf, /lookAt\[1\]/);
+    assert.match(result.shape, /eye must be an array of three numbers/);
+    assert.match(result.same, /lookAt is the same point as eye/);
+    assert.equal(result.kept, true);
+    assert.match(result.refl, /reflectivity is 1\.5, outside \[0, 1\]/);
+    assert.ok(Math.abs(result.reflKept - 0.45) < 1e-6);
+    assert.match(result.budget, /vertexBudget/);
+    assert.match(result.scene, /room/);
+    assert.match(result.sceneField, /floor\.reflectivity/);
+    assert.match(result.method, /mirror/);
+    assert.equal(result.methodKept, 'geometric');
+    assert.equal(result.verticesKept, true);
+    await waitFrames(page, 2);
+    assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+    await page.close();
+  });
+
+  test('embed.html: two independent instances; destroy and create again', T, async () => {
+    const html = readFileSync(path.join(ROOT, 'www/embed.html'), 'utf8');
+    const script = html.slice(html.indexOf('<script type="module">'), html.indexOf('</script>'));
+    assert.ok(script.split('\n').length - 1 < 20, 'embed.html has under 20 lines of script');
+    const page = await newPage(browser(), { width: 720, height: 600 });
+    const problems = [];
+    page.on('pageerror', (e) => problems.push(e.message));
+    await page.goto(`${server.url}/www/embed.html`);
+    await page.waitForFunction(() => window.embedded && window.embedded.every((v) => v.stats().framesDrawn > 2 && v.stats().uploads > 1), null, { timeout: 90_000 });
+    const info = await page.evaluate(() => window.embedded.map((v) => ({ ...v.stats(), frameTimes: 0, camera: v.camera })));
+    assert.equal(info[0].backend, EXPECTED[backend]);
+    assert.equal(info[1].backend, EXPECTED[backend]);
+    assert.deepEqual([info[0].method, info[1].method], ['geometric', 'stencil']);
+    assert.notDeepEqual(info[0].camera.eye, info[1].camera.eye);
+    assert.ok(Math.abs(info[1].reflectivity - 0.7) < 1e-6 && Math.abs(info[0].reflectivity - 0.45) < 1e-6);
+    saveScreenshot(`${backend}-embed.png`, await page.screenshot());
+
+    // Independent: changing one leaves the other.
+    const after = await page.evaluate(() => {
+      const [a, b] = window.embedded;
+      a.setMethod('none');
+      a.setReflectivity(0.1);
+      return [a.method, b.method, b.reflectivity];
+    });
+    assert.deepEqual(after.slice(0, 2), ['none', 'stencil']);
+    assert.ok(Math.abs(after[2] - 0.7) < 1e-6);
+
+    // Destroy the first; the second keeps drawing; create again on the same canvas and
+    // on a new one.
+    const result = await page.evaluate(async () => {
+      const { createVideoReflection } = await import('./video-reflection.js');
+      const [a, b] = window.embedded;
+      a.destroy();
+      a.destroy(); // idempotent
+      let usable;
+      try {
+        a.setMethod('stencil');
+        usable = 'still usable';
+      } catch (e) {
+        usable = e.message;
+      }
+      const n = b.stats().framesDrawn;
+      const wait = (pred) =>
+        new Promise((resolve, reject) => {
+          const t0 = performance.now();
+          const step = () => {
+            if (pred()) resolve();
+            else if (performance.now() - t0 > 60000) reject(new Error('timed out'));
+            else setTimeout(step, 50);
+          };
+          step();
+        });
+      await wait(() => b.stats().framesDrawn >= n + 2);
+      const again = await createVideoReflection('#a', { video: 'media/sample.webm', method: 'stencil' });
+      await wait(() => again.stats().framesDrawn >= 3 && again.stats().uploads >= 1);
+      const canvas = document.createElement('canvas');
+      canvas.style.cssText = 'width: 200px; height: 120px';
+      document.body.append(canvas);
+      const fresh = await createVideoReflection(canvas, { video: 'media/sample.webm' });
+      await wait(() => fresh.stats().framesDrawn >= 3);
+      const videosBefore = document.querySelectorAll('video').length;
+      fresh.destroy();
+      const videosAfter = document.querySelectorAll('video').length;
+      await wait(() => b.stats().framesDrawn >= n + 6);
+      return {
+        usable,
+        again: again.stats().framesDrawn,
+        againMethod: again.method,
+        fresh: fresh.destroyed,
+        videosBefore,
+        videosAfter,
+        b: b.stats().framesDrawn - n,
+      };
+    });
+    assert.match(result.usable, /destroyed/);
+    assert.ok(result.again >= 3);
+    assert.equal(result.againMethod, 'stencil');
+    assert.equal(result.fresh, true);
+    assert.equal(result.videosAfter, result.videosBefore - 1, 'destroy removes the component’s own video');
+    assert.ok(result.b >= 6, 'the other instance kept drawing');
+    assert.deepEqual(problems, []);
+    await page.close();
+  });
+
+  test('touch: one finger orbits, two fingers pinch to zoom', T, async () => {
+    const context = await browser().newContext({ viewport: { width: 640, height: 400 }, deviceScaleFactor: 1, hasTouch: true });
+    try {
+      const touch = await context.newPage();
+      await touch.goto(`${server.url}/index.html`);
+      await touch.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 90_000 });
+      await touch.keyboard.press('h');
+      const cdp = await context.newCDPSession(touch);
+      const send = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([x, y], id) => ({ x, y, id })) });
+      const camera = () => touch.evaluate(() => window.videoReflection.view.camera);
+      const dist = (c) => Math.hypot(...c.eye.map((e, i) => e - c.lookAt[i]));
+      const c0 = await camera();
+      await send('touchStart', [[400, 200]]);
+      for (const x of [410, 430, 450]) await send('touchMove', [[x, 200]]);
+      await send('touchEnd', []);
+      const c1 = await camera();
+      assert.ok(Math.abs(c1.eye[0] - c0.eye[0]) > 0.1, 'one finger orbits');
+      near(c1.lookAt, c0.lookAt, 'about the same target');
+      await send('touchStart', [[380, 200], [420, 200]]);
+      for (const d of [30, 60, 90]) await send('touchMove', [[380 - d, 200], [420 + d, 200]]);
+      await send('touchEnd', []);
+      const c2 = await camera();
+      assert.ok(dist(c2) < 0.8 * dist(c1), `spreading two fingers zooms in (${dist(c1).toFixed(2)} -> ${dist(c2).toFixed(2)})`);
+    } finally {
+      await context.close();
+    }
+  });
+
+  test('a phone viewport: the panel fits and opens', T, async () => {
+    const page = await openPage(browser(), '', { width: 390, height: 760 });
+    const width = await page.evaluate(() => document.documentElement.scrollWidth);
+    assert.ok(width <= 390, `no horizontal scrolling (${width})`);
+    const panel = await page.locator('#panel').boundingBox();
+    assert.ok(panel.x >= 0 && panel.x + panel.width <= 390, 'the panel is within the width');
+    await page.click('#panel summary');
+    await page.waitForSelector('#method-none', { state: 'visible' });
+    const open = await page.locator('#panel').boundingBox();
+    assert.ok(open.y >= 0 && open.y + open.height <= 760, 'the open panel is within the height');
+    const scene = await page.locator('#scene').boundingBox();
+    assert.ok(scene.y + scene.height <= open.y + 1 && scene.height >= 0.4 * 760, 'the scene stays visible above the panel');
+    await waitFrames(page, 2);
+    const s = await stats(page);
+    assert.equal(s.height, Math.round(scene.height), 'the drawing buffer follows the canvas');
+    await page.click('#method-none');
+    assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'none');
+    saveScreenshot(`${backend}-phone.png`, await page.screenshot());
+    await page.close();
+  });
+});
 
 describe('failures of the GPU', () => {
   // Losses in a row, so that a leak per rebuild would show; the wasm memory after the last

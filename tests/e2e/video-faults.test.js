@@ -13,41 +13,29 @@
 //
 // Run: node --test tests/e2e/video-faults.test.js (E2E_BACKENDS=webgpu or webgl2 for one).
 
-import { after, afterEach, before, describe, test } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { statSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
-import { launch, openDemo, saveScreenshot, waitFrames } from './browser.js';
-import { serve } from './server.js';
+import { openDemo, ROOT, saveScreenshot, waitFrames } from './browser.js';
+import { closePagesAfterEach, describeEachBackend, serveRepository } from './suite.js';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '../..');
 const CLIP = '/tests/e2e/media/frame-numbers.webm';
 const CLIP_BYTES = statSync(path.join(ROOT, CLIP)).size;
 const FFV1 = '/tests/e2e/media/unsupported-ffv1.mkv';
 const FPS = 10;
 const LAST_FRAME = 59;
 const VIEWPORT = { width: 640, height: 400 };
-const BACKENDS = (process.env.E2E_BACKENDS || 'webgpu,webgl2').split(',');
 const T = { timeout: 120_000 };
 // A bit reads as 1 above mid-grey; a read whose samples come closer than this to mid-grey
 // (0..255, averaged over R, G, B) is ambiguous and fails the test.
 const MIN_MARGIN = 40;
 
-let server;
-before(async () => {
-  server = await serve(ROOT);
-});
-after(async () => {
-  await server?.close();
-});
+const server = serveRepository();
 
 // --- the page -------------------------------------------------------------------------
 
-const openPages = new Set();
-afterEach(async () => {
-  await Promise.all([...openPages].map((p) => p.close().catch(() => {})));
-});
+const keepPage = closePagesAfterEach();
 
 /**
  * The demo page, ready (browser.js's openDemo), with the probe installed; `page.problems()`
@@ -56,8 +44,7 @@ afterEach(async () => {
  */
 async function open(browser) {
   const { page, errors } = await openDemo(browser, `${server.url}/index.html?method=geometric`, VIEWPORT);
-  openPages.add(page);
-  page.on('close', () => openPages.delete(page));
+  keepPage(page);
   page.problems = errors;
   await page.keyboard.press('h'); // the panel covers nothing of the canvas
   await page.evaluate(installProbe);
@@ -283,247 +270,238 @@ const frameAt = (t) => Math.min(LAST_FRAME, Math.floor(t * FPS + 1e-6));
 
 // --- the tests, once per backend --------------------------------------------------------
 
-for (const backend of BACKENDS) {
-  describe(`video faults, ${backend}`, () => {
-    let browser;
-    before(async () => {
-      browser = await launch(backend);
-    });
-    after(async () => {
-      await browser?.close();
-    });
+describeEachBackend('video faults', (backend, browser) => {
 
-    test('frame sync: the screen and its reflection show the same frame while the clip plays, pauses, seeks and loops', T, async () => {
-      const page = await open(browser);
-      await bareRoom(page);
-      await loadClip(page, { loop: true });
-      // Half speed: on the software renderer a frame takes 100-200 ms to draw and read, and
-      // each video frame should be seen in a few of them.
-      await page.evaluate(() => {
-        const v = document.getElementById('video');
-        v.pause();
-        v.playbackRate = 0.5;
-      });
-      await seek(page, 0);
-      await page.evaluate(() => window.probe.record(['geometric', 'stencil']));
-      await page.evaluate(() => document.getElementById('video').play());
-      const mark = (label) => page.evaluate((l) => window.probe.mark(l), label);
-      const readsMore = (n) => page.waitForFunction((k) => window.probe.readsSinceMark() >= k, n, { timeout: 30_000 });
-      const until = (t) => page.waitForFunction((x) => document.getElementById('video').currentTime >= x, t, { timeout: 30_000 });
-      await until(0.8); // playing from the start
-      await mark('pause');
-      await page.evaluate(() => document.getElementById('video').pause());
-      await readsMore(8);
-      await mark('seek paused');
-      await seek(page, 2.35);
-      await mark('seeked paused');
-      await readsMore(5);
-      await mark('play');
-      await page.evaluate(() => document.getElementById('video').play());
-      await until(2.8);
-      await mark('seek playing');
-      await seek(page, 4.05);
-      await mark('seeked playing');
-      await until(4.6);
-      await mark('seek to the end');
-      await seek(page, 5.6);
-      await mark('looping');
-      // The element's currentTime returns to 0 before the first frame is decoded again, so
-      // wait for the wrapped frame itself to reach the screen, then a few frames more.
-      await page.waitForFunction(() => window.probe.lastScreen() <= 12, null, { timeout: 30_000 });
-      await readsMore((await page.evaluate(() => window.probe.readsSinceMark())) + 3);
-      const { reads, marks, errors } = await page.evaluate(() => window.probe.stop());
-      saveScreenshot(`${backend}-frame-sync.png`, await page.locator('#scene').screenshot());
-
-      assert.deepEqual(errors, [], 'drawing threw');
-      const phase = (label) => {
-        const i = marks.findIndex((m) => m.label === label);
-        return reads.slice(marks[i].at, i + 1 < marks.length ? marks[i + 1].at : reads.length);
-      };
-      const summary = marks.map((m, i) => `${m.label}: ${[...new Set(phase(m.label).map((r) => r.screen))].join(',')}`).join(' | ');
-      console.log(`${backend}: ${reads.length} frames read; ${summary}`);
-      assert.ok(reads.length >= 25, `frames kept coming (${reads.length} read)`);
-      // 1. Every rendered frame: the same, unambiguous number at the screen and its reflection.
-      const methods = new Set();
-      reads.forEach((r, i) => {
-        methods.add(r.method);
-        assert.ok(r.margin >= MIN_MARGIN, `frame ${i} (${r.method}): an ambiguous read, margin ${r.margin}`);
-        assert.equal(r.reflection, r.screen, `frame ${i} (${r.method}, t ${r.t.toFixed(3)}): the screen shows frame ${r.screen}, its reflection ${r.reflection}`);
-      });
-      assert.deepEqual([...methods].sort(), ['geometric', 'stencil']);
-      // 2. Playing from the start, the numbers advance and never go back.
-      const playing = reads.slice(0, marks[0].at).map((r) => r.screen);
-      assert.ok(playing.every((n, i) => i === 0 || n >= playing[i - 1]), `playing: went backwards: ${playing}`);
-      assert.ok(playing.at(-1) - playing[0] >= 5, `playing: the clip advanced (${playing[0]} -> ${playing.at(-1)})`);
-      // 3. Paused: one picture, the frame at currentTime (the reads of the first half of the
-      // phase may still catch the frame presented as the pause took effect).
-      const paused = phase('pause').slice(-4);
-      assert.ok(paused.length >= 3 && paused.every((r) => r.screen === paused[0].screen), `paused: ${paused.map((r) => r.screen)}`);
-      // The element's own picture, and the frame at currentTime (within one: a frame's time
-      // and currentTime are rounded differently, e.g. 0.9996 for frame 10).
-      assert.equal(paused[0].screen, paused[0].element, 'paused: the frame the element shows');
-      assert.ok(Math.abs(paused[0].screen - frameAt(paused[0].t)) <= 1, `paused at t ${paused[0].t}: ${paused[0].screen}`);
-      // 4. Seeking while paused shows the frame at the new time (2.35 s: frame 23) and holds it.
-      const seekedPaused = phase('seeked paused').slice(1);
-      assert.ok(seekedPaused.length >= 3, 'frames were drawn after the seek');
-      for (const r of seekedPaused) assert.ok(r.screen === frameAt(2.35) && r.element === r.screen, `after the seek to 2.35 s: ${JSON.stringify(r)}`);
-      // 5. Seeking while playing: from the new time on, never the old frames.
-      const seekedPlaying = phase('seeked playing').slice(1);
-      assert.ok(seekedPlaying.every((r) => r.screen >= frameAt(4.05) && Math.abs(r.screen - frameAt(r.t)) <= 3), `after the seek to 4.05 s: ${seekedPlaying.map((r) => `${r.screen}@${r.t.toFixed(2)}`)}`);
-      // 6. The loop: from the last frames back to the first ones, once, and on from there.
-      const looping = reads.slice(marks.find((m) => m.label === 'looping').at - 1).map((r) => r.screen);
-      const wraps = looping.filter((n, i) => i > 0 && n < looping[i - 1]);
-      assert.equal(wraps.length, 1, `looping: one wrap from the end to the start: ${looping}`);
-      assert.ok(looping.some((n) => n >= LAST_FRAME - 3) && looping.at(-1) <= 12, `looping: ${looping}`);
-      assert.deepEqual(await page.problems(), []);
+  test('frame sync: the screen and its reflection show the same frame while the clip plays, pauses, seeks and loops', T, async () => {
+    const page = await open(browser());
+    await bareRoom(page);
+    await loadClip(page, { loop: true });
+    // Half speed: on the software renderer a frame takes 100-200 ms to draw and read, and
+    // each video frame should be seen in a few of them.
+    await page.evaluate(() => {
+      const v = document.getElementById('video');
+      v.pause();
+      v.playbackRate = 0.5;
     });
+    await seek(page, 0);
+    await page.evaluate(() => window.probe.record(['geometric', 'stencil']));
+    await page.evaluate(() => document.getElementById('video').play());
+    const mark = (label) => page.evaluate((l) => window.probe.mark(l), label);
+    const readsMore = (n) => page.waitForFunction((k) => window.probe.readsSinceMark() >= k, n, { timeout: 30_000 });
+    const until = (t) => page.waitForFunction((x) => document.getElementById('video').currentTime >= x, t, { timeout: 30_000 });
+    await until(0.8); // playing from the start
+    await mark('pause');
+    await page.evaluate(() => document.getElementById('video').pause());
+    await readsMore(8);
+    await mark('seek paused');
+    await seek(page, 2.35);
+    await mark('seeked paused');
+    await readsMore(5);
+    await mark('play');
+    await page.evaluate(() => document.getElementById('video').play());
+    await until(2.8);
+    await mark('seek playing');
+    await seek(page, 4.05);
+    await mark('seeked playing');
+    await until(4.6);
+    await mark('seek to the end');
+    await seek(page, 5.6);
+    await mark('looping');
+    // The element's currentTime returns to 0 before the first frame is decoded again, so
+    // wait for the wrapped frame itself to reach the screen, then a few frames more.
+    await page.waitForFunction(() => window.probe.lastScreen() <= 12, null, { timeout: 30_000 });
+    await readsMore((await page.evaluate(() => window.probe.readsSinceMark())) + 3);
+    const { reads, marks, errors } = await page.evaluate(() => window.probe.stop());
+    saveScreenshot(`${backend}-frame-sync.png`, await page.locator('#scene').screenshot());
 
-    test('the end of the video (loop off): the last frame stays, the page says it ended, the scene keeps rendering', T, async () => {
-      const page = await open(browser);
-      await bareRoom(page);
-      await loadClip(page, { loop: false });
-      await seek(page, 5.5);
-      await page.evaluate(() => document.getElementById('video').play());
-      await page.waitForFunction(() => document.getElementById('video').ended, null, { timeout: 10_000 });
-      await page.waitForFunction(() => /ended/i.test(document.getElementById('messages').textContent), null, { timeout: 5_000 });
-      const text = (await messages(page)).join(' ');
-      assert.match(text, /video has ended/i, text);
-      // The element presents its last frame around 'ended' (its frame callback can come a
-      // little after): within a second the screen shows it, and it stays.
-      const seen = [];
-      for (const t0 = Date.now(); Date.now() - t0 < 3000; ) {
-        const r = await read(page);
-        seen.push(r);
-        if (r.screen === LAST_FRAME) break;
-      }
-      assert.equal(seen.at(-1).screen, LAST_FRAME, `the last frame reaches the screen: ${JSON.stringify(seen)}`);
-      const first = await readNumber(page, 'at the end');
-      assert.equal(first.screen, LAST_FRAME, 'the last frame stays on the screen');
-      assert.equal(first.element, LAST_FRAME, 'as the element itself shows it');
-      await waitFrames(page, 5); // the scene keeps rendering (or this times out)
-      const later = await readNumber(page, 'five frames after the end');
-      assert.equal(later.screen, LAST_FRAME);
-      // Play starts it again, and the message goes.
-      await page.evaluate(() => document.getElementById('video').play());
-      await page.waitForFunction(() => !/ended/i.test(document.getElementById('messages').textContent), null, { timeout: 5_000 });
-      assert.deepEqual(await page.problems(), []);
+    assert.deepEqual(errors, [], 'drawing threw');
+    const phase = (label) => {
+      const i = marks.findIndex((m) => m.label === label);
+      return reads.slice(marks[i].at, i + 1 < marks.length ? marks[i + 1].at : reads.length);
+    };
+    const summary = marks.map((m, i) => `${m.label}: ${[...new Set(phase(m.label).map((r) => r.screen))].join(',')}`).join(' | ');
+    console.log(`${backend}: ${reads.length} frames read; ${summary}`);
+    assert.ok(reads.length >= 25, `frames kept coming (${reads.length} read)`);
+    // 1. Every rendered frame: the same, unambiguous number at the screen and its reflection.
+    const methods = new Set();
+    reads.forEach((r, i) => {
+      methods.add(r.method);
+      assert.ok(r.margin >= MIN_MARGIN, `frame ${i} (${r.method}): an ambiguous read, margin ${r.margin}`);
+      assert.equal(r.reflection, r.screen, `frame ${i} (${r.method}, t ${r.t.toFixed(3)}): the screen shows frame ${r.screen}, its reflection ${r.reflection}`);
     });
-
-    test('a download that stalls: the page says it is waiting, the last good frame stays, the scene keeps rendering', T, async () => {
-      const page = await open(browser);
-      await bareRoom(page);
-      // The first half of the file, then nothing.
-      const stallAt = Math.floor(CLIP_BYTES / 2);
-      await loadUrl(page, `${server.url}/stall/${stallAt}${CLIP}`);
-      await page.waitForFunction(() => /waiting for|stalled/i.test(document.getElementById('messages').textContent), null, { timeout: 30_000 });
-      const text = (await messages(page)).join(' ');
-      assert.match(text, /waiting for (more )?data|stalled/i, text);
-      const v = await video(page);
-      assert.ok(v.readyState <= 2, `playback is held up (readyState ${v.readyState})`);
-      const first = await readNumber(page, 'stalled');
-      assert.ok(first.screen >= 10, `a second or more played before the stall (frame ${first.screen})`);
-      assert.equal(first.screen, first.element, 'the screen shows the frame the element shows');
-      // The element's clock runs on past its last decoded frame before it notices (seen: 0.4 s).
-      assert.ok(Math.abs(first.screen - frameAt(v.t)) <= 6, `the screen shows about the frame at currentTime ${v.t} (${first.screen})`);
-      await sleep(page, 1000);
-      await waitFrames(page, 5); // the scene keeps rendering (or this times out)
-      const later = await readNumber(page, 'still stalled');
-      assert.equal(later.screen, first.screen, 'the last good frame stays');
-      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
-      assert.deepEqual(await page.problems(), []);
-    });
-
-    test('an unsupported codec (FFV1 in Matroska): a clear message, the last good frame stays, the scene keeps rendering', T, async () => {
-      const page = await open(browser);
-      await bareRoom(page);
-      await loadClip(page, { loop: true });
-      await page.evaluate(() => document.getElementById('video').pause());
-      await waitFrames(page, 2);
-      const good = await readNumber(page, 'before');
-      await loadUrl(page, `${server.url}${FFV1}`);
-      await page.waitForSelector('#messages .message.error', { timeout: 30_000 });
-      const text = (await messages(page)).join(' ');
-      assert.match(text, /unsupported-ffv1\.mkv/, text);
-      assert.match(text, /cannot play it/, text);
-      assert.match(text, /WebM|MP4/, 'says which formats work');
-      assert.match(text, /the browser says: .*no supported streams/i, 'passes on what the browser said');
-      assert.match(text, /screen keeps its last picture/, text);
-      assert.equal((await messages(page)).length, 1, `one message for one fault: ${text}`);
-      const v = await video(page);
-      const after = await readNumber(page, 'after the failure');
-      assert.equal(after.screen, good.screen, 'the last good frame stays on the screen');
-      await waitFrames(page, 5); // the scene keeps rendering (or this times out)
-      const later = await readNumber(page, 'five frames later');
-      assert.equal(later.screen, good.screen, 'and stays');
-      assert.equal(v.width, 0, 'the element has no picture of its own');
-      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
-      assert.deepEqual(await page.problems(), []);
-    });
-
-    test('a resolution change mid-stream: the video texture follows the new size, the picture is right, no validation error', T, async () => {
-      const page = await open(browser);
-      await bareRoom(page);
-      // A canvas's captureStream() feeds the page's video element, as the webcam does; the
-      // canvas shows a 4x2 grid of colours and is resized while it streams.
-      await page.evaluate(() => {
-        const source = document.createElement('canvas');
-        const context = source.getContext('2d');
-        window.source = { canvas: source, palette: [] };
-        const paint = () => {
-          const { palette } = window.source;
-          const [w, h] = [source.width, source.height];
-          palette.forEach((colour, i) => {
-            context.fillStyle = `rgb(${colour})`;
-            context.fillRect(((i % 4) * w) / 4, (Math.floor(i / 4) * h) / 2, w / 4, h / 2);
-          });
-        };
-        window.source.show = (width, height, palette) => {
-          source.width = width;
-          source.height = height;
-          window.source.palette = palette;
-          paint();
-        };
-        window.source.timer = setInterval(paint, 30); // a stream gets a frame per paint
-        window.source.show(160, 90, [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 255], [255, 255, 0], [0, 255, 255], [255, 0, 255], [0, 0, 0]]);
-        const video = document.getElementById('video');
-        video.srcObject = source.captureStream();
-        video.play();
-        window.videoReflection.view.setVideo(video);
-      });
-      const CELLS = Array.from({ length: 8 }, (_, i) => [((i % 4) + 0.5) / 4, (Math.floor(i / 4) + 0.5) / 2]);
-      const palettes = [
-        [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 255], [255, 255, 0], [0, 255, 255], [255, 0, 255], [0, 0, 0]],
-        [[0, 0, 0], [255, 0, 255], [0, 255, 255], [255, 255, 0], [255, 255, 255], [0, 0, 255], [0, 255, 0], [255, 0, 0]],
-        [[255, 255, 0], [0, 0, 0], [255, 0, 0], [0, 255, 255], [0, 255, 0], [255, 255, 255], [255, 0, 255], [0, 0, 255]],
-      ];
-      // Up, with another aspect (4:1), then down to a small 4:3.
-      const sizes = [[160, 90], [640, 160], [64, 48]];
-      for (const [i, [width, height]] of sizes.entries()) {
-        await page.evaluate(([w, h, p]) => window.source.show(w, h, p), [width, height, palettes[i]]);
-        await page.waitForFunction(([w, h]) => {
-          const v = document.getElementById('video');
-          return v.videoWidth === w && v.videoHeight === h;
-        }, [width, height], { timeout: 10_000 });
-        await waitFrames(page, 4);
-        const { screen, reflection } = await page.evaluate((cells) => window.probe.colours(cells), CELLS);
-        saveScreenshot(`${backend}-resolution-${width}x${height}.png`, await page.locator('#scene').screenshot());
-        // Each cell's centre shows its own colour: the whole new frame fills the screen,
-        // neither cropped to nor stretched from the old size. Allowed: 40 per channel (the
-        // stream's YUV 4:2:0 round trip and the texture filtering near small cells).
-        for (const [where, colours] of [['screen', screen], ['reflection', reflection]]) {
-          colours.forEach((c, k) => {
-            const expected = palettes[i][k];
-            const off = Math.max(...c.map((x, j) => Math.abs(x - expected[j])));
-            assert.ok(off <= 40, `${width}x${height}, ${where} cell ${k}: ${c} for ${expected} (off by ${off})`);
-          });
-        }
-      }
-      const s = await page.evaluate(() => window.videoReflection.view.stats());
-      assert.equal(s.videoError, null);
-      assert.ok(s.uploads >= 6, `frames were uploaded (${s.uploads})`);
-      assert.deepEqual(await messages(page), []);
-      await page.evaluate(() => clearInterval(window.source.timer));
-      assert.deepEqual(await page.problems(), [], 'no validation error or other error was logged');
-    });
+    assert.deepEqual([...methods].sort(), ['geometric', 'stencil']);
+    // 2. Playing from the start, the numbers advance and never go back.
+    const playing = reads.slice(0, marks[0].at).map((r) => r.screen);
+    assert.ok(playing.every((n, i) => i === 0 || n >= playing[i - 1]), `playing: went backwards: ${playing}`);
+    assert.ok(playing.at(-1) - playing[0] >= 5, `playing: the clip advanced (${playing[0]} -> ${playing.at(-1)})`);
+    // 3. Paused: one picture, the frame at currentTime (the reads of the first half of the
+    // phase may still catch the frame presented as the pause took effect).
+    const paused = phase('pause').slice(-4);
+    assert.ok(paused.length >= 3 && paused.every((r) => r.screen === paused[0].screen), `paused: ${paused.map((r) => r.screen)}`);
+    // The element's own picture, and the frame at currentTime (within one: a frame's time
+    // and currentTime are rounded differently, e.g. 0.9996 for frame 10).
+    assert.equal(paused[0].screen, paused[0].element, 'paused: the frame the element shows');
+    assert.ok(Math.abs(paused[0].screen - frameAt(paused[0].t)) <= 1, `paused at t ${paused[0].t}: ${paused[0].screen}`);
+    // 4. Seeking while paused shows the frame at the new time (2.35 s: frame 23) and holds it.
+    const seekedPaused = phase('seeked paused').slice(1);
+    assert.ok(seekedPaused.length >= 3, 'frames were drawn after the seek');
+    for (const r of seekedPaused) assert.ok(r.screen === frameAt(2.35) && r.element === r.screen, `after the seek to 2.35 s: ${JSON.stringify(r)}`);
+    // 5. Seeking while playing: from the new time on, never the old frames.
+    const seekedPlaying = phase('seeked playing').slice(1);
+    assert.ok(seekedPlaying.every((r) => r.screen >= frameAt(4.05) && Math.abs(r.screen - frameAt(r.t)) <= 3), `after the seek to 4.05 s: ${seekedPlaying.map((r) => `${r.screen}@${r.t.toFixed(2)}`)}`);
+    // 6. The loop: from the last frames back to the first ones, once, and on from there.
+    const looping = reads.slice(marks.find((m) => m.label === 'looping').at - 1).map((r) => r.screen);
+    const wraps = looping.filter((n, i) => i > 0 && n < looping[i - 1]);
+    assert.equal(wraps.length, 1, `looping: one wrap from the end to the start: ${looping}`);
+    assert.ok(looping.some((n) => n >= LAST_FRAME - 3) && looping.at(-1) <= 12, `looping: ${looping}`);
+    assert.deepEqual(await page.problems(), []);
   });
-}
+
+  test('the end of the video (loop off): the last frame stays, the page says it ended, the scene keeps rendering', T, async () => {
+    const page = await open(browser());
+    await bareRoom(page);
+    await loadClip(page, { loop: false });
+    await seek(page, 5.5);
+    await page.evaluate(() => document.getElementById('video').play());
+    await page.waitForFunction(() => document.getElementById('video').ended, null, { timeout: 10_000 });
+    await page.waitForFunction(() => /ended/i.test(document.getElementById('messages').textContent), null, { timeout: 5_000 });
+    const text = (await messages(page)).join(' ');
+    assert.match(text, /video has ended/i, text);
+    // The element presents its last frame around 'ended' (its frame callback can come a
+    // little after): within a second the screen shows it, and it stays.
+    const seen = [];
+    for (const t0 = Date.now(); Date.now() - t0 < 3000; ) {
+      const r = await read(page);
+      seen.push(r);
+      if (r.screen === LAST_FRAME) break;
+    }
+    assert.equal(seen.at(-1).screen, LAST_FRAME, `the last frame reaches the screen: ${JSON.stringify(seen)}`);
+    const first = await readNumber(page, 'at the end');
+    assert.equal(first.screen, LAST_FRAME, 'the last frame stays on the screen');
+    assert.equal(first.element, LAST_FRAME, 'as the element itself shows it');
+    await waitFrames(page, 5); // the scene keeps rendering (or this times out)
+    const later = await readNumber(page, 'five frames after the end');
+    assert.equal(later.screen, LAST_FRAME);
+    // Play starts it again, and the message goes.
+    await page.evaluate(() => document.getElementById('video').play());
+    await page.waitForFunction(() => !/ended/i.test(document.getElementById('messages').textContent), null, { timeout: 5_000 });
+    assert.deepEqual(await page.problems(), []);
+  });
+
+  test('a download that stalls: the page says it is waiting, the last good frame stays, the scene keeps rendering', T, async () => {
+    const page = await open(browser());
+    await bareRoom(page);
+    // The first half of the file, then nothing.
+    const stallAt = Math.floor(CLIP_BYTES / 2);
+    await loadUrl(page, `${server.url}/stall/${stallAt}${CLIP}`);
+    await page.waitForFunction(() => /waiting for|stalled/i.test(document.getElementById('messages').textContent), null, { timeout: 30_000 });
+    const text = (await messages(page)).join(' ');
+    assert.match(text, /waiting for (more )?data|stalled/i, text);
+    const v = await video(page);
+    assert.ok(v.readyState <= 2, `playback is held up (readyState ${v.readyState})`);
+    const first = await readNumber(page, 'stalled');
+    assert.ok(first.screen >= 10, `a second or more played before the stall (frame ${first.screen})`);
+    assert.equal(first.screen, first.element, 'the screen shows the frame the element shows');
+    // The element's clock runs on past its last decoded frame before it notices (seen: 0.4 s).
+    assert.ok(Math.abs(first.screen - frameAt(v.t)) <= 6, `the screen shows about the frame at currentTime ${v.t} (${first.screen})`);
+    await sleep(page, 1000);
+    await waitFrames(page, 5); // the scene keeps rendering (or this times out)
+    const later = await readNumber(page, 'still stalled');
+    assert.equal(later.screen, first.screen, 'the last good frame stays');
+    assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+    assert.deepEqual(await page.problems(), []);
+  });
+
+  test('an unsupported codec (FFV1 in Matroska): a clear message, the last good frame stays, the scene keeps rendering', T, async () => {
+    const page = await open(browser());
+    await bareRoom(page);
+    await loadClip(page, { loop: true });
+    await page.evaluate(() => document.getElementById('video').pause());
+    await waitFrames(page, 2);
+    const good = await readNumber(page, 'before');
+    await loadUrl(page, `${server.url}${FFV1}`);
+    await page.waitForSelector('#messages .message.error', { timeout: 30_000 });
+    const text = (await messages(page)).join(' ');
+    assert.match(text, /unsupported-ffv1\.mkv/, text);
+    assert.match(text, /cannot play it/, text);
+    assert.match(text, /WebM|MP4/, 'says which formats work');
+    assert.match(text, /the browser() says: .*no supported streams/i, 'passes on what the browser() said');
+    assert.match(text, /screen keeps its last picture/, text);
+    assert.equal((await messages(page)).length, 1, `one message for one fault: ${text}`);
+    const v = await video(page);
+    const after = await readNumber(page, 'after the failure');
+    assert.equal(after.screen, good.screen, 'the last good frame stays on the screen');
+    await waitFrames(page, 5); // the scene keeps rendering (or this times out)
+    const later = await readNumber(page, 'five frames later');
+    assert.equal(later.screen, good.screen, 'and stays');
+    assert.equal(v.width, 0, 'the element has no picture of its own');
+    assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+    assert.deepEqual(await page.problems(), []);
+  });
+
+  test('a resolution change mid-stream: the video texture follows the new size, the picture is right, no validation error', T, async () => {
+    const page = await open(browser());
+    await bareRoom(page);
+    // A canvas's captureStream() feeds the page's video element, as the webcam does; the
+    // canvas shows a 4x2 grid of colours and is resized while it streams.
+    await page.evaluate(() => {
+      const source = document.createElement('canvas');
+      const context = source.getContext('2d');
+      window.source = { canvas: source, palette: [] };
+      const paint = () => {
+        const { palette } = window.source;
+        const [w, h] = [source.width, source.height];
+        palette.forEach((colour, i) => {
+          context.fillStyle = `rgb(${colour})`;
+          context.fillRect(((i % 4) * w) / 4, (Math.floor(i / 4) * h) / 2, w / 4, h / 2);
+        });
+      };
+      window.source.show = (width, height, palette) => {
+        source.width = width;
+        source.height = height;
+        window.source.palette = palette;
+        paint();
+      };
+      window.source.timer = setInterval(paint, 30); // a stream gets a frame per paint
+      window.source.show(160, 90, [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 255], [255, 255, 0], [0, 255, 255], [255, 0, 255], [0, 0, 0]]);
+      const video = document.getElementById('video');
+      video.srcObject = source.captureStream();
+      video.play();
+      window.videoReflection.view.setVideo(video);
+    });
+    const CELLS = Array.from({ length: 8 }, (_, i) => [((i % 4) + 0.5) / 4, (Math.floor(i / 4) + 0.5) / 2]);
+    const palettes = [
+      [[255, 0, 0], [0, 255, 0], [0, 0, 255], [255, 255, 255], [255, 255, 0], [0, 255, 255], [255, 0, 255], [0, 0, 0]],
+      [[0, 0, 0], [255, 0, 255], [0, 255, 255], [255, 255, 0], [255, 255, 255], [0, 0, 255], [0, 255, 0], [255, 0, 0]],
+      [[255, 255, 0], [0, 0, 0], [255, 0, 0], [0, 255, 255], [0, 255, 0], [255, 255, 255], [255, 0, 255], [0, 0, 255]],
+    ];
+    // Up, with another aspect (4:1), then down to a small 4:3.
+    const sizes = [[160, 90], [640, 160], [64, 48]];
+    for (const [i, [width, height]] of sizes.entries()) {
+      await page.evaluate(([w, h, p]) => window.source.show(w, h, p), [width, height, palettes[i]]);
+      await page.waitForFunction(([w, h]) => {
+        const v = document.getElementById('video');
+        return v.videoWidth === w && v.videoHeight === h;
+      }, [width, height], { timeout: 10_000 });
+      await waitFrames(page, 4);
+      const { screen, reflection } = await page.evaluate((cells) => window.probe.colours(cells), CELLS);
+      saveScreenshot(`${backend}-resolution-${width}x${height}.png`, await page.locator('#scene').screenshot());
+      // Each cell's centre shows its own colour: the whole new frame fills the screen,
+      // neither cropped to nor stretched from the old size. Allowed: 40 per channel (the
+      // stream's YUV 4:2:0 round trip and the texture filtering near small cells).
+      for (const [where, colours] of [['screen', screen], ['reflection', reflection]]) {
+        colours.forEach((c, k) => {
+          const expected = palettes[i][k];
+          const off = Math.max(...c.map((x, j) => Math.abs(x - expected[j])));
+          assert.ok(off <= 40, `${width}x${height}, ${where} cell ${k}: ${c} for ${expected} (off by ${off})`);
+        });
+      }
+    }
+    const s = await page.evaluate(() => window.videoReflection.view.stats());
+    assert.equal(s.videoError, null);
+    assert.ok(s.uploads >= 6, `frames were uploaded (${s.uploads})`);
+    assert.deepEqual(await messages(page), []);
+    await page.evaluate(() => clearInterval(window.source.timer));
+    assert.deepEqual(await page.problems(), [], 'no validation error or other error was logged');
+  });
+});
