@@ -535,8 +535,19 @@ describe('failures of the GPU', () => {
     assert.ok(after.ms < RESTORE_BOUND_MS, `drawing again ${after.ms.toFixed(0)} ms after the restore`);
   }
 
-  test('a lost WebGL context is reported, then rebuilt with method, camera and video kept, and no leak', T, async () => {
-    if (!BACKENDS.includes('webgl2')) return;
+  /** After all the losses: their times logged, wasm memory flat, the scene drawn, no fatal error. */
+  async function assertRecovered(page, rounds, what, screenshot) {
+    console.log(`# ${what}: ${rounds.map((r) => `${r.ms.toFixed(0)} ms`).join(', ')} to the first frame; wasm ${rounds.map((r) => r.stats.wasmMemoryBytes).join(', ')} bytes`);
+    assert.equal(rounds.at(-1).stats.wasmMemoryBytes, rounds[0].stats.wasmMemoryBytes, 'wasm memory flat across rebuilds');
+    const img = await canvasPixels(page, screenshot);
+    assert.ok(brightness(img).std > 20, 'drawing again');
+    assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+  }
+
+  /** The test options for a test that needs `backend`: skipped, and reported so, where E2E_BACKENDS leaves it out. */
+  const needs = (backend) => ({ ...T, skip: !BACKENDS.includes(backend) && `E2E_BACKENDS leaves out ${backend}` });
+
+  test('a lost WebGL context is reported, then rebuilt with method, camera and video kept, and no leak', needs('webgl2'), async () => {
     const browser = await launch('webgl2');
     try {
       const page = await openPage(browser, '?method=stencil&refl=0.8');
@@ -555,19 +566,14 @@ describe('failures of the GPU', () => {
         assert.ok(Math.abs(round.stats.reflectivity - 0.8) < 1e-6);
         rounds.push(round);
       }
-      console.log(`# WebGL2 context restores: ${rounds.map((r) => `${r.ms.toFixed(0)} ms`).join(', ')} to the first frame; wasm ${rounds.map((r) => r.stats.wasmMemoryBytes).join(', ')} bytes`);
-      assert.equal(rounds.at(-1).stats.wasmMemoryBytes, rounds[0].stats.wasmMemoryBytes, 'wasm memory flat across rebuilds');
-      const img = await canvasPixels(page, 'webgl2-after-context-restore.png');
-      assert.ok(brightness(img).std > 20, 'drawing again');
-      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+      await assertRecovered(page, rounds, 'WebGL2 context restores', 'webgl2-after-context-restore.png');
       assert.deepEqual(page.problems, []);
     } finally {
       await browser.close();
     }
   });
 
-  test('a lost WebGPU device is reported, then rebuilt with method, camera and video kept, and no leak', T, async () => {
-    if (!BACKENDS.includes('webgpu')) return;
+  test('a lost WebGPU device is reported, then rebuilt with method, camera and video kept, and no leak', needs('webgpu'), async () => {
     const browser = await launch('webgpu');
     try {
       const page = await newPage(browser);
@@ -592,11 +598,7 @@ describe('failures of the GPU', () => {
         assertKept(round, { method: 'none', backend: 'WebGPU', vertexBudget: 25000 });
         rounds.push(round);
       }
-      console.log(`# WebGPU device rebuilds: ${rounds.map((r) => `${r.ms.toFixed(0)} ms`).join(', ')} to the first frame; wasm ${rounds.map((r) => r.stats.wasmMemoryBytes).join(', ')} bytes`);
-      assert.equal(rounds.at(-1).stats.wasmMemoryBytes, rounds[0].stats.wasmMemoryBytes, 'wasm memory flat across rebuilds');
-      const img = await canvasPixels(page, 'webgpu-after-device-loss.png');
-      assert.ok(brightness(img).std > 20, 'drawing again');
-      assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+      await assertRecovered(page, rounds, 'WebGPU device rebuilds', 'webgpu-after-device-loss.png');
     } finally {
       await browser.close();
     }
