@@ -354,9 +354,7 @@ impl SceneMeshes {
         }
         self
     }
-}
 
-impl SceneMeshes {
     /// Every vertex drawn once per view: the scene's complexity.
     pub fn vertex_count(&self) -> usize {
         self.solids.vertices.len() + self.floor.len() + self.screen.len()
