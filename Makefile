@@ -10,6 +10,9 @@ WASM_TARGET := wasm32-unknown-unknown
 PORT ?= 8000
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 TEST_PACKAGES := chromium chromium-driver mesa-vulkan-drivers
+# SwiftShader's Vulkan driver, shipped inside Debian's chromium package: the native rendering
+# tests run on it too, a second software rasteriser beside lavapipe.
+SWIFTSHADER_ICD := /usr/lib/chromium/vk_swiftshader_icd.json
 
 # Mesa warns on every start without it.
 export XDG_RUNTIME_DIR ?= /tmp/video-reflection-runtime
@@ -17,16 +20,17 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-e2e web lint test-native test-web test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
+.PHONY: demo test setup setup-test setup-e2e web lint test-native test-native-swiftshader test-web test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web
 	@echo "Serving the demo at http://127.0.0.1:$(PORT)/  (Ctrl-C stops it)"
 	python3 -m http.server $(PORT) --bind 127.0.0.1
 
-## test: set up, then formatting, clippy (native and wasm32), native tests, browser tests,
-## end-to-end tests of the page and the component, the one-minute soak
-test: setup-test lint test-native test-web test-e2e test-soak
+## test: set up, then formatting, clippy (native and wasm32), native tests (on lavapipe, then
+## again on SwiftShader), browser tests, end-to-end tests of the page and the component, the
+## one-minute soak
+test: setup-test lint test-native test-native-swiftshader test-web test-e2e test-soak
 
 setup:
 	@rustup target list --installed | grep -qx $(WASM_TARGET) || rustup target add $(WASM_TARGET)
@@ -50,8 +54,13 @@ lint:
 	cargo clippy --all-targets -- -D warnings
 	cargo clippy --all-targets --target $(WASM_TARGET) -- -D warnings
 
+# EXPECT_ADAPTER makes the tests fail when the driver asked for is not the one they get.
 test-native:
-	cargo test
+	EXPECT_ADAPTER=llvmpipe cargo test
+
+test-native-swiftshader: setup-test
+	@test -f $(SWIFTSHADER_ICD) || { echo "$(SWIFTSHADER_ICD) is missing: the chromium package ships it"; exit 1; }
+	VK_ICD_FILENAMES=$(SWIFTSHADER_ICD) EXPECT_ADAPTER=SwiftShader cargo test --tests
 
 test-web: setup
 	cargo test --target $(WASM_TARGET) --test web
@@ -102,7 +111,8 @@ bench: setup-e2e wasm-size
 bench-quick: setup-test
 	cargo run --release --bin bench -- --quick --out-dir target/bench-quick
 
-## failure-table: regenerate docs/failure-cases.md and .png (the test checks the .md is current)
+## failure-table: regenerate docs/failure-cases.md and .png (the test checks that the .md
+## lists the same cases and outcomes; its figures are this machine's)
 failure-table:
 	UPDATE_FAILURE_TABLE=1 cargo test --test failure_cases
 

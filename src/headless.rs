@@ -6,6 +6,33 @@ use crate::render::{create_target, read_texture_rgba, RenderError, Renderer};
 /// The offscreen target format: sRGB, like the browser's canvas view.
 pub const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
+/// Gives Mesa a runtime directory when the environment has none. Mesa's Vulkan drivers print
+/// "XDG_RUNTIME_DIR is invalid or not set" on every start unless `XDG_RUNTIME_DIR` names an
+/// absolute path; a user who runs `render` by hand would read that as a failure. Only a
+/// missing or unusable value is replaced, by a private folder (mode 0700) in the temporary
+/// directory; errors of the driver itself still reach the terminal.
+///
+/// Call it first thing in `main`, before any thread starts: it sets an environment variable.
+#[cfg(unix)]
+pub fn ensure_runtime_dir() {
+    use std::os::unix::fs::{DirBuilderExt, PermissionsExt};
+    let usable = std::env::var_os("XDG_RUNTIME_DIR")
+        .map(std::path::PathBuf::from)
+        .is_some_and(|dir| dir.is_absolute() && dir.is_dir());
+    if usable {
+        return;
+    }
+    let dir = std::env::temp_dir().join("video-reflection-runtime");
+    // It may exist already, from an earlier run: whether it is ours is checked next.
+    let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
+    let private = std::fs::metadata(&dir)
+        .is_ok_and(|m| m.is_dir() && m.permissions().mode() & 0o777 == 0o700);
+    // Not made and not ours (another user's, or not a folder): leave the variable alone.
+    if private {
+        std::env::set_var("XDG_RUNTIME_DIR", &dir);
+    }
+}
+
 /// Why no GPU could be used.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]

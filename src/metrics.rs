@@ -84,3 +84,19 @@ pub fn flip(reference: &[u8], test: &[u8], (width, height): (u32, u32), mask: &[
     }
     values.iter().sum::<f64>() / values.len() as f64
 }
+
+/// Mean FLIP error over the masked pixels of `test`, judged on their own: outside the mask
+/// `test` is given `reference`'s pixels first. FLIP's spatial filters spread each pixel's
+/// error over its neighbours, so [`flip`] over a region also scores the errors just outside
+/// it (for `geometric`, the floor around the reflected screen, where it mirrors no walls).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn flip_of_region(reference: &[u8], test: &[u8], size: (u32, u32), mask: &[bool]) -> f64 {
+    let region_only: Vec<u8> = test
+        .chunks_exact(4)
+        .zip(reference.chunks_exact(4))
+        .zip(mask)
+        .flat_map(|((t, r), &inside)| if inside { t } else { r })
+        .copied()
+        .collect();
+    flip(reference, &region_only, size, mask)
+}

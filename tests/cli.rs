@@ -6,10 +6,12 @@ use std::process::{Command, Output};
 use glam::{Mat4, Vec3, Vec4Swizzles};
 use serde_json::Value;
 
+/// Runs `render` as a user would by hand: with no `XDG_RUNTIME_DIR`, which it must cope with
+/// quietly.
 fn render(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_render"))
         .args(args)
-        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .env_remove("XDG_RUNTIME_DIR")
         .output()
         .expect("the render binary runs")
 }
@@ -17,10 +19,11 @@ fn render(args: &[&str]) -> Output {
 /// Runs `render` with `args`, which must succeed, and parses the report on its last line.
 fn report(args: &[&str]) -> Value {
     let run = render(args);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
     assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
+        !stderr.contains("XDG_RUNTIME_DIR"),
+        "a run without XDG_RUNTIME_DIR warns about it: {stderr}"
     );
     let stdout = String::from_utf8(run.stdout).unwrap();
     serde_json::from_str(stdout.lines().last().unwrap()).unwrap()
@@ -196,4 +199,59 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
         );
         assert!(!stderr.contains("panicked"), "{args:?} panicked: {stderr}");
     }
+}
+
+/// Each method's report gives the corners that method places: `geometric-paper`'s own (from
+/// the printed equations), which agree with the closed form only for a level camera over a
+/// horizontal floor.
+#[test]
+fn reported_corners_are_the_chosen_methods_own() {
+    let out = out_path("cli-paper.png");
+    let corners = |method: &str, eye: &str, look_at: &str| -> Vec<[f32; 2]> {
+        let args = [
+            "--method",
+            method,
+            "--size",
+            "320x180",
+            "--eye",
+            eye,
+            "--look-at",
+            look_at,
+            "--out",
+            &out,
+            "--report",
+        ];
+        serde_json::from_value(report(&args)["reflection_corners_px"].clone()).unwrap()
+    };
+    let largest_gap = |a: &[[f32; 2]], b: &[[f32; 2]]| {
+        a.iter()
+            .zip(b)
+            .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+            .fold(0.0, f32::max)
+    };
+    // Level: the printed equations are right, to well under a pixel.
+    let level = ("0,2,6", "0,2,-4");
+    let gap = largest_gap(
+        &corners("geometric-paper", level.0, level.1),
+        &corners("geometric", level.0, level.1),
+    );
+    assert!(
+        gap < 0.05,
+        "level camera: paper and closed form differ by {gap} px"
+    );
+    // Pitched and off-centre: they are not, by many pixels (the failure table has the figures).
+    let pitched = ("1.5,1.2,2", "0,0,-4");
+    let gap = largest_gap(
+        &corners("geometric-paper", pitched.0, pitched.1),
+        &corners("geometric", pitched.0, pitched.1),
+    );
+    assert!(
+        gap > 2.0,
+        "pitched camera: paper's corners reported as the closed form's ({gap} px apart)"
+    );
+    assert_eq!(
+        corners("stencil", pitched.0, pitched.1),
+        corners("geometric", pitched.0, pitched.1),
+        "stencil's mirrored screen lands on the closed form's corners"
+    );
 }

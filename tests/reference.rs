@@ -18,6 +18,19 @@ fn pixel(image: &[u8], p: Vec2) -> [u8; 3] {
     [image[i], image[i + 1], image[i + 2]]
 }
 
+/// The tracer and these expectations both run on the CPU, but `powf` and the trigonometry come
+/// from the system's libm, whose last bit may differ between CPUs (glibc picks code paths by
+/// CPU features): a value that lands on a rounding edge may round either way, by one level.
+fn assert_within_one(actual: [u8; 3], expected: [u8; 3], what: &str) {
+    assert!(
+        actual
+            .iter()
+            .zip(expected)
+            .all(|(&a, e)| a.abs_diff(e) <= 1),
+        "{what}: {actual:?}, expected {expected:?}"
+    );
+}
+
 #[test]
 fn srgb_round_trips() {
     for c in 0..=255u8 {
@@ -41,7 +54,7 @@ fn the_screen_shows_the_video_and_a_matte_floor_is_lit_as_stated() {
     let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);
     let centre = scene.screen.corners.iter().sum::<Vec3>() / 4.0;
     let p = scene.camera.project_to_pixels(centre, size).unwrap();
-    assert_eq!(pixel(&image, p), [200, 100, 50]);
+    assert_within_one(pixel(&image, p), [200, 100, 50], "the screen");
     // A tile's centre in the open: its albedo is 0.8 or 1.0 times the floor colour by the
     // tiles' parity, lit by ambient + (1 - ambient) n.l.
     let point = Vec3::new(-2.5, 0.0, 0.5);
@@ -52,7 +65,7 @@ fn the_screen_shows_the_video_and_a_matte_floor_is_lit_as_stated() {
         * (0.8 + 0.2 * bright)
         * (scene.light.ambient + (1.0 - scene.light.ambient) * n_dot_l);
     let expected = lit.to_array().map(linear_to_srgb);
-    assert_eq!(pixel(&image, p), expected);
+    assert_within_one(pixel(&image, p), expected, "a lit tile");
 }
 
 /// The poses the accuracy figures use: the paper's two views and three more.
@@ -64,8 +77,11 @@ pub const POSES: [([f32; 3], [f32; 3]); 4] = [
 ];
 
 /// Mean FLIP over the floor allowed between the stencil method and the truth: the stencil
-/// method is exact for a planar mirror but for rasterisation and tessellated pillars.
-const STENCIL_FLIP_FLOOR: f64 = 0.012;
+/// method is exact for a planar mirror but for rasterisation and tessellated pillars. Measured
+/// over these poses: 0.0055-0.0088 on lavapipe, 0.0025-0.0056 on SwiftShader (the two differ
+/// by up to 0.005). Any real error is far above it: no reflection scores 0.30, `geometric`
+/// (which mirrors no walls) 0.21.
+const STENCIL_FLIP_FLOOR: f64 = 0.02;
 
 #[test]
 fn stencil_agrees_with_the_ground_truth_over_the_floor() {

@@ -2,8 +2,11 @@
 //!
 //! Metric for "matches": per-pixel mean absolute difference of sRGB 8-bit channels, over the
 //! reflected-screen region shrunk by 3 pixels (rasterisation of the region's edges differs
-//! between a mirrored render and a textured polygon). On failure the images and their
-//! difference are written to `target/test-output/` for people to look at.
+//! between a mirrored render and a textured polygon). Methods are compared with each other in
+//! one run on one rasteriser, never with figures from another machine; where two images of
+//! the same rasteriser must be equal to the bit (the same draw reached two ways), the test
+//! says so. On failure the images and their difference are written to `target/test-output/`
+//! for people to look at.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
@@ -146,7 +149,9 @@ const POSES: [([f32; 3], [f32; 3]); 5] = [
     ([-1.0, 5.0, 6.5], [0.0, 0.0, -4.0]),
 ];
 
-/// Mean absolute sRGB difference allowed inside the reflected screen.
+/// Mean absolute sRGB difference allowed inside the reflected screen. Measured: 0.18-0.21 on
+/// both lavapipe and SwiftShader (the two differ by at most 0.01 here); a corner moved by a
+/// centimetre, or an affine instead of a projective mapping, gives several units.
 const MATCH_THRESHOLD: f64 = 1.0;
 
 #[test]
@@ -251,6 +256,7 @@ fn occluders_on_the_floor_hide_the_geometric_reflection() {
         "the bench covers only {count} pixels of the reflection"
     );
     let error = mean_abs_difference(&none, &geometric, &bench);
+    println!("mean |none - geometric| over {count} bench pixels: {error:.3}");
     if error >= 0.5 {
         let dir = save_failure("occluder", &[("none", &none), ("geometric", &geometric)]);
         panic!("the reflection shows through the bench: mean difference {error:.3} over {count} pixels; images in {}", dir.display());

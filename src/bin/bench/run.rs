@@ -238,6 +238,7 @@ fn write_outputs(args: &Args, gpu: &Gpu, cells: &[Cell], summary: &Summary) -> R
 }
 
 pub fn main() -> ExitCode {
+    video_reflection::headless::ensure_runtime_dir();
     let args = Args::parse();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use glam::{Vec2, Vec3};
+use video_reflection::geometry::paper_reflection_point;
 use video_reflection::headless::{render_to_rgba, Gpu};
 use video_reflection::reference::{ReferenceScene, VideoFrame};
 use video_reflection::{test_pattern, Method, Renderer, Scene};
@@ -13,7 +14,7 @@ use video_reflection::{test_pattern, Method, Renderer, Scene};
 #[derive(Parser)]
 #[command(name = "render")]
 struct Args {
-    /// none, stencil or geometric.
+    /// none, stencil, geometric, geometric-affine or geometric-paper.
     #[arg(long, required_unless_present = "dump_scene")]
     method: Option<Method>,
     /// Image size, WIDTHxHEIGHT.
@@ -38,7 +39,8 @@ struct Args {
     /// describes the method's corners).
     #[arg(long)]
     ground_truth: bool,
-    /// Print a JSON report as the last line on stdout.
+    /// Print a JSON report as the last line on stdout; its `reflection_corners_px` are the
+    /// screen's reflected corners where the chosen method places them.
     #[arg(long)]
     report: bool,
     /// Print the resolved scene JSON and exit.
@@ -122,12 +124,7 @@ fn run(args: Args) -> Result<(), String> {
     };
     write_png(out, size, &pixels)?;
     if args.report {
-        let corners = match method {
-            Method::None => None,
-            _ => renderer
-                .scene()
-                .reflection_corners_px(Vec2::new(size.0 as f32, size.1 as f32)),
-        };
+        let corners = corners_placed_by(method, renderer.scene(), size);
         let report = serde_json::json!({
             "method": method.name(),
             "size": [size.0, size.1],
@@ -144,6 +141,29 @@ fn run(args: Args) -> Result<(), String> {
     Ok(())
 }
 
+/// Where `method` itself places the screen's four reflected corners, in pixels, before any
+/// clipping: the closed form for `stencil` (whose mirrored screen lands exactly there),
+/// `geometric` and `geometric-affine`; the printed equations for `geometric-paper`. `None`
+/// when the method draws no reflection or a corner has no point in front of the eye.
+fn corners_placed_by(method: Method, scene: &Scene, (w, h): (u32, u32)) -> Option<[Vec2; 4]> {
+    let size = Vec2::new(w as f32, h as f32);
+    match method {
+        Method::None => None,
+        Method::Stencil | Method::Geometric | Method::GeometricAffine => {
+            scene.reflection_corners_px(size)
+        }
+        Method::GeometricPaper => {
+            let floor = scene.floor_rect().ok()?;
+            let (eye, up) = (scene.camera.eye, scene.camera.up());
+            let px = scene.screen.corners.map(|corner| {
+                let point = paper_reflection_point(floor.plane(), eye, up, corner).ok()?;
+                scene.camera.project_to_pixels(point, size)
+            });
+            Some([px[0]?, px[1]?, px[2]?, px[3]?])
+        }
+    }
+}
+
 fn write_png(path: &PathBuf, (width, height): (u32, u32), rgba: &[u8]) -> Result<(), String> {
     let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
     let file = std::fs::File::create(path).map_err(|e| fail(&e))?;
@@ -156,6 +176,7 @@ fn write_png(path: &PathBuf, (width, height): (u32, u32), rgba: &[u8]) -> Result
 }
 
 pub fn main() -> ExitCode {
+    video_reflection::headless::ensure_runtime_dir();
     let args = Args::parse();
     match run(args) {
         Ok(()) => ExitCode::SUCCESS,
