@@ -150,8 +150,9 @@ const POSES: [([f32; 3], [f32; 3]); 5] = [
 ];
 
 /// Mean absolute sRGB difference allowed inside the reflected screen. Measured: 0.18-0.21 on
-/// both lavapipe and SwiftShader (the two differ by at most 0.01 here); a corner moved by a
-/// centimetre, or an affine instead of a projective mapping, gives several units.
+/// both lavapipe and SwiftShader (the two differ by at most 0.01 here). Real faults are far
+/// above it (tried: one reflected corner moved 2 cm gives 2.6, an affine instead of a
+/// projective mapping for `geometric` 22.8).
 const MATCH_THRESHOLD: f64 = 1.0;
 
 #[test]
