@@ -1,57 +1,87 @@
 use std::fmt;
 use std::str::FromStr;
 
-/// A way of drawing the floor's reflection, chosen at run time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// The scene and the floor, no reflection.
-    None,
-    /// Kilgard's stencil planar reflection: the whole scene drawn a second time, mirrored.
-    Stencil,
-    /// Lee & Lee: the video frame drawn on the floor polygon where the screen is reflected,
-    /// with perspective-exact (projective) texture coordinates.
-    Geometric,
-    /// The paper taken literally: the same polygon with plain (u, v) per vertex, interpolated
-    /// affinely, which warps the picture and breaks it along the triangles' diagonal.
-    GeometricAffine,
-    /// The paper's equations (1)-(3) as printed, solved numerically, for the corners, mapped
-    /// projectively from those corners: right only for a level camera over a horizontal floor.
-    GeometricPaper,
-}
+use crate::render::registry::{MethodSpec, PlacedCorners, METHODS};
 
-/// The name given is none of [`Method::ALL`].
+/// A way of drawing the floor's reflection, chosen at run time: a name in the registry of
+/// methods ([`crate::render::registry::METHODS`]), which says everything else about it. The
+/// constants name the methods that code refers to; every method is in [`Method::all`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Method(&'static str);
+
+/// The name given is none of [`Method::all`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error(
-    "unknown reflection method {0:?}: expected one of none, stencil, geometric, geometric-affine, geometric-paper"
-)]
+#[error("unknown reflection method {:?}: expected one of {}", .0, Method::names().join(", "))]
 pub struct UnknownMethod(pub String);
 
 impl Method {
-    /// Every method, in the order the panel lists them.
-    pub const ALL: [Method; 5] = [
-        Method::None,
-        Method::Stencil,
-        Method::Geometric,
-        Method::GeometricAffine,
-        Method::GeometricPaper,
-    ];
+    /// The scene and the floor, no reflection.
+    pub const NONE: Method = Method("none");
+    /// Kilgard's stencil planar reflection: the whole scene drawn a second time, mirrored.
+    pub const STENCIL: Method = Method("stencil");
+    /// Lee & Lee: the video frame drawn on the floor polygon where the screen is reflected,
+    /// with perspective-exact (projective) texture coordinates.
+    pub const GEOMETRIC: Method = Method("geometric");
+    /// The paper taken literally: the same polygon with plain (u, v) per vertex, interpolated
+    /// affinely, which warps the picture and breaks it along the triangles' diagonal.
+    pub const GEOMETRIC_AFFINE: Method = Method("geometric-affine");
+    /// The paper's equations (1)-(3) as printed, solved numerically, for the corners, mapped
+    /// projectively from those corners: right only for a level camera over a horizontal floor.
+    pub const GEOMETRIC_PAPER: Method = Method("geometric-paper");
 
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::None => "none",
-            Method::Stencil => "stencil",
-            Method::Geometric => "geometric",
-            Method::GeometricAffine => "geometric-affine",
-            Method::GeometricPaper => "geometric-paper",
-        }
+    /// Every method, in the registry's order (the order the panel lists them).
+    pub fn all() -> impl Iterator<Item = Method> {
+        METHODS.iter().map(|spec| Method(spec.name))
     }
 
-    /// Position in [`Method::ALL`].
-    pub(crate) fn index(self) -> usize {
-        Self::ALL
+    /// Every method's name, in the registry's order.
+    pub fn names() -> Vec<&'static str> {
+        METHODS.iter().map(|spec| spec.name).collect()
+    }
+
+    pub(crate) fn spec(self) -> &'static MethodSpec {
+        METHODS
             .iter()
-            .position(|&m| m == self)
-            .expect("every method is listed")
+            .find(|spec| spec.name == self.0)
+            .unwrap_or_else(|| panic!("method {:?} is not in the registry", self.0))
+    }
+
+    /// Position in the registry.
+    pub(crate) fn index(self) -> usize {
+        METHODS
+            .iter()
+            .position(|spec| spec.name == self.0)
+            .unwrap_or_else(|| panic!("method {:?} is not in the registry", self.0))
+    }
+
+    /// The name used everywhere: the URL, the CLI, the API, the benchmark's files.
+    pub fn name(self) -> &'static str {
+        self.spec().name
+    }
+
+    /// A short label for people (the panel, the chart's legend).
+    pub fn label(self) -> &'static str {
+        self.spec().label
+    }
+
+    /// One line on what the method does.
+    pub fn description(self) -> &'static str {
+        self.spec().description
+    }
+
+    /// The method's colour on the benchmark's chart (sRGB).
+    pub fn chart_colour(self) -> [u8; 3] {
+        self.spec().chart_colour
+    }
+
+    /// Whether the benchmark measures it.
+    pub fn benchmarked(self) -> bool {
+        self.spec().benchmarked
+    }
+
+    /// How the method places the screen's reflected corners.
+    pub fn placed_corners(self) -> PlacedCorners {
+        self.spec().corners
     }
 }
 
@@ -65,8 +95,7 @@ impl FromStr for Method {
     type Err = UnknownMethod;
 
     fn from_str(name: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .into_iter()
+        Self::all()
             .find(|m| m.name() == name)
             .ok_or_else(|| UnknownMethod(name.to_owned()))
     }

@@ -433,9 +433,17 @@ impl App {
         }
     }
 
-    /// Every method's name, in the panel's order.
-    pub fn methods() -> Vec<String> {
-        Method::ALL.iter().map(|m| m.name().to_owned()).collect()
+    /// Every method of the registry, in the panel's order: `[{ name, label, description }]`.
+    pub fn methods() -> js_sys::Array {
+        Method::all()
+            .map(|m| {
+                let info = js_sys::Object::new();
+                set_field(&info, "name", m.name());
+                set_field(&info, "label", m.label());
+                set_field(&info, "description", m.description());
+                JsValue::from(info)
+            })
+            .collect()
     }
 
     /// The paper's two views, the cameras the benchmark measures: `[{ key, eye, lookAt }]`.

@@ -11,8 +11,8 @@ use wasm_bindgen::JsCast;
 use web_sys::HtmlVideoElement;
 
 use crate::bench::{
-    camera, chart, corner_error_px, median, scenes, score, summarise, to_csv, Accuracies, Accuracy,
-    Cell, Scores, Timing, COMPLEXITIES, METHODS, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
+    camera, chart, corner_error_px, median, methods, scenes, score, summarise, to_csv, Accuracies,
+    Accuracy, Cell, Scores, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
 };
 use crate::reference::{ReferenceScene, VideoFrame};
 use crate::render::{create_target, read_texture_rgba, PassTimestamps};
@@ -139,8 +139,9 @@ pub async fn run_benchmark(
                 ));
                 let target = offscreen(&bench.gpu, size, wgpu::TextureUsages::empty());
                 let view_target = target.create_view(&Default::default());
-                let mut timings: Vec<Timing> = METHODS.iter().map(|_| Timing::default()).collect();
-                for &method in &METHODS {
+                let mut timings: Vec<Timing> =
+                    methods().iter().map(|_| Timing::default()).collect();
+                for method in methods() {
                     renderer.set_method(method);
                     bench
                         .batch(&mut renderer, &view_target, size, options.warmup)
@@ -148,7 +149,7 @@ pub async fn run_benchmark(
                 }
                 let batches = (options.frames / BATCH).div_ceil(ROUNDS);
                 for _ in 0..ROUNDS {
-                    for (&method, timing) in METHODS.iter().zip(&mut timings) {
+                    for (method, timing) in methods().into_iter().zip(&mut timings) {
                         renderer.set_method(method);
                         for _ in 0..batches {
                             let before = renderer.video().uploads();
@@ -164,7 +165,7 @@ pub async fn run_benchmark(
                         }
                     }
                 }
-                for (&method, timing) in METHODS.iter().zip(&mut timings) {
+                for (method, timing) in methods().into_iter().zip(&mut timings) {
                     let accuracy = accuracies.get(view.0, size, method);
                     let place = ((size, view.0), (budget, renderer.vertex_count()));
                     cells.push(Cell::new(method, place.0, place.1, timing, accuracy));
@@ -301,7 +302,7 @@ impl Benchmark {
                 .timer
                 .as_ref()
                 .filter(|t| frame < t.frames())
-                .map(|t| t.writes(frame));
+                .map(|t| (t, frame));
             renderer.render_timed(target, size, writes);
         }
         let pass_ms = match &self.timer {
@@ -329,12 +330,10 @@ impl Benchmark {
         let corner_error = corner_error_px(&full, size);
         let full_scores = self.scores(full, size).await?;
         let bare_scores = self.scores(bare, size).await?;
-        Ok(METHODS
-            .iter()
+        Ok(methods()
+            .into_iter()
             .zip(full_scores.iter().zip(&bare_scores))
-            .map(|(&method, (full, bare))| {
-                (method, Accuracy::new(method, full, bare, corner_error))
-            })
+            .map(|(method, (full, bare))| (method, Accuracy::new(method, full, bare, corner_error)))
             .collect())
     }
 
@@ -357,7 +356,7 @@ impl Benchmark {
         let target = offscreen(&self.gpu, size, wgpu::TextureUsages::COPY_SRC);
         let view = target.create_view(&Default::default());
         let mut scores = Vec::new();
-        for &method in &METHODS {
+        for method in methods() {
             renderer.set_method(method);
             renderer.render(&view, size);
             let image = read_texture_rgba(device, queue, &target)

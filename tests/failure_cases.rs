@@ -346,13 +346,12 @@ fn printed_equations(scene: &Scene) -> Outcome {
 /// Small, so that the ray tracer (in a debug build) and FLIP stay quick.
 const PIXEL_SIZE: (u32, u32) = (320, 180);
 const PATTERN: (u32, u32) = (320, 180);
-/// The methods the pixels table judges, in its columns' order.
-const PIXEL_METHODS: [Method; 4] = [
-    Method::Stencil,
-    Method::Geometric,
-    Method::GeometricAffine,
-    Method::GeometricPaper,
-];
+/// The methods the pixels table judges, in its columns' order: every method in the
+/// registry that draws a reflection. A method added there fails every case until the case
+/// states what it expects of it.
+fn pixel_methods() -> Vec<Method> {
+    Method::all().filter(|&m| m != Method::NONE).collect()
+}
 
 /// The thresholds that decide what a method drew in one case.
 #[derive(Debug, Clone, Copy)]
@@ -525,7 +524,7 @@ struct Judged {
     too_close: Option<String>,
 }
 
-/// What each of [`PIXEL_METHODS`] draws in `case`, showing `video`, against the ray tracer,
+/// What each of [`pixel_methods`] draws in `case`, showing `video`, against the ray tracer,
 /// and the images judged (the truth first); `stem` names the images [`save`] writes.
 fn drawn(
     renderer: &mut Renderer,
@@ -534,12 +533,12 @@ fn drawn(
     stem: &str,
 ) -> (Vec<Judged>, Vec<Vec<u8>>) {
     let refused = |e: &dyn std::fmt::Display| {
-        let judged = PIXEL_METHODS.map(|method| Judged {
+        let judged = pixel_methods().into_iter().map(|method| Judged {
             method,
             drawn: Drawn::Refused(e.to_string()),
             too_close: None,
         });
-        (judged.into(), vec![])
+        (judged.collect(), vec![])
     };
     if let Err(e) = renderer.set_scene(case.scene.clone()) {
         return refused(&e);
@@ -547,14 +546,14 @@ fn drawn(
     let reference = ReferenceScene::new(case.traced.as_ref().unwrap_or(&case.scene)).unwrap();
     let truth = reference.render(PIXEL_SIZE, video);
     let reflection = reference.regions(PIXEL_SIZE).reflection;
-    renderer.set_method(Method::None);
+    renderer.set_method(Method::NONE);
     let none = render_to_rgba(renderer, PIXEL_SIZE).unwrap();
     save(stem, "truth", &truth);
     save(stem, "none", &none);
     let mut images = vec![truth.clone()];
-    let judged = PIXEL_METHODS
-        .iter()
-        .map(|&method| {
+    let judged = pixel_methods()
+        .into_iter()
+        .map(|method| {
             renderer.set_method(method);
             let image = render_to_rgba(renderer, PIXEL_SIZE).unwrap();
             save(stem, method.name(), &image);
@@ -687,7 +686,7 @@ struct Case {
     /// Where the corners land: by the closed form (`geometric`), by the printed equations
     /// (`geometric-paper`).
     corners: [Kind; 2],
-    /// What each of [`PIXEL_METHODS`] draws.
+    /// What each of [`pixel_methods`] draws.
     pixels: Vec<(Method, Kind)>,
     thresholds: Thresholds,
     /// The scene the ray tracer traces instead, where it shows the same image with less
@@ -757,7 +756,10 @@ fn flat_screen(facing_down: bool) -> Scene {
 fn cases() -> Vec<Case> {
     use std::f32::consts::FRAC_PI_6;
     use Kind::{Correct, Declines, Degraded, Refused, Wrong};
-    use Method::{Geometric, GeometricAffine as Affine, GeometricPaper as Paper, Stencil};
+    const STENCIL: Method = Method::STENCIL;
+    const GEOMETRIC: Method = Method::GEOMETRIC;
+    const AFFINE: Method = Method::GEOMETRIC_AFFINE;
+    const PAPER: Method = Method::GEOMETRIC_PAPER;
     let room = Scene::default().room.depth;
     // Level, so that grazing is not confused with pitch.
     let grazing = |fraction: f32| bare([0.0, fraction * room, 6.0], [0.0, fraction * room, -6.0]);
@@ -835,10 +837,10 @@ fn cases() -> Vec<Case> {
             view(0.0, 0.0),
             [Correct, Correct],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Correct),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Correct),
             ],
         ),
         case(
@@ -846,10 +848,10 @@ fn cases() -> Vec<Case> {
             view(-10.0, 0.0),
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -857,10 +859,10 @@ fn cases() -> Vec<Case> {
             view(-25.0, 0.0),
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -868,10 +870,10 @@ fn cases() -> Vec<Case> {
             view(10.0, 0.0),
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -879,10 +881,10 @@ fn cases() -> Vec<Case> {
             view(0.0, 20.0),
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -890,10 +892,10 @@ fn cases() -> Vec<Case> {
             view(-10.0, 20.0),
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -901,10 +903,10 @@ fn cases() -> Vec<Case> {
             ramp,
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -912,10 +914,10 @@ fn cases() -> Vec<Case> {
             wall_mirror,
             [Correct, Wrong],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -923,10 +925,10 @@ fn cases() -> Vec<Case> {
             grazing(1e-2),
             [Correct, Correct],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Correct),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Correct),
             ],
         ),
         case(
@@ -934,10 +936,10 @@ fn cases() -> Vec<Case> {
             grazing(1e-4),
             [Declines, Declines],
             &[
-                (Stencil, Declines),
-                (Geometric, Declines),
-                (Affine, Declines),
-                (Paper, Declines),
+                (STENCIL, Declines),
+                (GEOMETRIC, Declines),
+                (AFFINE, Declines),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -945,10 +947,10 @@ fn cases() -> Vec<Case> {
             grazing(1e-6),
             [Declines, Declines],
             &[
-                (Stencil, Declines),
-                (Geometric, Declines),
-                (Affine, Declines),
-                (Paper, Declines),
+                (STENCIL, Declines),
+                (GEOMETRIC, Declines),
+                (AFFINE, Declines),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -956,10 +958,10 @@ fn cases() -> Vec<Case> {
             grazing(0.0),
             [Declines, Declines],
             &[
-                (Stencil, Declines),
-                (Geometric, Declines),
-                (Affine, Declines),
-                (Paper, Declines),
+                (STENCIL, Declines),
+                (GEOMETRIC, Declines),
+                (AFFINE, Declines),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -967,10 +969,10 @@ fn cases() -> Vec<Case> {
             grazing(-0.05),
             [Declines, Declines],
             &[
-                (Stencil, Declines),
-                (Geometric, Declines),
-                (Affine, Declines),
-                (Paper, Declines),
+                (STENCIL, Declines),
+                (GEOMETRIC, Declines),
+                (AFFINE, Declines),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -978,10 +980,10 @@ fn cases() -> Vec<Case> {
             shifted_screen(-2.4),
             [Correct, Wrong],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Declines),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -989,10 +991,10 @@ fn cases() -> Vec<Case> {
             shifted_screen(-6.0),
             [Declines, Declines],
             &[
-                (Stencil, Declines),
-                (Geometric, Declines),
-                (Affine, Declines),
-                (Paper, Declines),
+                (STENCIL, Declines),
+                (GEOMETRIC, Declines),
+                (AFFINE, Declines),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -1000,10 +1002,10 @@ fn cases() -> Vec<Case> {
             part_off,
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -1011,10 +1013,10 @@ fn cases() -> Vec<Case> {
             all_off,
             [Declines, Declines],
             &[
-                (Stencil, Declines),
-                (Geometric, Declines),
-                (Affine, Declines),
-                (Paper, Declines),
+                (STENCIL, Declines),
+                (GEOMETRIC, Declines),
+                (AFFINE, Declines),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -1022,10 +1024,10 @@ fn cases() -> Vec<Case> {
             behind,
             [Declines, Declines],
             &[
-                (Stencil, Declines),
-                (Geometric, Declines),
-                (Affine, Declines),
-                (Paper, Declines),
+                (STENCIL, Declines),
+                (GEOMETRIC, Declines),
+                (AFFINE, Declines),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -1033,10 +1035,10 @@ fn cases() -> Vec<Case> {
             screen_behind,
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -1044,10 +1046,10 @@ fn cases() -> Vec<Case> {
             near_cut,
             [Correct, Correct],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Correct),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Correct),
             ],
         ),
         case(
@@ -1055,10 +1057,10 @@ fn cases() -> Vec<Case> {
             screen_cut,
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -1066,10 +1068,10 @@ fn cases() -> Vec<Case> {
             occluder_above,
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Degraded),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Degraded),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -1077,10 +1079,10 @@ fn cases() -> Vec<Case> {
             occluder_on,
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Degraded),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Degraded),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -1088,10 +1090,10 @@ fn cases() -> Vec<Case> {
             flat_screen(true),
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Correct),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Correct),
+                (PAPER, Degraded),
             ],
         ),
         case(
@@ -1099,10 +1101,10 @@ fn cases() -> Vec<Case> {
             flat_screen(false),
             [Correct, Degraded],
             &[
-                (Stencil, Declines),
-                (Geometric, Declines),
-                (Affine, Declines),
-                (Paper, Declines),
+                (STENCIL, Declines),
+                (GEOMETRIC, Declines),
+                (AFFINE, Declines),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -1110,10 +1112,10 @@ fn cases() -> Vec<Case> {
             inside,
             [Correct, Degraded],
             &[
-                (Stencil, Correct),
-                (Geometric, Correct),
-                (Affine, Degraded),
-                (Paper, Degraded),
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         Case {
@@ -1123,10 +1125,10 @@ fn cases() -> Vec<Case> {
                 far,
                 [Degraded, Wrong],
                 &[
-                    (Stencil, Correct),
-                    (Geometric, Correct),
-                    (Affine, Degraded),
-                    (Paper, Degraded),
+                    (STENCIL, Correct),
+                    (GEOMETRIC, Correct),
+                    (AFFINE, Degraded),
+                    (PAPER, Degraded),
                 ],
             )
         },
@@ -1135,10 +1137,10 @@ fn cases() -> Vec<Case> {
             tiny,
             [Correct, Correct],
             &[
-                (Stencil, Declines),
-                (Geometric, Declines),
-                (Affine, Declines),
-                (Paper, Declines),
+                (STENCIL, Declines),
+                (GEOMETRIC, Declines),
+                (AFFINE, Declines),
+                (PAPER, Declines),
             ],
         ),
         case(
@@ -1146,10 +1148,10 @@ fn cases() -> Vec<Case> {
             zero_area,
             [Refused, Refused],
             &[
-                (Stencil, Refused),
-                (Geometric, Refused),
-                (Affine, Refused),
-                (Paper, Refused),
+                (STENCIL, Refused),
+                (GEOMETRIC, Refused),
+                (AFFINE, Refused),
+                (PAPER, Refused),
             ],
         ),
         case(
@@ -1157,10 +1159,10 @@ fn cases() -> Vec<Case> {
             no_floor,
             [Refused, Refused],
             &[
-                (Stencil, Refused),
-                (Geometric, Refused),
-                (Affine, Refused),
-                (Paper, Refused),
+                (STENCIL, Refused),
+                (GEOMETRIC, Refused),
+                (AFFINE, Refused),
+                (PAPER, Refused),
             ],
         ),
     ]
@@ -1189,7 +1191,7 @@ places the same corners as `geometric`.\n\n\
 
 fn pixels_intro(adapter: &str) -> String {
     let t = THRESHOLDS;
-    let names: Vec<&str> = PIXEL_METHODS.iter().map(|m| m.name()).collect();
+    let names: Vec<&str> = pixel_methods().iter().map(|m| m.name()).collect();
     format!(
         "## Pixels\n\n\
 Each method drawn on the native software adapter ({adapter} made these figures) at\n\
@@ -1221,7 +1223,7 @@ corners table's, which computes in world coordinates.\n\n\
 }
 
 fn sheet_intro() -> String {
-    let names: Vec<&str> = PIXEL_METHODS.iter().map(|m| m.name()).collect();
+    let names: Vec<&str> = pixel_methods().iter().map(|m| m.name()).collect();
     format!(
         "## Some of them, seen\n\n\
 ![truth, {}](failure-cases.png)\n\n\
@@ -1363,8 +1365,8 @@ fn the_document_lists_every_case_with_its_stated_outcomes() {
     let pixels: Vec<(String, Vec<String>)> = cases
         .iter()
         .map(|c| {
-            let kinds = PIXEL_METHODS.iter().map(|m| {
-                let expected = c.pixels.iter().find(|(method, _)| method == m);
+            let kinds = pixel_methods().into_iter().map(|m| {
+                let expected = c.pixels.iter().find(|(method, _)| *method == m);
                 expected.map_or("(none stated)", |e| e.1.name()).to_owned()
             });
             (c.name.into(), kinds.collect())

@@ -99,7 +99,7 @@ fn stencil_agrees_with_the_ground_truth_over_the_floor() {
         let truth = reference.render(SIZE, &video);
         let regions = reference.regions(SIZE);
         let mut renderer = renderer_showing(scene, PATTERN, &pattern);
-        for method in Method::ALL {
+        for method in Method::all() {
             renderer.set_method(method);
             let image = render_to_rgba(&mut renderer, SIZE).unwrap();
             let flip_floor = metrics::flip(&truth, &image, SIZE, &regions.floor);
@@ -107,7 +107,7 @@ fn stencil_agrees_with_the_ground_truth_over_the_floor() {
             let psnr = metrics::psnr(&truth, &image, &regions.reflection);
             let ssim = metrics::ssim(&truth, &image, SIZE, &regions.reflection);
             println!("{eye:?} {method}: FLIP floor {flip_floor:.4} reflection {flip_reflection:.4} PSNR {psnr:.2} SSIM {ssim:.4}");
-            if method == Method::Stencil {
+            if method == Method::STENCIL {
                 assert!(
                     flip_floor <= STENCIL_FLIP_FLOOR,
                     "pose {eye:?}: stencil vs truth, mean FLIP over the floor {flip_floor:.4}"

@@ -167,8 +167,8 @@ fn geometric_matches_stencil_inside_the_reflected_screen() {
             "pose {i}: only {inside} pixels of reflection in view"
         );
         let mut renderer = pattern_renderer(scene);
-        let stencil = draw(&mut renderer, Method::Stencil);
-        let geometric = draw(&mut renderer, Method::Geometric);
+        let stencil = draw(&mut renderer, Method::STENCIL);
+        let geometric = draw(&mut renderer, Method::GEOMETRIC);
         let error = mean_abs_difference(&stencil, &geometric, &mask);
         println!("pose {i}: mean |stencil - geometric| = {error:.3} over {inside} pixels");
         if error > MATCH_THRESHOLD {
@@ -189,9 +189,9 @@ fn none_shows_no_reflection() {
     let scene = bare_scene();
     let mask = reflection_mask(&scene, 3.0);
     let mut renderer = pattern_renderer(scene.clone());
-    let none = draw(&mut renderer, Method::None);
-    let geometric = draw(&mut renderer, Method::Geometric);
-    let stencil = draw(&mut renderer, Method::Stencil);
+    let none = draw(&mut renderer, Method::NONE);
+    let geometric = draw(&mut renderer, Method::GEOMETRIC);
+    let stencil = draw(&mut renderer, Method::STENCIL);
     // The reflection is there in both methods, and not in `none`...
     assert!(mean_abs_difference(&none, &geometric, &mask) > 10.0);
     assert!(mean_abs_difference(&none, &stencil, &mask) > 10.0);
@@ -199,7 +199,7 @@ fn none_shows_no_reflection() {
     let mut matte = scene;
     matte.floor.reflectivity = 0.0;
     let mut matte_renderer = pattern_renderer(matte);
-    for method in [Method::Geometric, Method::Stencil] {
+    for method in [Method::GEOMETRIC, Method::STENCIL] {
         let image = draw(&mut matte_renderer, method);
         let worst = max_abs_difference(&none, &image);
         if worst > 1 {
@@ -220,8 +220,8 @@ fn eye_below_the_floor_shows_no_reflection() {
     let mut scene = bare_scene();
     scene.camera = pose([0.0, -1.0, 5.0], [0.0, 1.0, -5.0]);
     let mut renderer = pattern_renderer(scene);
-    let none = draw(&mut renderer, Method::None);
-    for method in [Method::Geometric, Method::Stencil] {
+    let none = draw(&mut renderer, Method::NONE);
+    for method in [Method::GEOMETRIC, Method::STENCIL] {
         let image = draw(&mut renderer, method);
         assert_eq!(
             max_abs_difference(&none, &image),
@@ -238,12 +238,12 @@ fn occluders_on_the_floor_hide_the_geometric_reflection() {
     let scene = Scene::default();
     let mask = reflection_mask(&scene, 1.0);
     let mut renderer = pattern_renderer(scene.clone());
-    let none = draw(&mut renderer, Method::None);
-    let geometric = draw(&mut renderer, Method::Geometric);
+    let none = draw(&mut renderer, Method::NONE);
+    let geometric = draw(&mut renderer, Method::GEOMETRIC);
     let mut no_bench = scene;
     no_bench.benches.clear();
     let mut bare = pattern_renderer(no_bench);
-    let bare_none = draw(&mut bare, Method::None);
+    let bare_none = draw(&mut bare, Method::NONE);
     // Bench pixels: where the bench changes the `none` image.
     let bench: Vec<bool> = none
         .chunks_exact(4)
@@ -273,7 +273,7 @@ fn the_unlit_screen_shows_the_videos_srgb_values() {
     let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);
     let centre = scene.screen.corners.iter().sum::<Vec3>() / 4.0;
     let p = scene.camera.project_to_pixels(centre, size).unwrap();
-    for method in Method::ALL {
+    for method in Method::all() {
         let image = draw(&mut renderer, method);
         let i = 4 * (p.y as usize * SIZE.0 as usize + p.x as usize);
         let pixel = &image[i..i + 3];
@@ -300,7 +300,7 @@ fn a_changed_scene_draws_as_a_new_renderer_would() {
         let mut reused = pattern_renderer(Scene::default());
         reused.set_scene(changed.clone()).unwrap();
         let mut fresh = pattern_renderer(changed);
-        for method in [Method::Stencil, Method::Geometric] {
+        for method in [Method::STENCIL, Method::GEOMETRIC] {
             let (a, b) = (draw(&mut reused, method), draw(&mut fresh, method));
             let largest = max_abs_difference(&a, &b);
             if largest != 0 {

@@ -211,12 +211,12 @@ async fn check_backend(backend: &str) {
         close(shown, VIDEO_RGB, 8),
         "{backend}: the video element shows {shown:?} for {VIDEO_RGB:?}"
     );
-    let none = render_offscreen(&gpu, &mut renderer, Method::None, SIZE).await;
+    let none = render_offscreen(&gpu, &mut renderer, Method::NONE, SIZE).await;
     let floor = pixel(&none, reflection);
     let r = scene.floor.reflectivity;
     let expected = [0, 1, 2]
         .map(|c| to_srgb(r * to_linear(shown[c]) + (1.0 - r) * to_linear(floor[c])).round() as u8);
-    for method in Method::ALL {
+    for method in Method::all() {
         let image = render_offscreen(&gpu, &mut renderer, method, SIZE).await;
         let screen = pixel(&image, screen_centre);
         assert!(
@@ -225,7 +225,7 @@ async fn check_backend(backend: &str) {
         );
         let reflected = pixel(&image, reflection);
         match method {
-            Method::None => assert!(!close(reflected, expected, 20), "{backend}: `none` shows a reflection {reflected:?}"),
+            Method::NONE => assert!(!close(reflected, expected, 20), "{backend}: `none` shows a reflection {reflected:?}"),
             _ => assert!(
                 close(reflected, expected, 3),
                 "{backend} {method}: the reflection is {reflected:?}, expected {expected:?} (the video blended over the floor {floor:?})"
@@ -251,8 +251,23 @@ async fn app_draws_on_a_canvas(backend: &str) {
         .map_err(wasm_bindgen::JsValue::from)
         .unwrap();
     assert_eq!(app.backend().to_lowercase(), backend);
-    for method in App::methods() {
-        app.set_method(&method)
+    // `App.methods()` is the registry, with what the panel shows.
+    let names: Vec<String> = App::methods()
+        .iter()
+        .map(|info| {
+            let field = |key: &str| {
+                js_sys::Reflect::get(&info, &key.into())
+                    .unwrap()
+                    .as_string()
+                    .unwrap_or_default()
+            };
+            assert!(!field("label").is_empty() && !field("description").is_empty());
+            field("name")
+        })
+        .collect();
+    assert_eq!(names, video_reflection::Method::names());
+    for method in &names {
+        app.set_method(method)
             .map_err(wasm_bindgen::JsValue::from)
             .unwrap();
         for _ in 0..3 {
@@ -288,8 +303,8 @@ async fn app_draws_on_a_canvas(backend: &str) {
         app.set_method("mirror").is_err(),
         "an unknown method is refused"
     );
-    let last = App::methods().pop().unwrap();
-    assert_eq!(app.method(), last, "a refused method changes nothing");
+    let last = names.last().unwrap();
+    assert_eq!(&app.method(), last, "a refused method changes nothing");
 }
 
 #[wasm_bindgen_test]
@@ -372,7 +387,7 @@ async fn frame_sync(backend: &str) {
             .video_mut()
             .upload_video_element(&gpu.device, &gpu.queue, &video)
             .unwrap();
-        for method in [Method::Geometric, Method::Stencil] {
+        for method in [Method::GEOMETRIC, Method::STENCIL] {
             let image = render_offscreen(&gpu, &mut renderer, method, TARGET).await;
             let (screen, reflection) = read_numbers(&image, &scene, TARGET);
             assert_eq!(screen, reflection, "{backend} {method}, step {step}: the screen shows frame {screen}, its reflection {reflection}");

@@ -2,7 +2,7 @@
 // camera controls, video sources, and the page's state in the URL.
 //
 // URL parameters (all optional; a bad one is reported and its default used):
-//   backend=webgpu|webgl2   method=<App.methods()>   view=a|b
+//   backend=webgpu|webgl2   method=<a name of App.methods()>   view=a|b
 //   eye=x,y,z&at=x,y,z      (a camera of your own; overrides view)
 //   res=fit|800x600|1024x768|1280x1024|1920x1080   verts=<vertex budget>   refl=<0..1>
 //
@@ -580,7 +580,7 @@ async function main() {
   if (state.view !== 'custom') lastPreset = state.view;
 
   panel = buildPanel(panelBox, {
-    methods: view.methods,
+    methods: view.methodInfo,
     resolutions: RESOLUTIONS,
     complexities: COMPLEXITIES,
     views: Object.entries(VIEWS).map(([key, v]) => ({ key, label: v.label, title: v.title, shortcut: key.toUpperCase() })),

@@ -7,28 +7,6 @@
 //   panel.setStats(stats);   // VideoReflection.stats()
 //   panel.setEnabled(false);
 
-const LABELS = {
-  none: 'None',
-  stencil: 'Stencil',
-  geometric: 'Geometric',
-  'geometric-affine': 'Geometric (affine)',
-  'geometric-paper': "Geometric (paper's equations)",
-};
-
-const TITLES = {
-  none: 'No reflection: the floor alone',
-  stencil: "Kilgard's stencil reflection: the whole scene drawn again, mirrored",
-  geometric: 'Lee & Lee: the video frame mapped onto its reflected corners, perspective-correct',
-  'geometric-affine': "Lee & Lee as the paper has it: per-corner texture coordinates (affine)",
-  'geometric-paper': "Lee & Lee's equations (1)-(3) as printed, solved numerically: right only for a level camera over a level floor",
-};
-
-export function labelFor(name) {
-  if (Object.hasOwn(LABELS, name)) return LABELS[name];
-  const words = String(name).replace(/[-_]+/g, ' ').trim();
-  return words.charAt(0).toUpperCase() + words.slice(1);
-}
-
 function el(tag, props = {}, children = []) {
   const node = document.createElement(tag);
   for (const [key, value] of Object.entries(props)) {
@@ -56,7 +34,8 @@ const GRAPH_MS = 100; // the graph's full height, ms
 /**
  * @param {HTMLElement} container
  * @param {object} o
- * @param {string[]} o.methods
+ * @param {{name: string, label: string, description: string}[]} o.methods  from the registry
+ *   (VideoReflection.methodInfo)
  * @param {{key: string, label: string}[]} o.resolutions
  * @param {number[]} o.complexities
  * @param {{key: string, label: string, title: string, shortcut: string}[]} o.views
@@ -70,15 +49,15 @@ export function buildPanel(container, o) {
   // --- method ---------------------------------------------------------------
   const methodInputs = new Map();
   const methodGroup = el('div', { className: 'choices', role: 'radiogroup' });
-  o.methods.forEach((name, i) => {
+  o.methods.forEach(({ name, label: text, description }, i) => {
     const id = `method-${name.replace(/[^A-Za-z0-9_-]/g, '_')}`;
     const input = el('input', { type: 'radio', name: 'method', id, value: name });
     const key = i < 9 ? String(i + 1) : null;
     if (key) input.setAttribute('aria-keyshortcuts', key);
-    const label = el('label', { for: id, title: TITLES[name] || labelFor(name) }, [
+    const label = el('label', { for: id, title: description }, [
       input,
       key ? el('kbd', { 'aria-hidden': 'true', text: key }) : null,
-      labelFor(name),
+      text,
     ]);
     input.addEventListener('change', () => input.checked && on.method(name));
     methodInputs.set(name, input);

@@ -24,8 +24,22 @@ export interface CameraState {
 /** 'fit': the canvas's CSS size times devicePixelRatio, followed as it changes. */
 export type Size = 'fit' | [width: number, height: number];
 
-/** 'none', 'stencil', 'geometric', and any method the build adds (see `methods`). */
-export type MethodName = 'none' | 'stencil' | 'geometric' | (string & {});
+/** The methods of the registry (src/render/registry.rs; `tests/registry.rs` checks that this
+ * list is the registry's), and any a newer build adds (see `methods`). */
+export type MethodName =
+  | 'none'
+  | 'stencil'
+  | 'geometric'
+  | 'geometric-affine'
+  | 'geometric-paper'
+  | (string & {});
+
+/** A method of the build's registry, as the panel shows it. */
+export interface MethodInfo {
+  name: MethodName;
+  label: string;
+  description: string;
+}
 
 export interface ErrorDetail {
   message: string;
@@ -98,6 +112,8 @@ export declare class VideoReflection extends EventTarget {
   readonly backend: 'WebGPU' | 'WebGL2';
   readonly adapter: string;
   readonly methods: MethodName[];
+  /** Every method with its label and one-line description, in panel order. */
+  readonly methodInfo: MethodInfo[];
   readonly method: MethodName;
   readonly camera: CameraState;
   readonly reflectivity: number;

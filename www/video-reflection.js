@@ -27,10 +27,15 @@ export function loadModule(wasmUrl) {
   return moduleReady;
 }
 
-/** The reflection methods, in their panel order (needs the module loaded). */
+/** The reflection methods' names, in their panel order (needs the module loaded). */
 export async function methods() {
   await loadModule();
-  return Array.from(App.methods(), String);
+  return methodInfo().map((m) => m.name);
+}
+
+/** Every method of the build's registry: { name, label, description }, in panel order. */
+function methodInfo() {
+  return Array.from(App.methods(), (m) => ({ name: String(m.name), label: String(m.label), description: String(m.description) }));
 }
 
 /** The paper's two views, as the benchmark measures them: [{ key, eye, lookAt }]. */
@@ -552,7 +557,12 @@ export class VideoReflection extends EventTarget {
 
   /** The method names, in panel order. */
   get methods() {
-    return Array.from(App.methods(), String);
+    return methodInfo().map((m) => m.name);
+  }
+
+  /** Every method with its label and one-line description, in panel order. */
+  get methodInfo() {
+    return methodInfo();
   }
 
   get method() {

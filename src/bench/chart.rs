@@ -7,13 +7,6 @@ use plotters::prelude::*;
 
 use super::{Accuracy, Cell};
 
-const METHODS: [(&str, RGBColor); 4] = [
-    ("none", RGBColor(120, 120, 120)),
-    ("stencil", RGBColor(31, 119, 180)),
-    ("geometric", RGBColor(214, 39, 40)),
-    ("geometric-affine", RGBColor(255, 127, 14)),
-];
-
 /// Which error a panel plots.
 type ErrorOf = fn(&Accuracy) -> Option<f64>;
 
@@ -78,15 +71,17 @@ pub fn draw<DB: DrawingBackend>(
             .x_desc("median frame time, ms (log)")
             .y_desc("against ground truth")
             .draw()?;
-        for (method, colour) in METHODS {
+        for method in super::methods() {
+            let [r, g, b] = method.chart_colour();
+            let colour = RGBColor(r, g, b);
             let points: Vec<(f64, f64)> = cells
                 .iter()
-                .filter(|c| c.method == method)
+                .filter(|c| c.method == method.name())
                 .map(|c| (c.frame_ms_median, error(c)))
                 .collect();
             chart
                 .draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))?
-                .label(method)
+                .label(method.name())
                 .legend(move |(x, y)| Circle::new((x + 8, y), 4, colour.filled()));
         }
         let all: Vec<(f64, f64)> = cells

@@ -86,15 +86,10 @@ pub struct Targets {
     corner_error_under_half_a_pixel: bool,
 }
 
-/// The methods the benchmark compares. `geometric-paper` is left out: it does the GPU work of
-/// `geometric-affine`, and where its corners go wrong is the subject of the failure table
-/// (`docs/failure-cases.md`).
-pub const METHODS: [Method; 4] = [
-    Method::None,
-    Method::Stencil,
-    Method::Geometric,
-    Method::GeometricAffine,
-];
+/// The methods the benchmark compares: those the registry marks as benchmarked.
+pub fn methods() -> Vec<Method> {
+    Method::all().filter(|m| m.benchmarked()).collect()
+}
 
 /// The camera of one of [`VIEWS`].
 pub fn camera(view: &(&str, [f32; 3], [f32; 3])) -> Camera {
@@ -195,7 +190,7 @@ impl Accuracy {
             flip_reflection_bare: bare.flip_reflection,
             psnr_reflection_db: full.psnr_reflection_db,
             ssim_reflection: full.ssim_reflection,
-            corner_error_px: (method != Method::None).then_some(corner_error_px),
+            corner_error_px: (method != Method::NONE).then_some(corner_error_px),
         }
     }
 }

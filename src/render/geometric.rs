@@ -6,8 +6,8 @@
 use bytemuck::{Pod, Zeroable};
 
 use super::pipeline::{PipelineSpec, ALPHA_BLEND};
-use super::scene_draw::{SceneDraw, ScenePipelines};
-use super::{FrameInputs, ReflectionMethod};
+use super::registry::MethodBuild;
+use super::{Frame, ReflectionMethod};
 use crate::geometry::{paper_reflection_polygon, reflection_polygon, MAX_REFLECTION_VERTICES};
 
 /// Mirrors `ReflectionIn` in `shaders/geometric.wgsl`.
@@ -55,13 +55,8 @@ pub(crate) struct GeometricReflection {
 }
 
 impl GeometricReflection {
-    pub fn new(
-        device: &wgpu::Device,
-        shared: &ScenePipelines,
-        target_format: wgpu::TextureFormat,
-        corners: CornerSolver,
-        mapping: TextureMapping,
-    ) -> Self {
+    pub fn new(build: &MethodBuild, corners: CornerSolver, mapping: TextureMapping) -> Self {
+        let (device, shared, target_format) = (build.device, build.pipelines, build.target_format);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("geometric.wgsl"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::GEOMETRIC.into()),
@@ -96,8 +91,9 @@ impl GeometricReflection {
     }
 }
 
-impl ReflectionMethod for GeometricReflection {
-    fn prepare(&mut self, queue: &wgpu::Queue, frame: &FrameInputs) {
+impl GeometricReflection {
+    /// The polygon on the CPU, uploaded before the pass.
+    fn prepare(&mut self, queue: &wgpu::Queue, frame: &Frame<'_>) {
         let (camera, corners) = (&frame.scene.camera, &frame.scene.screen.corners);
         let polygon = match self.corners {
             CornerSolver::ClosedForm => reflection_polygon(frame.floor, camera.eye, corners),
@@ -125,14 +121,18 @@ impl ReflectionMethod for GeometricReflection {
             queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&triangles));
         }
     }
+}
 
-    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, scene: &SceneDraw<'_>) {
-        scene.draw_floor_opaque(pass);
+impl ReflectionMethod for GeometricReflection {
+    fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
+        self.prepare(frame.queue, frame);
+        let mut pass = frame.begin_main_pass(encoder, "geometric");
+        frame.draw.draw_floor_opaque(&mut pass);
         if self.vertex_count > 0 {
             pass.set_pipeline(&self.pipeline);
             pass.set_vertex_buffer(0, self.vertices.slice(..));
             pass.draw(0..self.vertex_count, 0..1);
         }
-        scene.draw_objects(pass);
+        frame.draw.draw_objects(&mut pass);
     }
 }

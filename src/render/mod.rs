@@ -2,13 +2,16 @@
 //! buffers, drawing one frame of the chosen method into whatever texture view the caller
 //! gives it (a browser canvas, an offscreen test image, a benchmark loop: one code path).
 //!
-//! Bind groups: group 0 is the view (the real one, or the mirrored one for the stencil
-//! method's second pass); group 1 is the current video frame.
+//! Each method ([`ReflectionMethod`], listed in [`registry`]) encodes its whole frame: as many
+//! passes as it needs, into targets of its own if it wants, told when the drawing size
+//! changes. Bind groups: group 0 is the view (the real one, or the mirrored one for the
+//! stencil method's second pass); group 1 is the current video frame.
 
 mod geometric;
 mod none;
 mod pipeline;
 mod readback;
+pub mod registry;
 mod scene_draw;
 mod stencil;
 mod timing;
@@ -27,7 +30,7 @@ pub use readback::{read_buffer, read_texture_rgba};
 pub use timing::PassTimestamps;
 pub use video::{VideoError, VideoTexture, VIDEO_FORMAT};
 
-use geometric::{CornerSolver, TextureMapping};
+use registry::MethodBuild;
 use scene_draw::{SceneBuffers, SceneDraw, ScenePipelines};
 
 /// The depth-stencil format every method draws with; the stencil method uses its stencil.
@@ -108,58 +111,80 @@ impl ViewUniforms {
     }
 }
 
-/// What one method needs each frame, computed on the CPU before the pass.
-pub(crate) struct FrameInputs<'a> {
+/// Everything a method may use to encode one frame. The scene and the floor are relative to
+/// the render origin, like everything the GPU sees.
+#[allow(
+    dead_code,
+    reason = "`device`, `size` and `video_changed` are for methods with passes and targets of their own"
+)]
+pub(crate) struct Frame<'a> {
+    pub device: &'a wgpu::Device,
+    pub queue: &'a wgpu::Queue,
+    /// The picture goes here, `size` pixels, by the end of the method's last pass.
+    pub target: &'a wgpu::TextureView,
+    pub size: (u32, u32),
+    /// The shared depth-stencil target of `size`, in [`DEPTH_FORMAT`].
+    pub depth_stencil: &'a wgpu::TextureView,
     pub scene: &'a Scene,
     pub floor: &'a Rect3,
+    /// The scene's pipelines, buffers and view bind groups.
+    pub draw: SceneDraw<'a>,
+    pub video: &'a VideoTexture,
+    /// Whether a new video frame arrived since the last frame drawn.
+    pub video_changed: bool,
 }
 
-/// One reflection method: its pipelines, built once, and the order in which it draws the
-/// scene. Adding a method is one file implementing this and one entry in [`Method::ALL`].
-pub(crate) trait ReflectionMethod {
-    /// Per-frame CPU work and uploads, before the pass is recorded.
-    fn prepare(&mut self, _queue: &wgpu::Queue, _frame: &FrameInputs) {}
-
-    /// Records the whole scene, reflection included, into the pass.
-    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, scene: &SceneDraw<'_>);
-}
-
-/// The one list of method implementations.
-fn build_method(
-    method: Method,
-    device: &wgpu::Device,
-    pipelines: &ScenePipelines,
-    target_format: wgpu::TextureFormat,
-) -> Box<dyn ReflectionMethod> {
-    match method {
-        Method::None => Box::new(none::NoReflection),
-        Method::Stencil => Box::new(stencil::StencilReflection::new(
-            device,
-            pipelines,
-            target_format,
-        )),
-        Method::Geometric => Box::new(geometric::GeometricReflection::new(
-            device,
-            pipelines,
-            target_format,
-            CornerSolver::ClosedForm,
-            TextureMapping::Projective,
-        )),
-        Method::GeometricAffine => Box::new(geometric::GeometricReflection::new(
-            device,
-            pipelines,
-            target_format,
-            CornerSolver::ClosedForm,
-            TextureMapping::Affine,
-        )),
-        Method::GeometricPaper => Box::new(geometric::GeometricReflection::new(
-            device,
-            pipelines,
-            target_format,
-            CornerSolver::PrintedEquations,
-            TextureMapping::Projective,
-        )),
+impl<'a> Frame<'a> {
+    /// The pass most methods draw in: `target` and the depth-stencil target cleared, the
+    /// video and the real view bound.
+    pub fn begin_main_pass<'e>(
+        &self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        label: &str,
+    ) -> wgpu::RenderPass<'e> {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: self.target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(CLEAR_COLOR),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: self.depth_stencil,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(1, self.video.bind_group(), &[]);
+        pass.set_bind_group(0, self.draw.real_view, &[]);
+        pass
     }
+}
+
+/// One reflection method. It is built once per renderer (see [`registry`]) and may own
+/// pipelines, bind groups and targets of its own.
+pub(crate) trait ReflectionMethod {
+    /// The drawing size changed, or the method is about to draw its first frame at this size:
+    /// the moment to (re)allocate targets of its own.
+    fn resize(&mut self, _device: &wgpu::Device, _size: (u32, u32)) {}
+
+    /// Encodes the whole frame, reflection included, into `encoder`: CPU work and uploads
+    /// first, then as many passes as it needs, the last leaving the picture in
+    /// `frame.target`.
+    fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder);
 }
 
 /// The point drawn as (0, 0, 0) on the GPU: the floor's centre, rounded to even coordinates
@@ -184,6 +209,12 @@ fn relative_frame<'a>(scene: &'a Scene, floor: &Rect3, origin: Vec3) -> (Cow<'a,
         .floor_rect()
         .expect("the floor's normal and size are unchanged");
     (Cow::Owned(scene), floor)
+}
+
+/// A method as the renderer holds it, with the drawing size it was last told of.
+struct BuiltMethod {
+    method: Box<dyn ReflectionMethod>,
+    size: Option<(u32, u32)>,
 }
 
 struct DepthTarget {
@@ -216,7 +247,10 @@ pub struct Renderer {
     real_view: ViewBinding,
     mirrored_view: ViewBinding,
     video: VideoTexture,
-    methods: Vec<Box<dyn ReflectionMethod>>,
+    /// The video's upload count when the last frame was drawn.
+    uploads_drawn: u64,
+    /// One per entry of the registry, in its order.
+    methods: Vec<BuiltMethod>,
     method: Method,
     depth: Option<DepthTarget>,
 }
@@ -266,9 +300,17 @@ impl Renderer {
         let origin = render_origin(&scene);
         let meshes = scene.meshes().relative_to(origin);
         let buffers = SceneBuffers::new(device, &meshes);
-        let methods = Method::ALL
+        let build = MethodBuild {
+            device,
+            pipelines: &pipelines,
+            target_format,
+        };
+        let methods = registry::METHODS
             .iter()
-            .map(|&method| build_method(method, device, &pipelines, target_format))
+            .map(|spec| BuiltMethod {
+                method: (spec.build)(&build),
+                size: None,
+            })
             .collect();
         Ok(Self {
             real_view: ViewBinding::new(device, pipelines.view_layout(), "view: real"),
@@ -282,8 +324,9 @@ impl Renderer {
             pipelines,
             buffers,
             video,
+            uploads_drawn: 0,
             methods,
-            method: Method::Geometric,
+            method: Method::GEOMETRIC,
             depth: None,
         })
     }
@@ -371,15 +414,17 @@ impl Renderer {
         self.render_timed(target, size, None);
     }
 
-    /// [`Renderer::render`], writing GPU timestamps at the start and end of the frame's one
-    /// pass (benchmarks; needs `Features::TIMESTAMP_QUERY`).
+    /// [`Renderer::render`], writing GPU timestamps (needs `Features::TIMESTAMP_QUERY`) for
+    /// frame `index` of `timestamps` around the method's whole frame, all its passes: an empty
+    /// pass before them writes the first, an empty pass after them the second (benchmarks).
     pub fn render_timed(
         &mut self,
         target: &wgpu::TextureView,
         size: (u32, u32),
-        timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        timestamps: Option<(&PassTimestamps, u32)>,
     ) {
         let size = (size.0.max(1), size.1.max(1));
+        let depth = self.depth_view(size).clone();
         let aspect = size.0 as f32 / size.1 as f32;
         // Everything the GPU sees is relative to the render origin, like the meshes.
         let (scene, floor) = relative_frame(&self.scene, &self.floor, self.origin);
@@ -391,56 +436,42 @@ impl Renderer {
             .write_buffer(&self.real_view.buffer, 0, bytemuck::bytes_of(&real));
         self.queue
             .write_buffer(&self.mirrored_view.buffer, 0, bytemuck::bytes_of(&mirrored));
-        let frame = FrameInputs {
+
+        let built = &mut self.methods[self.method.index()];
+        if built.size != Some(size) {
+            built.method.resize(&self.device, size);
+            built.size = Some(size);
+        }
+        let frame = Frame {
+            device: &self.device,
+            queue: &self.queue,
+            target,
+            size,
+            depth_stencil: &depth,
             scene: &scene,
             floor: &floor,
-        };
-        let method = &mut self.methods[self.method.index()];
-        method.prepare(&self.queue, &frame);
-
-        let depth = self.depth_view(size).clone();
-        let mut encoder = self
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("frame"),
-            });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some(self.method.name()),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(CLEAR_COLOR),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                }),
-                timestamp_writes,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            pass.set_bind_group(1, self.video.bind_group(), &[]);
-            let scene = SceneDraw {
+            draw: SceneDraw {
                 pipelines: &self.pipelines,
                 buffers: &self.buffers,
                 real_view: &self.real_view.bind_group,
                 mirrored_view: &self.mirrored_view.bind_group,
-            };
-            pass.set_bind_group(0, scene.real_view, &[]);
-            self.methods[self.method.index()].draw(&mut pass, &scene);
+            },
+            video: &self.video,
+            video_changed: self.video.uploads() != self.uploads_drawn,
+        };
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some(self.method.name()),
+            });
+        if let Some((timestamps, index)) = timestamps {
+            timestamps.mark(&mut encoder, target, timestamps.begin_writes(index));
+        }
+        built.method.encode(&frame, &mut encoder);
+        if let Some((timestamps, index)) = timestamps {
+            timestamps.mark(&mut encoder, target, timestamps.end_writes(index));
         }
         self.queue.submit([encoder.finish()]);
+        self.uploads_drawn = self.video.uploads();
     }
 }

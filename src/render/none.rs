@@ -1,13 +1,13 @@
 //! `none`: the scene and the floor, no reflection. The baseline both methods add to.
 
-use super::scene_draw::SceneDraw;
-use super::ReflectionMethod;
+use super::{Frame, ReflectionMethod};
 
 pub(crate) struct NoReflection;
 
 impl ReflectionMethod for NoReflection {
-    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, scene: &SceneDraw<'_>) {
-        scene.draw_floor_opaque(pass);
-        scene.draw_objects(pass);
+    fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
+        let mut pass = frame.begin_main_pass(encoder, "none");
+        frame.draw.draw_floor_opaque(&mut pass);
+        frame.draw.draw_objects(&mut pass);
     }
 }

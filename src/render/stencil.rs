@@ -3,8 +3,9 @@
 //! below the plane cut away), blend the floor over it, then draw the scene as it is.
 
 use super::pipeline::{PipelineSpec, ALPHA_BLEND};
-use super::scene_draw::{SceneDraw, ScenePipelines, FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
-use super::ReflectionMethod;
+use super::registry::MethodBuild;
+use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
+use super::{Frame, ReflectionMethod};
 
 const FLOOR_MARK: u32 = 1;
 
@@ -16,11 +17,8 @@ pub(crate) struct StencilReflection {
 }
 
 impl StencilReflection {
-    pub fn new(
-        device: &wgpu::Device,
-        shared: &ScenePipelines,
-        target_format: wgpu::TextureFormat,
-    ) -> Self {
+    pub fn new(build: &MethodBuild) -> Self {
+        let (device, shared, target_format) = (build.device, build.pipelines, build.target_format);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("stencil.wgsl"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::STENCIL.into()),
@@ -95,7 +93,9 @@ impl StencilReflection {
 }
 
 impl ReflectionMethod for StencilReflection {
-    fn draw(&self, pass: &mut wgpu::RenderPass<'_>, scene: &SceneDraw<'_>) {
+    fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
+        let (mut pass, scene) = (frame.begin_main_pass(encoder, "stencil"), &frame.draw);
+        let pass = &mut pass;
         pass.set_stencil_reference(FLOOR_MARK);
         pass.set_pipeline(&self.mark_floor);
         scene.buffers.draw_floor(pass);

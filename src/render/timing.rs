@@ -1,5 +1,5 @@
-//! GPU time of frames' passes, from timestamp queries, for the benchmarks (native and
-//! browser): two timestamps per frame, resolved and read back together.
+//! GPU time of frames, from timestamp queries, for the benchmarks (native and browser): two
+//! timestamps per frame, around all of the method's passes, resolved and read back together.
 
 use super::{read_buffer, RenderError};
 
@@ -49,16 +49,52 @@ impl PassTimestamps {
         self.frames
     }
 
-    /// The writes for frame `frame` of the batch (below [`PassTimestamps::frames`]).
-    pub fn writes(&self, frame: u32) -> wgpu::RenderPassTimestampWrites<'_> {
+    /// The write at the start of frame `frame` of the batch (below [`PassTimestamps::frames`]).
+    pub fn begin_writes(&self, frame: u32) -> wgpu::RenderPassTimestampWrites<'_> {
         wgpu::RenderPassTimestampWrites {
             query_set: &self.queries,
             beginning_of_pass_write_index: Some(2 * frame),
+            end_of_pass_write_index: None,
+        }
+    }
+
+    /// The write at the end of frame `frame` of the batch.
+    pub fn end_writes(&self, frame: u32) -> wgpu::RenderPassTimestampWrites<'_> {
+        wgpu::RenderPassTimestampWrites {
+            query_set: &self.queries,
+            beginning_of_pass_write_index: None,
             end_of_pass_write_index: Some(2 * frame + 1),
         }
     }
 
-    /// After the batch's submissions: each frame's pass time in milliseconds. Waits for the
+    /// An empty pass over `target` (loaded and stored as it is) that only writes `writes`: a
+    /// method's frame may have any number of passes, so its time is taken between two of
+    /// these rather than inside one of its own.
+    pub(crate) fn mark(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        writes: wgpu::RenderPassTimestampWrites<'_>,
+    ) {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("timestamp"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: Some(writes),
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+    }
+
+    /// After the batch's submissions: each frame's GPU time in milliseconds. Waits for the
     /// GPU to finish the batch.
     pub async fn read_ms(
         &self,

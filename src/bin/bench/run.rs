@@ -11,8 +11,8 @@ use std::time::Instant;
 use clap::Parser;
 use plotters::prelude::IntoDrawingArea;
 use video_reflection::bench::{
-    camera, chart, corner_error_px, scenes, score, summarise, table3, to_csv, Accuracies, Accuracy,
-    Cell, Scores, Summary, Timing, COMPLEXITIES, METHODS, PATTERN, RESOLUTIONS, ROUNDS,
+    camera, chart, corner_error_px, methods, scenes, score, summarise, table3, to_csv, Accuracies,
+    Accuracy, Cell, Scores, Summary, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS,
     VIDEO_FRAMES, VIEWS,
 };
 use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
@@ -60,7 +60,7 @@ impl FrameLoop<'_> {
                 .video_mut()
                 .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, pixels)
                 .expect("the pattern fits");
-            renderer.render_timed(self.target, self.size, self.timer.map(|t| t.writes(0)));
+            renderer.render_timed(self.target, self.size, self.timer.map(|t| (t, 0)));
             let _ = gpu.device.poll(wgpu::PollType::wait_indefinitely());
             let wall = start.elapsed().as_secs_f64() * 1e3;
             if let Some(timing) = timing.as_deref_mut() {
@@ -100,9 +100,9 @@ fn accuracy(
             .video_mut()
             .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, pattern)
             .expect("the pattern fits");
-        METHODS
-            .iter()
-            .map(|&method| {
+        methods()
+            .into_iter()
+            .map(|method| {
                 renderer.set_method(method);
                 let image = render_to_rgba(&mut renderer, size).expect("readback");
                 score(&truth, &image, size, &regions)
@@ -112,10 +112,10 @@ fn accuracy(
     let (full, bare) = scenes(view);
     let corner_error = corner_error_px(&full, size);
     let (full, bare) = (scores_of(full), scores_of(bare));
-    METHODS
-        .iter()
+    methods()
+        .into_iter()
         .zip(full.iter().zip(&bare))
-        .map(|(&method, (full, bare))| (method, Accuracy::new(method, full, bare, corner_error)))
+        .map(|(method, (full, bare))| (method, Accuracy::new(method, full, bare, corner_error)))
         .collect()
 }
 
@@ -172,7 +172,8 @@ fn run(args: &Args) -> Result<(), String> {
                     wgpu::TextureUsages::empty(),
                 );
                 let target = texture.create_view(&Default::default());
-                let mut timings: Vec<Timing> = METHODS.iter().map(|_| Timing::default()).collect();
+                let mut timings: Vec<Timing> =
+                    methods().iter().map(|_| Timing::default()).collect();
                 let frame_loop = FrameLoop {
                     gpu: &gpu,
                     target: &target,
@@ -180,17 +181,17 @@ fn run(args: &Args) -> Result<(), String> {
                     video: &video,
                     timer: timer.as_ref(),
                 };
-                for &method in &METHODS {
+                for method in methods() {
                     renderer.set_method(method);
                     frame_loop.run(&mut renderer, args.warmup, None);
                 }
                 for _ in 0..ROUNDS {
-                    for (&method, timing) in METHODS.iter().zip(&mut timings) {
+                    for (method, timing) in methods().into_iter().zip(&mut timings) {
                         renderer.set_method(method);
                         frame_loop.run(&mut renderer, args.frames.div_ceil(ROUNDS), Some(timing));
                     }
                 }
-                for (&method, timing) in METHODS.iter().zip(&mut timings) {
+                for (method, timing) in methods().into_iter().zip(&mut timings) {
                     let accuracy = accuracies.get(view.0, size, method);
                     let place = ((size, view.0), (budget, renderer.vertex_count()));
                     cells.push(Cell::new(method, place.0, place.1, timing, accuracy));

@@ -8,14 +8,15 @@ use glam::{Vec2, Vec3};
 use video_reflection::geometry::paper_reflection_point;
 use video_reflection::headless::{render_to_rgba, Gpu};
 use video_reflection::reference::{ReferenceScene, VideoFrame};
+use video_reflection::render::registry::PlacedCorners;
 use video_reflection::{test_pattern, Method, Renderer, Scene};
 
 /// Draws one frame of a reflection method to a PNG (the camera's up is world +y).
 #[derive(Parser)]
 #[command(name = "render")]
 struct Args {
-    /// none, stencil, geometric, geometric-affine or geometric-paper.
-    #[arg(long, required_unless_present = "dump_scene")]
+    /// The reflection method.
+    #[arg(long, required_unless_present = "dump_scene", value_parser = method_parser())]
     method: Option<Method>,
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, value_parser = parse_size, required_unless_present = "dump_scene")]
@@ -50,6 +51,16 @@ struct Args {
 
 /// The test pattern's size: 16:9, like the screen.
 const PATTERN_SIZE: (u32, u32) = (640, 360);
+
+/// The registry's methods, each with its description in `--help`; an unknown name is refused
+/// with the list.
+fn method_parser() -> impl clap::builder::TypedValueParser<Value = Method> {
+    use clap::builder::TypedValueParser;
+    let names =
+        Method::all().map(|m| clap::builder::PossibleValue::new(m.name()).help(m.description()));
+    clap::builder::PossibleValuesParser::new(names)
+        .map(|name| name.parse().expect("clap passes only the registry's names"))
+}
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
     let (w, h) = text
@@ -142,17 +153,16 @@ fn run(args: Args) -> Result<(), String> {
 }
 
 /// Where `method` itself places the screen's four reflected corners, in pixels, before any
-/// clipping: the closed form for `stencil` (whose mirrored screen lands exactly there),
-/// `geometric` and `geometric-affine`; the printed equations for `geometric-paper`. `None`
-/// when the method draws no reflection or a corner has no point in front of the eye.
+/// clipping (the registry says how it places them): the closed form for `stencil` (whose
+/// mirrored screen lands exactly there), `geometric` and `geometric-affine`; the printed
+/// equations for `geometric-paper`. `None` when the method draws no reflection or a corner has
+/// no point in front of the eye.
 fn corners_placed_by(method: Method, scene: &Scene, (w, h): (u32, u32)) -> Option<[Vec2; 4]> {
     let size = Vec2::new(w as f32, h as f32);
-    match method {
-        Method::None => None,
-        Method::Stencil | Method::Geometric | Method::GeometricAffine => {
-            scene.reflection_corners_px(size)
-        }
-        Method::GeometricPaper => {
+    match method.placed_corners() {
+        PlacedCorners::NoReflection => None,
+        PlacedCorners::Exact => scene.reflection_corners_px(size),
+        PlacedCorners::PrintedEquations => {
             let floor = scene.floor_rect().ok()?;
             let (eye, up) = (scene.camera.eye, scene.camera.up());
             let px = scene.screen.corners.map(|corner| {
