@@ -20,7 +20,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-e2e web lint test-native test-native-swiftshader test-web test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
+.PHONY: demo test setup setup-test setup-e2e web lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web
@@ -28,9 +28,9 @@ demo: web
 	python3 -m http.server $(PORT) --bind 127.0.0.1
 
 ## test: set up, then formatting, clippy (native and wasm32), native tests (on lavapipe, then
-## again on SwiftShader), browser tests, end-to-end tests of the page and the component, the
-## one-minute soak
-test: setup-test lint test-native test-native-swiftshader test-web test-e2e test-soak
+## again on SwiftShader), browser tests, the component's TypeScript declarations, end-to-end
+## tests of the page and the component, the one-minute soak
+test: setup-test lint test-native test-native-swiftshader test-web test-types test-e2e test-soak
 
 setup:
 	@rustup target list --installed | grep -qx $(WASM_TARGET) || rustup target add $(WASM_TARGET)
@@ -65,14 +65,20 @@ test-native-swiftshader: setup-test
 test-web: setup
 	cargo test --target $(WASM_TARGET) --test web
 
-# playwright-core (no browser download: it drives Debian's /usr/bin/chromium) and pngjs, by
-# `npm ci` from package-lock.json, only when node_modules is missing or older than the lock.
+# playwright-core (no browser download: it drives Debian's /usr/bin/chromium), pngjs and
+# typescript, by `npm ci` from package-lock.json, only when node_modules is missing or older
+# than the lock.
 setup-e2e: setup-test
 	@node -e 'process.exit(Number(process.versions.node.split(".")[0]) >= 20 ? 0 : 1)' 2>/dev/null \
 		|| { echo "The end-to-end tests need Node.js 20 or newer with npm (playwright-core requires it)."; exit 1; }
 	@if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then \
 		npm ci --no-audit --no-fund; \
 	fi
+
+## test-types: tsc --strict checks www/video-reflection.d.ts (over the generated www/pkg/ types)
+## against tests/types/usage.ts, the API used as an embedding page uses it, wrong usage refused
+test-types: setup-e2e web
+	node_modules/.bin/tsc -p tests/types
 
 ## test-e2e: the page, the component and embed.html in headless Chromium, on WebGPU and
 ## WebGL2; screenshots go to target/e2e/

@@ -1,0 +1,161 @@
+// Type-checked, never run: the component's public API (www/video-reflection.d.ts) used the way
+// an embedding page uses it (see www/embed.html and www/main.js). `make test-types` checks it
+// with `tsc --strict`; each @ts-expect-error line is wrong usage the declarations must refuse,
+// so the check fails if they loosen into `any`.
+
+import {
+  createVideoReflection,
+  errorText,
+  explainVideoFailure,
+  loadModule,
+  methods,
+  paperViews,
+  setVideoSource,
+  VideoReflection,
+} from '../../www/video-reflection.js';
+import type { Camera, CameraState, ErrorDetail, MethodName, Options, Point, Size, Stats, Vec3 } from '../../www/video-reflection.js';
+
+export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): Promise<void> {
+  await loadModule();
+  await loadModule(new URL('pkg/video_reflection_bg.wasm', document.baseURI));
+
+  const names: MethodName[] = await methods();
+  const views = await paperViews();
+  const viewB = views.find((v) => v.key === 'b') ?? views[0];
+
+  const onError = (message: string, detail: ErrorDetail): void => {
+    console.warn(message, detail.fatal);
+  };
+  const options: Options = {
+    video: clip,
+    backend: 'webgl2',
+    method: 'geometric',
+    camera: { eye: [4, 2.5, 5], lookAt: [0, 1.2, -4] },
+    reflectivity: 0.7,
+    vertexBudget: 100_000,
+    size: 'fit',
+    autoplay: true,
+    autostart: false,
+    onError,
+    wasmUrl: 'pkg/video_reflection_bg.wasm',
+  };
+  const a: VideoReflection = await createVideoReflection(canvas, options);
+  const b = await createVideoReflection('#b', { video: 'media/sample.webm', method: 'stencil', size: [640, 360] });
+  const c = await createVideoReflection('#c', { scene: a.sceneJson() });
+
+  // Methods: the build's names and any string (new methods need no new types).
+  for (const name of a.methods) a.setMethod(name);
+  a.setMethod('none');
+  a.setMethod(names[names.length - 1]);
+  a.setMethod('a-method-a-later-build-adds');
+  const method: MethodName = a.method;
+
+  // Cameras: an object, or eye and lookAt as arrays or typed arrays.
+  const camera: Camera = { eye: [0, 2, 6], lookAt: [0, 1.4, -4], fovYDeg: 50 };
+  a.setCamera(camera);
+  a.setCamera({ eye: viewB.eye, lookAt: viewB.lookAt });
+  a.setCamera([0, 2, 6], [0, 1.4, -4]);
+  a.setCamera(new Float32Array([0, 2, 6]), new Float64Array([0, 1.4, -4]), 60);
+  const state: CameraState = a.camera;
+  const eye: Vec3 = state.eye;
+  const [x, y, z] = state.eye;
+  console.log(eye, x + y + z, state.fovYDeg, state.near, state.far);
+
+  a.setReflectivity(0.6);
+  a.setVertexBudget(1_000_000);
+  a.setScene(JSON.parse(a.sceneJson()) as object);
+  a.setScene(b.sceneJson());
+  a.setSize([800, 600]);
+  a.setSize('fit');
+  a.resize(1280, 720);
+  const size: Size = a.size;
+  if (size !== 'fit') console.log(size[0] * size[1]);
+  const video: HTMLVideoElement = await b.setVideo('media/other.webm');
+  await b.setVideo(clip).catch((err: unknown) => errorText(err));
+  console.log(video.currentSrc, a.video.paused, a.backend, a.adapter, a.reflectivity, a.vertexBudget, method);
+
+  // Events: the error kinds, and the other named events with their details.
+  a.addEventListener('error', (event) => {
+    const detail: ErrorDetail = event.detail;
+    switch (detail.kind) {
+      case 'video':
+        console.warn('video failed, still drawing:', detail.message);
+        break;
+      case 'context':
+      case 'gpu':
+      case 'internal':
+        if (detail.fatal) console.error(detail.message, errorText(detail.error));
+        break;
+      default: {
+        const never: never = detail.kind;
+        throw new Error(never);
+      }
+    }
+  });
+  a.addEventListener('ready', () => console.log('first frame, ready =', a.ready), { once: true });
+  a.addEventListener('videoerror', (event) => console.warn(event.detail.message, event.detail.src));
+  a.addEventListener('videoready', (event) => console.log(event.detail.src.length));
+  a.addEventListener('restored', (event) => console.log(event.detail.why));
+  a.addEventListener('somethingelse', (event: Event) => console.log(event.type));
+
+  // Stats and geometry.
+  const stats: Stats = a.stats();
+  const backend: 'WebGPU' | 'WebGL2' = stats.backend;
+  console.log(backend, stats.fps.toFixed(1), stats.frameMs, Math.max(...stats.frameTimes), stats.videoError?.length);
+  const corners: [Point, Point, Point, Point] | null = a.reflectionCornersPx();
+  if (corners) {
+    const [[left, top]] = corners;
+    console.log(left + top);
+  }
+  console.log(a.screenCornersPx()?.[2][1]);
+
+  // The loop and the wasm App underneath.
+  a.stop();
+  a.renderFrame();
+  a.start();
+  a.app?.frame();
+
+  // The helpers main.js uses.
+  setVideoSource(clip, 'https://example.org/clip.webm');
+  const why: string = await explainVideoFailure(clip, clip.currentSrc);
+  console.log(why);
+
+  a.destroy();
+  a.destroy(); // idempotent
+  const gone: boolean = a.destroyed;
+  console.log(gone);
+  b.destroy();
+  c.destroy();
+}
+
+// Wrong usage the declarations refuse.
+export async function refused(canvas: HTMLCanvasElement, view: VideoReflection): Promise<void> {
+  // @ts-expect-error reflectivity is a number
+  await createVideoReflection(canvas, { reflectivity: '0.5' });
+  // @ts-expect-error there is no 'webgl' backend
+  await createVideoReflection(canvas, { backend: 'webgl' });
+  // @ts-expect-error the canvas is an element or a selector
+  await createVideoReflection(42);
+  // @ts-expect-error size is 'fit' or [width, height]
+  await createVideoReflection(canvas, { size: [640] });
+  // @ts-expect-error a camera needs three numbers
+  view.setCamera([0, 2], [0, 1.4, -4]);
+  // @ts-expect-error a camera object needs lookAt
+  view.setCamera({ eye: [0, 2, 6] });
+  // @ts-expect-error the method is read-only; setMethod changes it
+  view.method = 'stencil';
+  // @ts-expect-error setMethod takes a name
+  view.setMethod(1);
+  // @ts-expect-error not an ErrorDetail kind
+  const kind: ErrorDetail['kind'] = 'network';
+  console.log(kind);
+  view.addEventListener('error', (event) => {
+    // @ts-expect-error ErrorDetail has no code
+    console.log(event.detail.code);
+  });
+  // @ts-expect-error stats() has no fps100
+  console.log(view.stats().fps100);
+  // @ts-expect-error setVideo resolves to the element, not a string
+  const src: string = await view.setVideo('clip.webm');
+  console.log(src);
+}
