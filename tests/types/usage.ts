@@ -13,7 +13,7 @@ import {
   setVideoSource,
   VideoReflection,
 } from '../../www/video-reflection.js';
-import type { Camera, CameraState, ErrorDetail, MethodName, Options, Point, Size, Stats, Vec3 } from '../../www/video-reflection.js';
+import type { Camera, CameraState, ErrorDetail, MethodInfo, MethodName, Options, Point, Size, Stats, Vec3 } from '../../www/video-reflection.js';
 
 export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): Promise<void> {
   await loadModule();
@@ -45,6 +45,10 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
 
   // Methods: the build's names and any string (new methods need no new types).
   for (const name of a.methods) a.setMethod(name);
+  // The registry's labels and descriptions, as the panel shows them.
+  const info: MethodInfo[] = a.methodInfo;
+  const titles: string[] = info.map(({ label, description }) => `${label}: ${description}`);
+  console.log(titles);
   a.setMethod('none');
   a.setMethod(names[names.length - 1]);
   a.setMethod('a-method-a-later-build-adds');
