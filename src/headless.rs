@@ -1,7 +1,7 @@
 //! Native, offscreen rendering on whatever adapter Vulkan offers (lavapipe on the build
 //! machines): the `render` binary, the native tests and the benchmarks draw through this.
 
-use crate::render::{create_target, read_texture_rgba, RenderError, Renderer};
+use crate::render::{create_target, read_texture_rgba, Platform, RenderError, Renderer};
 
 /// The offscreen target format: sRGB, like the browser's canvas view.
 pub const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -30,6 +30,16 @@ pub fn ensure_runtime_dir() {
     // Not made and not ours (another user's, or not a folder): leave the variable alone.
     if private {
         std::env::set_var("XDG_RUNTIME_DIR", &dir);
+    }
+}
+
+/// The native platform: waiting for the GPU may block.
+pub struct Native;
+
+impl Platform for Native {
+    async fn wait_for_gpu(&self, device: &wgpu::Device) {
+        // An error here is a lost device; the map callback then reports it.
+        let _ = device.poll(wgpu::PollType::wait_indefinitely());
     }
 }
 
@@ -93,5 +103,5 @@ pub fn render_to_rgba(renderer: &mut Renderer, size: (u32, u32)) -> Result<Vec<u
     );
     renderer.render(&texture.create_view(&Default::default()), size);
     let (device, queue) = (renderer.device().clone(), renderer.queue().clone());
-    pollster::block_on(read_texture_rgba(&device, &queue, &texture))
+    pollster::block_on(read_texture_rgba(&device, &queue, &texture, &Native))
 }

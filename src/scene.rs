@@ -37,6 +37,12 @@ pub enum SceneError {
         value: f64,
         range: &'static str,
     },
+    /// The camera looks at its own eye.
+    #[error("scene field `camera.look_at` is the same point as `camera.eye`")]
+    LookAtIsEye,
+    /// The camera looks straight up or down, where its up vector (world +y) is undefined.
+    #[error("scene field `camera.look_at` is straight above or below `camera.eye`: the camera's up is world +y, so the view cannot be vertical")]
+    VerticalView,
     /// A plane or rectangle has no direction or no area.
     #[error("scene field `{field}`: {source}")]
     Degenerate {
@@ -511,12 +517,12 @@ impl Scene {
                 "(0, infinity) in each axis",
             )?;
         }
-        if self.camera.eye.distance(self.camera.look_at) <= f32::EPSILON {
-            return Err(SceneError::OutOfRange {
-                field: "camera.look_at".into(),
-                value: 0.0,
-                range: "a point other than camera.eye",
-            });
+        let view = self.camera.look_at - self.camera.eye;
+        if view.length() <= 1e-6 {
+            return Err(SceneError::LookAtIsEye);
+        }
+        if view.normalize().y.abs() > 0.9999 {
+            return Err(SceneError::VerticalView);
         }
         let budget = self.vertex_budget;
         in_range(

@@ -10,7 +10,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::{HtmlCanvasElement, HtmlVideoElement};
 
-use crate::render::VideoError;
+use crate::render::{Platform, VideoError, VideoTexture};
 use crate::{Method, Renderer, Scene};
 
 #[wasm_bindgen(start)]
@@ -137,6 +137,76 @@ async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<Br
         adapter,
         backend,
     })
+}
+
+/// The scene's fields as the setters' arguments name them.
+const API_NAMES: [(&str, &str); 5] = [
+    ("scene field `camera.look_at`", "lookAt"),
+    ("`camera.eye`", "eye"),
+    ("scene field `camera.fov_y_deg`", "fovYDeg"),
+    ("scene field `floor.reflectivity`", "reflectivity"),
+    ("scene field `vertex_budget`", "vertexBudget"),
+];
+
+/// A setter's error in the names of its arguments: `reflectivity is 1.5, outside [0, 1]`
+/// rather than the scene's `floor.reflectivity`, with the same rule behind it.
+fn in_api_names(error: crate::RenderError) -> JsValue {
+    let message = API_NAMES
+        .iter()
+        .fold(error.to_string(), |m, (field, name)| m.replace(field, name));
+    js_error(message)
+}
+
+/// The browser as the renderer's platform: nothing may block.
+pub struct Browser;
+
+impl Platform for Browser {
+    async fn wait_for_gpu(&self, device: &wgpu::Device) {
+        let _ = device.poll(wgpu::PollType::Poll);
+        yield_to_event_loop().await;
+    }
+}
+
+/// Uploading an `HTMLVideoElement`'s current frame into the renderer's video texture, with
+/// every condition checked under which the browser would throw (and wgpu would panic on the
+/// exception): a media error, no current frame yet, pixels of another origin.
+pub trait UploadVideoElement {
+    fn upload_video_element(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        video: &HtmlVideoElement,
+    ) -> Result<(), VideoError>;
+}
+
+impl UploadVideoElement for VideoTexture {
+    fn upload_video_element(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        video: &HtmlVideoElement,
+    ) -> Result<(), VideoError> {
+        if let Some(error) = video.error() {
+            return Err(VideoError::Media {
+                code: error.code(),
+                message: error.message(),
+            });
+        }
+        let ready = video.ready_state();
+        if ready < web_sys::HtmlMediaElement::HAVE_CURRENT_DATA {
+            return Err(VideoError::NotReady(ready));
+        }
+        if !may_read_pixels(video) {
+            return Err(VideoError::CrossOrigin(video.current_src()));
+        }
+        let source = wgpu::ExternalImageSource::HTMLVideoElement(video.clone());
+        self.upload_external(
+            device,
+            queue,
+            source,
+            (video.video_width(), video.video_height()),
+        )
+    }
 }
 
 /// Yields to the browser's event loop once (a zero-delay timer), so GPU callbacks can run.
@@ -285,12 +355,48 @@ pub struct App {
     device_lost: Arc<Mutex<Option<String>>>,
 }
 
-fn js_error(message: impl std::fmt::Display) -> JsError {
-    JsError::new(&message.to_string())
+/// What kind of failure an error thrown to JavaScript is, as its `kind` property says, so
+/// that the component acts on it without reading the message.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// A bad argument or scene: nothing changed, the previous state keeps working.
+    Input,
+    /// The video failed; drawing goes on with its last picture.
+    Video,
+    /// The GPU device or context was lost: rebuild on a new one.
+    Context,
+    /// The GPU could not start, or reported an error while drawing.
+    Gpu,
+    /// A bug.
+    Internal,
+}
+
+impl ErrorKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            ErrorKind::Input => "input",
+            ErrorKind::Video => "video",
+            ErrorKind::Context => "context",
+            ErrorKind::Gpu => "gpu",
+            ErrorKind::Internal => "internal",
+        }
+    }
+}
+
+/// A JavaScript `Error` with `message` and a `kind` property.
+fn failure(kind: ErrorKind, message: impl std::fmt::Display) -> JsValue {
+    let error = js_sys::Error::new(&message.to_string());
+    let _ = js_sys::Reflect::set(&error, &"kind".into(), &kind.name().into());
+    error.into()
+}
+
+/// An error in the caller's input.
+fn js_error(message: impl std::fmt::Display) -> JsValue {
+    failure(ErrorKind::Input, message)
 }
 
 /// Reads `[x, y, z]` (an array or typed array of three finite numbers) named `name`.
-fn vec3_arg(value: &JsValue, name: &str) -> Result<Vec3, JsError> {
+fn vec3_arg(value: &JsValue, name: &str) -> Result<Vec3, JsValue> {
     let shape = || {
         js_error(format!(
             "{name} must be an array of three numbers [x, y, z]"
@@ -347,10 +453,11 @@ impl App {
         canvas: HtmlCanvasElement,
         video: HtmlVideoElement,
         backend: Option<String>,
-    ) -> Result<App, JsError> {
+    ) -> Result<App, JsValue> {
+        Backend::candidates(backend.as_deref()).map_err(js_error)?;
         let gpu = connect(&canvas, backend.as_deref())
             .await
-            .map_err(js_error)?;
+            .map_err(|e| failure(ErrorKind::Gpu, e))?;
         let device_error = Arc::new(Mutex::new(None));
         let sink = Arc::clone(&device_error);
         // Report validation and out-of-memory errors through `frame()` instead of panicking.
@@ -379,12 +486,17 @@ impl App {
             .copied()
             .find(|f| f.is_srgb())
             .or(capabilities.formats.first().copied())
-            .ok_or_else(|| js_error("the canvas offers no texture format"))?;
+            .ok_or_else(|| failure(ErrorKind::Gpu, "the canvas offers no texture format"))?;
         let view_format = format.add_srgb_suffix();
         let mut config = gpu
             .surface
             .get_default_config(&gpu.adapter, width, height)
-            .ok_or_else(|| js_error("the canvas cannot be configured for this adapter"))?;
+            .ok_or_else(|| {
+                failure(
+                    ErrorKind::Gpu,
+                    "the canvas cannot be configured for this adapter",
+                )
+            })?;
         config.format = format;
         config.view_formats = if view_format == format {
             vec![]
@@ -467,7 +579,7 @@ impl App {
 
     /// Takes effect on the next frame; an unknown name throws and changes nothing.
     #[wasm_bindgen(js_name = setMethod)]
-    pub fn set_method(&mut self, name: &str) -> Result<(), JsError> {
+    pub fn set_method(&mut self, name: &str) -> Result<(), JsValue> {
         self.renderer.set_method(name.parse().map_err(js_error)?);
         Ok(())
     }
@@ -482,30 +594,15 @@ impl App {
         eye: JsValue,
         #[wasm_bindgen(js_name = lookAt)] look_at: JsValue,
         #[wasm_bindgen(js_name = fovYDeg)] fov_y_deg: Option<f64>,
-    ) -> Result<(), JsError> {
-        let eye = vec3_arg(&eye, "eye")?;
-        let look_at = vec3_arg(&look_at, "lookAt")?;
+    ) -> Result<(), JsValue> {
         let mut camera = self.renderer.scene().camera;
+        camera.eye = vec3_arg(&eye, "eye")?;
+        camera.look_at = vec3_arg(&look_at, "lookAt")?;
         if let Some(fov) = fov_y_deg {
-            if !(fov.is_finite() && fov > 1.0 && fov < 179.0) {
-                return Err(js_error(format!(
-                    "fovYDeg is {fov}, outside (1, 179) degrees"
-                )));
-            }
             camera.fov_y_deg = fov as f32;
         }
-        let direction = look_at - eye;
-        if direction.length() <= 1e-6 {
-            return Err(js_error("lookAt is the same point as eye"));
-        }
-        if direction.normalize().y.abs() > 0.9999 {
-            return Err(js_error(
-                "lookAt is straight above or below eye: the camera's up is world +y, so the view cannot be vertical",
-            ));
-        }
-        camera.eye = eye;
-        camera.look_at = look_at;
-        self.renderer.set_camera(camera).map_err(js_error)
+        // The scene's rules decide, as for `setScene`, the URL and the CLI.
+        self.renderer.set_camera(camera).map_err(in_api_names)
     }
 
     /// The camera: `{ eye: [x, y, z], lookAt: [x, y, z], fovYDeg, near, far }`.
@@ -528,15 +625,10 @@ impl App {
     /// Sets the floor's reflectivity; outside [0, 1] (or not a number) throws and changes
     /// nothing.
     #[wasm_bindgen(js_name = setReflectivity)]
-    pub fn set_reflectivity(&mut self, reflectivity: f64) -> Result<(), JsError> {
-        if !(reflectivity.is_finite() && (0.0..=1.0).contains(&reflectivity)) {
-            return Err(js_error(format!(
-                "reflectivity is {reflectivity}, outside [0, 1]"
-            )));
-        }
+    pub fn set_reflectivity(&mut self, reflectivity: f64) -> Result<(), JsValue> {
         let mut scene = self.renderer.scene().clone();
         scene.floor.reflectivity = reflectivity as f32;
-        self.renderer.set_scene(scene).map_err(js_error)
+        self.renderer.set_scene(scene).map_err(in_api_names)
     }
 
     /// The scene's `vertex_budget`: about how many vertices its meshes have.
@@ -548,21 +640,16 @@ impl App {
     /// Regenerates the meshes for about `budget` vertices (the pillars' tessellation grows);
     /// a budget that is not a whole number in [0, 4,000,000] throws and changes nothing.
     #[wasm_bindgen(js_name = setVertexBudget)]
-    pub fn set_vertex_budget(&mut self, budget: f64) -> Result<(), JsError> {
+    pub fn set_vertex_budget(&mut self, budget: f64) -> Result<(), JsValue> {
+        // A JavaScript number becomes a count here; the scene's rules decide the rest.
         if !(budget.is_finite() && budget >= 0.0 && budget.fract() == 0.0) {
             return Err(js_error(format!(
                 "vertexBudget is {budget}, not a whole number of vertices"
             )));
         }
-        if budget > f64::from(crate::scene::MAX_VERTEX_BUDGET) {
-            return Err(js_error(format!(
-                "vertexBudget is {budget}, outside [0, {}]",
-                crate::scene::MAX_VERTEX_BUDGET
-            )));
-        }
         let mut scene = self.renderer.scene().clone();
-        scene.vertex_budget = budget as u32;
-        self.renderer.set_scene(scene).map_err(js_error)
+        scene.vertex_budget = budget.min(f64::from(u32::MAX)) as u32;
+        self.renderer.set_scene(scene).map_err(in_api_names)
     }
 
     /// The vertices of the scene's meshes, drawn once per view.
@@ -580,7 +667,7 @@ impl App {
     /// Replaces the scene by a JSON description; an error names the field at fault (e.g.
     /// `floor.reflectivity is 3, outside [0, 1]`) and keeps the previous scene.
     #[wasm_bindgen(js_name = setScene)]
-    pub fn set_scene(&mut self, json: &str) -> Result<(), JsError> {
+    pub fn set_scene(&mut self, json: &str) -> Result<(), JsValue> {
         let scene = Scene::from_json(json).map_err(js_error)?;
         self.renderer.set_scene(scene).map_err(js_error)
     }
@@ -698,12 +785,15 @@ impl App {
 
     /// Uploads the video's new frame if it has one, draws, presents. Call once per
     /// animation frame. Throws when the GPU reported an error or the device was lost.
-    pub fn frame(&mut self) -> Result<(), JsError> {
+    pub fn frame(&mut self) -> Result<(), JsValue> {
         if let Some(reason) = self.device_lost.lock().ok().and_then(|l| l.clone()) {
-            return Err(js_error(format!("the GPU device was lost: {reason}")));
+            return Err(failure(
+                ErrorKind::Context,
+                format!("the GPU device was lost: {reason}"),
+            ));
         }
         if let Some(error) = self.device_error.lock().ok().and_then(|mut e| e.take()) {
-            return Err(js_error(format!("GPU error: {error}")));
+            return Err(failure(ErrorKind::Gpu, format!("GPU error: {error}")));
         }
         // Code outside may set the canvas element's width or height (0 included): the
         // surface follows, clamped. Otherwise WebGPU gives a texture of the element's size
@@ -724,7 +814,10 @@ impl App {
                 return Ok(())
             }
             wgpu::CurrentSurfaceTexture::Validation => {
-                return Err(js_error("the canvas surface reported a validation error"))
+                return Err(failure(
+                    ErrorKind::Gpu,
+                    "the canvas surface reported a validation error",
+                ))
             }
         };
         let view = texture.texture.create_view(&wgpu::TextureViewDescriptor {

@@ -18,6 +18,7 @@ use crate::reference::{ReferenceScene, VideoFrame};
 use crate::render::{create_target, read_texture_rgba, PassTimestamps};
 use crate::scene::PAPER_VERTEX_COUNT;
 use crate::web::{connect, yield_to_event_loop, BrowserGpu};
+use crate::web::{Browser, UploadVideoElement};
 use crate::{test_pattern, Method, Renderer, Scene};
 
 /// Frames per batch between two forced finishes.
@@ -269,9 +270,14 @@ impl Benchmark {
 
     /// Waits until the GPU has finished everything submitted so far.
     async fn finish(&self) -> Result<(), JsError> {
-        read_texture_rgba(&self.gpu.device, &self.gpu.queue, &self.finish_probe)
-            .await
-            .map_err(js_error)?;
+        read_texture_rgba(
+            &self.gpu.device,
+            &self.gpu.queue,
+            &self.finish_probe,
+            &Browser,
+        )
+        .await
+        .map_err(js_error)?;
         Ok(())
     }
 
@@ -307,7 +313,7 @@ impl Benchmark {
         }
         let pass_ms = match &self.timer {
             Some(timer) if frames == timer.frames() => timer
-                .read_ms(&self.gpu.device, &self.gpu.queue)
+                .read_ms(&self.gpu.device, &self.gpu.queue, &Browser)
                 .await
                 .map_err(js_error)?,
             _ => {
@@ -359,7 +365,7 @@ impl Benchmark {
         for method in methods() {
             renderer.set_method(method);
             renderer.render(&view, size);
-            let image = read_texture_rgba(device, queue, &target)
+            let image = read_texture_rgba(device, queue, &target, &Browser)
                 .await
                 .map_err(js_error)?;
             scores.push(score(&truth, &image, size, &regions));

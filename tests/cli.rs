@@ -186,6 +186,18 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
             vec!["--method", "geometric", "--look-at", "0,2,6"],
             "camera.look_at",
         ),
+        // The same rule as the page's setCamera (one place: Scene::validate).
+        (
+            vec![
+                "--method",
+                "geometric",
+                "--eye",
+                "0,3,0",
+                "--look-at",
+                "0,0,0",
+            ],
+            "cannot be vertical",
+        ),
     ];
     for (args, expected) in cases {
         let mut all: Vec<&str> = base.to_vec();

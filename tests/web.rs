@@ -7,7 +7,7 @@
 use glam::{Vec2, Vec3};
 use video_reflection::geometry::reflection_polygon;
 use video_reflection::render::{create_target, read_texture_rgba};
-use video_reflection::web::{connect, App, BrowserGpu};
+use video_reflection::web::{connect, App, Browser, BrowserGpu, UploadVideoElement};
 use video_reflection::{Method, Renderer, Scene};
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::*;
@@ -140,7 +140,7 @@ async fn render_offscreen(
     );
     renderer.set_method(method);
     renderer.render(&texture.create_view(&Default::default()), size);
-    read_texture_rgba(&gpu.device, &gpu.queue, &texture)
+    read_texture_rgba(&gpu.device, &gpu.queue, &texture, &Browser)
         .await
         .unwrap()
 }
@@ -248,7 +248,6 @@ async fn app_draws_on_a_canvas(backend: &str) {
     let (video, _source) = solid_colour_video().await;
     let mut app = App::create(canvas(SIZE.0, SIZE.1), video.clone(), Some(backend.into()))
         .await
-        .map_err(wasm_bindgen::JsValue::from)
         .unwrap();
     assert_eq!(app.backend().to_lowercase(), backend);
     // `App.methods()` is the registry, with what the panel shows.
@@ -267,11 +266,9 @@ async fn app_draws_on_a_canvas(backend: &str) {
         .collect();
     assert_eq!(names, video_reflection::Method::names());
     for method in &names {
-        app.set_method(method)
-            .map_err(wasm_bindgen::JsValue::from)
-            .unwrap();
+        app.set_method(method).unwrap();
         for _ in 0..3 {
-            app.frame().map_err(wasm_bindgen::JsValue::from).unwrap();
+            app.frame().unwrap();
             sleep_ms(20).await;
         }
     }
@@ -282,10 +279,10 @@ async fn app_draws_on_a_canvas(backend: &str) {
     // Never twice for the same frame: a paused video presents nothing new.
     video.pause().unwrap();
     sleep_ms(100).await;
-    app.frame().map_err(wasm_bindgen::JsValue::from).unwrap();
+    app.frame().unwrap();
     let before = app.uploads();
     for _ in 0..5 {
-        app.frame().map_err(wasm_bindgen::JsValue::from).unwrap();
+        app.frame().unwrap();
         sleep_ms(20).await;
     }
     assert_eq!(
@@ -299,9 +296,14 @@ async fn app_draws_on_a_canvas(backend: &str) {
         app.uploads(),
         app.video_frames_presented()
     );
-    assert!(
-        app.set_method("mirror").is_err(),
-        "an unknown method is refused"
+    let refused = app
+        .set_method("mirror")
+        .expect_err("an unknown method is refused");
+    let kind = js_sys::Reflect::get(&refused, &"kind".into()).unwrap();
+    assert_eq!(
+        kind.as_string().as_deref(),
+        Some("input"),
+        "the error says its kind"
     );
     let last = names.last().unwrap();
     assert_eq!(&app.method(), last, "a refused method changes nothing");

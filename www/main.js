@@ -553,7 +553,7 @@ async function main() {
     });
   } catch (err) {
     const text = errorText(err);
-    const hint = /no GPU backend/i.test(text)
+    const hint = err?.kind === 'gpu'
       ? ' Neither WebGPU nor WebGL2 could start: check that hardware acceleration is enabled in the browser settings.'
       : '';
     fail(`Could not start: ${text}.${hint}`);

@@ -41,6 +41,17 @@ export interface MethodInfo {
   description: string;
 }
 
+/** The kind every error the renderer throws carries as its `kind` property (src/web.rs,
+ * `ErrorKind`): 'input' (a bad argument or scene; nothing changed), 'video', 'context' (the GPU
+ * device or context was lost), 'gpu' (it could not start, or failed while drawing),
+ * 'internal' (a bug). */
+export type ErrorKind = 'input' | 'video' | 'context' | 'gpu' | 'internal';
+
+/** What the setters and `createVideoReflection` throw. */
+export interface RendererError extends Error {
+  kind: ErrorKind;
+}
+
 export interface ErrorDetail {
   message: string;
   error: unknown;

@@ -491,7 +491,8 @@ export class VideoReflection extends EventTarget {
         this.#report(`The renderer stopped on an internal error (${text}); reload the page.`, err, true, 'internal');
         return;
       }
-      if (/device was lost/i.test(text)) {
+      // The renderer's errors say their kind (src/web.rs, ErrorKind).
+      if (err?.kind === 'context') {
         this.#report(`${text}; restarting the renderer…`, err, false, 'context');
         this.#rebuild('the GPU device was lost');
         return;

@@ -10,6 +10,7 @@
 mod geometric;
 mod none;
 mod pipeline;
+mod platform;
 mod readback;
 pub mod registry;
 mod scene_draw;
@@ -26,6 +27,7 @@ use crate::geometry::Rect3;
 use crate::scene::{Scene, SceneError};
 use crate::Method;
 
+pub use platform::Platform;
 pub use readback::{read_buffer, read_texture_rgba};
 pub use timing::PassTimestamps;
 pub use video::{VideoError, VideoTexture, VIDEO_FORMAT};

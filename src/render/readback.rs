@@ -1,16 +1,16 @@
-//! Reading a rendered RGBA8 texture back to the CPU, natively and in a browser. In a browser
-//! nothing may block: on the WebGL2 backend the map callback fires only from `device.poll`,
-//! so poll, then yield to the event loop, until it has fired.
+//! Reading a rendered RGBA8 texture back to the CPU, natively and in a browser: the map
+//! callback is awaited by asking the platform to let the GPU progress until it has fired.
 
 use std::sync::{Arc, Mutex};
 
-use super::RenderError;
+use super::{Platform, RenderError};
 
 /// The texture's pixels, 4 bytes each, rows tightly packed, top row first.
 pub async fn read_texture_rgba(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     texture: &wgpu::Texture,
+    platform: &impl Platform,
 ) -> Result<Vec<u8>, RenderError> {
     let (width, height) = (texture.width(), texture.height());
     let row = 4 * width;
@@ -39,7 +39,7 @@ pub async fn read_texture_rgba(
     );
     queue.submit([encoder.finish()]);
 
-    let data = read_buffer(device, &buffer).await?;
+    let data = read_buffer(device, &buffer, platform).await?;
     let mut pixels = Vec::with_capacity((row * height) as usize);
     for padded in data.chunks_exact(padded_row as usize) {
         pixels.extend_from_slice(&padded[..row as usize]);
@@ -51,6 +51,7 @@ pub async fn read_texture_rgba(
 pub async fn read_buffer(
     device: &wgpu::Device,
     buffer: &wgpu::Buffer,
+    platform: &impl Platform,
 ) -> Result<Vec<u8>, RenderError> {
     let slice = buffer.slice(..);
     let mapped = Arc::new(Mutex::new(None));
@@ -59,7 +60,7 @@ pub async fn read_buffer(
         *slot.lock().expect("not poisoned") = Some(result);
     });
     let result = loop {
-        wait_for_gpu(device).await;
+        platform.wait_for_gpu(device).await;
         if let Some(result) = mapped.lock().expect("not poisoned").take() {
             break result;
         }
@@ -71,16 +72,4 @@ pub async fn read_buffer(
         .to_vec();
     buffer.unmap();
     Ok(bytes)
-}
-
-#[cfg(not(target_arch = "wasm32"))]
-async fn wait_for_gpu(device: &wgpu::Device) {
-    // An error here is a lost device; the map callback then reports it.
-    let _ = device.poll(wgpu::PollType::wait_indefinitely());
-}
-
-#[cfg(target_arch = "wasm32")]
-async fn wait_for_gpu(device: &wgpu::Device) {
-    let _ = device.poll(wgpu::PollType::Poll);
-    crate::web::yield_to_event_loop().await;
 }

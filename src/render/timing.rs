@@ -1,7 +1,7 @@
 //! GPU time of frames, from timestamp queries, for the benchmarks (native and browser): two
 //! timestamps per frame, around all of the method's passes, resolved and read back together.
 
-use super::{read_buffer, RenderError};
+use super::{read_buffer, Platform, RenderError};
 
 pub struct PassTimestamps {
     queries: wgpu::QuerySet,
@@ -100,6 +100,7 @@ impl PassTimestamps {
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
+        platform: &impl Platform,
     ) -> Result<Vec<f64>, RenderError> {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("pass timestamps"),
@@ -107,7 +108,8 @@ impl PassTimestamps {
         encoder.resolve_query_set(&self.queries, 0..2 * self.frames, &self.resolve, 0);
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16 * u64::from(self.frames));
         queue.submit([encoder.finish()]);
-        let ticks: Vec<u64> = bytemuck::pod_collect_to_vec(&read_buffer(device, &self.read).await?);
+        let ticks: Vec<u64> =
+            bytemuck::pod_collect_to_vec(&read_buffer(device, &self.read, platform).await?);
         Ok(ticks
             .chunks_exact(2)
             .map(|t| t[1].saturating_sub(t[0]) as f64 * self.period_ns / 1e6)

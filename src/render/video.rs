@@ -206,33 +206,21 @@ impl VideoTexture {
         Ok(())
     }
 
-    /// Copies the element's current frame. Every condition under which the browser would
-    /// throw (and wgpu would panic on the exception) is checked first and returned as an error.
+    /// Copies a browser's image (a video element's current frame), `width` x `height`. The
+    /// platform checks first every condition under which the browser would throw (and wgpu
+    /// would panic on the exception): see `web::UploadVideoElement`.
     #[cfg(target_arch = "wasm32")]
-    pub fn upload_video_element(
+    pub fn upload_external(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        video: &web_sys::HtmlVideoElement,
+        source: wgpu::ExternalImageSource,
+        (width, height): (u32, u32),
     ) -> Result<(), VideoError> {
-        if let Some(error) = video.error() {
-            return Err(VideoError::Media {
-                code: error.code(),
-                message: error.message(),
-            });
-        }
-        let ready = video.ready_state();
-        if ready < web_sys::HtmlMediaElement::HAVE_CURRENT_DATA {
-            return Err(VideoError::NotReady(ready));
-        }
-        if !crate::web::may_read_pixels(video) {
-            return Err(VideoError::CrossOrigin(video.current_src()));
-        }
-        let (width, height) = (video.video_width(), video.video_height());
         self.resize(device, width, height)?;
         queue.copy_external_image_to_texture(
             &wgpu::CopyExternalImageSourceInfo {
-                source: wgpu::ExternalImageSource::HTMLVideoElement(video.clone()),
+                source,
                 origin: wgpu::Origin2d::ZERO,
                 flip_y: false,
             },

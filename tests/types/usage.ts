@@ -13,7 +13,7 @@ import {
   setVideoSource,
   VideoReflection,
 } from '../../www/video-reflection.js';
-import type { Camera, CameraState, ErrorDetail, MethodInfo, MethodName, Options, Point, Size, Stats, Vec3 } from '../../www/video-reflection.js';
+import type { Camera, CameraState, ErrorDetail, ErrorKind, MethodInfo, RendererError, MethodName, Options, Point, Size, Stats, Vec3 } from '../../www/video-reflection.js';
 
 export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): Promise<void> {
   await loadModule();
@@ -47,6 +47,12 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   for (const name of a.methods) a.setMethod(name);
   // The registry's labels and descriptions, as the panel shows them.
   const info: MethodInfo[] = a.methodInfo;
+  try {
+    a.setMethod('mirror');
+  } catch (err) {
+    const kind: ErrorKind = (err as RendererError).kind;
+    console.log(kind);
+  }
   const titles: string[] = info.map(({ label, description }) => `${label}: ${description}`);
   console.log(titles);
   a.setMethod('none');

@@ -15,7 +15,7 @@ use video_reflection::bench::{
     Accuracy, Cell, Scores, Summary, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS,
     VIDEO_FRAMES, VIEWS,
 };
-use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
+use video_reflection::headless::{render_to_rgba, Gpu, Native, TARGET_FORMAT};
 use video_reflection::reference::{ReferenceScene, VideoFrame};
 use video_reflection::render::{create_target, PassTimestamps};
 use video_reflection::scene::PAPER_VERTEX_COUNT;
@@ -69,7 +69,7 @@ impl FrameLoop<'_> {
                 timing.uploads += renderer.video().uploads() - before;
                 if let Some(timer) = self.timer {
                     timing.gpu_ms.extend(
-                        pollster::block_on(timer.read_ms(&gpu.device, &gpu.queue))
+                        pollster::block_on(timer.read_ms(&gpu.device, &gpu.queue, &Native))
                             .expect("timestamps read back"),
                     );
                 }
