@@ -8,6 +8,8 @@ SHELL := /bin/bash
 WASM_BINDGEN_VERSION := 0.2.130
 WASM_TARGET := wasm32-unknown-unknown
 PORT ?= 8000
+# binaryen's wasm-opt, for the modules the pages load.
+WASM_OPT_FLAGS := -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 TEST_PACKAGES := chromium chromium-driver mesa-vulkan-drivers
 # SwiftShader's Vulkan driver, shipped inside Debian's chromium package: the native rendering
@@ -20,7 +22,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-e2e web lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
+.PHONY: demo test setup setup-test setup-e2e web web-lab lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web
@@ -34,6 +36,7 @@ test: setup-test lint test-native test-native-swiftshader test-web test-types te
 
 setup:
 	@rustup target list --installed | grep -qx $(WASM_TARGET) || rustup target add $(WASM_TARGET)
+	@command -v wasm-opt >/dev/null || { $(SUDO) apt-get update && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y binaryen; }
 	@wasm-bindgen --version 2>/dev/null | grep -qF "$(WASM_BINDGEN_VERSION)" \
 		|| cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION)
 
@@ -45,25 +48,43 @@ setup-test: setup
 	fi
 	@mkdir -p "$$XDG_RUNTIME_DIR" && chmod 700 "$$XDG_RUNTIME_DIR"
 
+# Optimises the .wasm $(1), written by wasm-bindgen, in place; the result is kept by content in
+# target/wasm-opt/, so an unchanged build is not optimised again.
+define wasm_optimise
+	@sum=$$(sha256sum $(1) | cut -c1-64); cached=target/wasm-opt/$$sum.wasm; \
+	if [ ! -f $$cached ]; then mkdir -p target/wasm-opt; echo "wasm-opt $(1)"; wasm-opt $(WASM_OPT_FLAGS) $(1) -o $$cached.part && mv $$cached.part $$cached; fi; \
+	cp $$cached $(1)
+endef
+
+## web: the component's wasm (the root package: renderer and platform glue, no lab), bound
+## by wasm-bindgen and optimised by wasm-opt, in www/pkg/
 web: setup
-	cargo build --release --target $(WASM_TARGET) --lib
+	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib
 	wasm-bindgen --target web --out-dir www/pkg target/$(WASM_TARGET)/release/video_reflection.wasm
+	$(call wasm_optimise,www/pkg/video_reflection_bg.wasm)
+
+## web-lab: the in-page benchmark's own module (the lab crate), in www/lab-pkg/; only
+## benchmark.js loads it
+web-lab: setup
+	cargo build --release --target $(WASM_TARGET) -p video-reflection-lab --lib
+	wasm-bindgen --target web --out-dir www/lab-pkg target/$(WASM_TARGET)/release/video_reflection_lab.wasm
+	$(call wasm_optimise,www/lab-pkg/video_reflection_lab_bg.wasm)
 
 lint:
 	cargo fmt --all -- --check
-	cargo clippy --all-targets -- -D warnings
-	cargo clippy --all-targets --target $(WASM_TARGET) -- -D warnings
+	cargo clippy --workspace --all-targets -- -D warnings
+	cargo clippy --workspace --all-targets --target $(WASM_TARGET) -- -D warnings
 
 # EXPECT_ADAPTER makes the tests fail when the driver asked for is not the one they get.
 test-native:
-	EXPECT_ADAPTER=llvmpipe cargo test
+	EXPECT_ADAPTER=llvmpipe cargo test --workspace
 
 test-native-swiftshader: setup-test
 	@test -f $(SWIFTSHADER_ICD) || { echo "$(SWIFTSHADER_ICD) is missing: the chromium package ships it"; exit 1; }
-	VK_ICD_FILENAMES=$(SWIFTSHADER_ICD) EXPECT_ADAPTER=SwiftShader cargo test --tests
+	VK_ICD_FILENAMES=$(SWIFTSHADER_ICD) EXPECT_ADAPTER=SwiftShader cargo test --workspace --tests
 
 test-web: setup
-	cargo test --target $(WASM_TARGET) --test web
+	cargo test --target $(WASM_TARGET) -p video-reflection --test web
 
 # playwright-core (no browser download: it drives Debian's /usr/bin/chromium), pngjs and
 # typescript, by `npm ci` from package-lock.json, only when node_modules is missing or older
@@ -82,7 +103,7 @@ test-types: setup-e2e web
 
 ## test-e2e: the page, the component and embed.html in headless Chromium, on WebGPU and
 ## WebGL2; screenshots go to target/e2e/
-test-e2e: setup-e2e web
+test-e2e: setup-e2e web web-lab
 	node --test --test-concurrency=1 tests/e2e/*.test.js
 
 ## soak: the demo plays in headless Chromium for SOAK_SECONDS (default 600: ten minutes, half
@@ -100,7 +121,7 @@ test-soak: setup-e2e web
 screenshots: setup-test
 	mkdir -p docs
 	for m in stencil geometric; do \
-		cargo run --quiet --bin render -- --method $$m --size 640x360 --eye 0,2,6 --look-at 0,1.4,-4 --frame 120 --out docs/$$m.png; \
+		cargo run --quiet -p video-reflection-lab --bin render -- --method $$m --size 640x360 --eye 0,2,6 --look-at 0,1.4,-4 --frame 120 --out docs/$$m.png; \
 	done
 
 ## bench: the full matrix (methods x resolutions x complexity x views) on the native software
@@ -109,25 +130,31 @@ screenshots: setup-test
 ## the quick matrix (docs/bench/browser.json). BROWSER_FRAMES: timed frames per browser cell
 ## (SwiftShader needs about a second per frame at 1,000,000 vertices).
 BROWSER_FRAMES ?= 20
-bench: setup-e2e wasm-size
-	cargo run --release --bin bench -- --out-dir docs/bench
+bench: setup-e2e wasm-size web-lab
+	cargo run --release -p video-reflection-lab --bin bench -- --out-dir docs/bench
 	node tests/e2e/bench.mjs --frames $(BROWSER_FRAMES) --out docs/bench
 
 ## bench-quick: a few cells at 1280x1024; the last line is a JSON summary
 bench-quick: setup-test
-	cargo run --release --bin bench -- --quick --out-dir target/bench-quick
+	cargo run --release -p video-reflection-lab --bin bench -- --quick --out-dir target/bench-quick
 
 ## failure-table: regenerate docs/failure-cases.md and .png (the test checks that the .md
 ## lists the same cases and outcomes; its figures are this machine's)
 failure-table:
-	UPDATE_FAILURE_TABLE=1 cargo test --test failure_cases
+	UPDATE_FAILURE_TABLE=1 cargo test -p video-reflection --test failure_cases
 
-## wasm-size: the release wasm optimised by binaryen's wasm-opt, raw and gzipped
-wasm-size: web
-	@command -v wasm-opt >/dev/null || $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y binaryen
-	mkdir -p docs/bench
-	wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals \
-		www/pkg/video_reflection_bg.wasm -o target/video_reflection_opt.wasm
-	@raw=$$(stat -c %s www/pkg/video_reflection_bg.wasm); opt=$$(stat -c %s target/video_reflection_opt.wasm); \
-	gz=$$(gzip -9 -c target/video_reflection_opt.wasm | wc -c); \
-	printf '{"wasm_bytes": %s, "wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}\n' $$raw $$opt $$gz | tee docs/bench/wasm-size.json
+## wasm-size: what a page downloads, into docs/bench/wasm-size.json: the component's wasm
+## unoptimised (wasm-bindgen's output), after wasm-opt, and gzipped; the same for a WebGPU-only
+## build (no WebGL2 backend); and the benchmark's own lab module
+wasm-size: web web-lab
+	mkdir -p docs/bench target/wasm-size
+	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib --no-default-features --target-dir target/webgpu-only
+	wasm-bindgen --target web --out-dir target/wasm-size/webgpu-only target/webgpu-only/$(WASM_TARGET)/release/video_reflection.wasm
+	wasm-bindgen --target web --out-dir target/wasm-size/full target/$(WASM_TARGET)/release/video_reflection.wasm
+	@size() { raw=$$(stat -c %s $$1); wasm-opt $(WASM_OPT_FLAGS) $$1 -o $$1.opt; opt=$$(stat -c %s $$1.opt); \
+		gz=$$(gzip -9 -c $$1.opt | wc -c); printf '{"wasm_bytes": %s, "wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' $$raw $$opt $$gz; }; \
+	printf '{"component": %s, "component_webgpu_only": %s, "lab": %s}\n' \
+		"$$(size target/wasm-size/full/video_reflection_bg.wasm)" \
+		"$$(size target/wasm-size/webgpu-only/video_reflection_bg.wasm)" \
+		"$$(cp www/lab-pkg/video_reflection_lab_bg.wasm target/wasm-size/lab.wasm; gz=$$(gzip -9 -c target/wasm-size/lab.wasm | wc -c); printf '{"wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' $$(stat -c %s target/wasm-size/lab.wasm) $$gz)" \
+		| tee docs/bench/wasm-size.json

@@ -7,22 +7,16 @@
 //! meshes), [`render`] (wgpu: one module per method), and platform glue apart from them:
 //! `headless` natively, `web` in a browser.
 
-pub mod bench;
 pub mod geometry;
 mod method;
-pub mod metrics;
-pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod shaders;
-pub mod test_pattern;
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod headless;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
-#[cfg(target_arch = "wasm32")]
-pub mod web_bench;
 
 pub use method::{Method, UnknownMethod};
 pub use render::{RenderError, Renderer};

@@ -52,6 +52,14 @@ pub enum SceneError {
     },
 }
 
+/// The paper's two views, `(key, eye, look_at)`: (a) only the reflection of the video visible
+/// on the floor, (b) the video on the wall and its reflection. The page's view presets and the
+/// benchmark's cameras are these.
+pub const PAPER_VIEWS: [(&str, [f32; 3], [f32; 3]); 2] = [
+    ("a", [0.0, 0.8, 2.0], [0.0, 0.0, 0.6]),
+    ("b", [0.0, 2.0, 6.0], [0.0, 1.4, -4.0]),
+];
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {

@@ -210,7 +210,7 @@ impl UploadVideoElement for VideoTexture {
 }
 
 /// Yields to the browser's event loop once (a zero-delay timer), so GPU callbacks can run.
-pub(crate) async fn yield_to_event_loop() {
+pub async fn yield_to_event_loop() {
     let promise = js_sys::Promise::new(&mut |resolve, _reject| {
         let global = js_sys::global();
         let set_timeout = js_sys::Reflect::get(&global, &"setTimeout".into())
@@ -226,7 +226,7 @@ pub(crate) async fn yield_to_event_loop() {
 
 /// Whether the browser lets a texture read this video's pixels: same origin, a blob, data
 /// or stream source, or a CORS request (a refused CORS request fails the load instead).
-pub(crate) fn may_read_pixels(video: &HtmlVideoElement) -> bool {
+pub fn may_read_pixels(video: &HtmlVideoElement) -> bool {
     if video.cross_origin().is_some() {
         return true;
     }
@@ -561,7 +561,7 @@ impl App {
     /// The paper's two views, the cameras the benchmark measures: `[{ key, eye, lookAt }]`.
     #[wasm_bindgen(js_name = paperViews)]
     pub fn paper_views() -> js_sys::Array {
-        crate::bench::VIEWS
+        crate::scene::PAPER_VIEWS
             .iter()
             .map(|(key, eye, look_at)| {
                 let view = js_sys::Object::new();

@@ -4,7 +4,7 @@
 //!   `geometric-affine`, which places the same corners) and by the paper's printed equations
 //!   (`geometric-paper`, solved numerically), against the exact corners computed in f64.
 //! - **Pixels**: what every method draws on the GPU (the native software adapter) against the
-//!   ground-truth ray tracer (`video_reflection::reference`), over the pixels where the floor
+//!   ground-truth ray tracer (`video_reflection_lab::reference`), over the pixels where the floor
 //!   shows the screen's reflection.
 //!
 //! Each case is data: its scene, the outcome it expects of each method and the thresholds that
@@ -20,13 +20,14 @@
 mod common;
 
 use glam::{Vec2, Vec3};
-use video_reflection::bench::exact_corners_px;
 use video_reflection::geometry::{
     paper_reflection_point, paper_reflection_polygon, reflection_polygon, ReflectionPolygon,
 };
 use video_reflection::headless::render_to_rgba;
-use video_reflection::reference::{ReferenceScene, VideoFrame};
-use video_reflection::{metrics, test_pattern, Method, Renderer, Scene};
+use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::bench::{exact_corners_px, exact_reflection_points};
+use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
+use video_reflection_lab::{metrics, png_file, test_pattern};
 
 const SIZE: (u32, u32) = (1280, 720);
 
@@ -199,15 +200,8 @@ fn truth(scene: &Scene) -> Truth {
     if above < 4 {
         return Truth::Part;
     }
-    // The exact reflection points, in f64.
-    let (b, n) = (plane.point().as_dvec3(), plane.normal().as_dvec3());
+    let points = exact_reflection_points(scene);
     let eye = scene.camera.eye.as_dvec3();
-    let points = scene.screen.corners.map(|c| {
-        let p = c.as_dvec3();
-        let mirrored = p - 2.0 * (p - b).dot(n) * n;
-        let t = (b - eye).dot(n) / (mirrored - eye).dot(n);
-        eye + t * (mirrored - eye)
-    });
     let forward = (scene.camera.look_at.as_dvec3() - eye).normalize();
     if points
         .iter()
@@ -506,15 +500,7 @@ fn save(stem: &str, what: &str, rgba: &[u8]) {
     };
     let folder = std::path::PathBuf::from(folder);
     std::fs::create_dir_all(&folder).unwrap();
-    let file = std::fs::File::create(folder.join(format!("{stem}-{what}.png"))).unwrap();
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), PIXEL_SIZE.0, PIXEL_SIZE.1);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder
-        .write_header()
-        .unwrap()
-        .write_image_data(rgba)
-        .unwrap();
+    png_file::write_rgba(&folder.join(format!("{stem}-{what}.png")), PIXEL_SIZE, rgba).unwrap();
 }
 
 /// What one method drew in one case, and why it is too close to call, if it is.
@@ -642,17 +628,8 @@ impl Sheet {
     }
 
     fn write_png(&self, path: &std::path::Path) {
-        let file = std::fs::File::create(path).unwrap();
-        let height = self.rows * PIXEL_SIZE.1 / 2;
-        let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), self.width, height);
-        encoder.set_color(png::ColorType::Rgba);
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder.set_compression(png::Compression::Best);
-        encoder
-            .write_header()
-            .unwrap()
-            .write_image_data(&self.rgba)
-            .unwrap();
+        let size = (self.width, self.rows * PIXEL_SIZE.1 / 2);
+        png_file::write_rgba(path, size, &self.rgba).unwrap();
     }
 }
 

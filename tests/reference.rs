@@ -7,8 +7,9 @@ mod common;
 use common::renderer_showing;
 use glam::{Vec2, Vec3};
 use video_reflection::headless::render_to_rgba;
-use video_reflection::reference::{linear_to_srgb, srgb_to_linear, ReferenceScene, VideoFrame};
-use video_reflection::{metrics, test_pattern, Method, Scene};
+use video_reflection::{Method, Scene};
+use video_reflection_lab::reference::{linear_to_srgb, srgb_to_linear, ReferenceScene, VideoFrame};
+use video_reflection_lab::{metrics, test_pattern};
 
 const SIZE: (u32, u32) = (400, 240);
 const PATTERN: (u32, u32) = (320, 180);

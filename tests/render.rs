@@ -17,7 +17,8 @@ use common::renderer_showing;
 use glam::{Vec2, Vec3};
 use video_reflection::geometry::{reflection_polygon, Camera};
 use video_reflection::headless::render_to_rgba;
-use video_reflection::{test_pattern, Method, Renderer, Scene};
+use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::{png_file, test_pattern};
 
 const SIZE: (u32, u32) = (480, 270);
 const PATTERN: (u32, u32) = (320, 180);
@@ -110,14 +111,7 @@ fn save_failure(name: &str, images: &[(&str, &[u8])]) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
     std::fs::create_dir_all(&dir).unwrap();
     let write = |suffix: &str, rgba: &[u8]| {
-        let file = std::fs::File::create(dir.join(format!("{name}-{suffix}.png"))).unwrap();
-        let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), SIZE.0, SIZE.1);
-        encoder.set_color(png::ColorType::Rgba);
-        encoder
-            .write_header()
-            .unwrap()
-            .write_image_data(rgba)
-            .unwrap();
+        png_file::write_rgba(&dir.join(format!("{name}-{suffix}.png")), SIZE, rgba).unwrap();
     };
     for (suffix, rgba) in images {
         write(suffix, rgba);

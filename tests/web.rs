@@ -321,7 +321,7 @@ async fn webgl2_app_draws_on_a_canvas() {
 
 /// Paints frame `n` of the test pattern (its number in the top band) on the source canvas.
 fn paint_pattern(context: &CanvasRenderingContext2d, n: u32, (width, height): (u32, u32)) {
-    let pixels = video_reflection::test_pattern::frame_rgba(n, width, height);
+    let pixels = video_reflection_lab::test_pattern::frame_rgba(n, width, height);
     let image = web_sys::ImageData::new_with_u8_clamped_array_and_sh(
         wasm_bindgen::Clamped(&pixels),
         width,
@@ -341,11 +341,11 @@ fn read_numbers(image: &[u8], scene: &Scene, size: (u32, u32)) -> (u32, u32) {
         let i = 4 * (q.y as usize * size.0 as usize + q.x as usize);
         [image[i], image[i + 1], image[i + 2]]
     };
-    let points: Vec<Vec3> = video_reflection::test_pattern::frame_bit_centres()
+    let points: Vec<Vec3> = video_reflection_lab::test_pattern::frame_bit_centres()
         .map(|(u, v)| tl + u * (tr - tl) + v * (bl - tl))
         .collect();
     let screen =
-        video_reflection::test_pattern::decode_frame_number(points.iter().map(|&p| sample(p)));
+        video_reflection_lab::test_pattern::decode_frame_number(points.iter().map(|&p| sample(p)));
     let reflected = points.iter().map(|&p| {
         sample(
             video_reflection::geometry::reflection_point(plane.plane(), scene.camera.eye, p)
@@ -354,7 +354,7 @@ fn read_numbers(image: &[u8], scene: &Scene, size: (u32, u32)) -> (u32, u32) {
     });
     (
         screen,
-        video_reflection::test_pattern::decode_frame_number(reflected),
+        video_reflection_lab::test_pattern::decode_frame_number(reflected),
     )
 }
 

@@ -6,8 +6,18 @@
 //   const bench = mountBenchmark(container, { video, backend, onStart, onEnd, resultsIn, onDone });
 //   const results = await bench.run({ quick: true });
 
-import { errorText, loadModule } from './video-reflection.js';
-import { benchmarkTable, drawBenchmarkChart, runBenchmark } from './pkg/video_reflection.js';
+import { errorText } from './video-reflection.js';
+// The lab's own module (make web-lab): the benchmark, the ground truth and the chart, which
+// the component does not ship.
+import initLab, { benchmarkTable, drawBenchmarkChart, runBenchmark } from './lab-pkg/video_reflection_lab.js';
+
+let labReady = null;
+
+/** Loads the lab's wasm module once. */
+function loadLab() {
+  labReady ??= initLab({ module_or_path: new URL('./lab-pkg/video_reflection_lab_bg.wasm', import.meta.url) });
+  return labReady;
+}
 
 let chartIds = 0;
 
@@ -64,7 +74,7 @@ export function mountBenchmark(container, { video = null, backend, onStart, onEn
     status.textContent = 'Starting…';
     onStart?.();
     try {
-      await loadModule();
+      await loadLab();
       const result = await runBenchmark(video, { backend, quick, frames }, (fraction, label) => {
         progress.value = fraction;
         status.textContent = `${Math.round(fraction * 100)}%: ${label}`;

@@ -7,9 +7,10 @@ use clap::Parser;
 use glam::{Vec2, Vec3};
 use video_reflection::geometry::paper_reflection_point;
 use video_reflection::headless::{render_to_rgba, Gpu};
-use video_reflection::reference::{ReferenceScene, VideoFrame};
 use video_reflection::render::registry::PlacedCorners;
-use video_reflection::{test_pattern, Method, Renderer, Scene};
+use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
+use video_reflection_lab::{png_file, test_pattern};
 
 /// Draws one frame of a reflection method to a PNG (the camera's up is world +y).
 #[derive(Parser)]
@@ -174,15 +175,9 @@ fn corners_placed_by(method: Method, scene: &Scene, (w, h): (u32, u32)) -> Optio
     }
 }
 
-fn write_png(path: &PathBuf, (width, height): (u32, u32), rgba: &[u8]) -> Result<(), String> {
-    let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
-    let file = std::fs::File::create(path).map_err(|e| fail(&e))?;
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), width, height);
-    encoder.set_color(png::ColorType::Rgba);
-    encoder.set_depth(png::BitDepth::Eight);
-    encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-    let mut writer = encoder.write_header().map_err(|e| fail(&e))?;
-    writer.write_image_data(rgba).map_err(|e| fail(&e))
+fn write_png(path: &std::path::Path, size: (u32, u32), rgba: &[u8]) -> Result<(), String> {
+    png_file::write_rgba(path, size, rgba)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
 pub fn main() -> ExitCode {

@@ -7,8 +7,8 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::geometry::Rect3;
-use crate::scene::{Scene, BACKGROUND};
+use video_reflection::geometry::Rect3;
+use video_reflection::scene::{Scene, BACKGROUND};
 
 /// One video frame: sRGB RGBA8, top row first.
 #[derive(Debug, Clone, Copy)]
@@ -102,7 +102,7 @@ pub struct ReferenceScene<'a> {
 }
 
 impl<'a> ReferenceScene<'a> {
-    pub fn new(scene: &'a Scene) -> Result<Self, crate::SceneError> {
+    pub fn new(scene: &'a Scene) -> Result<Self, video_reflection::SceneError> {
         scene.validate()?;
         let floor = scene.floor_rect()?;
         let quad = |c: [Vec3; 4]| Shape::Quad {

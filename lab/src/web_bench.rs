@@ -15,11 +15,12 @@ use crate::bench::{
     Accuracy, Cell, Scores, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
 };
 use crate::reference::{ReferenceScene, VideoFrame};
-use crate::render::{create_target, read_texture_rgba, PassTimestamps};
-use crate::scene::PAPER_VERTEX_COUNT;
-use crate::web::{connect, yield_to_event_loop, BrowserGpu};
-use crate::web::{Browser, UploadVideoElement};
-use crate::{test_pattern, Method, Renderer, Scene};
+use crate::test_pattern;
+use video_reflection::render::{create_target, read_texture_rgba, PassTimestamps};
+use video_reflection::scene::PAPER_VERTEX_COUNT;
+use video_reflection::web::{connect, yield_to_event_loop, BrowserGpu};
+use video_reflection::web::{Browser, UploadVideoElement};
+use video_reflection::{Method, Renderer, Scene};
 
 /// Frames per batch between two forced finishes.
 const BATCH: u32 = 10;
@@ -248,7 +249,7 @@ impl Benchmark {
             v.error().is_none()
                 && v.ready_state() >= 2
                 && v.video_width() > 0
-                && crate::web::may_read_pixels(v)
+                && video_reflection::web::may_read_pixels(v)
         })
     }
 

@@ -3,8 +3,10 @@
 
 use std::process::{Command, Output};
 
-use glam::{Mat4, Vec3, Vec4Swizzles};
+use glam::Vec3;
 use serde_json::Value;
+use video_reflection::Scene;
+use video_reflection_lab::bench::exact_corners_px;
 
 /// Runs `render` as a user would by hand: with no `XDG_RUNTIME_DIR`, which it must cope with
 /// quietly.
@@ -29,46 +31,10 @@ fn report(args: &[&str]) -> Value {
     serde_json::from_str(stdout.lines().last().unwrap()).unwrap()
 }
 
-fn vec3(value: &Value) -> Vec3 {
-    let v: Vec<f32> = serde_json::from_value(value.clone()).unwrap();
-    Vec3::new(v[0], v[1], v[2])
-}
-
 fn out_path(name: &str) -> String {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name).display().to_string()
-}
-
-/// The corners recomputed from the dumped scene alone, with no code of the crate: mirror
-/// each screen corner in the floor, intersect the eye's line to it with the floor, project.
-fn independent_corners(
-    scene: &Value,
-    eye: Vec3,
-    look_at: Vec3,
-    (w, h): (f32, f32),
-) -> Vec<[f32; 2]> {
-    let b = vec3(&scene["floor"]["point"]);
-    let n = vec3(&scene["floor"]["normal"]).normalize();
-    let fov = scene["camera"]["fov_y_deg"].as_f64().unwrap() as f32;
-    let near = scene["camera"]["near"].as_f64().unwrap() as f32;
-    let far = scene["camera"]["far"].as_f64().unwrap() as f32;
-    let clip_from_world = Mat4::perspective_rh(fov.to_radians(), w / h, near, far)
-        * Mat4::look_at_rh(eye, look_at, Vec3::Y);
-    scene["screen"]["corners"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| {
-            let p = vec3(c);
-            let mirrored = p - 2.0 * (p - b).dot(n) * n;
-            let t = (b - eye).dot(n) / (mirrored - eye).dot(n);
-            let r = eye + t * (mirrored - eye);
-            let clip = clip_from_world * r.extend(1.0);
-            let ndc = clip.xy() / clip.w;
-            [(ndc.x + 1.0) / 2.0 * w, (1.0 - ndc.y) / 2.0 * h]
-        })
-        .collect()
 }
 
 #[test]
@@ -79,7 +45,8 @@ fn reported_corners_agree_with_an_independent_computation() {
         "{}",
         String::from_utf8_lossy(&dump.stderr)
     );
-    let scene: Value = serde_json::from_slice(&dump.stdout).unwrap();
+    // The dumped scene is all the lab's f64 mirror oracle needs.
+    let dumped = Scene::from_json(&String::from_utf8(dump.stdout).unwrap()).unwrap();
     for (eye, look_at) in [
         ("0,2,6", "0,1.4,-4"),
         ("-3,1,4", "1,0.5,-6"),
@@ -108,10 +75,12 @@ fn reported_corners_agree_with_an_independent_computation() {
                     .collect::<Vec<f32>>(),
             )
         };
-        let expected = independent_corners(&scene, parse(eye), parse(look_at), (320.0, 200.0));
+        let mut scene = dumped.clone();
+        (scene.camera.eye, scene.camera.look_at) = (parse(eye), parse(look_at));
+        let expected = exact_corners_px(&scene, (320, 200));
         for (r, e) in reported.iter().zip(&expected) {
             assert!(
-                (r[0] - e[0]).abs() < 0.01 && (r[1] - e[1]).abs() < 0.01,
+                (f64::from(r[0]) - e.x).abs() < 0.01 && (f64::from(r[1]) - e.y).abs() < 0.01,
                 "eye {eye}: reported {r:?}, expected {e:?}"
             );
         }

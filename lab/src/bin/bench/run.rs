@@ -10,16 +10,17 @@ use std::time::Instant;
 
 use clap::Parser;
 use plotters::prelude::IntoDrawingArea;
-use video_reflection::bench::{
+use video_reflection::headless::{render_to_rgba, Gpu, Native, TARGET_FORMAT};
+use video_reflection::render::{create_target, PassTimestamps};
+use video_reflection::scene::PAPER_VERTEX_COUNT;
+use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::bench::{
     camera, chart, corner_error_px, methods, scenes, score, summarise, table3, to_csv, Accuracies,
     Accuracy, Cell, Scores, Summary, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS,
     VIDEO_FRAMES, VIEWS,
 };
-use video_reflection::headless::{render_to_rgba, Gpu, Native, TARGET_FORMAT};
-use video_reflection::reference::{ReferenceScene, VideoFrame};
-use video_reflection::render::{create_target, PassTimestamps};
-use video_reflection::scene::PAPER_VERTEX_COUNT;
-use video_reflection::{test_pattern, Method, Renderer, Scene};
+use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
+use video_reflection_lab::test_pattern;
 
 #[derive(Parser)]
 #[command(name = "bench")]

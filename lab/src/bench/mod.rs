@@ -7,18 +7,14 @@ pub mod chart;
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::Camera;
 use crate::metrics;
 use crate::reference::Regions;
-use crate::scene::PAPER_VERTEX_COUNT;
-use crate::{Method, Scene};
+use video_reflection::geometry::Camera;
+use video_reflection::scene::PAPER_VERTEX_COUNT;
+use video_reflection::{Method, Scene};
 
-/// The paper's two views: (a) only the reflection of the video visible on the floor, (b) the
-/// video on the wall and its reflection.
-pub const VIEWS: [(&str, [f32; 3], [f32; 3]); 2] = [
-    ("a", [0.0, 0.8, 2.0], [0.0, 0.0, 0.6]),
-    ("b", [0.0, 2.0, 6.0], [0.0, 1.4, -4.0]),
-];
+/// The paper's two views, the same list the page's view presets use.
+pub use video_reflection::scene::PAPER_VIEWS as VIEWS;
 pub const RESOLUTIONS: [(u32, u32); 4] = [(800, 600), (1024, 768), (1280, 1024), (1920, 1080)];
 pub const COMPLEXITIES: [u32; 3] = [PAPER_VERTEX_COUNT, 100_000, 1_000_000];
 pub const PATTERN: (u32, u32) = (640, 360);
@@ -218,13 +214,27 @@ pub struct Scores {
     pub ssim_reflection: f64,
 }
 
-/// The reflected corners in pixels, computed in f64 from the line of sight to each mirrored
-/// corner, independently of the f32 closed form the renderer uses.
-pub fn exact_corners_px(scene: &Scene, size: (u32, u32)) -> [glam::DVec2; 4] {
+/// The lab's mirror oracle: where each screen corner appears reflected in the floor's plane,
+/// seen from the eye, in f64: the corner mirrored in the plane, and the point where the line
+/// of sight to that mirror image crosses the plane. Independent of the f32 closed form the
+/// renderer uses (`geometry::reflection_point`); the tests and the benchmark judge it by this.
+pub fn exact_reflection_points(scene: &Scene) -> [glam::DVec3; 4] {
     let (b, n) = (
         scene.floor.point.as_dvec3(),
         scene.floor.normal.as_dvec3().normalize(),
     );
+    let eye = scene.camera.eye.as_dvec3();
+    scene.screen.corners.map(|p| {
+        let p = p.as_dvec3();
+        let mirrored = p - 2.0 * (p - b).dot(n) * n;
+        let t = (b - eye).dot(n) / (mirrored - eye).dot(n);
+        eye + t * (mirrored - eye)
+    })
+}
+
+/// [`exact_reflection_points`] in pixels of a `size` image (x right, y down), projected in
+/// f64.
+pub fn exact_corners_px(scene: &Scene, size: (u32, u32)) -> [glam::DVec2; 4] {
     let eye = scene.camera.eye.as_dvec3();
     let view = glam::DMat4::look_at_rh(
         eye,
@@ -237,11 +247,8 @@ pub fn exact_corners_px(scene: &Scene, size: (u32, u32)) -> [glam::DVec2; 4] {
         f64::from(scene.camera.near),
         f64::from(scene.camera.far),
     );
-    scene.screen.corners.map(|p| {
-        let p = p.as_dvec3();
-        let mirrored = p - 2.0 * (p - b).dot(n) * n;
-        let t = (b - eye).dot(n) / (mirrored - eye).dot(n);
-        let clip = projection * view * (eye + t * (mirrored - eye)).extend(1.0);
+    exact_reflection_points(scene).map(|r| {
+        let clip = projection * view * r.extend(1.0);
         glam::DVec2::new(
             (clip.x / clip.w + 1.0) / 2.0 * f64::from(size.0),
             (1.0 - clip.y / clip.w) / 2.0 * f64::from(size.1),

@@ -1,0 +1,14 @@
+//! The lab: what measures the renderer and is not shipped with it. The ground truth (a CPU
+//! ray tracer), the image metrics, the test pattern that plays the video natively, the
+//! benchmark (its core, the native `bench` and `render` binaries, and the in-page benchmark's
+//! own wasm module, which only the benchmark loads).
+
+pub mod bench;
+pub mod metrics;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod png_file;
+pub mod reference;
+pub mod test_pattern;
+
+#[cfg(target_arch = "wasm32")]
+pub mod web_bench;
