@@ -10,7 +10,7 @@
 // document.body.dataset.ready = "1" once the first frame is drawn; a fatal error sets
 // document.body.dataset.error.
 
-import { createVideoReflection, errorText, explainVideoFailure, loadModule, paperViews, setVideoSource } from './video-reflection.js';
+import { createVideoReflection, errorText, loadModule, paperViews, setVideoSource } from './video-reflection.js';
 import { buildPanel } from './panel.js';
 import { attachOrbit } from './orbit.js';
 
@@ -289,7 +289,7 @@ function useSource(label, name, apply) {
   sourceName = name;
   apply();
   try {
-    view.setVideo(video); // restarts the frame watcher on the same element
+    view.setVideo(video, name); // restarts the frame watcher on the same element
   } catch {
     // restarting after a lost context: the new renderer takes this element anyway
   }
@@ -353,16 +353,6 @@ async function useWebcam() {
   webcamStream = stream;
 }
 
-async function onVideoError() {
-  if (!video.error || videoFailed) return;
-  videoFailed = true;
-  const src = objectUrl && video.currentSrc === objectUrl ? objectUrl : sourceName || video.currentSrc;
-  let text = await explainVideoFailure(video, src);
-  if (objectUrl && src === objectUrl) text = `"${sourceName}" could not be played: ${text.replace(/^The video could not be played: /, '')}`;
-  showMessage('video', `${text} The room is still drawn; the screen keeps its last picture.`, 'error');
-  updateVideo();
-}
-
 // The Benchmark action: the matrix on the live backend, the demo paused while it runs, the
 // chart and table in a dialog over the scene.
 function mountBenchmarkSection() {
@@ -412,7 +402,6 @@ function togglePlay() {
 }
 
 function watchVideoElement() {
-  video.addEventListener('error', onVideoError);
   for (const type of ['loadstart', 'loadeddata', 'waiting', 'playing', 'pause', 'play', 'timeupdate', 'durationchange', 'seeked', 'emptied']) {
     video.addEventListener(type, updateVideo);
   }
@@ -546,7 +535,14 @@ async function main() {
       backend: state.backend || undefined,
       size: state.res === 'fit' ? 'fit' : state.res.split('x').map(Number),
       onError: (message, detail) => {
-        if (detail.kind === 'video') return; // the page explains video failures itself
+        // The component explains video failures: a video that does not load, or frames the
+        // GPU cannot take.
+        if (detail.kind === 'video') {
+          if (video.error) videoFailed = true;
+          showMessage(video.error ? 'video' : 'upload', message, 'error');
+          updateVideo();
+          return;
+        }
         if (detail.fatal) fail(message);
         else showMessage('renderer', message, 'warn');
       },
@@ -620,36 +616,17 @@ async function main() {
   for (const w of warnings) showMessage(`url-${w}`, `In the address: ${w}`, 'warn');
   writeUrl();
 
-  let lastVideoError = null;
   view.addEventListener('ready', () => {
     setLoading('');
     document.body.dataset.ready = '1';
     window.videoReflection.ready = true;
   });
-  // Per-frame panel updates ride on the component's own loop.
-  const tick = () => {
-    if (!view || view.destroyed) return;
-    // Hidden: nothing is drawn (the component stops too), so no panel updates either.
-    if (document.hidden) {
-      document.addEventListener('visibilitychange', () => requestAnimationFrame(tick), { once: true });
-      return;
-    }
-    if (!view.app) {
-      requestAnimationFrame(tick);
-      return;
-    }
+  // The panel follows the component's frames: none are drawn while the tab is hidden.
+  view.addEventListener('frame', () => {
     const s = view.stats();
     panel.setStats(s);
-    if (s.videoError !== lastVideoError) {
-      lastVideoError = s.videoError;
-      // A video that failed to load has its own message (onVideoError); this one is for
-      // frames the element has but the GPU cannot take.
-      if (s.videoError && !video.error) showMessage('upload', `The video's frames cannot be used: ${s.videoError}`, 'error');
-      else clearMessage('upload');
-    }
-    requestAnimationFrame(tick);
-  };
-  requestAnimationFrame(tick);
+    if (!s.videoError) clearMessage('upload');
+  });
   window.videoReflection = { view, ready: false, state, views: VIEWS };
 }
 

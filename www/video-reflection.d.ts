@@ -148,7 +148,9 @@ export declare class VideoReflection extends EventTarget {
   /** Errors name the field at fault, e.g. "floor.reflectivity is 3, outside [0, 1]". */
   setScene(scene: string | object): void;
   /** Resolves once the new video has a frame; rejects with an explanation. */
-  setVideo(source: HTMLVideoElement | string | MediaStream): Promise<HTMLVideoElement>;
+  /** `name`: how failure messages name the video (a dropped file's name: its element only
+   * knows a blob: address). */
+  setVideo(source: HTMLVideoElement | string | MediaStream, name?: string): Promise<HTMLVideoElement>;
   setSize(size: Size): void;
   /** setSize([width, height]) */
   resize(width: number, height: number): void;
@@ -165,6 +167,8 @@ export declare class VideoReflection extends EventTarget {
   destroy(): void;
 
   addEventListener(type: 'ready', listener: (event: CustomEvent<void>) => void, options?: AddEventListenerOptions | boolean): void;
+  /** After every frame drawn (none while the tab is hidden or drawing is stopped). */
+  addEventListener(type: 'frame', listener: (event: CustomEvent<void>) => void, options?: AddEventListenerOptions | boolean): void;
   addEventListener(type: 'error', listener: (event: CustomEvent<ErrorDetail>) => void, options?: AddEventListenerOptions | boolean): void;
   addEventListener(type: 'videoerror', listener: (event: CustomEvent<{ message: string; src: string }>) => void, options?: AddEventListenerOptions | boolean): void;
   addEventListener(type: 'videoready', listener: (event: CustomEvent<{ src: string }>) => void, options?: AddEventListenerOptions | boolean): void;

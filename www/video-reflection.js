@@ -195,6 +195,7 @@ export class VideoReflection extends EventTarget {
   #samples = []; // { t, ms, uploads, presented }
   #firstFrame = false;
   #videoSrc = '';
+  #videoName = '';
   #videoFailed = false;
   #uploadError = null;
 
@@ -290,9 +291,13 @@ export class VideoReflection extends EventTarget {
       if (this.#videoFailed || !video.error) return;
       this.#videoFailed = true;
       const src = source();
-      const message = src
+      let message = src
         ? await explainVideoFailure(video, src)
         : `The video could not be played: ${MEDIA_ERRORS[video.error.code] || 'unknown error'}.`;
+      // A file's blob: address means nothing to a user; its name does.
+      if (this.#videoName && /^blob:/.test(src)) {
+        message = `"${this.#videoName}" could not be played: ${message.replace(/^The video could not be played: /, '')}`;
+      }
       if (signal.aborted) return;
       const detail = { message, src };
       this.dispatchEvent(new CustomEvent('videoerror', { detail }));
@@ -339,8 +344,9 @@ export class VideoReflection extends EventTarget {
    * (played in the component's own hidden element), or a MediaStream (e.g. a webcam's).
    * Resolves once the video has a frame; rejects with a specific explanation otherwise.
    */
-  setVideo(source) {
+  setVideo(source, name = '') {
     const app = this.#alive();
+    this.#videoName = String(name || '');
     let element;
     if (source instanceof HTMLVideoElement) {
       element = source;
@@ -467,6 +473,7 @@ export class VideoReflection extends EventTarget {
       this.#firstFrame = true;
       this.dispatchEvent(new CustomEvent('ready'));
     }
+    this.dispatchEvent(new CustomEvent('frame'));
     const uploadError = app.videoError() ?? null;
     if (uploadError !== this.#uploadError) {
       this.#uploadError = uploadError;

@@ -103,6 +103,7 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
     }
   });
   a.addEventListener('ready', () => console.log('first frame, ready =', a.ready), { once: true });
+  a.addEventListener('frame', () => console.log(a.stats()));
   a.addEventListener('videoerror', (event) => console.warn(event.detail.message, event.detail.src));
   a.addEventListener('videoready', (event) => console.log(event.detail.src.length));
   a.addEventListener('restored', (event) => console.log(event.detail.why));
