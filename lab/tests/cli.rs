@@ -37,6 +37,30 @@ fn out_path(name: &str) -> String {
     dir.join(name).display().to_string()
 }
 
+/// The `reflection_corners_px` that `render --report` gives for `method` at `size`.
+fn reported_corners(
+    method: &str,
+    size: &str,
+    eye: &str,
+    look_at: &str,
+    out: &str,
+) -> Vec<[f32; 2]> {
+    let args = [
+        "--method",
+        method,
+        "--size",
+        size,
+        "--eye",
+        eye,
+        "--look-at",
+        look_at,
+        "--out",
+        out,
+        "--report",
+    ];
+    serde_json::from_value(report(&args)["reflection_corners_px"].clone()).unwrap()
+}
+
 #[test]
 fn reported_corners_agree_with_an_independent_computation() {
     let dump = render(&["--dump-scene"]);
@@ -53,21 +77,7 @@ fn reported_corners_agree_with_an_independent_computation() {
         ("2.5,4,5", "0,0,-5"),
     ] {
         let out = out_path("cli-report.png");
-        let report = report(&[
-            "--method",
-            "geometric",
-            "--size",
-            "320x200",
-            "--eye",
-            eye,
-            "--look-at",
-            look_at,
-            "--out",
-            &out,
-            "--report",
-        ]);
-        let reported: Vec<[f32; 2]> =
-            serde_json::from_value(report["reflection_corners_px"].clone()).unwrap();
+        let reported = reported_corners("geometric", "320x200", eye, look_at, &out);
         let parse = |s: &str| {
             Vec3::from_slice(
                 &s.split(',')
@@ -188,21 +198,8 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
 #[test]
 fn reported_corners_are_the_chosen_methods_own() {
     let out = out_path("cli-paper.png");
-    let corners = |method: &str, eye: &str, look_at: &str| -> Vec<[f32; 2]> {
-        let args = [
-            "--method",
-            method,
-            "--size",
-            "320x180",
-            "--eye",
-            eye,
-            "--look-at",
-            look_at,
-            "--out",
-            &out,
-            "--report",
-        ];
-        serde_json::from_value(report(&args)["reflection_corners_px"].clone()).unwrap()
+    let corners = |method: &str, eye: &str, look_at: &str| {
+        reported_corners(method, "320x180", eye, look_at, &out)
     };
     let largest_gap = |a: &[[f32; 2]], b: &[[f32; 2]]| {
         a.iter()
