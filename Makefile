@@ -25,7 +25,7 @@ export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 .PHONY: demo test setup setup-test setup-e2e web web-lab lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
-demo: web
+demo: web web-lab
 	@echo "Serving the demo at http://127.0.0.1:$(PORT)/  (Ctrl-C stops it)"
 	python3 -m http.server $(PORT) --bind 127.0.0.1
 
@@ -148,9 +148,11 @@ failure-table:
 ## build (no WebGL2 backend); and the benchmark's own lab module
 wasm-size: web web-lab
 	mkdir -p docs/bench target/wasm-size
-	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib --no-default-features --target-dir target/webgpu-only
-	wasm-bindgen --target web --out-dir target/wasm-size/webgpu-only target/webgpu-only/$(WASM_TARGET)/release/video_reflection.wasm
 	wasm-bindgen --target web --out-dir target/wasm-size/full target/$(WASM_TARGET)/release/video_reflection.wasm
+	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib --no-default-features
+	wasm-bindgen --target web --out-dir target/wasm-size/webgpu-only target/$(WASM_TARGET)/release/video_reflection.wasm
+	# Back to the shipped build (its artefacts are still there: only the link runs again).
+	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib
 	@size() { raw=$$(stat -c %s $$1); wasm-opt $(WASM_OPT_FLAGS) $$1 -o $$1.opt; opt=$$(stat -c %s $$1.opt); \
 		gz=$$(gzip -9 -c $$1.opt | wc -c); printf '{"wasm_bytes": %s, "wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' $$raw $$opt $$gz; }; \
 	printf '{"component": %s, "component_webgpu_only": %s, "lab": %s}\n' \

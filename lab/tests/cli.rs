@@ -32,7 +32,8 @@ fn report(args: &[&str]) -> Value {
 }
 
 fn out_path(name: &str) -> String {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
+    // Cargo's scratch folder for integration tests, in the workspace's target/.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("test-output");
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name).display().to_string()
 }
