@@ -8,8 +8,12 @@ SHELL := /bin/bash
 WASM_BINDGEN_VERSION := 0.2.130
 WASM_TARGET := wasm32-unknown-unknown
 PORT ?= 8000
-# binaryen's wasm-opt, for the modules the pages load.
-WASM_OPT_FLAGS := -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals
+# binaryen's wasm-opt, for the modules the pages load: npm's `binaryen` (pinned in
+# package-lock.json). Debian's binaryen 108 exports the wrong table from wasm-bindgen's output
+# (its externref table becomes the funcref one) and the browser refuses the module. The
+# features are those wasm-bindgen's output uses (`wasm-opt --print-features`).
+WASM_OPT := node_modules/.bin/wasm-opt
+WASM_OPT_FLAGS := -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 TEST_PACKAGES := chromium chromium-driver mesa-vulkan-drivers
 # SwiftShader's Vulkan driver, shipped inside Debian's chromium package: the native rendering
@@ -22,7 +26,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-e2e web web-lab lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
+.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web web-lab
@@ -36,7 +40,6 @@ test: setup-test lint test-native test-native-swiftshader test-web test-types te
 
 setup:
 	@rustup target list --installed | grep -qx $(WASM_TARGET) || rustup target add $(WASM_TARGET)
-	@command -v wasm-opt >/dev/null || { $(SUDO) apt-get update && $(SUDO) env DEBIAN_FRONTEND=noninteractive apt-get install -y binaryen; }
 	@wasm-bindgen --version 2>/dev/null | grep -qF "$(WASM_BINDGEN_VERSION)" \
 		|| cargo install wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION)
 
@@ -52,20 +55,20 @@ setup-test: setup
 # target/wasm-opt/, so an unchanged build is not optimised again.
 define wasm_optimise
 	@sum=$$(sha256sum $(1) | cut -c1-64); cached=target/wasm-opt/$$sum.wasm; \
-	if [ ! -f $$cached ]; then mkdir -p target/wasm-opt; echo "wasm-opt $(1)"; wasm-opt $(WASM_OPT_FLAGS) $(1) -o $$cached.part && mv $$cached.part $$cached; fi; \
+	if [ ! -f $$cached ]; then mkdir -p target/wasm-opt; echo "wasm-opt $(1)"; $(WASM_OPT) $(WASM_OPT_FLAGS) $(1) -o $$cached.part && mv $$cached.part $$cached; fi; \
 	cp $$cached $(1)
 endef
 
 ## web: the component's wasm (the root package: renderer and platform glue, no lab), bound
 ## by wasm-bindgen and optimised by wasm-opt, in www/pkg/
-web: setup
+web: setup setup-npm
 	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib
 	wasm-bindgen --target web --out-dir www/pkg target/$(WASM_TARGET)/release/video_reflection.wasm
 	$(call wasm_optimise,www/pkg/video_reflection_bg.wasm)
 
 ## web-lab: the in-page benchmark's own module (the lab crate), in www/lab-pkg/; only
 ## benchmark.js loads it
-web-lab: setup
+web-lab: setup setup-npm
 	cargo build --release --target $(WASM_TARGET) -p video-reflection-lab --lib
 	wasm-bindgen --target web --out-dir www/lab-pkg target/$(WASM_TARGET)/release/video_reflection_lab.wasm
 	$(call wasm_optimise,www/lab-pkg/video_reflection_lab_bg.wasm)
@@ -86,15 +89,17 @@ test-native-swiftshader: setup-test
 test-web: setup
 	cargo test --target $(WASM_TARGET) -p video-reflection --test web
 
-# playwright-core (no browser download: it drives Debian's /usr/bin/chromium), pngjs and
-# typescript, by `npm ci` from package-lock.json, only when node_modules is missing or older
-# than the lock.
-setup-e2e: setup-test
+# playwright-core (no browser download: it drives Debian's /usr/bin/chromium), pngjs,
+# typescript and binaryen (wasm-opt), by `npm ci` from package-lock.json, only when
+# node_modules is missing or older than the lock.
+setup-npm:
 	@node -e 'process.exit(Number(process.versions.node.split(".")[0]) >= 20 ? 0 : 1)' 2>/dev/null \
 		|| { echo "The end-to-end tests need Node.js 20 or newer with npm (playwright-core requires it)."; exit 1; }
 	@if [ ! -f node_modules/.package-lock.json ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then \
 		npm ci --no-audit --no-fund; \
 	fi
+
+setup-e2e: setup-test setup-npm
 
 ## test-types: tsc --strict checks www/video-reflection.d.ts (over the generated www/pkg/ types)
 ## against tests/types/usage.ts, the API used as an embedding page uses it, wrong usage refused
@@ -153,7 +158,7 @@ wasm-size: web web-lab
 	wasm-bindgen --target web --out-dir target/wasm-size/webgpu-only target/$(WASM_TARGET)/release/video_reflection.wasm
 	# Back to the shipped build (its artefacts are still there: only the link runs again).
 	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib
-	@size() { raw=$$(stat -c %s $$1); wasm-opt $(WASM_OPT_FLAGS) $$1 -o $$1.opt; opt=$$(stat -c %s $$1.opt); \
+	@size() { raw=$$(stat -c %s $$1); $(WASM_OPT) $(WASM_OPT_FLAGS) $$1 -o $$1.opt; opt=$$(stat -c %s $$1.opt); \
 		gz=$$(gzip -9 -c $$1.opt | wc -c); printf '{"wasm_bytes": %s, "wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' $$raw $$opt $$gz; }; \
 	printf '{"component": %s, "component_webgpu_only": %s, "lab": %s}\n' \
 		"$$(size target/wasm-size/full/video_reflection_bg.wasm)" \
