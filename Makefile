@@ -60,11 +60,17 @@ define wasm_optimise
 endef
 
 ## web: the component's wasm (the root package: renderer and platform glue, no lab), bound
-## by wasm-bindgen and optimised by wasm-opt, in www/pkg/
+## by wasm-bindgen and optimised by wasm-opt, in two builds: www/pkg/ (WebGPU and WebGL2) and
+## www/pkg-webgpu/ (WebGPU only, several times smaller; video-reflection.js loads it where the
+## browser gives a WebGPU adapter). The second has its own target folder, so that neither
+## build undoes the other's.
 web: setup setup-npm
 	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib
 	wasm-bindgen --target web --out-dir www/pkg target/$(WASM_TARGET)/release/video_reflection.wasm
 	$(call wasm_optimise,www/pkg/video_reflection_bg.wasm)
+	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib --no-default-features --target-dir target/webgpu-only
+	wasm-bindgen --target web --out-dir www/pkg-webgpu target/webgpu-only/$(WASM_TARGET)/release/video_reflection.wasm
+	$(call wasm_optimise,www/pkg-webgpu/video_reflection_bg.wasm)
 
 ## web-lab: the in-page benchmark's own module (the lab crate), in www/lab-pkg/; only
 ## benchmark.js loads it
@@ -148,20 +154,17 @@ bench-quick: setup-test
 failure-table:
 	UPDATE_FAILURE_TABLE=1 cargo test -p video-reflection --test failure_cases
 
-## wasm-size: what a page downloads, into docs/bench/wasm-size.json: the component's wasm
-## unoptimised (wasm-bindgen's output), after wasm-opt, and gzipped; the same for a WebGPU-only
-## build (no WebGL2 backend); and the benchmark's own lab module
+## wasm-size: what a page downloads, into docs/bench/wasm-size.json: each of the component's
+## two builds unoptimised (wasm-bindgen's output), after wasm-opt (as served), and that
+## gzipped; and the benchmark's own lab module as served
 wasm-size: web web-lab
 	mkdir -p docs/bench target/wasm-size
 	wasm-bindgen --target web --out-dir target/wasm-size/full target/$(WASM_TARGET)/release/video_reflection.wasm
-	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib --no-default-features
-	wasm-bindgen --target web --out-dir target/wasm-size/webgpu-only target/$(WASM_TARGET)/release/video_reflection.wasm
-	# Back to the shipped build (its artefacts are still there: only the link runs again).
-	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib
-	@size() { raw=$$(stat -c %s $$1); $(WASM_OPT) $(WASM_OPT_FLAGS) $$1 -o $$1.opt; opt=$$(stat -c %s $$1.opt); \
-		gz=$$(gzip -9 -c $$1.opt | wc -c); printf '{"wasm_bytes": %s, "wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' $$raw $$opt $$gz; }; \
+	wasm-bindgen --target web --out-dir target/wasm-size/webgpu-only target/webgpu-only/$(WASM_TARGET)/release/video_reflection.wasm
+	@size() { printf '{"wasm_bytes": %s, "wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' \
+		$$(stat -c %s $$1) $$(stat -c %s $$2) $$(gzip -9 -c $$2 | wc -c); }; \
 	printf '{"component": %s, "component_webgpu_only": %s, "lab": %s}\n' \
-		"$$(size target/wasm-size/full/video_reflection_bg.wasm)" \
-		"$$(size target/wasm-size/webgpu-only/video_reflection_bg.wasm)" \
-		"$$(cp www/lab-pkg/video_reflection_lab_bg.wasm target/wasm-size/lab.wasm; gz=$$(gzip -9 -c target/wasm-size/lab.wasm | wc -c); printf '{"wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' $$(stat -c %s target/wasm-size/lab.wasm) $$gz)" \
+		"$$(size target/wasm-size/full/video_reflection_bg.wasm www/pkg/video_reflection_bg.wasm)" \
+		"$$(size target/wasm-size/webgpu-only/video_reflection_bg.wasm www/pkg-webgpu/video_reflection_bg.wasm)" \
+		"$$(printf '{"wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' $$(stat -c %s www/lab-pkg/video_reflection_lab_bg.wasm) $$(gzip -9 -c www/lab-pkg/video_reflection_lab_bg.wasm | wc -c))" \
 		| tee docs/bench/wasm-size.json

@@ -517,7 +517,7 @@ async function main() {
   video.play().catch(() => {});
 
   try {
-    await loadModule();
+    await loadModule(undefined, state.backend || undefined);
     for (const { key, eye, lookAt } of await paperViews()) Object.assign(VIEWS[key], { eye, lookAt });
   } catch (err) {
     fail(`${errorText(err)}. Has it been built (make web)?`);

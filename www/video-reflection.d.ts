@@ -180,8 +180,10 @@ export declare class VideoReflection extends EventTarget {
  * message when neither WebGPU nor WebGL2 can start. */
 export declare function createVideoReflection(canvas: HTMLCanvasElement | string, options?: Options): Promise<VideoReflection>;
 
-/** Loads the wasm module once; createVideoReflection calls it. */
-export declare function loadModule(wasmUrl?: string | URL): Promise<unknown>;
+/** Loads the wasm module for `backend` once (the WebGPU-only build where WebGPU is asked for or
+ * the browser gives an adapter, the one with WebGL2 otherwise, or `wasmUrl`'s);
+ * createVideoReflection calls it. */
+export declare function loadModule(wasmUrl?: string | URL, backend?: 'webgpu' | 'webgl2'): Promise<unknown>;
 
 /** The method names this build offers, in panel order. */
 export declare function methods(): Promise<MethodName[]>;

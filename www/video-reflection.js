@@ -12,35 +12,63 @@
 // running (a video that does not load, a lost GPU context) are reported as 'error' /
 // 'videoerror' events and through options.onError; the scene keeps drawing where it can.
 
-import init, { App } from './pkg/video_reflection.js';
+// The renderer comes in two builds (make web): WebGPU only, several times smaller, and one
+// with the WebGL2 backend too. A page loads the one its browser can use.
+const BUILDS = {
+  webgpu: './pkg-webgpu/video_reflection.js',
+  full: './pkg/video_reflection.js',
+};
+const builds = {}; // name -> Promise of the initialised module
+let current = null; // the module loaded last, for methods() and paperViews()
+let autoBuild = null; // the build for the best backend, decided once
 
-let moduleReady = null;
+async function webgpuAdapterAvailable() {
+  try {
+    return Boolean(navigator.gpu && (await navigator.gpu.requestAdapter()));
+  } catch {
+    return false;
+  }
+}
 
-/** Loads and initialises the wasm module once (later calls share the first load). */
-export function loadModule(wasmUrl) {
-  if (!moduleReady) {
-    moduleReady = init(wasmUrl ? { module_or_path: wasmUrl } : undefined).catch((err) => {
-      moduleReady = null;
+/** The build for `backend`: WebGPU-only where WebGPU is asked for or the browser gives an
+ * adapter; the one with WebGL2 otherwise, or when the page names its own wasm file. */
+async function buildFor(backend, wasmUrl) {
+  if (wasmUrl || backend === 'webgl2') return 'full';
+  if (backend === 'webgpu') return 'webgpu';
+  autoBuild ??= webgpuAdapterAvailable().then((available) => (available ? 'webgpu' : 'full'));
+  return autoBuild;
+}
+
+/** Loads and initialises the wasm module for `backend` ('webgpu', 'webgl2' or the best one)
+ * once (later calls for the same build share the first load); resolves to the module. */
+export async function loadModule(wasmUrl, backend) {
+  const build = await buildFor(backend, wasmUrl);
+  builds[build] ??= import(new URL(BUILDS[build], import.meta.url).href)
+    .then(async (module) => {
+      await module.default(wasmUrl ? { module_or_path: wasmUrl } : undefined);
+      return module;
+    })
+    .catch((err) => {
+      delete builds[build];
       throw new Error(`could not load the WebAssembly module: ${errorText(err)}`);
     });
-  }
-  return moduleReady;
+  current = await builds[build];
+  return current;
 }
 
 /** The reflection methods' names, in their panel order (needs the module loaded). */
 export async function methods() {
-  await loadModule();
-  return methodInfo().map((m) => m.name);
+  return methodInfo((current ?? (await loadModule())).App).map((m) => m.name);
 }
 
 /** Every method of the build's registry: { name, label, description }, in panel order. */
-function methodInfo() {
+function methodInfo(App) {
   return Array.from(App.methods(), (m) => ({ name: String(m.name), label: String(m.label), description: String(m.description) }));
 }
 
 /** The paper's two views, as the benchmark measures them: [{ key, eye, lookAt }]. */
 export async function paperViews() {
-  await loadModule();
+  const { App } = current ?? (await loadModule());
   return Array.from(App.paperViews(), (v) => ({ key: v.key, eye: Array.from(v.eye), lookAt: Array.from(v.lookAt) }));
 }
 
@@ -196,12 +224,15 @@ export class VideoReflection extends EventTarget {
   #firstFrame = false;
   #videoSrc = '';
   #videoName = '';
+  /** The wasm module's App class, of the build this instance runs on. */
+  #App;
   #videoFailed = false;
   #uploadError = null;
 
   /** Use createVideoReflection(). */
-  constructor(canvas, video, ownsVideo, options, src = '') {
+  constructor(canvas, video, ownsVideo, options, src = '', App) {
     super();
+    this.#App = App;
     this.#videoSrc = src;
     this.#canvas = canvas;
     this.#video = video;
@@ -526,7 +557,7 @@ export class VideoReflection extends EventTarget {
     } catch {
       // its GPU objects belonged to the lost context anyway
     }
-    this.#rebuilding = App.create(this.#canvas, this.#video, this.#options.backend || undefined)
+    this.#rebuilding = this.#App.create(this.#canvas, this.#video, this.#options.backend || undefined)
       .then((app) => {
         if (this.#destroyed) {
           app.destroy();
@@ -565,12 +596,12 @@ export class VideoReflection extends EventTarget {
 
   /** The method names, in panel order. */
   get methods() {
-    return methodInfo().map((m) => m.name);
+    return methodInfo(this.#App).map((m) => m.name);
   }
 
   /** Every method with its label and one-line description, in panel order. */
   get methodInfo() {
-    return methodInfo();
+    return methodInfo(this.#App);
   }
 
   get method() {
@@ -709,7 +740,7 @@ export async function createVideoReflection(canvas, options = {}) {
   if (!(target instanceof HTMLCanvasElement)) {
     throw new Error(`createVideoReflection needs a <canvas> element, got ${canvas}`);
   }
-  await loadModule(options.wasmUrl);
+  const { App } = await loadModule(options.wasmUrl, options.backend);
   let video = options.video;
   let owns = false;
   let src = '';
@@ -732,9 +763,11 @@ export async function createVideoReflection(canvas, options = {}) {
   } catch (err) {
     if (owns) video.remove();
     const which = options.backend ? ` with ${options.backend}` : '';
-    throw new Error(`could not start the renderer${which}: ${errorText(err)}`);
+    const failure = new Error(`could not start the renderer${which}: ${errorText(err)}`);
+    failure.kind = err?.kind ?? 'internal';
+    throw failure;
   }
-  const view = new VideoReflection(target, video, owns, options, src);
+  const view = new VideoReflection(target, video, owns, options, src, App);
   try {
     await view._start(app);
   } catch (err) {

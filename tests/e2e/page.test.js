@@ -82,6 +82,13 @@ describeEachBackend('page', (backend, browser) => {
     const page = await openPage(browser());
     const s = await stats(page);
     assert.equal(s.backend, EXPECTED[backend], 'picked the backend by itself');
+    // The renderer's build the browser can use: the WebGPU-only one where it gives a WebGPU
+    // adapter, the one with WebGL2 otherwise; only that one is downloaded.
+    const modules = await page.evaluate(() => performance.getEntriesByType('resource')
+      .map((e) => new URL(e.name).pathname.split('/').slice(-2).join('/'))
+      .filter((path) => path.endsWith('.wasm')));
+    const build = backend === 'webgpu' ? 'pkg-webgpu' : 'pkg';
+    assert.deepEqual(modules, [`${build}/video_reflection_bg.wasm`], `loads the ${build} build only`);
     assert.deepEqual([s.width, s.height], [VIEWPORT.width, VIEWPORT.height], 'fit window: the drawing buffer is the CSS size');
     assert.ok(s.framesDrawn >= 1);
     await waitFrames(page, 3);

@@ -18,6 +18,9 @@ import type { Camera, CameraState, ErrorDetail, ErrorKind, MethodInfo, RendererE
 export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): Promise<void> {
   await loadModule();
   await loadModule(new URL('pkg/video_reflection_bg.wasm', document.baseURI));
+  await loadModule(undefined, 'webgl2');
+  // @ts-expect-error: a backend is 'webgpu' or 'webgl2'
+  await loadModule(undefined, 'webgl');
 
   const names: MethodName[] = await methods();
   const views = await paperViews();
