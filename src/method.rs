@@ -40,10 +40,7 @@ impl Method {
     }
 
     pub(crate) fn spec(self) -> &'static MethodSpec {
-        METHODS
-            .iter()
-            .find(|spec| spec.name == self.0)
-            .unwrap_or_else(|| panic!("method {:?} is not in the registry", self.0))
+        &METHODS[self.index()]
     }
 
     /// Position in the registry.

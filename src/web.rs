@@ -34,16 +34,25 @@ impl Backend {
     }
 
     /// `None`, "webgpu" or "webgl2": the backends to try, in order.
-    fn candidates(choice: Option<&str>) -> Result<&'static [Backend], String> {
+    fn candidates(choice: Option<&str>) -> Result<&'static [Backend], ConnectError> {
         match choice.map(str::to_ascii_lowercase).as_deref() {
             None | Some("") | Some("auto") => Ok(&[Backend::WebGpu, Backend::WebGl2]),
             Some("webgpu") => Ok(&[Backend::WebGpu]),
             Some("webgl2") => Ok(&[Backend::WebGl2]),
-            Some(other) => Err(format!(
-                "unknown backend {other:?}: expected \"webgpu\", \"webgl2\" or nothing"
-            )),
+            Some(other) => Err(ConnectError::UnknownBackend(other.to_owned())),
         }
     }
+}
+
+/// Why [`connect`] gave no device.
+#[derive(Debug, thiserror::Error)]
+pub enum ConnectError {
+    /// The choice names no backend: the caller's input.
+    #[error("unknown backend {0:?}: expected \"webgpu\", \"webgl2\" or nothing")]
+    UnknownBackend(String),
+    /// Every backend tried failed, each for the reason given.
+    #[error("no GPU backend is available ({0})")]
+    Unavailable(String),
 }
 
 /// A device on a canvas: what the renderer needs, plus the surface to present to.
@@ -61,7 +70,7 @@ pub struct BrowserGpu {
 pub async fn connect(
     canvas: &HtmlCanvasElement,
     choice: Option<&str>,
-) -> Result<BrowserGpu, String> {
+) -> Result<BrowserGpu, ConnectError> {
     let mut failures = Vec::new();
     for &backend in Backend::candidates(choice)? {
         match connect_with(canvas, backend).await {
@@ -69,10 +78,7 @@ pub async fn connect(
             Err(reason) => failures.push(format!("{}: {reason}", backend.name())),
         }
     }
-    Err(format!(
-        "no GPU backend is available ({})",
-        failures.join("; ")
-    ))
+    Err(ConnectError::Unavailable(failures.join("; ")))
 }
 
 async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<BrowserGpu, String> {
@@ -454,10 +460,12 @@ impl App {
         video: HtmlVideoElement,
         backend: Option<String>,
     ) -> Result<App, JsValue> {
-        Backend::candidates(backend.as_deref()).map_err(js_error)?;
         let gpu = connect(&canvas, backend.as_deref())
             .await
-            .map_err(|e| failure(ErrorKind::Gpu, e))?;
+            .map_err(|e| match e {
+                ConnectError::UnknownBackend(_) => js_error(e),
+                ConnectError::Unavailable(_) => failure(ErrorKind::Gpu, e),
+            })?;
         let device_error = Arc::new(Mutex::new(None));
         let sink = Arc::clone(&device_error);
         // Report validation and out-of-memory errors through `frame()` instead of panicking.

@@ -21,7 +21,7 @@ mod common;
 
 use glam::{Vec2, Vec3};
 use video_reflection::geometry::{
-    paper_reflection_point, paper_reflection_polygon, reflection_polygon, ReflectionPolygon,
+    paper_reflection_corners, paper_reflection_polygon, reflection_polygon, ReflectionPolygon,
 };
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Renderer, Scene};
@@ -292,12 +292,7 @@ fn printed_equations(scene: &Scene) -> Outcome {
     }
     let floor = scene.floor_rect().unwrap();
     let (eye, up) = (scene.camera.eye, scene.camera.up());
-    let points: Result<Vec<Vec3>, _> = scene
-        .screen
-        .corners
-        .iter()
-        .map(|&c| paper_reflection_point(floor.plane(), eye, up, c))
-        .collect();
+    let points = paper_reflection_corners(floor.plane(), eye, up, &scene.screen.corners);
     match (truth, points) {
         (Truth::Whole | Truth::PartlyOffFloor, Ok(points)) => {
             let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);

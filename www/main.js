@@ -267,7 +267,6 @@ function setComplexity(n) {
 let webcamStream = null;
 let objectUrl = '';
 let sourceLabel = 'Sample video';
-let sourceName = '';
 let videoFailed = false;
 
 function releaseSource() {
@@ -286,7 +285,6 @@ function useSource(label, name, apply) {
   clearMessage('video');
   videoFailed = false;
   sourceLabel = label;
-  sourceName = name;
   apply();
   try {
     view.setVideo(video, name); // restarts the frame watcher on the same element
@@ -513,7 +511,6 @@ async function main() {
   const warnings = readUrl();
   setLoading('Loading the renderer (WebAssembly)…');
   watchVideoElement();
-  sourceName = SAMPLE;
   video.play().catch(() => {});
 
   try {

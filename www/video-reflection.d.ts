@@ -191,8 +191,9 @@ export declare function methods(): Promise<MethodName[]>;
 /** The paper's two views, the cameras the benchmark measures. */
 export declare function paperViews(): Promise<{ key: 'a' | 'b'; eye: [number, number, number]; lookAt: [number, number, number] }[]>;
 
-/** Why `video` failed to load `src`, in words a user can act on (probes the address). */
-export declare function explainVideoFailure(video: HTMLVideoElement, src: string): Promise<string>;
+/** Why `video` failed to load `src`, in words a user can act on (probes the address); `name`
+ * names a blob: or data: source (a dropped file's name). */
+export declare function explainVideoFailure(video: HTMLVideoElement, src: string, name?: string): Promise<string>;
 
 /** Points `video` at `src`, asking for CORS where the address is on another origin. */
 export declare function setVideoSource(video: HTMLVideoElement, src: string): void;

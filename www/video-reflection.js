@@ -95,9 +95,10 @@ function isCrossOrigin(url) {
 /**
  * Why `video` failed to load `src`, in words a user can act on. Probes the address with
  * fetch to tell a refused cross-origin request from an unreachable server, a missing file
- * and a format the browser cannot play.
+ * and a format the browser cannot play. `name` names a blob: or data: source (a dropped
+ * file's name), whose address means nothing to a user.
  */
-export async function explainVideoFailure(video, src) {
+export async function explainVideoFailure(video, src, name = '') {
   const code = video?.error?.code;
   // The browser's own words, where it gives any (Chromium: "DEMUXER_ERROR_NO_SUPPORTED_STREAMS:
   // FFmpegDemuxer: no supported streams"), name the codec or container at fault.
@@ -110,7 +111,7 @@ export async function explainVideoFailure(video, src) {
     return `"${src}" is not a valid address.`;
   }
   if (url.protocol === 'blob:' || url.protocol === 'data:') {
-    return `The video could not be played: ${what}. Try a WebM (VP8/VP9/AV1) or MP4 (H.264) file.`;
+    return `${name ? `"${name}"` : 'The video'} could not be played: ${what}. Try a WebM (VP8/VP9/AV1) or MP4 (H.264) file.`;
   }
   if (url.protocol !== 'http:' && url.protocol !== 'https:') {
     return `The address ${url} uses ${url.protocol}, which a web page cannot load a video from: use http or https.`;
@@ -322,13 +323,9 @@ export class VideoReflection extends EventTarget {
       if (this.#videoFailed || !video.error) return;
       this.#videoFailed = true;
       const src = source();
-      let message = src
-        ? await explainVideoFailure(video, src)
+      const message = src
+        ? await explainVideoFailure(video, src, this.#videoName)
         : `The video could not be played: ${MEDIA_ERRORS[video.error.code] || 'unknown error'}.`;
-      // A file's blob: address means nothing to a user; its name does.
-      if (this.#videoName && /^blob:/.test(src)) {
-        message = `"${this.#videoName}" could not be played: ${message.replace(/^The video could not be played: /, '')}`;
-      }
       if (signal.aborted) return;
       const detail = { message, src };
       this.dispatchEvent(new CustomEvent('videoerror', { detail }));

@@ -13,7 +13,8 @@ mod reflection;
 pub use camera::Camera;
 pub use clip::{clip_polygon, Clippable};
 pub use paper::{
-    paper_reflection_point, paper_reflection_polygon, quad_projective_weights, PaperFailure,
+    paper_reflection_corners, paper_reflection_point, paper_reflection_polygon,
+    quad_projective_weights, PaperFailure,
 };
 pub use plane::{Plane, PlaneError, Rect3};
 pub use reflection::{

@@ -100,6 +100,22 @@ pub fn paper_reflection_point(
     Ok(at(s))
 }
 
+/// The points R_i the printed equations give for the screen's four `corners`, unclipped, in
+/// the corners' order (the twin of `reflection_corners`); the first failure when any corner
+/// has none.
+pub fn paper_reflection_corners(
+    floor: &Plane,
+    eye: Vec3,
+    up: Vec3,
+    corners: &[Vec3; 4],
+) -> Result<[Vec3; 4], PaperFailure> {
+    let mut points = [Vec3::ZERO; 4];
+    for (point, &corner) in points.iter_mut().zip(corners) {
+        *point = paper_reflection_point(floor, eye, up, corner)?;
+    }
+    Ok(points)
+}
+
 /// The polygon the printed formulation draws: its four points R_i, clipped to the floor's
 /// rectangle, texture-mapped by the projective map of that quad onto the video (see
 /// [`quad_projective_weights`]), so that it differs from the exact polygon only by where its
@@ -111,10 +127,7 @@ pub fn paper_reflection_polygon(
     up: Vec3,
     corners: &[Vec3; 4],
 ) -> Result<Option<ReflectionPolygon>, PaperFailure> {
-    let mut points = [Vec3::ZERO; 4];
-    for (point, &corner) in points.iter_mut().zip(corners) {
-        *point = paper_reflection_point(floor.plane(), eye, up, corner)?;
-    }
+    let points = paper_reflection_corners(floor.plane(), eye, up, corners)?;
     // A quad that is not convex has no such map: its (u, v) are then interpolated plainly.
     let weights = quad_projective_weights(&points).unwrap_or([1.0; 4]);
     let vertices = points

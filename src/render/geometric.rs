@@ -89,9 +89,7 @@ impl GeometricReflection {
             vertex_count: 0,
         }
     }
-}
 
-impl GeometricReflection {
     /// The polygon on the CPU, uploaded before the pass.
     fn prepare(&mut self, queue: &wgpu::Queue, frame: &Frame<'_>) {
         let (camera, corners) = (&frame.scene.camera, &frame.scene.screen.corners);

@@ -252,6 +252,20 @@ describeEachBackend('page', (backend, browser) => {
     await page.close();
   });
 
+  test('a local file that cannot be played is named in the one message about it', T, async () => {
+    const page = await openPage(browser());
+    await page.setInputFiles('#video-file', path.join(ROOT, 'tests/e2e/media/unsupported-ffv1.mkv'));
+    await page.waitForSelector('#messages .message.error', { timeout: 30_000 });
+    const text = (await messages(page)).join(' ');
+    assert.match(text, /"unsupported-ffv1\.mkv" could not be played/, text);
+    assert.doesNotMatch(text, /blob:/, 'the file is named, not its blob: address');
+    assert.equal((await messages(page)).length, 1, `one message for one fault: ${text}`);
+    const s0 = await stats(page);
+    await waitFrames(page, 3);
+    assert.ok((await stats(page)).framesDrawn >= s0.framesDrawn + 3, 'the scene keeps rendering');
+    await page.close();
+  });
+
   test('a broken or refused URL is explained and the scene keeps rendering', T, async () => {
     const page = await openPage(browser());
     await page.fill('#video-url', `${server.url}/www/media/no-such-video.webm`);

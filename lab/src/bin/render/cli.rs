@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use glam::{Vec2, Vec3};
-use video_reflection::geometry::paper_reflection_point;
+use video_reflection::geometry::paper_reflection_corners;
 use video_reflection::headless::{render_to_rgba, Gpu};
 use video_reflection::render::registry::PlacedCorners;
 use video_reflection::{Method, Renderer, Scene};
@@ -164,12 +164,15 @@ fn corners_placed_by(method: Method, scene: &Scene, (w, h): (u32, u32)) -> Optio
         PlacedCorners::NoReflection => None,
         PlacedCorners::Exact => scene.reflection_corners_px(size),
         PlacedCorners::PrintedEquations => {
-            let floor = scene.floor_rect().ok()?;
-            let (eye, up) = (scene.camera.eye, scene.camera.up());
-            let px = scene.screen.corners.map(|corner| {
-                let point = paper_reflection_point(floor.plane(), eye, up, corner).ok()?;
-                scene.camera.project_to_pixels(point, size)
-            });
+            let (floor, camera) = (scene.floor_rect().ok()?, &scene.camera);
+            let points = paper_reflection_corners(
+                floor.plane(),
+                camera.eye,
+                camera.up(),
+                &scene.screen.corners,
+            )
+            .ok()?;
+            let px = points.map(|r| camera.project_to_pixels(r, size));
             Some([px[0]?, px[1]?, px[2]?, px[3]?])
         }
     }
