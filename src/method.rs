@@ -1,7 +1,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use crate::render::registry::{MethodSpec, PlacedCorners, METHODS};
+use crate::render::registry::{MethodSpec, PlacedCorners, Variant, METHODS};
 
 /// A way of drawing the floor's reflection, chosen at run time: a name in the registry of
 /// methods ([`crate::render::registry::METHODS`]), which says everything else about it. The
@@ -28,6 +28,9 @@ impl Method {
     /// The paper's equations (1)-(3) as printed, solved numerically, for the corners, mapped
     /// projectively from those corners: right only for a level camera over a horizontal floor.
     pub const GEOMETRIC_PAPER: Method = Method("geometric-paper");
+    /// The engines' render-to-texture reflection, its target the drawing's size; the other
+    /// sizes are the other `texture@…` entries of [`Method::all`].
+    pub const TEXTURE: Method = Method("texture@1");
 
     /// Every method, in the registry's order (the order the panel lists them).
     pub fn all() -> impl Iterator<Item = Method> {
@@ -74,6 +77,11 @@ impl Method {
     /// Whether the benchmark measures it.
     pub fn benchmarked(self) -> bool {
         self.spec().benchmarked
+    }
+
+    /// The family it is a variant of (`texture` for every `texture@…`), if any.
+    pub fn variant(self) -> Option<&'static Variant> {
+        self.spec().variant.as_ref()
     }
 
     /// How the method places the screen's reflected corners.

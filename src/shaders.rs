@@ -9,14 +9,18 @@ macro_rules! wgsl_module {
 
 /// The scene as it is: solids, screen, floor.
 pub const SCENE: &str = wgsl_module!("scene.wgsl");
-/// The stencil method's mirrored pass; it reuses the scene's stages.
-pub const STENCIL: &str = wgsl_module!("scene.wgsl", "stencil.wgsl");
+/// The stencil method: the scene's stages, and the mirrored scene's.
+pub const STENCIL: &str = wgsl_module!("scene.wgsl", "mirrored.wgsl");
 /// The geometric method's reflection polygon.
 pub const GEOMETRIC: &str = wgsl_module!("geometric.wgsl");
 
+/// The texture method: the mirrored scene's stages, and the floor that samples it.
+pub const TEXTURE: &str = wgsl_module!("scene.wgsl", "mirrored.wgsl", "texture.wgsl");
+
 /// Every module by name, for validation.
-pub const ALL: [(&str, &str); 3] = [
+pub const ALL: [(&str, &str); 4] = [
     ("scene", SCENE),
     ("stencil", STENCIL),
     ("geometric", GEOMETRIC),
+    ("texture", TEXTURE),
 ];

@@ -553,7 +553,8 @@ impl App {
         }
     }
 
-    /// Every method of the registry, in the panel's order: `[{ name, label, description }]`.
+    /// Every method of the registry, in the panel's order: `[{ name, label, description,
+    /// variant }]`, `variant` being `{ family, familyLabel, label }` or null.
     pub fn methods() -> js_sys::Array {
         Method::all()
             .map(|m| {
@@ -561,6 +562,14 @@ impl App {
                 set_field(&info, "name", m.name());
                 set_field(&info, "label", m.label());
                 set_field(&info, "description", m.description());
+                let variant = m.variant().map_or(JsValue::NULL, |v| {
+                    let variant = js_sys::Object::new();
+                    set_field(&variant, "family", v.family);
+                    set_field(&variant, "familyLabel", v.family_label);
+                    set_field(&variant, "label", v.label);
+                    variant.into()
+                });
+                set_field(&info, "variant", variant);
                 JsValue::from(info)
             })
             .collect()

@@ -13,6 +13,7 @@ fn every_named_method_is_registered_once_with_what_the_lists_show() {
         Method::GEOMETRIC,
         Method::GEOMETRIC_AFFINE,
         Method::GEOMETRIC_PAPER,
+        Method::TEXTURE,
     ] {
         assert!(
             Method::all().any(|m| m == method),
@@ -37,6 +38,13 @@ fn every_named_method_is_registered_once_with_what_the_lists_show() {
             "{method}"
         );
         assert_eq!(method.name().parse::<Method>(), Ok(method));
+        if let Some(variant) = method.variant() {
+            assert!(
+                method.name().starts_with(&format!("{}@", variant.family)),
+                "{method} is a variant of {:?} but its name does not say so",
+                variant.family
+            );
+        }
     }
     let unknown = "mirror".parse::<Method>().unwrap_err().to_string();
     for name in &names {

@@ -32,6 +32,11 @@ export type MethodName =
   | 'geometric'
   | 'geometric-affine'
   | 'geometric-paper'
+  | 'texture@1'
+  | 'texture@0.5'
+  | 'texture@0.25'
+  | 'texture@512'
+  | 'texture@256'
   | (string & {});
 
 /** A method of the build's registry, as the panel shows it. */
@@ -39,6 +44,9 @@ export interface MethodInfo {
   name: MethodName;
   label: string;
   description: string;
+  /** Set for one of several methods that are one method with another parameter (its name
+   * is `family@parameter`, as 'texture@0.5'): the panel shows the family as one choice. */
+  variant: { family: string; familyLabel: string; label: string } | null;
 }
 
 /** The kind every error the renderer throws carries as its `kind` property (src/web.rs,

@@ -15,6 +15,7 @@ mod readback;
 pub mod registry;
 mod scene_draw;
 mod stencil;
+mod texture;
 mod timing;
 mod video;
 
@@ -117,7 +118,7 @@ impl ViewUniforms {
 /// the render origin, like everything the GPU sees.
 #[allow(
     dead_code,
-    reason = "`device`, `size` and `video_changed` are for methods with passes and targets of their own"
+    reason = "`device` and `video_changed` are for methods with passes and targets of their own"
 )]
 pub(crate) struct Frame<'a> {
     pub device: &'a wgpu::Device,
@@ -219,16 +220,43 @@ struct BuiltMethod {
     size: Option<(u32, u32)>,
 }
 
-struct DepthTarget {
+/// A texture a renderer or a method owns, with its view and size.
+pub(crate) struct OwnedTarget {
     texture: wgpu::Texture,
     view: wgpu::TextureView,
     size: (u32, u32),
 }
 
+impl OwnedTarget {
+    /// See [`create_target`].
+    pub fn new(
+        device: &wgpu::Device,
+        label: &str,
+        size: (u32, u32),
+        format: wgpu::TextureFormat,
+        usage: wgpu::TextureUsages,
+    ) -> Self {
+        let texture = create_target(device, label, size, format, usage);
+        Self {
+            view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
+            texture,
+            size,
+        }
+    }
+
+    pub fn view(&self) -> &wgpu::TextureView {
+        &self.view
+    }
+
+    pub fn size(&self) -> (u32, u32) {
+        self.size
+    }
+}
+
 /// On WebGPU a dropped texture keeps its memory until JavaScript collects the object: a
 /// storm of resizes would hold hundreds of megabytes. Destroying it frees it at once (after
 /// the work already submitted).
-impl Drop for DepthTarget {
+impl Drop for OwnedTarget {
     fn drop(&mut self) {
         self.texture.destroy();
     }
@@ -254,7 +282,7 @@ pub struct Renderer {
     /// One per entry of the registry, in its order.
     methods: Vec<BuiltMethod>,
     method: Method,
-    depth: Option<DepthTarget>,
+    depth: Option<OwnedTarget>,
 }
 
 /// A uniform buffer for one view and its bind group.
@@ -280,6 +308,10 @@ impl ViewBinding {
             }],
         });
         Self { buffer, bind_group }
+    }
+
+    fn write(&self, queue: &wgpu::Queue, uniforms: &ViewUniforms) {
+        queue.write_buffer(&self.buffer, 0, bytemuck::bytes_of(uniforms));
     }
 }
 
@@ -394,21 +426,16 @@ impl Renderer {
     }
 
     fn depth_view(&mut self, size: (u32, u32)) -> &wgpu::TextureView {
-        if self.depth.as_ref().is_none_or(|d| d.size != size) {
-            let texture = create_target(
+        if self.depth.as_ref().is_none_or(|d| d.size() != size) {
+            self.depth = Some(OwnedTarget::new(
                 &self.device,
                 "depth-stencil",
                 size,
                 DEPTH_FORMAT,
                 wgpu::TextureUsages::empty(),
-            );
-            self.depth = Some(DepthTarget {
-                view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
-                texture,
-                size,
-            });
+            ));
         }
-        &self.depth.as_ref().expect("just made").view
+        self.depth.as_ref().expect("just made").view()
     }
 
     /// Draws one frame of the current method into `target`, of `size` pixels, and submits it.
@@ -434,10 +461,8 @@ impl Renderer {
         let mirror_from_world = floor.plane().mirror_from_world();
         let real = ViewUniforms::new(&scene, &floor, clip_from_world);
         let mirrored = ViewUniforms::new(&scene, &floor, clip_from_world * mirror_from_world);
-        self.queue
-            .write_buffer(&self.real_view.buffer, 0, bytemuck::bytes_of(&real));
-        self.queue
-            .write_buffer(&self.mirrored_view.buffer, 0, bytemuck::bytes_of(&mirrored));
+        self.real_view.write(&self.queue, &real);
+        self.mirrored_view.write(&self.queue, &mirrored);
 
         let built = &mut self.methods[self.method.index()];
         if built.size != Some(size) {

@@ -7,8 +7,9 @@
 //! shader in `shaders/`), declare the module in `src/render/mod.rs`, and add its entry here.
 
 use super::scene_draw::ScenePipelines;
-use super::{geometric, none, stencil, ReflectionMethod};
+use super::{geometric, none, stencil, texture, ReflectionMethod};
 use geometric::{CornerSolver, GeometricReflection, TextureMapping};
+use texture::{TargetSize, TextureReflection};
 
 /// How a method places the screen's reflected corners (what `render --report` gives).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -28,6 +29,18 @@ pub(crate) struct MethodBuild<'a> {
     pub target_format: wgpu::TextureFormat,
 }
 
+/// One of several entries that are the same method with another parameter (the texture
+/// method at each resolution). The panel shows a family as one choice with a list of its
+/// variants; everything else treats each variant as a method of its own.
+pub struct Variant {
+    /// The name the variants' names start with, before the `@`.
+    pub family: &'static str,
+    /// The family's label for people (the panel's radio).
+    pub family_label: &'static str,
+    /// This variant's label within its family (the panel's list).
+    pub label: &'static str,
+}
+
 /// One entry of the registry.
 pub struct MethodSpec {
     /// The name used in the URL, the CLI, the API and the benchmark's files.
@@ -41,6 +54,8 @@ pub struct MethodSpec {
     /// Whether the benchmark measures it.
     pub benchmarked: bool,
     pub corners: PlacedCorners,
+    /// Set when the entry is one variant of a family (its name is `family@parameter`).
+    pub variant: Option<Variant>,
     pub(crate) build: fn(&MethodBuild) -> Box<dyn ReflectionMethod>,
 }
 
@@ -52,6 +67,13 @@ fn geometric(
     Box::new(GeometricReflection::new(build, corners, mapping))
 }
 
+fn texture(build: &MethodBuild, size: TargetSize) -> Box<dyn ReflectionMethod> {
+    Box::new(TextureReflection::new(build, size))
+}
+
+const TEXTURE: &str = "texture";
+const TEXTURE_LABEL: &str = "Render to texture";
+
 /// Every method, in the order the panel lists them.
 pub static METHODS: &[MethodSpec] = &[
     MethodSpec {
@@ -61,6 +83,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [120, 120, 120],
         benchmarked: true,
         corners: PlacedCorners::NoReflection,
+        variant: None,
         build: |_| Box::new(none::NoReflection),
     },
     MethodSpec {
@@ -70,6 +93,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [31, 119, 180],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        variant: None,
         build: |b| Box::new(stencil::StencilReflection::new(b)),
     },
     MethodSpec {
@@ -79,6 +103,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [214, 39, 40],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        variant: None,
         build: |b| geometric(b, CornerSolver::ClosedForm, TextureMapping::Projective),
     },
     MethodSpec {
@@ -88,6 +113,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [255, 127, 14],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        variant: None,
         build: |b| geometric(b, CornerSolver::ClosedForm, TextureMapping::Affine),
     },
     // Not benchmarked: it does the GPU work of `geometric-affine`, and where its corners go
@@ -99,6 +125,80 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [148, 103, 189],
         benchmarked: false,
         corners: PlacedCorners::PrintedEquations,
+        variant: None,
         build: |b| geometric(b, CornerSolver::PrintedEquations, TextureMapping::Projective),
+    },
+    // The engines' planar reflector at the resolutions users pick: scales of the drawing
+    // size (three.js `ReflectorNode`'s `resolution`, Unreal's `ScreenPercentage`) and the
+    // fixed squares of three.js `Reflector` (512) and drei's `MeshReflectorMaterial` (256).
+    MethodSpec {
+        name: "texture@1",
+        label: "Texture, full size",
+        description: "Render to texture: the mirrored scene drawn into a target the drawing's size, sampled by the floor (three.js ReflectorNode at resolution 1)",
+        chart_colour: [44, 160, 44],
+        benchmarked: true,
+        corners: PlacedCorners::Exact,
+        variant: Some(Variant {
+            family: TEXTURE,
+            family_label: TEXTURE_LABEL,
+            label: "full size",
+        }),
+        build: |b| texture(b, TargetSize::Scale(1.0)),
+    },
+    MethodSpec {
+        name: "texture@0.5",
+        label: "Texture, half size",
+        description: "Render to texture at half the drawing's width and height (three.js ReflectorNode at resolution 0.5)",
+        chart_colour: [60, 190, 110],
+        benchmarked: true,
+        corners: PlacedCorners::Exact,
+        variant: Some(Variant {
+            family: TEXTURE,
+            family_label: TEXTURE_LABEL,
+            label: "½ size",
+        }),
+        build: |b| texture(b, TargetSize::Scale(0.5)),
+    },
+    MethodSpec {
+        name: "texture@0.25",
+        label: "Texture, quarter size",
+        description: "Render to texture at a quarter of the drawing's width and height",
+        chart_colour: [120, 210, 160],
+        benchmarked: true,
+        corners: PlacedCorners::Exact,
+        variant: Some(Variant {
+            family: TEXTURE,
+            family_label: TEXTURE_LABEL,
+            label: "¼ size",
+        }),
+        build: |b| texture(b, TargetSize::Scale(0.25)),
+    },
+    MethodSpec {
+        name: "texture@512",
+        label: "Texture, 512×512",
+        description: "Render to texture into a 512x512 target, whatever the drawing's size (three.js Reflector's default)",
+        chart_colour: [23, 190, 207],
+        benchmarked: true,
+        corners: PlacedCorners::Exact,
+        variant: Some(Variant {
+            family: TEXTURE,
+            family_label: TEXTURE_LABEL,
+            label: "512×512",
+        }),
+        build: |b| texture(b, TargetSize::Square(512)),
+    },
+    MethodSpec {
+        name: "texture@256",
+        label: "Texture, 256×256",
+        description: "Render to texture into a 256x256 target, whatever the drawing's size (drei MeshReflectorMaterial's default)",
+        chart_colour: [140, 86, 75],
+        benchmarked: true,
+        corners: PlacedCorners::Exact,
+        variant: Some(Variant {
+            family: TEXTURE,
+            family_label: TEXTURE_LABEL,
+            label: "256×256",
+        }),
+        build: |b| texture(b, TargetSize::Square(256)),
     },
 ];

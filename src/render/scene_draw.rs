@@ -37,6 +37,7 @@ pub(crate) const FLOOR_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexB
 /// as it is.
 pub(crate) struct ScenePipelines {
     view_layout: wgpu::BindGroupLayout,
+    video_layout: wgpu::BindGroupLayout,
     layout: wgpu::PipelineLayout,
     solid: wgpu::RenderPipeline,
     screen: wgpu::RenderPipeline,
@@ -95,6 +96,7 @@ impl ScenePipelines {
         ));
         Self {
             view_layout,
+            video_layout: video_layout.clone(),
             layout,
             solid,
             screen,
@@ -104,6 +106,10 @@ impl ScenePipelines {
 
     pub fn view_layout(&self) -> &wgpu::BindGroupLayout {
         &self.view_layout
+    }
+
+    pub fn video_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.video_layout
     }
 
     pub fn layout(&self) -> &wgpu::PipelineLayout {

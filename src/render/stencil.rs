@@ -20,7 +20,7 @@ impl StencilReflection {
     pub fn new(build: &MethodBuild) -> Self {
         let (device, shared, target_format) = (build.device, build.pipelines, build.target_format);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("stencil.wgsl"),
+            label: Some("stencil: scene and mirrored.wgsl"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::STENCIL.into()),
         });
         let stencil = |compare, pass_op| {

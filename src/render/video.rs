@@ -39,7 +39,7 @@ pub struct VideoTexture {
     uploads: u64,
 }
 
-/// See `DepthTarget`'s `Drop`: the frame's memory is freed with the renderer, not later.
+/// See `OwnedTarget`'s `Drop`: the frame's memory is freed with the renderer, not later.
 impl Drop for VideoTexture {
     fn drop(&mut self) {
         self.texture.destroy();

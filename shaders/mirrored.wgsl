@@ -1,6 +1,8 @@
-// Kilgard's stencil reflection: the scene's own vertex stages run with the mirrored view
-// (clip_from_world * mirror_from_world), so `world` is still the unmirrored position; these
-// fragment stages cut away whatever lies below the floor before it would be mirrored above.
+// The mirrored scene, drawn by the stencil method (into the floor's pixels) and the texture
+// method (into its reflection target): the scene's own vertex stages run with the mirrored
+// view (clip_from_world * mirror_from_world), so `world` is still the unmirrored position;
+// these fragment stages cut away whatever lies below the floor before it would be mirrored
+// above.
 
 @fragment
 fn fs_solid_mirrored(in: SolidOut) -> @location(0) vec4<f32> {

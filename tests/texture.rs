@@ -1,0 +1,216 @@
+//! The render-to-texture method (`texture@…`) on the native software adapter: at full size it
+//! draws what the stencil method draws, it lets nothing below the floor into the reflection,
+//! and loses nothing standing on the floor near the contact line.
+//!
+//! Metric: the share of pixels whose largest sRGB channel difference exceeds [`LEVEL`]. Both
+//! methods rasterise the same mirrored triangles with the same cut at the floor, one into the
+//! target, the other into a texture sampled at texel centres, so they differ by sRGB rounding
+//! and at a few edge pixels: measured on lavapipe and SwiftShader, under 0.01% of the pixels,
+//! against a bound of 0.5%. Images of the same rasteriser that must be equal to the bit say
+//! so. On failure the images go to `target/test-output/`.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use std::path::PathBuf;
+
+use common::renderer_showing;
+use glam::Vec3;
+use video_reflection::geometry::Camera;
+use video_reflection::headless::render_to_rgba;
+use video_reflection::scene::Bench;
+use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::{png_file, test_pattern};
+
+const SIZE: (u32, u32) = (480, 270);
+const PATTERN: (u32, u32) = (320, 180);
+/// A largest-channel difference (of 255) above rounding and bilinear filtering at texel
+/// centres, which stay under 3 on both rasterisers.
+const LEVEL: u8 = 8;
+const SHARE_BOUND: f64 = 0.005;
+
+fn renderer(scene: Scene) -> Renderer {
+    renderer_showing(
+        scene,
+        PATTERN,
+        &test_pattern::frame_rgba(37, PATTERN.0, PATTERN.1),
+    )
+}
+
+fn draw(renderer: &mut Renderer, method: Method) -> Vec<u8> {
+    renderer.set_method(method);
+    render_to_rgba(renderer, SIZE).unwrap()
+}
+
+fn pose(eye: [f32; 3], look_at: [f32; 3]) -> Camera {
+    Camera {
+        eye: Vec3::from(eye),
+        look_at: Vec3::from(look_at),
+        ..Scene::default().camera
+    }
+}
+
+fn largest_difference(a: &[u8], b: &[u8], i: usize) -> u8 {
+    (0..3)
+        .map(|c| a[4 * i + c].abs_diff(b[4 * i + c]))
+        .max()
+        .unwrap()
+}
+
+/// Pixels whose largest channel difference exceeds [`LEVEL`].
+fn differing(a: &[u8], b: &[u8]) -> Vec<bool> {
+    (0..a.len() / 4)
+        .map(|i| largest_difference(a, b, i) > LEVEL)
+        .collect()
+}
+
+fn count(mask: &[bool]) -> usize {
+    mask.iter().filter(|&&m| m).count()
+}
+
+fn save_failure(name: &str, images: &[(&str, &[u8])]) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
+    std::fs::create_dir_all(&dir).unwrap();
+    for (suffix, rgba) in images {
+        png_file::write_rgba(&dir.join(format!("{name}-{suffix}.png")), SIZE, rgba).unwrap();
+    }
+    dir
+}
+
+/// The stencil method's poses of `tests/render.rs`, in the full room (pillars and bench,
+/// which both methods reflect), and one looking down at a pillar's foot.
+const POSES: [([f32; 3], [f32; 3]); 6] = [
+    ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]),
+    ([-3.5, 1.2, 5.0], [0.5, 1.0, -5.0]),
+    ([4.0, 3.5, 4.0], [-1.0, 0.5, -5.0]),
+    ([0.5, 0.6, 2.0], [0.0, 1.0, -6.0]),
+    ([-1.0, 5.0, 6.5], [0.0, 0.0, -4.0]),
+    ([-2.0, 2.5, 3.0], [-4.5, 0.0, -2.0]),
+];
+
+#[test]
+fn texture_at_full_size_draws_what_stencil_draws() {
+    for (i, (eye, look_at)) in POSES.into_iter().enumerate() {
+        let mut scene = Scene::default();
+        scene.camera = pose(eye, look_at);
+        let mut renderer = renderer(scene);
+        let none = draw(&mut renderer, Method::NONE);
+        let stencil = draw(&mut renderer, Method::STENCIL);
+        let texture = draw(&mut renderer, Method::TEXTURE);
+        let reflected = count(&differing(&stencil, &none));
+        let share = count(&differing(&stencil, &texture)) as f64 / (SIZE.0 * SIZE.1) as f64;
+        println!(
+            "pose {i}: {:.3}% of pixels differ between stencil and texture@1 ({reflected} px reflect something)",
+            100.0 * share
+        );
+        assert!(reflected > 1000, "pose {i}: too little reflection to judge");
+        if share > SHARE_BOUND {
+            let dir = save_failure(
+                &format!("texture-pose{i}"),
+                &[("stencil", &stencil), ("texture", &texture)],
+            );
+            panic!(
+                "pose {i}: {:.3}% of pixels differ > {}%; images in {}",
+                100.0 * share,
+                100.0 * SHARE_BOUND,
+                dir.display()
+            );
+        }
+    }
+}
+
+/// A bright block a metre across at height `y` (its centre) in front of the screen.
+fn block(y: f32) -> Bench {
+    Bench {
+        center: Vec3::new(0.0, y, 0.0),
+        size: Vec3::new(1.2, 0.6, 1.2),
+        color: Vec3::new(1.0, 0.9, 0.1),
+    }
+}
+
+#[test]
+fn nothing_below_the_floor_leaks_into_the_reflection() {
+    // Looking down at the floor: the mirror image of a block buried a metre deep would
+    // stand a metre above the floor, in front of floor pixels that sample the reflection.
+    let mut scene = Scene::default();
+    scene.pillars.clear();
+    scene.benches.clear();
+    scene.camera = pose([0.0, 3.0, 4.5], [0.0, 0.0, -1.5]);
+    let mut buried = scene.clone();
+    buried.benches.push(block(-1.0));
+    let mut floating = scene.clone();
+    floating.benches.push(block(1.0));
+
+    let with_buried = draw(&mut renderer(buried), Method::TEXTURE);
+    let without = draw(&mut renderer(scene.clone()), Method::TEXTURE);
+    let worst = (0..without.len() / 4)
+        .map(|i| largest_difference(&with_buried, &without, i))
+        .max()
+        .unwrap();
+    if worst != 0 {
+        let dir = save_failure(
+            "texture-buried",
+            &[("with", &with_buried), ("without", &without)],
+        );
+        panic!(
+            "a block below the floor changes the picture (by up to {worst}); images in {}",
+            dir.display()
+        );
+    }
+    // Not vacuous: where a leak would show, in front of the floor, there is room to see it.
+    let none = draw(&mut renderer(scene), Method::NONE);
+    let block_in_view = draw(&mut renderer(floating), Method::NONE);
+    let leak_area = count(&differing(&none, &block_in_view));
+    assert!(
+        leak_area > 2000,
+        "the block's mirror image would cover only {leak_area} px: the test shows nothing"
+    );
+}
+
+#[test]
+fn nothing_standing_on_the_floor_is_lost_at_the_contact_line() {
+    // A block resting on the floor, seen low and close: its reflection meets it along the
+    // contact line, where the cut at the floor plane runs.
+    let mut empty = Scene::default();
+    empty.pillars.clear();
+    empty.benches.clear();
+    empty.camera = pose([0.0, 0.8, 3.0], [0.0, 0.0, 0.0]);
+    let mut scene = empty.clone();
+    scene.benches = vec![block(0.3)];
+    let floor_alone = draw(&mut renderer(empty), Method::NONE);
+    let mut renderer = renderer(scene);
+    let none = draw(&mut renderer, Method::NONE);
+    let stencil = draw(&mut renderer, Method::STENCIL);
+    let texture = draw(&mut renderer, Method::TEXTURE);
+    let block_itself = differing(&none, &floor_alone);
+    let reflected = differing(&stencil, &none);
+    let lost = differing(&stencil, &texture);
+    // In each column through the block, the rows just below its bottom edge: the mirrored
+    // block begins there.
+    let (width, height) = (SIZE.0 as usize, SIZE.1 as usize);
+    let mut checked = 0;
+    for x in width / 2 - 40..width / 2 + 40 {
+        let Some(bottom) = (0..height).rev().find(|&y| block_itself[y * width + x]) else {
+            continue;
+        };
+        for y in bottom + 1..(bottom + 7).min(height) {
+            let at = y * width + x;
+            assert!(
+                reflected[at],
+                "({x}, {y}): stencil shows no mirrored block below the contact line"
+            );
+            checked += 1;
+            if lost[at] {
+                let dir = save_failure(
+                    "texture-contact",
+                    &[("stencil", &stencil), ("texture", &texture)],
+                );
+                panic!(
+                    "({x}, {y}), below the contact line, differs from stencil; images in {}",
+                    dir.display()
+                );
+            }
+        }
+    }
+    assert!(checked > 200, "only {checked} contact-line pixels found");
+}
