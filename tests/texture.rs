@@ -91,8 +91,10 @@ const POSES: [([f32; 3], [f32; 3]); 6] = [
 #[test]
 fn texture_at_full_size_draws_what_stencil_draws() {
     for (i, (eye, look_at)) in POSES.into_iter().enumerate() {
-        let mut scene = Scene::default();
-        scene.camera = pose(eye, look_at);
+        let scene = Scene {
+            camera: pose(eye, look_at),
+            ..Scene::default()
+        };
         let mut renderer = renderer(scene);
         let none = draw(&mut renderer, Method::NONE);
         let stencil = draw(&mut renderer, Method::STENCIL);

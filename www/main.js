@@ -477,10 +477,9 @@ function onKey(event, orbit) {
   if (isTyping(event.target)) return;
   const key = event.key;
   const step = 24; // px of drag per key press
-  const methods = view.methods;
   let handled = true;
   if (/^[1-9]$/.test(key) && !event.repeat) {
-    const name = methods[Number(key) - 1];
+    const name = panel.methodForKey(Number(key));
     if (name) setMethod(name);
     else handled = false;
   } else if ((key === 'a' || key === 'A') && !event.repeat) setView('a');

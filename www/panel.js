@@ -6,6 +6,7 @@
 //   panel.setVideo({ label, paused, time, duration, loop, loading });
 //   panel.setStats(stats);   // VideoReflection.stats()
 //   panel.setEnabled(false);
+//   panel.methodForKey(n);   // the method key n (1-9) picks
 
 function el(tag, props = {}, children = []) {
   const node = document.createElement(tag);
@@ -47,22 +48,57 @@ export function buildPanel(container, o) {
   const on = o.on;
 
   // --- method ---------------------------------------------------------------
-  const methodInputs = new Map();
+  // One radio per method, or per family of variants (the texture method at each size),
+  // whose list picks the variant. Keys 1-9 pick the radios in order.
+  const choices = []; // { names: [...], input, select? }
+  for (const info of o.methods) {
+    const family = info.variant?.family;
+    const existing = family && choices.find((c) => c.family === family);
+    if (existing) existing.variants.push(info);
+    else choices.push({ family, variants: [info] });
+  }
+  const methodInputs = new Map(); // method name -> its radio
+  const variantSelects = new Map(); // method name -> its family's list
   const methodGroup = el('div', { className: 'choices', role: 'radiogroup' });
-  o.methods.forEach(({ name, label: text, description }, i) => {
-    const id = `method-${name.replace(/[^A-Za-z0-9_-]/g, '_')}`;
-    const input = el('input', { type: 'radio', name: 'method', id, value: name });
+  choices.forEach((choice, i) => {
+    const first = choice.variants[0];
+    const id = `method-${(choice.family ?? first.name).replace(/[^A-Za-z0-9_-]/g, '_')}`;
+    const input = el('input', { type: 'radio', name: 'method', id, value: first.name });
     const key = i < 9 ? String(i + 1) : null;
     if (key) input.setAttribute('aria-keyshortcuts', key);
-    const label = el('label', { for: id, title: description }, [
+    const text = choice.family ? first.variant.familyLabel : first.label;
+    const label = el('label', { for: id, title: first.description }, [
       input,
       key ? el('kbd', { 'aria-hidden': 'true', text: key }) : null,
       text,
     ]);
-    input.addEventListener('change', () => input.checked && on.method(name));
-    methodInputs.set(name, input);
-    methodGroup.append(label);
+    choice.pick = () => on.method(choice.select ? choice.select.value : first.name);
+    input.addEventListener('change', () => input.checked && choice.pick());
+    choice.input = input;
+    if (choice.family) {
+      const select = el('select', { 'aria-label': `${text}: size`, id: `${id}-variant` });
+      for (const v of choice.variants) {
+        select.append(el('option', { value: v.name, title: v.description, text: v.variant.label }));
+        variantSelects.set(v.name, select);
+      }
+      select.addEventListener('change', () => {
+        input.checked = true;
+        label.title = choice.variants.find((v) => v.name === select.value).description;
+        on.method(select.value);
+      });
+      choice.select = select;
+      methodGroup.append(el('div', { className: 'variant-choice' }, [label, select]));
+    } else {
+      methodGroup.append(label);
+    }
+    for (const v of choice.variants) methodInputs.set(v.name, input);
   });
+
+  /** The method key `n` (1-9) picks: its radio's, with the variant its list shows. */
+  function methodForKey(n) {
+    const choice = choices[n - 1];
+    return choice && (choice.select ? choice.select.value : choice.variants[0].name);
+  }
 
   // --- view -----------------------------------------------------------------
   const viewButtons = new Map();
@@ -208,7 +244,11 @@ export function buildPanel(container, o) {
   // --- updates -----------------------------------------------------------------
   function set(state) {
     if (state.method !== undefined) {
-      for (const [name, input] of methodInputs) input.checked = name === state.method;
+      for (const input of methodInputs.values()) input.checked = false;
+      const input = methodInputs.get(state.method);
+      if (input) input.checked = true;
+      const select = variantSelects.get(state.method);
+      if (select) select.value = state.method;
     }
     if (state.view !== undefined) {
       for (const [key, button] of viewButtons) button.setAttribute('aria-pressed', String(key === state.view));
@@ -282,5 +322,5 @@ export function buildPanel(container, o) {
     for (const fieldset of body.querySelectorAll('fieldset')) fieldset.disabled = !enabled;
   }
 
-  return { set, setVideo, setStats, setEnabled, element: details };
+  return { set, setVideo, setStats, setEnabled, methodForKey, element: details };
 }

@@ -115,10 +115,13 @@ describeEachBackend('canvas', (backend, browser) => {
     // window resize does; the page's 'fit' follows through a ResizeObserver), the resolution
     // setting (setSize) on odd ones; every third step a second change piles onto the same
     // frame, as a dragged window's do.
+    // The methods alternate too: the texture method's targets follow the size (a scale of
+    // it, or a fixed square), each replaced target destroyed.
     const storm = (steps, seed) =>
       page.evaluate(
         async ([n, s]) => {
           const view = window.videoReflection.view;
+          const methods = ['geometric', 'texture@0.5', 'texture@1', 'texture@256'];
           const canvas = document.getElementById('scene');
           let x = s;
           const random = (k) => {
@@ -134,6 +137,7 @@ describeEachBackend('canvas', (backend, browser) => {
               if (view.size !== 'fit') view.setSize('fit');
               Object.assign(canvas.style, { width: `${w}px`, height: `${h}px` });
             } else view.setSize([w, h]);
+            view.setMethod(methods[i % methods.length]);
             if (i % 3 === 2) continue;
             await frame();
             const size = `${canvas.width}x${canvas.height}`;
@@ -142,6 +146,14 @@ describeEachBackend('canvas', (backend, browser) => {
           }
           Object.assign(canvas.style, { width: '100%', height: '100%' });
           view.setSize('fit');
+          // Each method drawn once more at the final size, so that the targets the texture
+          // methods hold are the same size after every storm.
+          for (const method of methods) {
+            view.setMethod(method);
+            await frame();
+            await frame();
+          }
+          view.setMethod('geometric');
           return changes;
         },
         [steps, seed],

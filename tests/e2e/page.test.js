@@ -108,14 +108,19 @@ describeEachBackend('page', (backend, browser) => {
   test('each method, chosen in the panel, changes the reflection region as expected', T, async () => {
     const page = await openPage(browser());
     await pauseVideo(page);
-    const methods = await page.evaluate(() => window.videoReflection.view.methods);
+    const infos = await page.evaluate(() => window.videoReflection.view.methodInfo);
+    const methods = infos.map((m) => m.name);
     assert.ok(methods.includes('none') && methods.includes('stencil') && methods.includes('geometric'));
+    assert.ok(methods.includes('texture@1') && methods.includes('texture@0.25'));
     const { reflection, screen } = await regions(page);
     assert.ok(reflection && screen, 'the default view shows the screen and its reflection');
     const images = {};
-    for (const name of methods) {
-      await page.click(`#method-${name}`);
+    for (const { name, variant } of infos) {
+      // A family's variants (the texture method's sizes) share one radio and a list.
+      if (variant) await page.selectOption(`#method-${variant.family}-variant`, name);
+      else await page.click(`#method-${name}`);
       assert.equal(await page.evaluate(() => window.videoReflection.view.method), name);
+      if (variant) assert.equal(await page.isChecked(`#method-${variant.family}`), true);
       images[name] = await canvasPixels(page, `${backend}-${name}.png`);
     }
     const inReflection = insidePolygon(reflection, 4);
@@ -130,12 +135,20 @@ describeEachBackend('page', (backend, browser) => {
     const sg = d('stencil', 'geometric', inReflection);
     const ng = d('none', 'geometric', inReflection);
     assert.ok(sg < 0.5 * ng, `stencil and geometric agree inside the reflected screen (${sg.toFixed(2)} vs none ${ng.toFixed(2)})`);
-    // Keys 1..n pick the same methods.
+    // The texture method at full size draws the mirrored scene as stencil does, sampled at
+    // texel centres: on both backends they differ by rounding alone.
+    const st = d('stencil', 'texture@1', inReflection);
+    assert.ok(st < 1, `texture@1 draws what stencil draws (mean difference ${st.toFixed(2)})`);
+    // Keys 1-9 pick the panel's radios in order; a family's key picks the variant its list
+    // shows (the last chosen above).
     await page.keyboard.press('1');
     assert.equal(await page.evaluate(() => window.videoReflection.view.method), methods[0]);
     await page.keyboard.press(String(methods.indexOf('geometric') + 1));
     assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'geometric');
     assert.equal(await page.isChecked('#method-geometric'), true);
+    const textureKey = new Set(infos.slice(0, methods.indexOf('texture@1')).map((m) => m.variant?.family ?? m.name)).size + 1;
+    await page.keyboard.press(String(textureKey));
+    assert.equal(await page.evaluate(() => window.videoReflection.view.method), infos.at(-1).name);
     await page.close();
   });
 
@@ -571,7 +584,7 @@ describe('failures of the GPU', () => {
   test('a lost WebGL context is reported, then rebuilt with method, camera and video kept, and no leak', needs('webgl2'), async () => {
     const browser = await launch('webgl2');
     try {
-      const page = await openPage(browser, '?method=stencil&refl=0.8');
+      const page = await openPage(browser, '?method=texture@0.5&refl=0.8');
       await prepare(page);
       const rounds = [];
       for (let i = 0; i < LOSSES; i += 1) {
@@ -583,7 +596,7 @@ describe('failures of the GPU', () => {
         await page.waitForFunction(() => /WebGL context was lost/.test(document.getElementById('messages').textContent));
         const round = await restoreAndTime(page, () => window.loseContext.restoreContext());
         await page.waitForFunction(() => !/WebGL context was lost/.test(document.getElementById('messages').textContent), null, { timeout: 10_000 });
-        assertKept(round, { method: 'stencil', backend: 'WebGL2' });
+        assertKept(round, { method: 'texture@0.5', backend: 'WebGL2' });
         assert.ok(Math.abs(round.stats.reflectivity - 0.8) < 1e-6);
         rounds.push(round);
       }
@@ -608,7 +621,7 @@ describe('failures of the GPU', () => {
           return device;
         };
       });
-      await page.goto(`${server.url}/index.html?method=none&verts=25000`);
+      await page.goto(`${server.url}/index.html?method=texture@256&verts=25000`);
       await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 90_000 });
       await prepare(page);
       const rounds = [];
@@ -616,7 +629,7 @@ describe('failures of the GPU', () => {
         // The loss and the restore are one: the page rebuilds by itself.
         const round = await restoreAndTime(page, () => window.gpuDevices.at(-1).destroy());
         assert.equal(await page.evaluate(() => window.gpuDevices.length), i + 2, 'a new device each time');
-        assertKept(round, { method: 'none', backend: 'WebGPU', vertexBudget: 25000 });
+        assertKept(round, { method: 'texture@256', backend: 'WebGPU', vertexBudget: 25000 });
         rounds.push(round);
       }
       await assertRecovered(page, rounds, 'WebGPU device rebuilds', 'webgpu-after-device-loss.png');

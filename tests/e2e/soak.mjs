@@ -41,7 +41,8 @@ async function soak(backend, seconds) {
     page.on('crash', () => {
       crashed = true;
     });
-    const methods = await page.evaluate(() => window.videoReflection.view.methods);
+    // The panel's radios, one per method or family of variants (keys 1-9 pick them).
+    const choices = await page.evaluate(() => new Set(window.videoReflection.view.methodInfo.map((m) => m.variant?.family ?? m.name)).size);
     const sampleMs = Math.max(2000, Math.min(15_000, (seconds * 1000) / 20));
     const samples = [];
     const sample = async (t) => {
@@ -59,7 +60,7 @@ async function soak(backend, seconds) {
         nextSample += sampleMs;
       }
       // The page's own keys: 1-9 pick a method, A and B the paper's views.
-      await page.keyboard.press(String((switches % methods.length) + 1));
+      await page.keyboard.press(String((switches % Math.min(choices, 9)) + 1));
       if (switches % 2 === 1) await page.keyboard.press(switches % 4 === 1 ? 'a' : 'b');
       switches += 1;
       await page.waitForTimeout(SWITCH_MS);

@@ -67,7 +67,27 @@ pub struct Summary {
     geometric_flip_reflection_bare_mean: f64,
     geometric_affine_flip_reflection_mean: f64,
     corner_error_px_max: f64,
+    /// Every benchmarked method but `none`, in the registry's order: where it sits between
+    /// cost and accuracy (the texture method's resolution curve among them).
+    methods: Vec<MethodSummary>,
     targets: Targets,
+}
+
+/// One method's cost and accuracy over the cells measured.
+#[derive(Debug, Serialize)]
+pub struct MethodSummary {
+    method: String,
+    /// Its frame time over `none`'s in the same cell: the median over the cells, and the
+    /// smallest and largest.
+    frame_time_over_none_median: f64,
+    frame_time_over_none_range: [f64; 2],
+    /// Its frame time over `stencil`'s in the same cell, likewise.
+    frame_time_over_stencil_median: f64,
+    frame_time_over_stencil_range: [f64; 2],
+    /// Mean FLIP over the reflected screen, in the full scene and in the bare one (NaN in a
+    /// browser, which measures no FLIP).
+    flip_reflection_mean: f64,
+    flip_reflection_bare_mean: f64,
 }
 
 #[derive(Debug, Serialize)]
@@ -316,6 +336,32 @@ pub fn summarise(cells: &[Cell]) -> Summary {
         .iter()
         .filter_map(|c| c.accuracy.corner_error_px)
         .fold(0.0, f64::max);
+    let ratios = |method: &str, over: &str| {
+        let mut r: Vec<f64> = cells
+            .iter()
+            .filter(|c| c.method == method)
+            .map(|c| c.frame_ms_median / find(c, over).frame_ms_median)
+            .collect();
+        let m = median(&mut r);
+        (m, [r[0], r[r.len() - 1]])
+    };
+    let method_summaries = methods()
+        .into_iter()
+        .filter(|&m| m != Method::NONE)
+        .map(|m| {
+            let (over_none, over_none_range) = ratios(m.name(), "none");
+            let (over_stencil, over_stencil_range) = ratios(m.name(), "stencil");
+            MethodSummary {
+                method: m.name().into(),
+                frame_time_over_none_median: over_none,
+                frame_time_over_none_range: over_none_range,
+                frame_time_over_stencil_median: over_stencil,
+                frame_time_over_stencil_range: over_stencil_range,
+                flip_reflection_mean: mean(m.name(), |a| a.flip_reflection),
+                flip_reflection_bare_mean: mean(m.name(), |a| a.flip_reflection_bare),
+            }
+        })
+        .collect();
     let stencil_flip_floor = mean("stencil", |a| a.flip_floor);
     let geometric_flip = mean("geometric", |a| a.flip_reflection);
     Summary {
@@ -328,6 +374,7 @@ pub fn summarise(cells: &[Cell]) -> Summary {
         geometric_flip_reflection_bare_mean: mean("geometric", |a| a.flip_reflection_bare),
         geometric_affine_flip_reflection_mean: mean("geometric-affine", |a| a.flip_reflection),
         corner_error_px_max: corner_max,
+        methods: method_summaries,
         targets: Targets {
             geometric_within_5_percent_of_none: over_none <= 1.05,
             throughput_at_least_1_30: throughput_min >= 1.30,
