@@ -9,18 +9,19 @@ macro_rules! wgsl_module {
 
 /// The scene as it is: solids, screen, floor.
 pub const SCENE: &str = wgsl_module!("scene.wgsl");
-/// The stencil method: the scene's stages, and the mirrored scene's.
-pub const STENCIL: &str = wgsl_module!("scene.wgsl", "mirrored.wgsl");
+/// The mirrored scene, drawn by the stencil and texture methods; the scene's stages too.
+pub const MIRRORED: &str = wgsl_module!("scene.wgsl", "mirrored.wgsl");
 /// The geometric method's reflection polygon.
 pub const GEOMETRIC: &str = wgsl_module!("geometric.wgsl");
 
-/// The texture method: the mirrored scene's stages, and the floor that samples it.
-pub const TEXTURE: &str = wgsl_module!("scene.wgsl", "mirrored.wgsl", "texture.wgsl");
+/// The texture method's floor, which samples its reflection target (bind group 2: a module
+/// of its own, since the GL backend wants every binding a module declares in the layout).
+pub const TEXTURE: &str = wgsl_module!("scene.wgsl", "texture.wgsl");
 
 /// Every module by name, for validation.
 pub const ALL: [(&str, &str); 4] = [
     ("scene", SCENE),
-    ("stencil", STENCIL),
+    ("mirrored", MIRRORED),
     ("geometric", GEOMETRIC),
     ("texture", TEXTURE),
 ];

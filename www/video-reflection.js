@@ -61,9 +61,11 @@ export async function methods() {
   return methodInfo((current ?? (await loadModule())).App).map((m) => m.name);
 }
 
-/** Every method of the build's registry: { name, label, description }, in panel order. */
+/** Every method of the build's registry: { name, label, description, variant }, in panel
+ * order; variant is { family, familyLabel, label } for one of a family's variants, or null. */
 function methodInfo(App) {
-  return Array.from(App.methods(), (m) => ({ name: String(m.name), label: String(m.label), description: String(m.description) }));
+  const variantInfo = (v) => v && { family: String(v.family), familyLabel: String(v.familyLabel), label: String(v.label) };
+  return Array.from(App.methods(), (m) => ({ name: String(m.name), label: String(m.label), description: String(m.description), variant: variantInfo(m.variant) }));
 }
 
 /** The paper's two views, as the benchmark measures them: [{ key, eye, lookAt }]. */

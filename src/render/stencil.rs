@@ -20,8 +20,8 @@ impl StencilReflection {
     pub fn new(build: &MethodBuild) -> Self {
         let (device, shared, target_format) = (build.device, build.pipelines, build.target_format);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("stencil: scene and mirrored.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::STENCIL.into()),
+            label: Some("stencil: mirrored.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::MIRRORED.into()),
         });
         let stencil = |compare, pass_op| {
             let face = wgpu::StencilFaceState {

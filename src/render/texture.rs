@@ -82,14 +82,23 @@ pub(crate) struct TextureReflection {
 impl TextureReflection {
     pub fn new(build: &MethodBuild, size: TargetSize) -> Self {
         let (device, shared) = (build.device, build.pipelines);
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("texture.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::TEXTURE.into()),
-        });
+        let module = |label, source: &str| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            })
+        };
+        let mirrored_module = module("texture: mirrored.wgsl", crate::shaders::MIRRORED);
+        let floor_module = module("texture: texture.wgsl", crate::shaders::TEXTURE);
         // The mirror has determinant -1: front faces turn clockwise.
         let mirrored = |label, vertex_entry, fragment_entry, vertex_layout| {
-            let mut spec =
-                PipelineSpec::opaque(label, &module, vertex_entry, fragment_entry, vertex_layout);
+            let mut spec = PipelineSpec::opaque(
+                label,
+                &mirrored_module,
+                vertex_entry,
+                fragment_entry,
+                vertex_layout,
+            );
             spec.front_face = wgpu::FrontFace::Cw;
             spec.build(device, shared.layout(), REFLECTION_FORMAT)
         };
@@ -135,7 +144,7 @@ impl TextureReflection {
         });
         let floor_reflected = PipelineSpec::opaque(
             "texture: floor reflected",
-            &module,
+            &floor_module,
             "vs_floor",
             "fs_floor_reflected",
             FLOOR_LAYOUT,
