@@ -26,7 +26,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
+.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web web-lab
@@ -79,6 +79,14 @@ web-lab: setup setup-npm
 	wasm-bindgen --target web --out-dir www/lab-pkg target/$(WASM_TARGET)/release/video_reflection_lab.wasm
 	$(call wasm_optimise,www/lab-pkg/video_reflection_lab_bg.wasm)
 
+## package: the npm package (`npm pack`): the <video-reflection> element and the component
+## (www/video-reflection-element.js, www/video-reflection.js, their types) over the two builds
+## make web writes, no lab code, with package/README.md and LICENSE, staged in
+## target/package/stage/ (package/pack.mjs); writes target/package/video-reflection-VERSION.tgz
+## and size.json, and prints the sizes
+package: web
+	node package/pack.mjs
+
 lint:
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
@@ -114,7 +122,7 @@ test-types: setup-e2e web
 
 ## test-e2e: the page, the component and embed.html in headless Chromium, on WebGPU and
 ## WebGL2; screenshots go to target/e2e/
-test-e2e: setup-e2e web web-lab
+test-e2e: setup-e2e web web-lab package
 	node --test --test-concurrency=1 tests/e2e/*.test.js
 
 ## soak: the demo plays in headless Chromium for SOAK_SECONDS (default 600: ten minutes, half
@@ -156,15 +164,17 @@ failure-table:
 
 ## wasm-size: what a page downloads, into docs/bench/wasm-size.json: each of the component's
 ## two builds unoptimised (wasm-bindgen's output), after wasm-opt (as served), and that
-## gzipped; and the benchmark's own lab module as served
-wasm-size: web web-lab
+## gzipped; the benchmark's own lab module as served; and the npm package (make package's
+## size.json: the tarball, unpacked, and its files)
+wasm-size: web web-lab package
 	mkdir -p docs/bench target/wasm-size
 	wasm-bindgen --target web --out-dir target/wasm-size/full target/$(WASM_TARGET)/release/video_reflection.wasm
 	wasm-bindgen --target web --out-dir target/wasm-size/webgpu-only target/webgpu-only/$(WASM_TARGET)/release/video_reflection.wasm
 	@size() { printf '{"wasm_bytes": %s, "wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' \
 		$$(stat -c %s $$1) $$(stat -c %s $$2) $$(gzip -9 -c $$2 | wc -c); }; \
-	printf '{"component": %s, "component_webgpu_only": %s, "lab": %s}\n' \
+	printf '{"component": %s, "component_webgpu_only": %s, "lab": %s, "package": %s}\n' \
 		"$$(size target/wasm-size/full/video_reflection_bg.wasm www/pkg/video_reflection_bg.wasm)" \
 		"$$(size target/wasm-size/webgpu-only/video_reflection_bg.wasm www/pkg-webgpu/video_reflection_bg.wasm)" \
 		"$$(printf '{"wasm_opt_bytes": %s, "wasm_opt_gzip_bytes": %s}' $$(stat -c %s www/lab-pkg/video_reflection_lab_bg.wasm) $$(gzip -9 -c www/lab-pkg/video_reflection_lab_bg.wasm | wc -c))" \
+		"$$(node -p 'const s = require("./target/package/size.json"); JSON.stringify({ tarball_bytes: s.tarball_bytes, unpacked_bytes: s.unpacked_bytes, files: s.files })')" \
 		| tee docs/bench/wasm-size.json

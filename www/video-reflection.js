@@ -13,10 +13,12 @@
 // 'videoerror' events and through options.onError; the scene keeps drawing where it can.
 
 // The renderer comes in two builds (make web): WebGPU only, several times smaller, and one
-// with the WebGL2 backend too. A page loads the one its browser can use.
+// with the WebGL2 backend too. A page loads the one its browser can use. The imports are
+// literal so that a bundler (Vite, Rollup, webpack) sees both builds, emits each as a chunk of
+// its own with its .wasm, and still loads only one.
 const BUILDS = {
-  webgpu: './pkg-webgpu/video_reflection.js',
-  full: './pkg/video_reflection.js',
+  webgpu: () => import('./pkg-webgpu/video_reflection.js'),
+  full: () => import('./pkg/video_reflection.js'),
 };
 const builds = {}; // name -> Promise of the initialised module
 let current = null; // the module loaded last, for methods() and paperViews()
@@ -43,7 +45,7 @@ async function buildFor(backend, wasmUrl) {
  * once (later calls for the same build share the first load); resolves to the module. */
 export async function loadModule(wasmUrl, backend) {
   const build = await buildFor(backend, wasmUrl);
-  builds[build] ??= import(new URL(BUILDS[build], import.meta.url).href)
+  builds[build] ??= BUILDS[build]()
     .then(async (module) => {
       await module.default(wasmUrl ? { module_or_path: wasmUrl } : undefined);
       return module;
