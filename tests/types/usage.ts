@@ -1,5 +1,6 @@
-// Type-checked, never run: the component's public API (www/video-reflection.d.ts) used the way
-// an embedding page uses it (see www/embed.html and www/main.js). `make test-types` checks it
+// Type-checked, never run: the component's public API (www/video-reflection.d.ts) and its
+// element (www/video-reflection-element.d.ts) used the way an embedding page uses them (see
+// www/embed.html, www/main.js and package/README.md). `make test-types` checks it
 // with `tsc --strict`; each @ts-expect-error line is wrong usage the declarations must refuse,
 // so the check fails if they loosen into `any`.
 
@@ -13,6 +14,8 @@ import {
   setVideoSource,
   VideoReflection,
 } from '../../www/video-reflection.js';
+import { createVideoReflection as elementApi, TAG_NAME, VideoReflectionElement } from '../../www/video-reflection-element.js';
+import type { ElementErrorDetail } from '../../www/video-reflection-element.js';
 import type { Camera, CameraState, ErrorDetail, ErrorKind, MethodInfo, RendererError, MethodName, Options, Point, Size, Stats, Vec3 } from '../../www/video-reflection.js';
 
 export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): Promise<void> {
@@ -172,4 +175,47 @@ export async function refused(canvas: HTMLCanvasElement, view: VideoReflection):
   // @ts-expect-error setVideo resolves to the element, not a string
   const src: string = await view.setVideo('clip.webm');
   console.log(src);
+}
+
+// The <video-reflection> element (www/video-reflection-element.d.ts), which re-exports the API.
+export function element(parent: HTMLElement): void {
+  const room = document.createElement('video-reflection');
+  const same: VideoReflectionElement | null = document.querySelector('video-reflection');
+  console.log(same?.tagName, TAG_NAME, elementApi === createVideoReflection);
+  room.src = 'media/sample.webm';
+  room.method = 'geometric';
+  room.method = null; // back to the default
+  room.reflectivity = 0.6;
+  room.camera = { eye: [0, 2, 6], lookAt: [0, 1.4, -4], fovYDeg: 50 };
+  room.size = [800, 600];
+  room.size = 'fit';
+  room.vertexBudget = 100_000;
+  room.backend = 'webgl2';
+  const method: MethodName | null = room.method;
+  const camera: Camera | null = room.camera;
+  console.log(method, camera?.eye, room.reflectivity?.toFixed(2), room.size, room.vertexBudget);
+  room.addEventListener('error', (event) => {
+    const detail: ElementErrorDetail = event.detail;
+    if (detail.kind === 'input') console.warn(detail.attribute, detail.message);
+  });
+  room.addEventListener('ready', () => console.log(room.view?.stats().fps));
+  room.addEventListener('videoerror', (event) => console.warn(event.detail.src));
+  room.addEventListener('click', (event: MouseEvent) => console.log(event.button));
+  const view: VideoReflection | null = room.view;
+  view?.setMethod('stencil');
+  parent.append(room);
+  room.remove();
+
+  // @ts-expect-error reflectivity is a number
+  room.reflectivity = '0.6';
+  // @ts-expect-error a camera is { eye, lookAt }
+  room.camera = [0, 2, 6];
+  // @ts-expect-error there is no 'webgl' backend
+  room.backend = 'webgl';
+  // @ts-expect-error the view is read-only
+  room.view = null;
+  room.addEventListener('error', (event) => {
+    // @ts-expect-error the element's error detail has no code
+    console.log(event.detail.code);
+  });
 }
