@@ -121,7 +121,8 @@ test-types: setup-e2e web
 	node_modules/.bin/tsc -p tests/types
 
 ## test-e2e: the page, the component and embed.html in headless Chromium, on WebGPU and
-## WebGL2; screenshots go to target/e2e/
+## WebGL2, and the npm package (make package) installed offline into a fresh project, in a
+## plain page and a Vite build; screenshots go to target/e2e/
 test-e2e: setup-e2e web web-lab package
 	node --test --test-concurrency=1 tests/e2e/*.test.js
 

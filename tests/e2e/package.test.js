@@ -5,7 +5,9 @@
 // WebGPU and on WebGL2. In each: the attributes reach the renderer; every method of the
 // build's registry is accepted from the `method` attribute and an unknown one is an 'error'
 // event and a message in the element; `method` changes the picture; removing the element
-// frees its GPU objects; added again, it draws again; then frees them again.
+// frees its GPU objects; added again, it draws again; then frees them again. Also: a <video>
+// child as the source, and a browser with neither WebGPU nor WebGL2, where the element shows
+// why and dispatches an 'error' event, with no uncaught exception.
 //
 // Pixels: mean absolute RGB difference (0-255) between geometric and none with the video
 // paused, inside the projected reflection polygon shrunk by 4 px (> 8: a reflection is drawn)
@@ -20,7 +22,7 @@ import { execFileSync } from 'node:child_process';
 import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { brightness, cdpEvaluate, countGpuObjects, decodePng, insidePolygon, meanDiff, ROOT, saveScreenshot, watchErrors } from './browser.js';
+import { brightness, cdpEvaluate, countGpuObjects, decodePng, insidePolygon, launchWithout3d, meanDiff, ROOT, saveScreenshot, watchErrors } from './browser.js';
 import { closePagesAfterEach, describeEachBackend } from './suite.js';
 import { serve } from './server.js';
 
@@ -74,6 +76,14 @@ before(async () => {
   copyFileSync(path.join(ROOT, 'www/media/sample.webm'), path.join(project, 'plain/sample.webm'));
   const importMap = JSON.stringify({ imports: { 'video-reflection': '/node_modules/video-reflection/video-reflection-element.js' } });
   writeFileSync(path.join(project, 'plain/index.html'), elementPage(`<script type="importmap">${importMap}</script>\n<script type="module">import 'video-reflection';</script>`));
+
+  writeFileSync(
+    path.join(project, 'plain/child.html'),
+    elementPage(`<script type="importmap">${importMap}</script>\n<script type="module">import 'video-reflection';</script>`).replace(
+      '<video-reflection src="sample.webm" method="geometric" reflectivity="0.6" camera="0,2,6 0,1.4,-4"></video-reflection>',
+      '<video-reflection><video src="sample.webm" muted loop autoplay playsinline></video></video-reflection>',
+    ),
+  );
 
   mkdirSync(path.join(project, 'public'));
   copyFileSync(path.join(ROOT, 'www/media/sample.webm'), path.join(project, 'public/sample.webm'));
@@ -249,4 +259,51 @@ describeEachBackend('the packed element', (backend, browser) => {
       assert.deepEqual(await errors(), [], 'no page error, console error or GPU error');
     });
   }
+
+  test('a <video> child is the source', T, async () => {
+    const page = keepPage(await browser().newPage({ viewport: { width: 800, height: 500 }, deviceScaleFactor: 1 }));
+    const errors = watchErrors(page);
+    await page.goto(`${site.url}/plain/child.html`);
+    await elementReady(page);
+    await page.waitForFunction(() => document.querySelector('video-reflection').view.stats().uploads >= 2, null, { timeout: 30_000 });
+    const usesChild = await page.evaluate(() => {
+      const room = document.querySelector('video-reflection');
+      return room.view.video === room.querySelector('video') && !room.view.video.paused;
+    });
+    assert.ok(usesChild, 'the renderer uploads the playing <video> child');
+    assert.deepEqual(await errors(), []);
+  });
+});
+
+describe('the packed element without WebGPU and WebGL2', () => {
+  let browser;
+  before(async () => {
+    browser = await launchWithout3d();
+  });
+  after(async () => {
+    await browser?.close();
+  });
+
+  test('says so inside the element and in an error event, and throws nothing', T, async () => {
+    const page = keepPage(await browser.newPage());
+    const pageErrors = [];
+    page.on('pageerror', (e) => pageErrors.push(e.message));
+    await page.addInitScript(() => {
+      window.elementErrors = [];
+      document.addEventListener('DOMContentLoaded', () => {
+        document.querySelector('video-reflection').addEventListener('error', (e) => window.elementErrors.push(e.detail));
+      });
+    });
+    await page.goto(`${site.url}/plain/index.html`);
+    await page.waitForFunction(() => window.elementErrors.length > 0, null, { timeout: 60_000 });
+    const { detail, shown, visible } = await page.evaluate(() => {
+      const message = document.querySelector('video-reflection').shadowRoot.querySelector('.message');
+      return { detail: window.elementErrors[0], shown: message.textContent, visible: !message.hidden && message.getBoundingClientRect().height > 0 };
+    });
+    assert.equal(detail.fatal, true);
+    assert.match(detail.message, /WebGPU|WebGL/);
+    assert.equal(shown, detail.message, 'the element shows the message');
+    assert.ok(visible, 'the message is visible');
+    assert.deepEqual(pageErrors, [], 'no uncaught exception');
+  });
 });
