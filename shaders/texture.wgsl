@@ -7,6 +7,8 @@ struct Reflection {
     // 1 / the drawing size in pixels: a fragment's position times this is its place on the
     // reflection target, whatever that target's own size.
     target_from_pixel: vec2<f32>,
+    // WebGL2 wants uniform blocks in multiples of 16 bytes.
+    _padding: vec2<f32>,
 }
 
 @group(2) @binding(0) var<uniform> reflection: Reflection;
