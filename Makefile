@@ -148,10 +148,12 @@ screenshots: setup-test
 ## adapter, written to docs/bench/ (results.json, results.csv, chart.svg, table.md); the release
 ## wasm's size; then in headless Chromium on each backend the time to the first drawn frame and
 ## the quick matrix (docs/bench/browser.json). BROWSER_FRAMES: timed frames per browser cell
-## (SwiftShader needs about a second per frame at 1,000,000 vertices).
+## (SwiftShader needs about a second per frame at 1,000,000 vertices); BENCH_FRAMES: timed
+## frames per native cell.
 BROWSER_FRAMES ?= 20
+BENCH_FRAMES ?= 100
 bench: setup-e2e wasm-size web-lab
-	cargo run --release -p video-reflection-lab --bin bench -- --out-dir docs/bench
+	cargo run --release -p video-reflection-lab --bin bench -- --frames $(BENCH_FRAMES) --out-dir docs/bench
 	node tests/e2e/bench.mjs --frames $(BROWSER_FRAMES) --out docs/bench
 
 ## bench-quick: a few cells at 1280x1024; the last line is a JSON summary

@@ -216,3 +216,16 @@ fn nothing_standing_on_the_floor_is_lost_at_the_contact_line() {
     }
     assert!(checked > 200, "only {checked} contact-line pixels found");
 }
+
+#[test]
+fn switching_away_and_back_draws_the_same_picture() {
+    // The method left frees its target; drawn again, it makes a new one of the right size.
+    let mut renderer = renderer(Scene::default());
+    let first = draw(&mut renderer, Method::TEXTURE);
+    draw(&mut renderer, Method::GEOMETRIC);
+    let again = draw(&mut renderer, Method::TEXTURE);
+    assert!(
+        first == again,
+        "texture@1 draws another picture after a switch"
+    );
+}

@@ -184,6 +184,12 @@ pub(crate) trait ReflectionMethod {
     /// the moment to (re)allocate targets of its own.
     fn resize(&mut self, _device: &wgpu::Device, _size: (u32, u32)) {}
 
+    /// Another method is now drawn: the moment to free targets of its own. [`resize`] comes
+    /// again before the method's next frame.
+    ///
+    /// [`resize`]: ReflectionMethod::resize
+    fn release(&mut self) {}
+
     /// Encodes the whole frame, reflection included, into `encoder`: CPU work and uploads
     /// first, then as many passes as it needs, the last leaving the picture in
     /// `frame.target`.
@@ -369,8 +375,14 @@ impl Renderer {
         self.method
     }
 
-    /// Takes effect on the next frame; nothing is rebuilt.
+    /// Takes effect on the next frame; nothing is rebuilt. The method left frees what targets
+    /// it holds, so that only the method drawn holds memory for them.
     pub fn set_method(&mut self, method: Method) {
+        if method != self.method {
+            let left = &mut self.methods[self.method.index()];
+            left.method.release();
+            left.size = None;
+        }
         self.method = method;
     }
 

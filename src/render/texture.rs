@@ -267,6 +267,10 @@ impl ReflectionMethod for TextureReflection {
         });
     }
 
+    fn release(&mut self) {
+        self.target = None;
+    }
+
     fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         // From on or below the floor there is no reflection to see.
         let reflects = frame.floor.plane().signed_distance(frame.scene.camera.eye) > 0.0;

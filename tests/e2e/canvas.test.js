@@ -146,8 +146,8 @@ describeEachBackend('canvas', (backend, browser) => {
           }
           Object.assign(canvas.style, { width: '100%', height: '100%' });
           view.setSize('fit');
-          // Each method drawn once more at the final size, so that the targets the texture
-          // methods hold are the same size after every storm.
+          // Each method drawn once more at the final size, then `geometric` again: a method
+          // left frees its targets, so no texture target outlives the storm.
           for (const method of methods) {
             view.setMethod(method);
             await frame();

@@ -43,6 +43,44 @@ fn panels(cells: &[Cell]) -> [(&'static str, ErrorOf); 2] {
     }
 }
 
+/// For each family of variants and each cell, its variants' points in order of frame time,
+/// in the colour of the family's first variant.
+fn family_curves(cells: &[Cell], error: impl Fn(&Cell) -> f64) -> Vec<(RGBColor, Vec<(f64, f64)>)> {
+    let mut curves = Vec::new();
+    let methods = super::methods();
+    let families: Vec<&str> = methods
+        .iter()
+        .filter_map(|m| m.variant().map(|v| v.family))
+        .fold(Vec::new(), |mut seen, f| {
+            if !seen.contains(&f) {
+                seen.push(f);
+            }
+            seen
+        });
+    for family in families {
+        let members: Vec<_> = methods
+            .iter()
+            .filter(|m| m.variant().is_some_and(|v| v.family == family))
+            .collect();
+        let [r, g, b] = members[0].chart_colour();
+        let same_cell = |a: &Cell, b: &Cell| {
+            (a.width, a.height, a.vertex_budget, &a.view)
+                == (b.width, b.height, b.vertex_budget, &b.view)
+        };
+        for first in cells.iter().filter(|c| c.method == members[0].name()) {
+            let mut curve: Vec<(f64, f64)> = cells
+                .iter()
+                .filter(|c| same_cell(c, first) && members.iter().any(|m| m.name() == c.method))
+                .map(|c| (c.frame_ms_median, error(c)))
+                .filter(|p| p.1.is_finite())
+                .collect();
+            curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+            curves.push((RGBColor(r, g, b), curve));
+        }
+    }
+    curves
+}
+
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     cells: &[Cell],
@@ -83,6 +121,11 @@ pub fn draw<DB: DrawingBackend>(
                 .draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))?
                 .label(method.name())
                 .legend(move |(x, y)| Circle::new((x + 8, y), 4, colour.filled()));
+        }
+        // A family's variants (the texture method's sizes) joined within each cell: its
+        // resolution curve, from the cheapest size to the dearest.
+        for (colour, curve) in family_curves(cells, error) {
+            chart.draw_series(LineSeries::new(curve, colour.mix(0.6).stroke_width(1)))?;
         }
         let all: Vec<(f64, f64)> = cells
             .iter()

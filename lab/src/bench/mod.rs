@@ -389,6 +389,30 @@ pub fn summarise(cells: &[Cell]) -> Summary {
     }
 }
 
+/// Where each method sits between cost and accuracy ([`Summary`]'s `methods`), as a table:
+/// the README's, with the texture method's resolution curve.
+pub fn methods_table(summary: &Summary) -> String {
+    let mut out = String::from(
+        "| method | frame time / none, median (range) | frame time / stencil, median (range) | FLIP over the reflected screen | the same, bare scene |\n|---|---|---|---|---|\n",
+    );
+    for m in &summary.methods {
+        let ratio =
+            |median: f64, [low, high]: [f64; 2]| format!("{median:.2} ({low:.2}-{high:.2})");
+        out += &format!(
+            "| {} | {} | {} | {:.3} | {:.3} |\n",
+            m.method,
+            ratio(m.frame_time_over_none_median, m.frame_time_over_none_range),
+            ratio(
+                m.frame_time_over_stencil_median,
+                m.frame_time_over_stencil_range
+            ),
+            m.flip_reflection_mean,
+            m.flip_reflection_bare_mean,
+        );
+    }
+    out
+}
+
 /// The paper's Table 3 (32-bit colour) beside our figures at the paper's vertex count.
 pub fn table3(cells: &[Cell]) -> String {
     const PAPER: [((u32, u32), [f64; 4]); 3] = [

@@ -15,9 +15,9 @@ use video_reflection::render::{create_target, PassTimestamps};
 use video_reflection::scene::PAPER_VERTEX_COUNT;
 use video_reflection::{Method, Renderer, Scene};
 use video_reflection_lab::bench::{
-    camera, chart, corner_error_px, methods, scenes, score, summarise, table3, to_csv, Accuracies,
-    Accuracy, Cell, Scores, Summary, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS,
-    VIDEO_FRAMES, VIEWS,
+    camera, chart, corner_error_px, methods, methods_table, scenes, score, summarise, table3,
+    to_csv, Accuracies, Accuracy, Cell, Scores, Summary, Timing, COMPLEXITIES, PATTERN,
+    RESOLUTIONS, ROUNDS, VIDEO_FRAMES, VIEWS,
 };
 use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
@@ -34,7 +34,7 @@ struct Args {
     /// Frames discarded per cell before timing.
     #[arg(long, default_value_t = 10)]
     warmup: u32,
-    /// Where results.json, results.csv, chart.svg and table.md go.
+    /// Where results.json, results.csv, chart.svg, table.md and methods.md go.
     #[arg(long, default_value = "target/bench")]
     out_dir: PathBuf,
 }
@@ -229,6 +229,7 @@ fn write_outputs(args: &Args, gpu: &Gpu, cells: &[Cell], summary: &Summary) -> R
     .map_err(|e| fail(&e))?;
     std::fs::write(path("results.csv"), to_csv(cells)).map_err(|e| fail(&e))?;
     std::fs::write(path("table.md"), table3(cells)).map_err(|e| fail(&e))?;
+    std::fs::write(path("methods.md"), methods_table(summary)).map_err(|e| fail(&e))?;
     let chart_path = path("chart.svg");
     let svg = plotters_svg::SVGBackend::new(&chart_path, (1200, 560)).into_drawing_area();
     let title = format!(
