@@ -45,7 +45,12 @@ async function soak(backend, seconds) {
     const choices = await page.evaluate(() => new Set(window.videoReflection.view.methodInfo.map((m) => m.variant?.family ?? m.name)).size);
     const sampleMs = Math.max(2000, Math.min(15_000, (seconds * 1000) / 20));
     const samples = [];
+    // Sampled with the first method (`none`) drawn: a method left frees the targets of its
+    // own (the texture method's), so every sample counts the same GPU objects, and a target
+    // not freed shows as growth.
     const sample = async (t) => {
+      await page.keyboard.press('1');
+      await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
       const figures = await gpuFigures(page, cdp);
       const s = await cdpEvaluate(cdp, '(({ framesDrawn, uploads, method }) => ({ framesDrawn, uploads, method }))(window.videoReflection.view.stats())');
       samples.push({ t, ...figures, ...s });
