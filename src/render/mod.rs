@@ -340,10 +340,12 @@ impl Renderer {
         let origin = render_origin(&scene);
         let meshes = scene.meshes().relative_to(origin);
         let buffers = SceneBuffers::new(device, &meshes);
+        let texture_pipelines = std::cell::OnceCell::new();
         let build = MethodBuild {
             device,
             pipelines: &pipelines,
             target_format,
+            texture_pipelines: &texture_pipelines,
         };
         let methods = registry::METHODS
             .iter()

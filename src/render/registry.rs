@@ -9,7 +9,7 @@
 use super::scene_draw::ScenePipelines;
 use super::{geometric, none, stencil, texture, ReflectionMethod};
 use geometric::{CornerSolver, GeometricReflection, TextureMapping};
-use texture::{TargetSize, TextureReflection};
+use texture::{TargetSize, TexturePipelines, TextureReflection};
 
 /// How a method places the screen's reflected corners (what `render --report` gives).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,6 +27,8 @@ pub(crate) struct MethodBuild<'a> {
     pub device: &'a wgpu::Device,
     pub pipelines: &'a ScenePipelines,
     pub target_format: wgpu::TextureFormat,
+    /// The texture method's pipelines, built by its first size and shared by the others.
+    pub texture_pipelines: &'a std::cell::OnceCell<TexturePipelines>,
 }
 
 /// One of several entries that are the same method with another parameter (the texture

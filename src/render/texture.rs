@@ -68,19 +68,19 @@ struct ReflectionTarget {
     bind_group: wgpu::BindGroup,
 }
 
-pub(crate) struct TextureReflection {
-    size: TargetSize,
+/// What every size of the method draws with, built once for all of them (a browser compiles
+/// each pipeline: five copies would slow the start-up for nothing).
+#[derive(Clone)]
+pub(crate) struct TexturePipelines {
     solid_mirrored: wgpu::RenderPipeline,
     screen_mirrored: wgpu::RenderPipeline,
     floor_reflected: wgpu::RenderPipeline,
-    uniforms: wgpu::Buffer,
-    sampler: wgpu::Sampler,
     reflection_layout: wgpu::BindGroupLayout,
-    target: Option<ReflectionTarget>,
+    sampler: wgpu::Sampler,
 }
 
-impl TextureReflection {
-    pub fn new(build: &MethodBuild, size: TargetSize) -> Self {
+impl TexturePipelines {
+    fn new(build: &MethodBuild) -> Self {
         let (device, shared) = (build.device, build.pipelines);
         let module = |label, source: &str| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -151,7 +151,6 @@ impl TextureReflection {
         )
         .build(device, &floor_layout, build.target_format);
         Self {
-            size,
             solid_mirrored: mirrored(
                 "texture: solids mirrored",
                 "vs_solid",
@@ -165,19 +164,39 @@ impl TextureReflection {
                 SCREEN_LAYOUT,
             ),
             floor_reflected,
-            uniforms: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("texture: reflection uniforms"),
-                size: std::mem::size_of::<ReflectionUniforms>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            reflection_layout,
             sampler: device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some("texture: reflection"),
                 mag_filter: wgpu::FilterMode::Linear,
                 min_filter: wgpu::FilterMode::Linear,
                 ..Default::default()
             }),
-            reflection_layout,
+        }
+    }
+}
+
+pub(crate) struct TextureReflection {
+    size: TargetSize,
+    pipelines: TexturePipelines,
+    uniforms: wgpu::Buffer,
+    target: Option<ReflectionTarget>,
+}
+
+impl TextureReflection {
+    pub fn new(build: &MethodBuild, size: TargetSize) -> Self {
+        let pipelines = build
+            .texture_pipelines
+            .get_or_init(|| TexturePipelines::new(build))
+            .clone();
+        Self {
+            size,
+            pipelines,
+            uniforms: build.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("texture: reflection uniforms"),
+                size: std::mem::size_of::<ReflectionUniforms>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
             target: None,
         }
     }
@@ -210,9 +229,9 @@ impl TextureReflection {
         });
         pass.set_bind_group(0, frame.draw.mirrored_view, &[]);
         pass.set_bind_group(1, frame.video.bind_group(), &[]);
-        pass.set_pipeline(&self.solid_mirrored);
+        pass.set_pipeline(&self.pipelines.solid_mirrored);
         frame.draw.buffers.draw_solids(&mut pass);
-        pass.set_pipeline(&self.screen_mirrored);
+        pass.set_pipeline(&self.pipelines.screen_mirrored);
         frame.draw.buffers.draw_screen(&mut pass);
     }
 }
@@ -244,7 +263,7 @@ impl ReflectionMethod for TextureReflection {
         );
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("texture: reflection"),
-            layout: &self.reflection_layout,
+            layout: &self.pipelines.reflection_layout,
             entries: &[
                 wgpu::BindGroupEntry {
                     binding: 0,
@@ -256,7 +275,7 @@ impl ReflectionMethod for TextureReflection {
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    resource: wgpu::BindingResource::Sampler(&self.pipelines.sampler),
                 },
             ],
         });
@@ -287,7 +306,7 @@ impl ReflectionMethod for TextureReflection {
         let mut pass = frame.begin_main_pass(encoder, "texture");
         match (reflects, &self.target) {
             (true, Some(target)) => {
-                pass.set_pipeline(&self.floor_reflected);
+                pass.set_pipeline(&self.pipelines.floor_reflected);
                 pass.set_bind_group(2, &target.bind_group, &[]);
                 frame.draw.buffers.draw_floor(&mut pass);
             }
