@@ -23,7 +23,7 @@ use bytemuck::{Pod, Zeroable};
 use super::pipeline::PipelineSpec;
 use super::registry::MethodBuild;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
-use super::{Frame, OwnedTarget, ReflectionMethod, CLEAR_COLOR, DEPTH_FORMAT};
+use super::{begin_cleared_pass, Frame, OwnedTarget, ReflectionMethod, DEPTH_FORMAT};
 
 /// The reflection target's format: 8-bit sRGB, like the drawing it stands in for (the
 /// stencil method draws the mirrored scene into the target itself), so the two methods
@@ -204,29 +204,14 @@ impl TextureReflection {
     /// The reflection pass: the mirrored scene, above the floor only, into the target.
     fn draw_reflection(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let target = self.target.as_ref().expect("resize comes before encode");
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("texture: reflection"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: target.colour.view(),
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(CLEAR_COLOR),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: target.depth.view(),
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        // Nothing in this pass masks: its stencil stays untouched.
+        let mut pass = begin_cleared_pass(
+            encoder,
+            "texture: reflection",
+            target.colour.view(),
+            target.depth.view(),
+            false,
+        );
         pass.set_bind_group(0, frame.draw.mirrored_view, &[]);
         pass.set_bind_group(1, frame.video.bind_group(), &[]);
         pass.set_pipeline(&self.pipelines.solid_mirrored);
