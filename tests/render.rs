@@ -11,17 +11,13 @@
 
 mod common;
 
-use std::path::PathBuf;
-
-use common::renderer_showing;
+use common::{pattern_renderer, pose, renderer_showing, save_failure};
 use glam::{Vec2, Vec3};
-use video_reflection::geometry::{reflection_polygon, Camera};
+use video_reflection::geometry::reflection_polygon;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Renderer, Scene};
-use video_reflection_lab::{png_file, test_pattern};
 
 const SIZE: (u32, u32) = (480, 270);
-const PATTERN: (u32, u32) = (320, 180);
 
 /// The room and the screen only: what both methods reflect alike.
 fn bare_scene() -> Scene {
@@ -32,26 +28,9 @@ fn bare_scene() -> Scene {
     }
 }
 
-/// A renderer of `scene` showing test-pattern frame 37.
-fn pattern_renderer(scene: Scene) -> Renderer {
-    renderer_showing(
-        scene,
-        PATTERN,
-        &test_pattern::frame_rgba(37, PATTERN.0, PATTERN.1),
-    )
-}
-
 fn draw(renderer: &mut Renderer, method: Method) -> Vec<u8> {
     renderer.set_method(method);
     render_to_rgba(renderer, SIZE).unwrap()
-}
-
-fn pose(eye: [f32; 3], look_at: [f32; 3]) -> Camera {
-    Camera {
-        eye: Vec3::from(eye),
-        look_at: Vec3::from(look_at),
-        ..Scene::default().camera
-    }
 }
 
 /// Pixels at least `margin` inside the projected reflection polygon.
@@ -107,34 +86,6 @@ fn max_abs_difference(a: &[u8], b: &[u8]) -> u8 {
         .unwrap_or(0)
 }
 
-fn save_failure(name: &str, images: &[(&str, &[u8])]) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
-    std::fs::create_dir_all(&dir).unwrap();
-    let write = |suffix: &str, rgba: &[u8]| {
-        png_file::write_rgba(&dir.join(format!("{name}-{suffix}.png")), SIZE, rgba).unwrap();
-    };
-    for (suffix, rgba) in images {
-        write(suffix, rgba);
-    }
-    if let [(_, a), (_, b), ..] = images {
-        let difference: Vec<u8> = a
-            .chunks_exact(4)
-            .zip(b.chunks_exact(4))
-            .flat_map(|(x, y)| {
-                let d = (0..3).map(|c| x[c].abs_diff(y[c])).max().unwrap();
-                [
-                    d.saturating_mul(8),
-                    d.saturating_mul(8),
-                    d.saturating_mul(8),
-                    255,
-                ]
-            })
-            .collect();
-        write("difference", &difference);
-    }
-    dir
-}
-
 const POSES: [([f32; 3], [f32; 3]); 5] = [
     ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]),
     ([-3.5, 1.2, 5.0], [0.5, 1.0, -5.0]),
@@ -168,6 +119,7 @@ fn geometric_matches_stencil_inside_the_reflected_screen() {
         if error > MATCH_THRESHOLD {
             let dir = save_failure(
                 &format!("pose{i}"),
+                SIZE,
                 &[("stencil", &stencil), ("geometric", &geometric)],
             );
             panic!(
@@ -199,6 +151,7 @@ fn none_shows_no_reflection() {
         if worst > 1 {
             let dir = save_failure(
                 &format!("matte-{method}"),
+                SIZE,
                 &[("none", &none), (method.name(), &image)],
             );
             panic!(
@@ -253,7 +206,11 @@ fn occluders_on_the_floor_hide_the_geometric_reflection() {
     let error = mean_abs_difference(&none, &geometric, &bench);
     println!("mean |none - geometric| over {count} bench pixels: {error:.3}");
     if error >= 0.5 {
-        let dir = save_failure("occluder", &[("none", &none), ("geometric", &geometric)]);
+        let dir = save_failure(
+            "occluder",
+            SIZE,
+            &[("none", &none), ("geometric", &geometric)],
+        );
         panic!("the reflection shows through the bench: mean difference {error:.3} over {count} pixels; images in {}", dir.display());
     }
 }
@@ -298,7 +255,7 @@ fn a_changed_scene_draws_as_a_new_renderer_would() {
             let (a, b) = (draw(&mut reused, method), draw(&mut fresh, method));
             let largest = max_abs_difference(&a, &b);
             if largest != 0 {
-                let path = save_failure("set-scene", &[("reused", &a), ("fresh", &b)]);
+                let path = save_failure("set-scene", SIZE, &[("reused", &a), ("fresh", &b)]);
                 panic!(
                     "{method}: differs by up to {largest}; see {}",
                     path.display()

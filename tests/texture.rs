@@ -12,42 +12,21 @@
 
 mod common;
 
-use std::path::PathBuf;
-
-use common::renderer_showing;
+use common::{pattern_renderer, pose, save_failure};
 use glam::Vec3;
-use video_reflection::geometry::Camera;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
 use video_reflection::{Method, Renderer, Scene};
-use video_reflection_lab::{png_file, test_pattern};
 
 const SIZE: (u32, u32) = (480, 270);
-const PATTERN: (u32, u32) = (320, 180);
 /// A largest-channel difference (of 255) above rounding and bilinear filtering at texel
 /// centres, which stay under 3 on both rasterisers.
 const LEVEL: u8 = 8;
 const SHARE_BOUND: f64 = 0.005;
 
-fn renderer(scene: Scene) -> Renderer {
-    renderer_showing(
-        scene,
-        PATTERN,
-        &test_pattern::frame_rgba(37, PATTERN.0, PATTERN.1),
-    )
-}
-
 fn draw(renderer: &mut Renderer, method: Method) -> Vec<u8> {
     renderer.set_method(method);
     render_to_rgba(renderer, SIZE).unwrap()
-}
-
-fn pose(eye: [f32; 3], look_at: [f32; 3]) -> Camera {
-    Camera {
-        eye: Vec3::from(eye),
-        look_at: Vec3::from(look_at),
-        ..Scene::default().camera
-    }
 }
 
 fn largest_difference(a: &[u8], b: &[u8], i: usize) -> u8 {
@@ -68,15 +47,6 @@ fn count(mask: &[bool]) -> usize {
     mask.iter().filter(|&&m| m).count()
 }
 
-fn save_failure(name: &str, images: &[(&str, &[u8])]) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
-    std::fs::create_dir_all(&dir).unwrap();
-    for (suffix, rgba) in images {
-        png_file::write_rgba(&dir.join(format!("{name}-{suffix}.png")), SIZE, rgba).unwrap();
-    }
-    dir
-}
-
 /// The stencil method's poses of `tests/render.rs`, in the full room (pillars and bench,
 /// which both methods reflect), and one looking down at a pillar's foot.
 const POSES: [([f32; 3], [f32; 3]); 6] = [
@@ -95,7 +65,7 @@ fn texture_at_full_size_draws_what_stencil_draws() {
             camera: pose(eye, look_at),
             ..Scene::default()
         };
-        let mut renderer = renderer(scene);
+        let mut renderer = pattern_renderer(scene);
         let none = draw(&mut renderer, Method::NONE);
         let stencil = draw(&mut renderer, Method::STENCIL);
         let texture = draw(&mut renderer, Method::TEXTURE);
@@ -109,6 +79,7 @@ fn texture_at_full_size_draws_what_stencil_draws() {
         if share > SHARE_BOUND {
             let dir = save_failure(
                 &format!("texture-pose{i}"),
+                SIZE,
                 &[("stencil", &stencil), ("texture", &texture)],
             );
             panic!(
@@ -143,8 +114,8 @@ fn nothing_below_the_floor_leaks_into_the_reflection() {
     let mut floating = scene.clone();
     floating.benches.push(block(1.0));
 
-    let with_buried = draw(&mut renderer(buried), Method::TEXTURE);
-    let without = draw(&mut renderer(scene.clone()), Method::TEXTURE);
+    let with_buried = draw(&mut pattern_renderer(buried), Method::TEXTURE);
+    let without = draw(&mut pattern_renderer(scene.clone()), Method::TEXTURE);
     let worst = (0..without.len() / 4)
         .map(|i| largest_difference(&with_buried, &without, i))
         .max()
@@ -152,6 +123,7 @@ fn nothing_below_the_floor_leaks_into_the_reflection() {
     if worst != 0 {
         let dir = save_failure(
             "texture-buried",
+            SIZE,
             &[("with", &with_buried), ("without", &without)],
         );
         panic!(
@@ -160,8 +132,8 @@ fn nothing_below_the_floor_leaks_into_the_reflection() {
         );
     }
     // Not vacuous: where a leak would show, in front of the floor, there is room to see it.
-    let none = draw(&mut renderer(scene), Method::NONE);
-    let block_in_view = draw(&mut renderer(floating), Method::NONE);
+    let none = draw(&mut pattern_renderer(scene), Method::NONE);
+    let block_in_view = draw(&mut pattern_renderer(floating), Method::NONE);
     let leak_area = count(&differing(&none, &block_in_view));
     assert!(
         leak_area > 2000,
@@ -179,8 +151,8 @@ fn nothing_standing_on_the_floor_is_lost_at_the_contact_line() {
     empty.camera = pose([0.0, 0.8, 3.0], [0.0, 0.0, 0.0]);
     let mut scene = empty.clone();
     scene.benches = vec![block(0.3)];
-    let floor_alone = draw(&mut renderer(empty), Method::NONE);
-    let mut renderer = renderer(scene);
+    let floor_alone = draw(&mut pattern_renderer(empty), Method::NONE);
+    let mut renderer = pattern_renderer(scene);
     let none = draw(&mut renderer, Method::NONE);
     let stencil = draw(&mut renderer, Method::STENCIL);
     let texture = draw(&mut renderer, Method::TEXTURE);
@@ -205,6 +177,7 @@ fn nothing_standing_on_the_floor_is_lost_at_the_contact_line() {
             if lost[at] {
                 let dir = save_failure(
                     "texture-contact",
+                    SIZE,
                     &[("stencil", &stencil), ("texture", &texture)],
                 );
                 panic!(
@@ -220,7 +193,7 @@ fn nothing_standing_on_the_floor_is_lost_at_the_contact_line() {
 #[test]
 fn switching_away_and_back_draws_the_same_picture() {
     // The method left frees its target; drawn again, it makes a new one of the right size.
-    let mut renderer = renderer(Scene::default());
+    let mut renderer = pattern_renderer(Scene::default());
     let first = draw(&mut renderer, Method::TEXTURE);
     draw(&mut renderer, Method::GEOMETRIC);
     let again = draw(&mut renderer, Method::TEXTURE);

@@ -1,9 +1,12 @@
 //! Shared by the native rendering tests.
 
+use std::path::PathBuf;
 use std::sync::OnceLock;
 
+use video_reflection::geometry::Camera;
 use video_reflection::headless::{Gpu, TARGET_FORMAT};
 use video_reflection::{Renderer, Scene};
+use video_reflection_lab::{png_file, test_pattern};
 
 /// One device on the native (software) adapter for all tests of a binary. `make test` runs
 /// these tests twice, on lavapipe and on SwiftShader (`VK_ICD_FILENAMES` picks the driver),
@@ -33,4 +36,72 @@ pub fn renderer_showing(scene: Scene, (width, height): (u32, u32), rgba: &[u8]) 
         .upload_rgba(&gpu.device, &gpu.queue, width, height, rgba)
         .unwrap();
     renderer
+}
+
+/// The size of the test-pattern frame [`pattern_renderer`] shows.
+#[allow(
+    dead_code,
+    reason = "each test binary compiles this module; not all use it"
+)]
+pub const PATTERN: (u32, u32) = (320, 180);
+
+/// A renderer of `scene` showing test-pattern frame 37.
+#[allow(
+    dead_code,
+    reason = "each test binary compiles this module; not all use it"
+)]
+pub fn pattern_renderer(scene: Scene) -> Renderer {
+    renderer_showing(
+        scene,
+        PATTERN,
+        &test_pattern::frame_rgba(37, PATTERN.0, PATTERN.1),
+    )
+}
+
+/// The default camera moved to `eye`, looking at `look_at`.
+#[allow(
+    dead_code,
+    reason = "each test binary compiles this module; not all use it"
+)]
+pub fn pose(eye: [f32; 3], look_at: [f32; 3]) -> Camera {
+    Camera {
+        eye: glam::Vec3::from(eye),
+        look_at: glam::Vec3::from(look_at),
+        ..Scene::default().camera
+    }
+}
+
+/// Writes `images` (RGBA, `size` pixels) to `target/test-output/NAME-SUFFIX.png` for people
+/// to look at, and the largest channel difference of the first two, times 8, as
+/// `NAME-difference.png`; returns the folder.
+#[allow(
+    dead_code,
+    reason = "each test binary compiles this module; not all use it"
+)]
+pub fn save_failure(name: &str, size: (u32, u32), images: &[(&str, &[u8])]) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/test-output");
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |suffix: &str, rgba: &[u8]| {
+        png_file::write_rgba(&dir.join(format!("{name}-{suffix}.png")), size, rgba).unwrap();
+    };
+    for (suffix, rgba) in images {
+        write(suffix, rgba);
+    }
+    if let [(_, a), (_, b), ..] = images {
+        let difference: Vec<u8> = a
+            .chunks_exact(4)
+            .zip(b.chunks_exact(4))
+            .flat_map(|(x, y)| {
+                let d = (0..3).map(|c| x[c].abs_diff(y[c])).max().unwrap();
+                [
+                    d.saturating_mul(8),
+                    d.saturating_mul(8),
+                    d.saturating_mul(8),
+                    255,
+                ]
+            })
+            .collect();
+        write("difference", &difference);
+    }
+    dir
 }
