@@ -22,6 +22,9 @@ impl Method {
     /// Lee & Lee: the video frame drawn on the floor polygon where the screen is reflected,
     /// with perspective-exact (projective) texture coordinates.
     pub const GEOMETRIC: Method = Method("geometric");
+    /// `geometric`, plus the mirror images of the objects that can hide part of the
+    /// reflection, drawn inside its polygon.
+    pub const GEOMETRIC_OCCLUDERS: Method = Method("geometric-occluders");
     /// The paper taken literally: the same polygon with plain (u, v) per vertex, interpolated
     /// affinely, which warps the picture and breaks it along the triangles' diagonal.
     pub const GEOMETRIC_AFFINE: Method = Method("geometric-affine");

@@ -8,7 +8,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
-use crate::geometry::{reflection_corners, Camera, PlaneError, Rect3};
+use crate::geometry::{reflection_corners, Aabb, Camera, PlaneError, Rect3};
 
 /// The vertex count of the paper's model.
 pub const PAPER_VERTEX_COUNT: u32 = 10_494;
@@ -290,6 +290,19 @@ impl Mesh {
         index
     }
 
+    /// What `push` adds, as one object.
+    fn push_object(&mut self, push: impl FnOnce(&mut Self)) -> SceneObject {
+        let (first_vertex, first_index) = (self.vertices.len(), self.indices.len() as u32);
+        push(self);
+        let own = &self.vertices[first_vertex..];
+        SceneObject {
+            indices: first_index..self.indices.len() as u32,
+            vertex_count: own.len() as u32,
+            bounds: Aabb::enclosing(own.iter().map(|v| Vec3::from(v.position)))
+                .expect("every object has vertices"),
+        }
+    }
+
     /// A quad from corners counter-clockwise seen from the front.
     fn push_quad(&mut self, corners: [Vec3; 4], color: Vec3) {
         // A face too small for single precision has no normal: it is then lit by the ambient
@@ -343,11 +356,24 @@ impl Mesh {
     }
 }
 
+/// One object of the solids' mesh: a wall, a bench or a pillar.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneObject {
+    /// Its triangles: a range of the solids' index list.
+    pub indices: std::ops::Range<u32>,
+    /// How many vertices of the solids' mesh are its own.
+    pub vertex_count: u32,
+    pub bounds: Aabb,
+}
+
 /// The meshes a scene generates, each drawn by its own pipeline.
 #[derive(Debug, Clone)]
 pub struct SceneMeshes {
     /// Walls, pillars and benches: lit, opaque.
     pub solids: Mesh,
+    /// The solids one by one, in the order the scene lists them: the walls (as
+    /// [`Room::walls`]), then [`Scene::benches`], then [`Scene::pillars`].
+    pub objects: Vec<SceneObject>,
     /// The floor rectangle's corners, counter-clockwise seen from above.
     pub floor: [Vec3; 4],
     /// The screen's corners, as in [`Screen::corners`].
@@ -362,6 +388,9 @@ impl SceneMeshes {
         if origin != Vec3::ZERO {
             for v in &mut self.solids.vertices {
                 v.position = (Vec3::from(v.position) - origin).to_array();
+            }
+            for object in &mut self.objects {
+                object.bounds = object.bounds.translated(-origin);
             }
             self.floor = self.floor.map(|c| c - origin);
             self.screen = self.screen.map(|c| c - origin);
@@ -567,18 +596,19 @@ impl Scene {
     /// parts, split into segments around and rings up.
     pub fn meshes(&self) -> SceneMeshes {
         let mut solids = Mesh::default();
+        let mut objects = Vec::new();
         for wall in self.room.walls() {
-            solids.push_quad(wall, self.room.wall_color);
+            objects.push(solids.push_object(|m| m.push_quad(wall, self.room.wall_color)));
         }
         for bench in &self.benches {
-            solids.push_box(bench);
+            objects.push(solids.push_object(|m| m.push_box(bench)));
         }
         let fixed = solids.vertices.len() as u32 + 8;
         if !self.pillars.is_empty() {
             let per_pillar = self.vertex_budget.saturating_sub(fixed) / self.pillars.len() as u32;
             let (segments, rings) = cylinder_tessellation(per_pillar);
             for pillar in &self.pillars {
-                solids.push_cylinder(pillar, segments, rings);
+                objects.push(solids.push_object(|m| m.push_cylinder(pillar, segments, rings)));
             }
         }
         let floor = self
@@ -587,6 +617,7 @@ impl Scene {
             .unwrap_or([Vec3::ZERO; 4]);
         SceneMeshes {
             solids,
+            objects,
             floor,
             screen: self.screen.corners,
         }

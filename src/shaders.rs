@@ -14,14 +14,19 @@ pub const MIRRORED: &str = wgsl_module!("scene.wgsl", "mirrored.wgsl");
 /// The geometric method's reflection polygon.
 pub const GEOMETRIC: &str = wgsl_module!("geometric.wgsl");
 
+/// The geometric method with mirrored occluders: the scene's and the polygon's stages, and
+/// its own for the occluders.
+pub const OCCLUDERS: &str = wgsl_module!("scene.wgsl", "geometric.wgsl", "occluders.wgsl");
+
 /// The texture method's floor, which samples its reflection target (bind group 2: a module
 /// of its own, since the GL backend wants every binding a module declares in the layout).
 pub const TEXTURE: &str = wgsl_module!("scene.wgsl", "texture.wgsl");
 
 /// Every module by name, for validation.
-pub const ALL: [(&str, &str); 4] = [
+pub const ALL: [(&str, &str); 5] = [
     ("scene", SCENE),
     ("mirrored", MIRRORED),
     ("geometric", GEOMETRIC),
     ("texture", TEXTURE),
+    ("occluders", OCCLUDERS),
 ];

@@ -1,7 +1,7 @@
 //! Where each method fails, case by case, in two tables that `docs/failure-cases.md` holds:
 //!
 //! - **Corners**: where the reflected corners land, by the exact closed form (`geometric`, and
-//!   `geometric-affine`, which places the same corners) and by the paper's printed equations
+//!   `geometric-affine` and `geometric-occluders`, which place the same corners) and by the paper's printed equations
 //!   (`geometric-paper`, solved numerically), against the exact corners computed in f64.
 //! - **Pixels**: what every method draws on the GPU (the native software adapter) against the
 //!   ground-truth ray tracer (`video_reflection_lab::reference`), over the pixels where the floor
@@ -756,6 +756,7 @@ fn cases() -> Vec<Case> {
     use Kind::{Correct, Declines, Degraded, Refused, Wrong};
     const STENCIL: Method = Method::STENCIL;
     const GEOMETRIC: Method = Method::GEOMETRIC;
+    const OCCLUDERS: Method = Method::GEOMETRIC_OCCLUDERS;
     const AFFINE: Method = Method::GEOMETRIC_AFFINE;
     const PAPER: Method = Method::GEOMETRIC_PAPER;
     let room = Scene::default().room.depth;
@@ -837,6 +838,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Correct),
             ],
@@ -848,6 +850,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -859,6 +862,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -870,6 +874,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -881,6 +886,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -892,6 +898,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -903,6 +910,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -914,6 +922,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -925,6 +934,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Correct),
             ],
@@ -936,6 +946,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
             ],
@@ -947,6 +958,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
             ],
@@ -958,6 +970,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
             ],
@@ -969,6 +982,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
             ],
@@ -980,6 +994,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Declines),
             ],
@@ -991,6 +1006,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
             ],
@@ -1002,6 +1018,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -1013,6 +1030,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
             ],
@@ -1024,6 +1042,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
             ],
@@ -1035,6 +1054,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -1046,6 +1066,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Correct),
             ],
@@ -1057,6 +1078,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -1068,6 +1090,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Degraded),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -1079,6 +1102,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Degraded),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -1090,6 +1114,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Correct),
                 (PAPER, Degraded),
             ],
@@ -1101,6 +1126,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
             ],
@@ -1112,6 +1138,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
             ],
@@ -1125,6 +1152,7 @@ fn cases() -> Vec<Case> {
                 &[
                     (STENCIL, Correct),
                     (GEOMETRIC, Correct),
+                    (OCCLUDERS, Correct),
                     (AFFINE, Degraded),
                     (PAPER, Degraded),
                 ],
@@ -1137,6 +1165,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
             ],
@@ -1148,6 +1177,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Refused),
                 (GEOMETRIC, Refused),
+                (OCCLUDERS, Refused),
                 (AFFINE, Refused),
                 (PAPER, Refused),
             ],
@@ -1159,6 +1189,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Refused),
                 (GEOMETRIC, Refused),
+                (OCCLUDERS, Refused),
                 (AFFINE, Refused),
                 (PAPER, Refused),
             ],
@@ -1181,7 +1212,7 @@ fn corners_intro() -> String {
         "## Corners\n\n\
 The largest distance, at 1280x720, between a reflected corner as the method places it and the\n\
 exact one computed in f64; correct means at most {} px (band {} to {} px). `geometric-affine`\n\
-places the same corners as `geometric`.\n\n\
+and `geometric-occluders` place the same corners as `geometric`.\n\n\
 | case | geometric (closed form) | geometric-paper (printed equations, U = view up) |\n|---|---|---|\n",
         CORRECT_PX.at, CORRECT_PX.low, CORRECT_PX.high
     )

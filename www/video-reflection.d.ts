@@ -31,6 +31,7 @@ export type MethodName =
   | 'stencil'
   | 'geometric'
   | 'geometric-affine'
+  | 'geometric-occluders'
   | 'geometric-paper'
   | 'texture@1'
   | 'texture@0.5'

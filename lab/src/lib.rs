@@ -4,6 +4,8 @@
 //! own wasm module, which only the benchmark loads).
 
 pub mod bench;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
 pub mod metrics;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod png_file;

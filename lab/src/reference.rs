@@ -91,13 +91,16 @@ struct Hit {
     point: Vec3,
     normal: Vec3,
     surface: Surface,
+    /// The object hit, numbered as `SceneMeshes::objects`; `None` for the screen.
+    object: Option<usize>,
 }
 
 /// The scene as ray-traceable shapes, built once.
 pub struct ReferenceScene<'a> {
     scene: &'a Scene,
     floor: Rect3,
-    shapes: Vec<(Shape, Surface)>,
+    /// Each shape with its surface and its object (see [`Hit::object`]).
+    shapes: Vec<(Shape, Surface, Option<usize>)>,
     light: Vec3,
 }
 
@@ -110,16 +113,21 @@ impl<'a> ReferenceScene<'a> {
             edge_u: c[1] - c[0],
             edge_v: c[3] - c[0],
         };
+        // Objects numbered in the meshes' order: walls, benches, pillars.
         let mut shapes = Vec::new();
+        let mut objects = 0..;
         for wall in scene.room.walls() {
-            shapes.push((quad(wall), Surface::Lit(scene.room.wall_color)));
+            let object = objects.next();
+            shapes.push((quad(wall), Surface::Lit(scene.room.wall_color), object));
         }
         for bench in &scene.benches {
+            let object = objects.next();
             for face in bench.faces() {
-                shapes.push((quad(face), Surface::Lit(bench.color)));
+                shapes.push((quad(face), Surface::Lit(bench.color), object));
             }
         }
         for p in &scene.pillars {
+            let object = objects.next();
             let side = Shape::CylinderSide {
                 base: p.base,
                 radius: p.radius,
@@ -129,8 +137,8 @@ impl<'a> ReferenceScene<'a> {
                 centre: p.base + Vec3::Y * p.height,
                 radius: p.radius,
             };
-            shapes.push((side, Surface::Lit(p.color)));
-            shapes.push((cap, Surface::Lit(p.color)));
+            shapes.push((side, Surface::Lit(p.color), object));
+            shapes.push((cap, Surface::Lit(p.color), object));
         }
         // Top-left, bottom-left, top-right: the front (u x v) faces the viewer.
         let [tl, tr, _, bl] = scene.screen.corners;
@@ -141,6 +149,7 @@ impl<'a> ReferenceScene<'a> {
                 edge_v: tr - tl,
             },
             Surface::Screen,
+            None,
         ));
         Ok(Self {
             scene,
@@ -172,7 +181,7 @@ impl<'a> ReferenceScene<'a> {
 
     fn nearest(&self, origin: Vec3, direction: Vec3, range: (f32, f32)) -> Option<Hit> {
         let mut best: Option<Hit> = None;
-        for &(shape, surface) in &self.shapes {
+        for &(shape, surface, object) in &self.shapes {
             if let Some((distance, normal)) = intersect(shape, origin, direction) {
                 let within = distance > range.0 && distance < range.1;
                 if within && best.as_ref().is_none_or(|b| distance < b.distance) {
@@ -181,6 +190,7 @@ impl<'a> ReferenceScene<'a> {
                         point: origin + direction * distance,
                         normal,
                         surface,
+                        object,
                     });
                 }
             }
@@ -209,6 +219,27 @@ impl<'a> ReferenceScene<'a> {
         (local.x.abs() <= half.x && local.y.abs() <= half.y).then_some((distance, point))
     }
 
+    /// What a primary ray sees first within the ray distances `range`: the floor (`Ok`, the
+    /// point) or something else (`Err`, if anything).
+    fn first_seen(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        range: (f32, f32),
+    ) -> Result<Vec3, Option<Hit>> {
+        let object = self.nearest(origin, direction, range);
+        match self.floor_hit(origin, direction) {
+            Some((distance, point))
+                if distance > range.0
+                    && distance < range.1
+                    && object.as_ref().is_none_or(|o| distance < o.distance) =>
+            {
+                Ok(point)
+            }
+            _ => Err(object),
+        }
+    }
+
     /// The linear colour seen along a primary ray, hits limited to the ray distances
     /// (near, far) that match the GPU's clip planes.
     fn trace(
@@ -219,12 +250,8 @@ impl<'a> ReferenceScene<'a> {
         far: f32,
         video: &VideoFrame,
     ) -> Vec3 {
-        let object = self.nearest(origin, direction, (near, far));
-        let floor = self.floor_hit(origin, direction).filter(|&(d, _)| {
-            d > near && d < far && object.as_ref().is_none_or(|o| d < o.distance)
-        });
-        match (floor, object) {
-            (Some((_, point)), _) => {
+        match self.first_seen(origin, direction, (near, far)) {
+            Ok(point) => {
                 let plane = self.floor.plane();
                 let own = self.lit(self.floor_albedo(point), plane.normal());
                 let reflected_direction =
@@ -235,8 +262,7 @@ impl<'a> ReferenceScene<'a> {
                 let r = self.scene.floor.reflectivity;
                 own * (1.0 - r) + mirrored * r
             }
-            (None, Some(hit)) => self.shade(&hit, video),
-            (None, None) => BACKGROUND,
+            Err(object) => object.map_or(BACKGROUND, |hit| self.shade(&hit, video)),
         }
     }
 
@@ -246,11 +272,8 @@ impl<'a> ReferenceScene<'a> {
         let mut regions = Regions::default();
         let screen = self.shapes.last().expect("the screen is always there").0;
         self.for_each_ray(size, |origin, direction, near, far| {
-            let object = self.nearest(origin, direction, (near, far));
-            let floor = self.floor_hit(origin, direction).filter(|&(d, _)| {
-                d > near && d < far && object.as_ref().is_none_or(|o| d < o.distance)
-            });
-            let reflects_screen = floor.is_some_and(|(_, point)| {
+            let floor = self.first_seen(origin, direction, (near, far)).ok();
+            let reflects_screen = floor.is_some_and(|point| {
                 let n = self.floor.plane().normal();
                 intersect(screen, point, direction - 2.0 * direction.dot(n) * n).is_some()
             });
@@ -258,6 +281,30 @@ impl<'a> ReferenceScene<'a> {
             regions.reflection.push(reflects_screen);
         });
         regions
+    }
+
+    /// The objects (numbered as `SceneMeshes::objects`) whose mirror images hide part of the
+    /// screen's reflection in a `size` pixel image: at some pixel of the reflection region
+    /// (see [`ReferenceScene::regions`]), the mirrored line of sight meets them before the
+    /// screen.
+    pub fn objects_hiding_the_reflection(
+        &self,
+        size: (u32, u32),
+    ) -> std::collections::BTreeSet<usize> {
+        let screen = self.shapes.last().expect("the screen is always there").0;
+        let n = self.floor.plane().normal();
+        let mut hiding = std::collections::BTreeSet::new();
+        self.for_each_ray(size, |origin, direction, near, far| {
+            let floor = self.first_seen(origin, direction, (near, far)).ok();
+            if let Some(point) = floor {
+                let reflected = direction - 2.0 * direction.dot(n) * n;
+                if intersect(screen, point, reflected).is_some() {
+                    let first = self.nearest(point, reflected, (1e-4, far));
+                    hiding.extend(first.and_then(|hit| hit.object));
+                }
+            }
+        });
+        hiding
     }
 
     /// Calls `f(origin, direction, near, far)` for each pixel centre's ray, rows top first.

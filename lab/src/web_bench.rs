@@ -11,8 +11,8 @@ use wasm_bindgen::JsCast;
 use web_sys::HtmlVideoElement;
 
 use crate::bench::{
-    camera, chart, corner_error_px, median, methods, scenes, score, summarise, to_csv, Accuracies,
-    Accuracy, Cell, Scores, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
+    camera, chart, corner_error_px, median, methods, room, scenes, score, summarise, to_csv,
+    Accuracies, Accuracy, Cell, Scores, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
 };
 use crate::reference::{ReferenceScene, VideoFrame};
 use crate::test_pattern;
@@ -170,7 +170,8 @@ pub async fn run_benchmark(
                 for (method, timing) in methods().into_iter().zip(&mut timings) {
                     let accuracy = accuracies.get(view.0, size, method);
                     let place = ((size, view.0), (budget, renderer.vertex_count()));
-                    cells.push(Cell::new(method, place.0, place.1, timing, accuracy));
+                    let cell = Cell::new(method, place.0, place.1, timing, accuracy);
+                    cells.push(cell.with_mirrored(method, renderer.scene()));
                 }
             }
         }
@@ -333,7 +334,7 @@ impl Benchmark {
         view: &(&str, [f32; 3], [f32; 3]),
         size: (u32, u32),
     ) -> Result<Vec<(Method, Accuracy)>, JsError> {
-        let (full, bare) = scenes(view);
+        let (full, bare) = scenes(&room(false), view);
         let corner_error = corner_error_px(&full, size);
         let full_scores = self.scores(full, size).await?;
         let bare_scores = self.scores(bare, size).await?;

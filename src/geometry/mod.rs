@@ -6,12 +6,14 @@
 
 mod camera;
 mod clip;
+mod occluders;
 mod paper;
 mod plane;
 mod reflection;
 
 pub use camera::Camera;
 pub use clip::{clip_polygon, Clippable};
+pub use occluders::{Aabb, OccluderVolume};
 pub use paper::{
     paper_reflection_corners, paper_reflection_point, paper_reflection_polygon,
     quad_projective_weights, PaperFailure,

@@ -8,7 +8,9 @@ use bytemuck::{Pod, Zeroable};
 use super::pipeline::{PipelineSpec, ALPHA_BLEND};
 use super::registry::MethodBuild;
 use super::{Frame, ReflectionMethod};
-use crate::geometry::{paper_reflection_polygon, reflection_polygon, MAX_REFLECTION_VERTICES};
+use crate::geometry::{
+    paper_reflection_polygon, reflection_polygon, ReflectionPolygon, MAX_REFLECTION_VERTICES,
+};
 
 /// Mirrors `ReflectionIn` in `shaders/geometric.wgsl`.
 #[repr(C)]
@@ -18,7 +20,7 @@ struct ReflectionVertex {
     projective_uv: [f32; 3],
 }
 
-const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+pub(super) const LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
     array_stride: std::mem::size_of::<ReflectionVertex>() as u64,
     step_mode: wgpu::VertexStepMode::Vertex,
     attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
@@ -90,8 +92,12 @@ impl GeometricReflection {
         }
     }
 
-    /// The polygon on the CPU, uploaded before the pass.
-    fn prepare(&mut self, queue: &wgpu::Queue, frame: &Frame<'_>) {
+    /// The polygon on the CPU, uploaded before the pass; `None` when there is none.
+    pub(super) fn prepare(
+        &mut self,
+        queue: &wgpu::Queue,
+        frame: &Frame<'_>,
+    ) -> Option<ReflectionPolygon> {
         let (camera, corners) = (&frame.scene.camera, &frame.scene.screen.corners);
         let polygon = match self.corners {
             CornerSolver::ClosedForm => reflection_polygon(frame.floor, camera.eye, corners),
@@ -118,19 +124,35 @@ impl GeometricReflection {
         if !triangles.is_empty() {
             queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&triangles));
         }
+        polygon
+    }
+
+    /// The polygon [`GeometricReflection::prepare`] uploaded, drawn by `pipeline` (one whose
+    /// vertex stage is `vs_reflection`).
+    pub(super) fn draw_polygon(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        pipeline: &wgpu::RenderPipeline,
+    ) {
+        if self.vertex_count > 0 {
+            pass.set_pipeline(pipeline);
+            pass.set_vertex_buffer(0, self.vertices.slice(..));
+            pass.draw(0..self.vertex_count, 0..1);
+        }
+    }
+
+    /// The frame as this method draws it, [`GeometricReflection::prepare`] done.
+    pub(super) fn encode_prepared(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
+        let mut pass = frame.begin_main_pass(encoder, "geometric");
+        frame.draw.draw_floor_opaque(&mut pass);
+        self.draw_polygon(&mut pass, &self.pipeline);
+        frame.draw.draw_objects(&mut pass);
     }
 }
 
 impl ReflectionMethod for GeometricReflection {
     fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         self.prepare(frame.queue, frame);
-        let mut pass = frame.begin_main_pass(encoder, "geometric");
-        frame.draw.draw_floor_opaque(&mut pass);
-        if self.vertex_count > 0 {
-            pass.set_pipeline(&self.pipeline);
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.draw(0..self.vertex_count, 0..1);
-        }
-        frame.draw.draw_objects(&mut pass);
+        self.encode_prepared(frame, encoder);
     }
 }

@@ -9,6 +9,7 @@
 
 mod geometric;
 mod none;
+mod occluders;
 mod pipeline;
 mod platform;
 mod readback;
@@ -95,6 +96,7 @@ pub(crate) struct ViewUniforms {
     light: [f32; 4],
     floor_plane: [f32; 4],
     floor_color: [f32; 4],
+    screen_plane: [f32; 4],
 }
 
 impl ViewUniforms {
@@ -110,8 +112,19 @@ impl ViewUniforms {
                 .color
                 .extend(scene.floor.reflectivity)
                 .to_array(),
+            screen_plane: screen_plane(&scene.screen.corners).to_array(),
         }
     }
+}
+
+/// (n, -n.C) of the screen's plane, n its front's normal (unit, or zero for a screen of no
+/// area, which the scene's validation refuses).
+fn screen_plane(corners: &[Vec3; 4]) -> glam::Vec4 {
+    let [top_left, top_right, _, bottom_left] = *corners;
+    let normal = (bottom_left - top_left)
+        .cross(top_right - top_left)
+        .normalize_or_zero();
+    normal.extend(-normal.dot(top_left))
 }
 
 /// Everything a method may use to encode one frame. The scene and the floor are relative to
@@ -137,15 +150,23 @@ pub(crate) struct Frame<'a> {
     pub video_changed: bool,
 }
 
+/// What a pass does with the stencil of its depth-stencil target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum StencilUse {
+    /// Nothing masks in the pass: the stencil is left as it is, read-only.
+    Untouched,
+    /// Cleared to 0 and thrown away after the pass.
+    Scratch,
+}
+
 /// A pass into `colour` and `depth`, both cleared (colour to the background, depth to the
-/// far plane), depth not kept; the stencil cleared to 0 and not kept with `clear_stencil`,
-/// else untouched (read-only).
+/// far plane), depth not kept; the stencil as `stencil` says.
 pub(crate) fn begin_cleared_pass<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
     label: &str,
     colour: &wgpu::TextureView,
     depth: &wgpu::TextureView,
-    clear_stencil: bool,
+    stencil: StencilUse,
 ) -> wgpu::RenderPass<'e> {
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
@@ -164,7 +185,7 @@ pub(crate) fn begin_cleared_pass<'e>(
                 load: wgpu::LoadOp::Clear(1.0),
                 store: wgpu::StoreOp::Discard,
             }),
-            stencil_ops: clear_stencil.then_some(wgpu::Operations {
+            stencil_ops: (stencil == StencilUse::Scratch).then_some(wgpu::Operations {
                 load: wgpu::LoadOp::Clear(0),
                 store: wgpu::StoreOp::Discard,
             }),
@@ -183,7 +204,8 @@ impl<'a> Frame<'a> {
         encoder: &'e mut wgpu::CommandEncoder,
         label: &str,
     ) -> wgpu::RenderPass<'e> {
-        let mut pass = begin_cleared_pass(encoder, label, self.target, self.depth_stencil, true);
+        let (target, depth) = (self.target, self.depth_stencil);
+        let mut pass = begin_cleared_pass(encoder, label, target, depth, StencilUse::Scratch);
         pass.set_bind_group(1, self.video.bind_group(), &[]);
         pass.set_bind_group(0, self.draw.real_view, &[]);
         pass
@@ -293,6 +315,8 @@ pub struct Renderer {
     vertex_count: usize,
     pipelines: ScenePipelines,
     buffers: SceneBuffers,
+    /// The solids one by one, relative to `origin`.
+    objects: Vec<crate::scene::SceneObject>,
     real_view: ViewBinding,
     mirrored_view: ViewBinding,
     video: VideoTexture,
@@ -373,6 +397,7 @@ impl Renderer {
             device: device.clone(),
             queue: queue.clone(),
             vertex_count: meshes.vertex_count(),
+            objects: meshes.objects,
             scene,
             floor,
             origin,
@@ -416,6 +441,7 @@ impl Renderer {
             let meshes = scene.meshes().relative_to(self.origin);
             self.buffers = SceneBuffers::new(&self.device, &meshes);
             self.vertex_count = meshes.vertex_count();
+            self.objects = meshes.objects;
         }
         self.floor = floor;
         self.scene = scene;
@@ -507,6 +533,7 @@ impl Renderer {
             draw: SceneDraw {
                 pipelines: &self.pipelines,
                 buffers: &self.buffers,
+                objects: &self.objects,
                 real_view: &self.real_view.bind_group,
                 mirrored_view: &self.mirrored_view.bind_group,
             },

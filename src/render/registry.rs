@@ -7,7 +7,7 @@
 //! shader in `shaders/`), declare the module in `src/render/mod.rs`, and add its entry here.
 
 use super::scene_draw::ScenePipelines;
-use super::{geometric, none, stencil, texture, ReflectionMethod};
+use super::{geometric, none, occluders, stencil, texture, ReflectionMethod};
 use geometric::{CornerSolver, GeometricReflection, TextureMapping};
 use texture::{TargetSize, TexturePipelines, TextureReflection};
 
@@ -117,6 +117,16 @@ pub static METHODS: &[MethodSpec] = &[
         corners: PlacedCorners::Exact,
         variant: None,
         build: |b| geometric(b, CornerSolver::ClosedForm, TextureMapping::Affine),
+    },
+    MethodSpec {
+        name: "geometric-occluders",
+        label: "Geometric + occluders",
+        description: "Lee & Lee's polygon, plus the mirror images of just the objects that can hide part of it, drawn only inside it",
+        chart_colour: [227, 119, 194],
+        benchmarked: true,
+        corners: PlacedCorners::Exact,
+        variant: None,
+        build: |b| Box::new(occluders::OccluderReflection::new(b)),
     },
     // Not benchmarked: it does the GPU work of `geometric-affine`, and where its corners go
     // wrong is the subject of the failure table (`docs/failure-cases.md`).

@@ -174,9 +174,20 @@ impl SceneBuffers {
     }
 
     pub fn draw_solids(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.draw_solid_objects(pass, std::iter::once(0..self.solid_index_count));
+    }
+
+    /// Some of the solids: each range is an object's triangles ([`crate::scene::SceneObject`]).
+    pub fn draw_solid_objects(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        objects: impl IntoIterator<Item = std::ops::Range<u32>>,
+    ) {
         pass.set_vertex_buffer(0, self.solid_vertices.slice(..));
         pass.set_index_buffer(self.solid_indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed(0..self.solid_index_count, 0, 0..1);
+        for indices in objects {
+            pass.draw_indexed(indices, 0, 0..1);
+        }
     }
 
     pub fn draw_screen(&self, pass: &mut wgpu::RenderPass<'_>) {
@@ -194,6 +205,8 @@ impl SceneBuffers {
 pub(crate) struct SceneDraw<'a> {
     pub pipelines: &'a ScenePipelines,
     pub buffers: &'a SceneBuffers,
+    /// The solids one by one, relative to the render origin like the buffers.
+    pub objects: &'a [crate::scene::SceneObject],
     pub real_view: &'a wgpu::BindGroup,
     pub mirrored_view: &'a wgpu::BindGroup,
 }

@@ -2,7 +2,7 @@
 //! the whole scene mirrored about the floor plane only there (winding flipped, everything
 //! below the plane cut away), blend the floor over it, then draw the scene as it is.
 
-use super::pipeline::{PipelineSpec, ALPHA_BLEND};
+use super::pipeline::{stencil_test, PipelineSpec, ALPHA_BLEND};
 use super::registry::MethodBuild;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{Frame, ReflectionMethod};
@@ -23,20 +23,7 @@ impl StencilReflection {
             label: Some("stencil: mirrored.wgsl"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::MIRRORED.into()),
         });
-        let stencil = |compare, pass_op| {
-            let face = wgpu::StencilFaceState {
-                compare,
-                fail_op: wgpu::StencilOperation::Keep,
-                depth_fail_op: wgpu::StencilOperation::Keep,
-                pass_op,
-            };
-            wgpu::StencilState {
-                front: face,
-                back: face,
-                read_mask: 0xff,
-                write_mask: 0xff,
-            }
-        };
+        let stencil = stencil_test;
         let build = |spec: PipelineSpec| spec.build(device, shared.layout(), target_format);
 
         let mut mark_floor = PipelineSpec::opaque(

@@ -23,7 +23,7 @@ use bytemuck::{Pod, Zeroable};
 use super::pipeline::PipelineSpec;
 use super::registry::MethodBuild;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
-use super::{begin_cleared_pass, Frame, OwnedTarget, ReflectionMethod, DEPTH_FORMAT};
+use super::{begin_cleared_pass, Frame, OwnedTarget, ReflectionMethod, StencilUse, DEPTH_FORMAT};
 
 /// The reflection target's format: 8-bit sRGB, like the drawing it stands in for (the
 /// stencil method draws the mirrored scene into the target itself), so the two methods
@@ -204,13 +204,12 @@ impl TextureReflection {
     /// The reflection pass: the mirrored scene, above the floor only, into the target.
     fn draw_reflection(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let target = self.target.as_ref().expect("resize comes before encode");
-        // Nothing in this pass masks: its stencil stays untouched.
         let mut pass = begin_cleared_pass(
             encoder,
             "texture: reflection",
             target.colour.view(),
             target.depth.view(),
-            false,
+            StencilUse::Untouched,
         );
         pass.set_bind_group(0, frame.draw.mirrored_view, &[]);
         pass.set_bind_group(1, frame.video.bind_group(), &[]);

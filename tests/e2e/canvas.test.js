@@ -121,7 +121,7 @@ describeEachBackend('canvas', (backend, browser) => {
       page.evaluate(
         async ([n, s]) => {
           const view = window.videoReflection.view;
-          const methods = ['geometric', 'texture@0.5', 'texture@1', 'texture@256'];
+          const methods = ['geometric', 'texture@0.5', 'geometric-occluders', 'texture@1', 'texture@256'];
           const canvas = document.getElementById('scene');
           let x = s;
           const random = (k) => {

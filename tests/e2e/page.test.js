@@ -139,6 +139,10 @@ describeEachBackend('page', (backend, browser) => {
     // texel centres: on both backends they differ by rounding alone.
     const st = d('stencil', 'texture@1', inReflection);
     assert.ok(st < 1, `texture@1 draws what stencil draws (mean difference ${st.toFixed(2)})`);
+    // From the default view the bench's mirror image hides part of the reflected screen:
+    // geometric-occluders draws it, through the target's alpha, as stencil does.
+    const so = d('stencil', 'geometric-occluders', inReflection);
+    assert.ok(so < 1 && so < 0.5 * sg, `geometric-occluders draws what stencil draws (mean difference ${so.toFixed(2)}, geometric ${sg.toFixed(2)})`);
     // Keys 1-9 pick the panel's radios in order; a family's key picks the variant its list
     // shows (the last chosen above).
     await page.keyboard.press('1');

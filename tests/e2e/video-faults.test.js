@@ -284,7 +284,7 @@ describeEachBackend('video faults', (backend, browser) => {
       v.playbackRate = 0.5;
     });
     await seek(page, 0);
-    await page.evaluate(() => window.probe.record(['geometric', 'stencil', 'texture@0.5']));
+    await page.evaluate(() => window.probe.record(['geometric', 'stencil', 'texture@0.5', 'geometric-occluders']));
     await page.evaluate(() => document.getElementById('video').play());
     const mark = (label) => page.evaluate((l) => window.probe.mark(l), label);
     const readsMore = (n) => page.waitForFunction((k) => window.probe.readsSinceMark() >= k, n, { timeout: 30_000 });
@@ -329,7 +329,7 @@ describeEachBackend('video faults', (backend, browser) => {
       assert.ok(r.margin >= MIN_MARGIN, `frame ${i} (${r.method}): an ambiguous read, margin ${r.margin}`);
       assert.equal(r.reflection, r.screen, `frame ${i} (${r.method}, t ${r.t.toFixed(3)}): the screen shows frame ${r.screen}, its reflection ${r.reflection}`);
     });
-    assert.deepEqual([...methods].sort(), ['geometric', 'stencil', 'texture@0.5']);
+    assert.deepEqual([...methods].sort(), ['geometric', 'geometric-occluders', 'stencil', 'texture@0.5']);
     // 2. Playing from the start, the numbers advance and never go back.
     const playing = reads.slice(0, marks[0].at).map((r) => r.screen);
     assert.ok(playing.every((n, i) => i === 0 || n >= playing[i - 1]), `playing: went backwards: ${playing}`);

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::metrics;
 use crate::reference::Regions;
-use video_reflection::geometry::Camera;
+use video_reflection::geometry::{Camera, OccluderVolume};
 use video_reflection::scene::PAPER_VERTEX_COUNT;
 use video_reflection::{Method, Scene};
 
@@ -38,6 +38,36 @@ pub struct Cell {
     pub gpu_ms_median: Option<f64>,
     pub uploads_per_frame: f64,
     pub accuracy: Accuracy,
+    /// What the method drew mirrored, where it chooses (`geometric-occluders`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mirrored: Option<Mirrored>,
+}
+
+/// The objects a method drew mirrored in a cell, and their vertices.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Mirrored {
+    pub objects: usize,
+    pub vertices: usize,
+}
+
+impl Mirrored {
+    /// What `geometric-occluders` mirrors in `scene`: the objects its selection keeps
+    /// (`geometry::OccluderVolume`, the same test the method runs each frame).
+    pub fn by_occluders(scene: &Scene) -> Self {
+        let meshes = scene.meshes();
+        let floor = scene.floor_rect().expect("a benchmark scene is valid");
+        let volume =
+            OccluderVolume::for_reflection(&floor, scene.camera.eye, &scene.screen.corners);
+        let kept: Vec<_> = meshes
+            .objects
+            .iter()
+            .filter(|o| volume.as_ref().is_some_and(|v| v.may_hold(&o.bounds)))
+            .collect();
+        Self {
+            objects: kept.len(),
+            vertices: kept.iter().map(|o| o.vertex_count as usize).sum(),
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
@@ -70,7 +100,25 @@ pub struct Summary {
     /// Every benchmarked method but `none`, in the registry's order: where it sits between
     /// cost and accuracy (the texture method's resolution curve among them).
     methods: Vec<MethodSummary>,
+    /// `None` when the method was not measured.
+    geometric_occluders: Option<OccludersSummary>,
     targets: Targets,
+}
+
+/// `geometric-occluders` against its targets: its frame time over `geometric`'s where what it
+/// mirrors is under a tenth of the scene's vertices, and its error beside `stencil`'s.
+#[derive(Debug, Serialize)]
+pub struct OccludersSummary {
+    /// The cells where it mirrors under a tenth of the scene's vertices, and the others.
+    cells_mirroring_under_a_tenth: usize,
+    cells_mirroring_more: usize,
+    /// Its frame time over `geometric`'s in the same cell, the largest over the first kind.
+    frame_time_over_geometric_max: f64,
+    /// The largest share of the scene's vertices it mirrored in a cell.
+    mirrored_vertex_share_max: f64,
+    /// Its mean FLIP over the reflected screen minus `stencil`'s (full scene; NaN in a
+    /// browser).
+    flip_reflection_minus_stencil: f64,
 }
 
 /// One method's cost and accuracy over the cells measured.
@@ -84,6 +132,9 @@ pub struct MethodSummary {
     /// Its frame time over `stencil`'s in the same cell, likewise.
     frame_time_over_stencil_median: f64,
     frame_time_over_stencil_range: [f64; 2],
+    /// Its frame time over `geometric`'s in the same cell, likewise.
+    frame_time_over_geometric_median: f64,
+    frame_time_over_geometric_range: [f64; 2],
     /// Mean FLIP over the reflected screen, in the full scene and in the bare one (NaN in a
     /// browser, which measures no FLIP).
     flip_reflection_mean: f64,
@@ -100,6 +151,9 @@ pub struct Targets {
     stencil_flip_floor_at_most_0_01: Option<bool>,
     geometric_flip_reflection_at_most_0_02: Option<bool>,
     corner_error_under_half_a_pixel: bool,
+    /// `None` where `geometric-occluders` was not measured, or FLIP not measured (a browser).
+    occluders_within_1_10_of_geometric: Option<bool>,
+    occluders_flip_within_0_005_of_stencil: Option<bool>,
 }
 
 /// The methods the benchmark compares: those the registry marks as benchmarked.
@@ -179,15 +233,39 @@ impl Cell {
             gpu_ms_median: (!timing.gpu_ms.is_empty()).then(|| median(&mut timing.gpu_ms)),
             uploads_per_frame: timing.uploads as f64 / f64::from(timing.frames.max(1)),
             accuracy,
+            mirrored: None,
+        }
+    }
+
+    /// The record of what `method` mirrored in `scene`, where it chooses.
+    pub fn with_mirrored(self, method: Method, scene: &Scene) -> Self {
+        Self {
+            mirrored: (method == Method::GEOMETRIC_OCCLUDERS)
+                .then(|| Mirrored::by_occluders(scene)),
+            ..self
         }
     }
 }
 
-/// The scene at one of [`VIEWS`], and the same without pillars and benches.
-pub fn scenes(view: &(&str, [f32; 3], [f32; 3])) -> (Scene, Scene) {
+/// The room the benchmark draws: the default one, or (`crowded`) the same with its pillars and
+/// its bench moved between the screen and view (b), so that view's reflection shows every
+/// object (the case where `geometric-occluders` has to mirror them all).
+pub fn room(crowded: bool) -> Scene {
+    let mut scene = Scene::default();
+    if crowded {
+        for (pillar, x) in scene.pillars.iter_mut().zip([-2.6, -0.9, 0.9, 2.6]) {
+            pillar.base = Vec3::new(x, 0.0, -4.5);
+        }
+        scene.benches[0].center = Vec3::new(0.0, 0.0, -2.5);
+    }
+    scene
+}
+
+/// `room` seen from one of [`VIEWS`], and the same without pillars and benches.
+pub fn scenes(room: &Scene, view: &(&str, [f32; 3], [f32; 3])) -> (Scene, Scene) {
     let full = Scene {
         camera: camera(view),
-        ..Scene::default()
+        ..room.clone()
     };
     let bare = Scene {
         pillars: vec![],
@@ -347,16 +425,19 @@ pub fn summarise(cells: &[Cell]) -> Summary {
     };
     let method_summaries = methods()
         .into_iter()
-        .filter(|&m| m != Method::NONE)
+        .filter(|&m| m != Method::NONE && cells.iter().any(|c| c.method == m.name()))
         .map(|m| {
             let (over_none, over_none_range) = ratios(m.name(), "none");
             let (over_stencil, over_stencil_range) = ratios(m.name(), "stencil");
+            let (over_geometric, over_geometric_range) = ratios(m.name(), "geometric");
             MethodSummary {
                 method: m.name().into(),
                 frame_time_over_none_median: over_none,
                 frame_time_over_none_range: over_none_range,
                 frame_time_over_stencil_median: over_stencil,
                 frame_time_over_stencil_range: over_stencil_range,
+                frame_time_over_geometric_median: over_geometric,
+                frame_time_over_geometric_range: over_geometric_range,
                 flip_reflection_mean: mean(m.name(), |a| a.flip_reflection),
                 flip_reflection_bare_mean: mean(m.name(), |a| a.flip_reflection_bare),
             }
@@ -364,6 +445,7 @@ pub fn summarise(cells: &[Cell]) -> Summary {
         .collect();
     let stencil_flip_floor = mean("stencil", |a| a.flip_floor);
     let geometric_flip = mean("geometric", |a| a.flip_reflection);
+    let occluders = summarise_occluders(cells, &find, &mean);
     Summary {
         geometric_over_none_frame_time_max: over_none,
         geometric_over_stencil_throughput_min: throughput_min,
@@ -385,26 +467,70 @@ pub fn summarise(cells: &[Cell]) -> Summary {
             geometric_flip_reflection_at_most_0_02: (!geometric_flip.is_nan())
                 .then_some(geometric_flip <= 0.02),
             corner_error_under_half_a_pixel: corner_max < 0.5,
+            occluders_within_1_10_of_geometric: occluders
+                .as_ref()
+                .filter(|o| o.cells_mirroring_under_a_tenth > 0)
+                .map(|o| o.frame_time_over_geometric_max <= 1.10),
+            occluders_flip_within_0_005_of_stencil: occluders
+                .as_ref()
+                .filter(|o| !o.flip_reflection_minus_stencil.is_nan())
+                .map(|o| o.flip_reflection_minus_stencil.abs() <= 0.005),
         },
+        geometric_occluders: occluders,
     }
+}
+
+fn summarise_occluders<'c>(
+    cells: &'c [Cell],
+    find: &impl Fn(&Cell, &str) -> &'c Cell,
+    mean: &impl Fn(&str, fn(&Accuracy) -> Option<f64>) -> f64,
+) -> Option<OccludersSummary> {
+    let name = Method::GEOMETRIC_OCCLUDERS.name();
+    let measured: Vec<(&Cell, f64)> = cells
+        .iter()
+        .filter(|c| c.method == name)
+        .map(|c| {
+            let mirrored = c.mirrored.map_or(0, |m| m.vertices);
+            (c, mirrored as f64 / c.vertices.max(1) as f64)
+        })
+        .collect();
+    if measured.is_empty() {
+        return None;
+    }
+    let light: Vec<&(&Cell, f64)> = measured.iter().filter(|(_, share)| *share < 0.1).collect();
+    Some(OccludersSummary {
+        cells_mirroring_under_a_tenth: light.len(),
+        cells_mirroring_more: measured.len() - light.len(),
+        frame_time_over_geometric_max: light
+            .iter()
+            .map(|(c, _)| c.frame_ms_median / find(c, "geometric").frame_ms_median)
+            .fold(f64::NAN, f64::max),
+        mirrored_vertex_share_max: measured.iter().map(|(_, s)| *s).fold(0.0, f64::max),
+        flip_reflection_minus_stencil: mean(name, |a| a.flip_reflection)
+            - mean("stencil", |a| a.flip_reflection),
+    })
 }
 
 /// Where each method sits between cost and accuracy ([`Summary`]'s `methods`), as a table:
 /// the README's, with the texture method's resolution curve.
 pub fn methods_table(summary: &Summary) -> String {
     let mut out = String::from(
-        "| method | frame time / none, median (range) | frame time / stencil, median (range) | FLIP over the reflected screen | the same, bare scene |\n|---|---|---|---|---|\n",
+        "| method | frame time / none, median (range) | frame time / stencil, median (range) | frame time / geometric, median (range) | FLIP over the reflected screen | the same, bare scene |\n|---|---|---|---|---|---|\n",
     );
     for m in &summary.methods {
         let ratio =
             |median: f64, [low, high]: [f64; 2]| format!("{median:.2} ({low:.2}-{high:.2})");
         out += &format!(
-            "| {} | {} | {} | {:.3} | {:.3} |\n",
+            "| {} | {} | {} | {} | {:.3} | {:.3} |\n",
             m.method,
             ratio(m.frame_time_over_none_median, m.frame_time_over_none_range),
             ratio(
                 m.frame_time_over_stencil_median,
                 m.frame_time_over_stencil_range
+            ),
+            ratio(
+                m.frame_time_over_geometric_median,
+                m.frame_time_over_geometric_range
             ),
             m.flip_reflection_mean,
             m.flip_reflection_bare_mean,
@@ -458,13 +584,14 @@ pub fn table3(cells: &[Cell]) -> String {
 pub fn to_csv(cells: &[Cell]) -> String {
     let mut csv = String::from(
         "method,width,height,vertex_budget,vertices,view,frames,frame_ms_median,frame_ms_p95,fps,gpu_ms_median,\
-         uploads_per_frame,flip_floor,flip_reflection,flip_reflection_bare,psnr_reflection_db,ssim_reflection,corner_error_px\n",
+         uploads_per_frame,flip_floor,flip_reflection,flip_reflection_bare,psnr_reflection_db,ssim_reflection,corner_error_px,\
+         mirrored_objects,mirrored_vertices\n",
     );
     let optional = |v: Option<f64>| v.map(|v| format!("{v:.6}")).unwrap_or_default();
     for c in cells {
         let a = &c.accuracy;
         csv += &format!(
-            "{},{},{},{},{},{},{},{:.4},{:.4},{:.3},{},{},{},{},{},{:.3},{:.5},{}\n",
+            "{},{},{},{},{},{},{},{:.4},{:.4},{:.3},{},{},{},{},{},{:.3},{:.5},{},{},{}\n",
             c.method,
             c.width,
             c.height,
@@ -482,7 +609,13 @@ pub fn to_csv(cells: &[Cell]) -> String {
             optional(a.flip_reflection_bare),
             a.psnr_reflection_db,
             a.ssim_reflection,
-            optional(a.corner_error_px)
+            optional(a.corner_error_px),
+            c.mirrored
+                .map(|m| m.objects.to_string())
+                .unwrap_or_default(),
+            c.mirrored
+                .map(|m| m.vertices.to_string())
+                .unwrap_or_default(),
         );
     }
     csv

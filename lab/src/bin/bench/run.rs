@@ -15,10 +15,11 @@ use video_reflection::render::{create_target, PassTimestamps};
 use video_reflection::scene::PAPER_VERTEX_COUNT;
 use video_reflection::{Method, Renderer, Scene};
 use video_reflection_lab::bench::{
-    camera, chart, corner_error_px, methods, methods_table, scenes, score, summarise, table3,
+    camera, chart, corner_error_px, methods, methods_table, room, scenes, score, summarise, table3,
     to_csv, Accuracies, Accuracy, Cell, Scores, Summary, Timing, COMPLEXITIES, PATTERN,
     RESOLUTIONS, ROUNDS, VIDEO_FRAMES, VIEWS,
 };
+use video_reflection_lab::cli::method_parser;
 use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
 
@@ -28,6 +29,15 @@ struct Args {
     /// A few cells at 1280x1024 (10,494 and 1,000,000 vertices), for a quick check.
     #[arg(long)]
     quick: bool,
+    /// The room with every object in view (b)'s reflection (`bench::room`), at 1280x1024 in
+    /// that view, for none, stencil, geometric and geometric-occluders: where mirroring only
+    /// what the reflection shows cannot save anything.
+    #[arg(long, conflicts_with = "quick")]
+    crowded: bool,
+    /// Only these methods besides none, stencil and geometric (which the summary compares
+    /// with), comma-separated: for a quick look at one method.
+    #[arg(long, value_delimiter = ',', value_parser = method_parser())]
+    methods: Vec<Method>,
     /// Timed frames per cell.
     #[arg(long, default_value_t = 100)]
     frames: u32,
@@ -79,10 +89,60 @@ impl FrameLoop<'_> {
     }
 }
 
+type View = (&'static str, [f32; 3], [f32; 3]);
+
+/// What one run measures: every method in every cell of views x resolutions x complexities.
+struct Matrix {
+    room: Scene,
+    views: Vec<View>,
+    resolutions: Vec<(u32, u32)>,
+    complexities: Vec<u32>,
+    methods: Vec<Method>,
+}
+
+impl Matrix {
+    fn of(args: &Args) -> Self {
+        if args.crowded {
+            let shown = [
+                Method::NONE,
+                Method::STENCIL,
+                Method::GEOMETRIC,
+                Method::GEOMETRIC_OCCLUDERS,
+            ];
+            return Self {
+                room: room(true),
+                views: vec![VIEWS[1]],
+                resolutions: vec![(1280, 1024)],
+                complexities: COMPLEXITIES.to_vec(),
+                methods: methods()
+                    .into_iter()
+                    .filter(|m| shown.contains(m))
+                    .collect(),
+            };
+        }
+        let (resolutions, complexities) = if args.quick {
+            (vec![(1280, 1024)], vec![PAPER_VERTEX_COUNT, 1_000_000])
+        } else {
+            (RESOLUTIONS.to_vec(), COMPLEXITIES.to_vec())
+        };
+        let always = [Method::NONE, Method::STENCIL, Method::GEOMETRIC];
+        let chosen =
+            |m: &Method| args.methods.is_empty() || always.contains(m) || args.methods.contains(m);
+        Self {
+            room: room(false),
+            views: VIEWS.to_vec(),
+            resolutions,
+            complexities,
+            methods: methods().into_iter().filter(chosen).collect(),
+        }
+    }
+}
+
 /// Every method's accuracy at one view and resolution.
 fn accuracy(
     gpu: &Gpu,
-    view: &(&str, [f32; 3], [f32; 3]),
+    matrix: &Matrix,
+    view: &View,
     size: (u32, u32),
     pattern: &[u8],
 ) -> Vec<(Method, Accuracy)> {
@@ -101,20 +161,23 @@ fn accuracy(
             .video_mut()
             .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, pattern)
             .expect("the pattern fits");
-        methods()
-            .into_iter()
-            .map(|method| {
+        matrix
+            .methods
+            .iter()
+            .map(|&method| {
                 renderer.set_method(method);
                 let image = render_to_rgba(&mut renderer, size).expect("readback");
                 score(&truth, &image, size, &regions)
             })
             .collect()
     };
-    let (full, bare) = scenes(view);
+    let (full, bare) = scenes(&matrix.room, view);
     let corner_error = corner_error_px(&full, size);
     let (full, bare) = (scores_of(full), scores_of(bare));
-    methods()
-        .into_iter()
+    matrix
+        .methods
+        .iter()
+        .copied()
         .zip(full.iter().zip(&bare))
         .map(|(method, (full, bare))| (method, Accuracy::new(method, full, bare, corner_error)))
         .collect()
@@ -133,34 +196,31 @@ fn run(args: &Args) -> Result<(), String> {
             "no (wall time only)"
         }
     );
-    let (resolutions, complexities): (&[(u32, u32)], &[u32]) = if args.quick {
-        (&[(1280, 1024)], &[PAPER_VERTEX_COUNT, 1_000_000])
-    } else {
-        (&RESOLUTIONS, &COMPLEXITIES)
-    };
+    let matrix = Matrix::of(args);
+    let methods = || matrix.methods.iter().copied();
     let video: Vec<Vec<u8>> = (0..VIDEO_FRAMES)
         .map(|f| test_pattern::frame_rgba(f, PATTERN.0, PATTERN.1))
         .collect();
     let mut accuracies = Accuracies::default();
-    for view in &VIEWS {
-        for &size in resolutions {
+    for view in &matrix.views {
+        for &size in &matrix.resolutions {
             eprintln!("bench: accuracy, view ({}), {}x{}", view.0, size.0, size.1);
-            for (method, acc) in accuracy(&gpu, view, size, &video[0]) {
+            for (method, acc) in accuracy(&gpu, &matrix, view, size, &video[0]) {
                 accuracies.insert(view.0, size, method, acc);
             }
         }
     }
     let mut cells = Vec::new();
-    for &budget in complexities {
-        for view in &VIEWS {
+    for &budget in &matrix.complexities {
+        for view in &matrix.views {
             let mut scene = Scene {
                 vertex_budget: budget,
-                ..Scene::default()
+                ..matrix.room.clone()
             };
             scene.camera = camera(view);
             let mut renderer = Renderer::new(&gpu.device, &gpu.queue, TARGET_FORMAT, scene)
                 .map_err(|e| e.to_string())?;
-            for &size in resolutions {
+            for &size in &matrix.resolutions {
                 eprintln!(
                     "bench: timing {budget} vertices, view ({}), {}x{}",
                     view.0, size.0, size.1
@@ -173,8 +233,7 @@ fn run(args: &Args) -> Result<(), String> {
                     wgpu::TextureUsages::empty(),
                 );
                 let target = texture.create_view(&Default::default());
-                let mut timings: Vec<Timing> =
-                    methods().iter().map(|_| Timing::default()).collect();
+                let mut timings: Vec<Timing> = methods().map(|_| Timing::default()).collect();
                 let frame_loop = FrameLoop {
                     gpu: &gpu,
                     target: &target,
@@ -187,15 +246,16 @@ fn run(args: &Args) -> Result<(), String> {
                     frame_loop.run(&mut renderer, args.warmup, None);
                 }
                 for _ in 0..ROUNDS {
-                    for (method, timing) in methods().into_iter().zip(&mut timings) {
+                    for (method, timing) in methods().zip(&mut timings) {
                         renderer.set_method(method);
                         frame_loop.run(&mut renderer, args.frames.div_ceil(ROUNDS), Some(timing));
                     }
                 }
-                for (method, timing) in methods().into_iter().zip(&mut timings) {
+                for (method, timing) in methods().zip(&mut timings) {
                     let accuracy = accuracies.get(view.0, size, method);
                     let place = ((size, view.0), (budget, renderer.vertex_count()));
-                    cells.push(Cell::new(method, place.0, place.1, timing, accuracy));
+                    let cell = Cell::new(method, place.0, place.1, timing, accuracy);
+                    cells.push(cell.with_mirrored(method, renderer.scene()));
                 }
             }
         }

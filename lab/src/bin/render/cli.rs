@@ -9,6 +9,7 @@ use video_reflection::geometry::paper_reflection_corners;
 use video_reflection::headless::{render_to_rgba, Gpu};
 use video_reflection::render::registry::PlacedCorners;
 use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::cli::method_parser;
 use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
 use video_reflection_lab::{png_file, test_pattern};
 
@@ -52,16 +53,6 @@ struct Args {
 
 /// The test pattern's size: 16:9, like the screen.
 const PATTERN_SIZE: (u32, u32) = (640, 360);
-
-/// The registry's methods, each with its description in `--help`; an unknown name is refused
-/// with the list.
-fn method_parser() -> impl clap::builder::TypedValueParser<Value = Method> {
-    use clap::builder::TypedValueParser;
-    let names =
-        Method::all().map(|m| clap::builder::PossibleValue::new(m.name()).help(m.description()));
-    clap::builder::PossibleValuesParser::new(names)
-        .map(|name| name.parse().expect("clap passes only the registry's names"))
-}
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
     let (w, h) = text
