@@ -13,6 +13,9 @@ import initLab, { benchmarkTable, drawBenchmarkChart, runBenchmark } from './lab
 
 let labReady = null;
 
+/** A 95% interval `[low, high]` as text. */
+const interval = ([low, high]) => `${low.toFixed(2)}-${high.toFixed(2)}`;
+
 /** Loads the lab's wasm module once. */
 function loadLab() {
   labReady ??= initLab({ module_or_path: new URL('./lab-pkg/video_reflection_lab_bg.wasm', import.meta.url) });
@@ -82,11 +85,13 @@ export function mountBenchmark(container, { video = null, backend, onStart, onEn
       progress.value = 1;
       const s = result.summary;
       status.textContent =
-        `Done on ${result.machine.backend}: geometric/stencil throughput ≥ ${s.geometric_over_stencil_throughput_min.toFixed(2)}, ` +
-        `geometric/none frame time ≤ ${s.geometric_over_none_frame_time_max.toFixed(2)}. Software rendering: compare the methods with each other.`;
-      const canvas = el('canvas', { id: `bench-chart-${(chartIds += 1)}`, width: 1200, height: 560, className: 'bench-chart' });
+        `Done on ${result.machine.backend}: geometric/stencil throughput ≥ ${s.geometric_over_stencil_throughput_min.toFixed(2)} ` +
+        `(95% interval ${interval(s.geometric_over_stencil_throughput_min_ci95)}), ` +
+        `geometric/none frame time ≤ ${s.geometric_over_none_frame_time_max.toFixed(2)} (${interval(s.geometric_over_none_frame_time_max_ci95)}). ` +
+        'Software rendering: compare the methods with each other.';
+      const canvas = el('canvas', { id: `bench-chart-${(chartIds += 1)}`, width: 1400, height: 760, className: 'bench-chart' });
       canvas.setAttribute('role', 'img');
-      canvas.setAttribute('aria-label', 'Chart: median frame time against error, one point per method and setting, with the Pareto frontier');
+      canvas.setAttribute('aria-label', 'Chart: per view and scene complexity, each method\'s frame time relative to none in the same cell, with its 95% interval, against its error over the reflected screen');
       results.append(canvas);
       drawBenchmarkChart(canvas.id, result);
       results.append(markdownTable(benchmarkTable(result)));

@@ -5,14 +5,18 @@
 //! measured cost of an empty readback, over its frame count is the frame time. Per-frame GPU
 //! pass times come from timestamp queries where the adapter has them.
 
+use rand::rngs::SmallRng;
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 use web_sys::HtmlVideoElement;
 
 use crate::bench::{
-    camera, chart, corner_error_px, median, methods, room, scenes, score, summarise, to_csv,
-    Accuracies, Accuracy, Cell, Scores, Timing, COMPLEXITIES, PATTERN, RESOLUTIONS, ROUNDS, VIEWS,
+    camera, chart, corner_error_px, median, methods, pair_with_none, room, scenes, score,
+    summarise, to_csv, Accuracies, Accuracy, Cell, Scores, Timing, COMPLEXITIES, PATTERN,
+    RESOLUTIONS, VIEWS,
 };
 use crate::reference::{ReferenceScene, VideoFrame};
 use crate::test_pattern;
@@ -22,8 +26,8 @@ use video_reflection::web::{connect, yield_to_event_loop, BrowserGpu};
 use video_reflection::web::{Browser, UploadVideoElement};
 use video_reflection::{Method, Renderer, Scene};
 
-/// Frames per batch between two forced finishes.
-const BATCH: u32 = 10;
+/// Frames per batch between two forced finishes: one batch per method and round.
+const BATCH: u32 = 5;
 const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
 #[derive(Debug, Deserialize)]
@@ -124,6 +128,8 @@ pub async fn run_benchmark(
     }
     let empty_finish_ms = bench.empty_finish_ms().await?;
     let mut cells = Vec::new();
+    // Seeded: the same run shuffles its rounds the same way.
+    let mut rng = SmallRng::seed_from_u64(0x726f756e64);
     for &budget in complexities {
         for view in &VIEWS {
             let scene = Scene {
@@ -149,22 +155,25 @@ pub async fn run_benchmark(
                         .batch(&mut renderer, &view_target, size, options.warmup)
                         .await?;
                 }
-                let batches = (options.frames / BATCH).div_ceil(ROUNDS);
-                for _ in 0..ROUNDS {
-                    for (method, timing) in methods().into_iter().zip(&mut timings) {
-                        renderer.set_method(method);
-                        for _ in 0..batches {
-                            let before = renderer.video().uploads();
-                            let (batch_ms, pass_ms) = bench
-                                .batch(&mut renderer, &view_target, size, BATCH)
-                                .await?;
-                            timing.uploads += renderer.video().uploads() - before;
-                            timing
-                                .frame_ms
-                                .push(((batch_ms - empty_finish_ms) / f64::from(BATCH)).max(0.0));
-                            timing.frames += BATCH;
-                            timing.gpu_ms.extend(pass_ms);
-                        }
+                // Rounds of one batch per method, in an order shuffled per round, each after
+                // one untimed frame (the switch's own cost is not the method's).
+                let mut order: Vec<usize> = (0..timings.len()).collect();
+                for _ in 0..options.frames.div_ceil(BATCH) {
+                    order.shuffle(&mut rng);
+                    for &i in &order {
+                        let timing = &mut timings[i];
+                        renderer.set_method(methods()[i]);
+                        bench.batch(&mut renderer, &view_target, size, 1).await?;
+                        let before = renderer.video().uploads();
+                        let (batch_ms, pass_ms) = bench
+                            .batch(&mut renderer, &view_target, size, BATCH)
+                            .await?;
+                        timing.uploads += renderer.video().uploads() - before;
+                        let frame_ms = ((batch_ms - empty_finish_ms) / f64::from(BATCH)).max(0.0);
+                        timing.frame_ms.push(frame_ms);
+                        timing.round_ms.push(frame_ms);
+                        timing.frames += BATCH;
+                        timing.gpu_ms.extend(pass_ms);
                     }
                 }
                 for (method, timing) in methods().into_iter().zip(&mut timings) {
@@ -176,6 +185,7 @@ pub async fn run_benchmark(
             }
         }
     }
+    pair_with_none(&mut cells);
     let summary = summarise(&cells);
     let info = bench.gpu.adapter.get_info();
     let result = serde_json::json!({
@@ -183,7 +193,7 @@ pub async fn run_benchmark(
             "backend": bench.gpu.backend.name(),
             "adapter": info.name,
             "user_agent": web_sys::window().and_then(|w| w.navigator().user_agent().ok()),
-            "timing": if bench.timer.is_some() { "wall time per batch of 10 frames, less an empty readback; GPU pass time from timestamp queries" } else { "wall time per batch of 10 frames, less an empty readback" },
+            "timing": if bench.timer.is_some() { "wall time per batch of 5 frames, less an empty readback; GPU pass time from timestamp queries" } else { "wall time per batch of 5 frames, less an empty readback" },
             "video_source": if bench.video_ready() { "the page's <video>, uploaded every frame" } else { "the generated test pattern, uploaded every frame" },
             "empty_readback_ms": empty_finish_ms,
         },

@@ -1,16 +1,20 @@
-//! Frame time against error, one point per method and setting, with the Pareto frontier, in
-//! two panels: error over the reflected screen and over the whole floor. Drawn with plotters
-//! on any backend: SVG natively, a `<canvas>` in the page.
+//! Cost against error, compared on the same work: one panel per view and scene complexity;
+//! in each, every method's frame time relative to `none` in the same cell (paired by round,
+//! with its 95% interval) against its error over the reflected screen. A method's cells at
+//! the panel's resolutions are small points with their intervals; its summary (the median of
+//! those points, and a bar over their range) is the large marker a reader looks at first.
+//! Drawn with plotters on any backend: SVG natively, a `<canvas>` in the page.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{Accuracy, Cell};
+use video_reflection::Method;
 
-/// Which error a panel plots.
+/// Which error the panels plot, and its axis label.
 type ErrorOf = fn(&Accuracy) -> Option<f64>;
 
-/// The points no other point beats on both time and error, in order of time.
+/// The points no other point beats on both cost and error, in order of cost.
 pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     let mut sorted = points.to_vec();
     sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
@@ -23,62 +27,42 @@ pub fn pareto(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
     frontier
 }
 
-/// The panels: FLIP where every cell has it (native), else 1 - SSIM (a browser).
-fn panels(cells: &[Cell]) -> [(&'static str, ErrorOf); 2] {
+/// FLIP where every cell has it (native), else 1 - SSIM (a browser).
+fn error_of(cells: &[Cell]) -> (&'static str, ErrorOf) {
     if cells.iter().all(|c| c.accuracy.flip_reflection.is_some()) {
-        [
-            ("mean FLIP over the reflected screen", |a| a.flip_reflection),
-            ("mean FLIP over the whole floor", |a| a.flip_floor),
-        ]
+        ("mean FLIP over the reflected screen", |a| a.flip_reflection)
     } else {
-        [
-            ("1 - SSIM over the reflected screen", |a| {
-                Some(1.0 - a.ssim_reflection)
-            }),
-            (
-                "PSNR over the reflected screen, dB (higher is better)",
-                |a| Some(a.psnr_reflection_db.min(60.0)),
-            ),
-        ]
+        ("1 - SSIM over the reflected screen", |a| {
+            Some(1.0 - a.ssim_reflection)
+        })
     }
 }
 
-/// For each family of variants and each cell, its variants' points in order of frame time,
-/// in the colour of the family's first variant.
-fn family_curves(cells: &[Cell], error: impl Fn(&Cell) -> f64) -> Vec<(RGBColor, Vec<(f64, f64)>)> {
-    let mut curves = Vec::new();
-    let methods = super::methods();
-    let families: Vec<&str> = methods
-        .iter()
-        .filter_map(|m| m.variant().map(|v| v.family))
-        .fold(Vec::new(), |mut seen, f| {
-            if !seen.contains(&f) {
-                seen.push(f);
-            }
-            seen
-        });
-    for family in families {
-        let members: Vec<_> = methods
-            .iter()
-            .filter(|m| m.variant().is_some_and(|v| v.family == family))
-            .collect();
-        let [r, g, b] = members[0].chart_colour();
-        let same_cell = |a: &Cell, b: &Cell| {
-            (a.width, a.height, a.vertex_budget, &a.view)
-                == (b.width, b.height, b.vertex_budget, &b.view)
-        };
-        for first in cells.iter().filter(|c| c.method == members[0].name()) {
-            let mut curve: Vec<(f64, f64)> = cells
-                .iter()
-                .filter(|c| same_cell(c, first) && members.iter().any(|m| m.name() == c.method))
-                .map(|c| (c.frame_ms_median, error(c)))
-                .filter(|p| p.1.is_finite())
-                .collect();
-            curve.sort_by(|a, b| a.0.total_cmp(&b.0));
-            curves.push((RGBColor(r, g, b), curve));
+/// One method's cells in one panel: (ratio to none, its interval, error), and their summary.
+struct MethodPoints {
+    method: Method,
+    points: Vec<(f64, [f64; 2], f64)>,
+}
+
+impl MethodPoints {
+    /// The median cost and error of the points, and the range of their costs.
+    fn summary(&self) -> Option<(f64, f64, [f64; 2])> {
+        let mut costs: Vec<f64> = self.points.iter().map(|p| p.0).collect();
+        let mut errors: Vec<f64> = self.points.iter().map(|p| p.2).collect();
+        if costs.is_empty() {
+            return None;
         }
+        let range = [
+            costs.iter().copied().fold(f64::INFINITY, f64::min),
+            costs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        ];
+        Some((super::median(&mut costs), super::median(&mut errors), range))
     }
-    curves
+}
+
+fn colour(method: Method) -> RGBColor {
+    let [r, g, b] = method.chart_colour();
+    RGBColor(r, g, b)
 }
 
 pub fn draw<DB: DrawingBackend>(
@@ -89,58 +73,111 @@ pub fn draw<DB: DrawingBackend>(
     root.fill(&WHITE)?;
     let (heading, body) = root.split_vertically(40);
     heading.titled(title, ("sans-serif", 16))?;
-    let max_time = cells.iter().map(|c| c.frame_ms_median).fold(1.0, f64::max) * 1.1;
-    for (panel, (label, error_of)) in body.split_evenly((1, 2)).iter().zip(panels(cells)) {
-        let error = |c: &Cell| error_of(&c.accuracy).unwrap_or(f64::NAN);
-        let max_error = cells
-            .iter()
-            .map(error)
-            .filter(|e| e.is_finite())
-            .fold(0.05, f64::max)
-            * 1.1;
+    let (error_label, error_of) = error_of(cells);
+    let error = |c: &Cell| error_of(&c.accuracy).unwrap_or(f64::NAN);
+    let mut views: Vec<&str> = Vec::new();
+    let mut budgets: Vec<u32> = Vec::new();
+    for c in cells {
+        if !views.contains(&c.view.as_str()) {
+            views.push(&c.view);
+        }
+        if !budgets.contains(&c.vertex_budget) {
+            budgets.push(c.vertex_budget);
+        }
+    }
+    budgets.sort_unstable();
+    let methods: Vec<Method> = super::methods()
+        .into_iter()
+        .filter(|&m| m != Method::NONE && cells.iter().any(|c| c.method == m.name()))
+        .collect();
+    // Every panel on the same axes, so that panels compare at a glance.
+    let ratios = || cells.iter().filter_map(|c| c.frame_time_over_none);
+    let max_cost = ratios().map(|r| r.ci95[1]).fold(1.2, f64::max) * 1.05;
+    let min_cost = ratios().map(|r| r.ci95[0]).fold(0.9, f64::min) * 0.95;
+    let max_error = cells
+        .iter()
+        .map(error)
+        .filter(|e| e.is_finite())
+        .fold(0.05, f64::max)
+        * 1.1;
+
+    let (panels_area, legend_area) = body.split_horizontally(body.dim_in_pixel().0 as i32 - 190);
+    let panels = panels_area.split_evenly((views.len().max(1), budgets.len().max(1)));
+    for (i, panel) in panels.iter().enumerate() {
+        let (view, budget) = (views[i / budgets.len()], budgets[i % budgets.len()]);
+        let in_panel = |c: &&Cell| c.view == view && c.vertex_budget == budget;
+        let vertices = cells.iter().find(in_panel).map_or(0, |c| c.vertices);
         let mut chart = ChartBuilder::on(panel)
-            .caption(label, ("sans-serif", 15))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(55)
-            .build_cartesian_2d((0.5f64..max_time).log_scale(), 0.0..max_error)?;
+            .caption(
+                format!("view ({view}), {vertices} vertices"),
+                ("sans-serif", 14),
+            )
+            .margin(10)
+            .x_label_area_size(34)
+            .y_label_area_size(48)
+            .build_cartesian_2d((min_cost..max_cost).log_scale(), 0.0..max_error)?;
         chart
             .configure_mesh()
-            .x_desc("median frame time, ms (log)")
-            .y_desc("against ground truth")
+            .x_desc("frame time / none's, same cell (log)")
+            .y_desc(error_label)
+            .x_labels(6)
             .draw()?;
-        for method in super::methods() {
-            let [r, g, b] = method.chart_colour();
-            let colour = RGBColor(r, g, b);
-            let points: Vec<(f64, f64)> = cells
-                .iter()
-                .filter(|c| c.method == method.name())
-                .map(|c| (c.frame_ms_median, error(c)))
-                .collect();
-            chart
-                .draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled())))?
-                .label(method.name())
-                .legend(move |(x, y)| Circle::new((x + 8, y), 4, colour.filled()));
-        }
-        // A family's variants (the texture method's sizes) joined within each cell: its
-        // resolution curve, from the cheapest size to the dearest.
-        for (colour, curve) in family_curves(cells, error) {
-            chart.draw_series(LineSeries::new(curve, colour.mix(0.6).stroke_width(1)))?;
-        }
-        let all: Vec<(f64, f64)> = cells
+        let groups: Vec<MethodPoints> = methods
             .iter()
-            .map(|c| (c.frame_ms_median, error(c)))
-            .filter(|p| p.1.is_finite())
+            .map(|&method| MethodPoints {
+                method,
+                points: cells
+                    .iter()
+                    .filter(in_panel)
+                    .filter(|c| c.method == method.name())
+                    .filter_map(|c| c.frame_time_over_none.map(|r| (r.median, r.ci95, error(c))))
+                    .filter(|p| p.2.is_finite())
+                    .collect(),
+            })
             .collect();
-        chart
-            .draw_series(LineSeries::new(pareto(&all), BLACK.stroke_width(1)))?
-            .label("Pareto frontier")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 16, y)], BLACK));
-        chart
-            .configure_series_labels()
-            .border_style(BLACK)
-            .background_style(WHITE.mix(0.8))
-            .draw()?;
+        for group in &groups {
+            let colour = colour(group.method);
+            for &(cost, ci, err) in &group.points {
+                chart.draw_series([PathElement::new(
+                    [(ci[0], err), (ci[1], err)],
+                    colour.mix(0.5),
+                )])?;
+                chart.draw_series([Circle::new((cost, err), 2, colour.mix(0.7).filled())])?;
+            }
+            if let Some((cost, err, range)) = group.summary() {
+                chart.draw_series([PathElement::new(
+                    [(range[0], err), (range[1], err)],
+                    colour.stroke_width(3),
+                )])?;
+                chart.draw_series([Circle::new((cost, err), 6, colour.filled())])?;
+            }
+        }
+        let summaries: Vec<(f64, f64)> = groups
+            .iter()
+            .filter_map(|g| g.summary().map(|(c, e, _)| (c, e)))
+            .collect();
+        chart.draw_series(LineSeries::new(pareto(&summaries), BLACK.stroke_width(1)))?;
+    }
+
+    // One legend for every panel.
+    let mut y = 20;
+    let text = ("sans-serif", 13).into_font();
+    for &method in &methods {
+        legend_area.draw(&Circle::new((14, y), 6, colour(method).filled()))?;
+        legend_area.draw(&Text::new(method.name(), (26, y - 7), text.clone()))?;
+        y += 20;
+    }
+    y += 10;
+    for line in [
+        "large marker: median over",
+        "the panel's resolutions;",
+        "thick bar: their range;",
+        "small points: each cell,",
+        "whiskers: its 95% interval;",
+        "black line: Pareto frontier",
+    ] {
+        legend_area.draw(&Text::new(line, (8, y), ("sans-serif", 12).into_font()))?;
+        y += 16;
     }
     root.present()
 }

@@ -3,6 +3,9 @@
 //! timed on each platform.
 
 pub mod chart;
+pub mod paired;
+
+pub use paired::{Ratio, Verdict};
 
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
@@ -20,8 +23,10 @@ pub const COMPLEXITIES: [u32; 3] = [PAPER_VERTEX_COUNT, 100_000, 1_000_000];
 pub const PATTERN: (u32, u32) = (640, 360);
 /// Distinct video frames cycled through, so every frame uploads new pixels.
 pub const VIDEO_FRAMES: u32 = 8;
-/// Timed frames are split into this many rounds, each running every method in turn.
-pub const ROUNDS: u32 = 4;
+/// Timed frames of each method per round. A round runs every method in turn, in an order
+/// shuffled per round, each after one untimed frame (the switch's own cost, such as the
+/// texture method's target allocated again, is not the method's).
+pub const ROUND_FRAMES: u32 = 2;
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Cell {
@@ -38,6 +43,14 @@ pub struct Cell {
     pub gpu_ms_median: Option<f64>,
     pub uploads_per_frame: f64,
     pub accuracy: Accuracy,
+    /// The method's mean frame time in each round, in the order the rounds ran: what paired
+    /// ratios between methods of the same cell are computed from.
+    #[serde(default)]
+    pub round_ms: Vec<f64>,
+    /// Its frame time over `none`'s in the same cell, paired by round, with its interval
+    /// (`None` for `none` itself).
+    #[serde(default)]
+    pub frame_time_over_none: Option<Ratio>,
     /// What the method drew mirrored, where it chooses (`geometric-occluders`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mirrored: Option<Mirrored>,
@@ -88,9 +101,17 @@ pub struct Accuracy {
 
 #[derive(Debug, Serialize)]
 pub struct Summary {
+    /// Per cell, `geometric`'s frame time over `none`'s (paired by round, the median over
+    /// rounds): the largest over the cells, and its 95% interval (the largest of the cells'
+    /// lower ends, the largest of their upper ends).
     geometric_over_none_frame_time_max: f64,
+    geometric_over_none_frame_time_max_ci95: [f64; 2],
+    /// Per cell, `stencil`'s frame time over `geometric`'s: the smallest, likewise.
     geometric_over_stencil_throughput_min: f64,
+    geometric_over_stencil_throughput_min_ci95: [f64; 2],
+    /// The same over the cells of 1,000,000 vertices.
     geometric_over_stencil_throughput_at_1m: Option<f64>,
+    geometric_over_stencil_throughput_at_1m_ci95: Option<[f64; 2]>,
     uploads_per_video_frame: f64,
     stencil_flip_floor_mean: f64,
     geometric_flip_reflection_mean: f64,
@@ -112,8 +133,13 @@ pub struct OccludersSummary {
     /// The cells where it mirrors under a tenth of the scene's vertices, and the others.
     cells_mirroring_under_a_tenth: usize,
     cells_mirroring_more: usize,
-    /// Its frame time over `geometric`'s in the same cell, the largest over the first kind.
+    /// Its frame time over `geometric`'s in the same cell, the largest over the first kind,
+    /// with its interval (as `Summary`'s maxima).
     frame_time_over_geometric_max: f64,
+    frame_time_over_geometric_max_ci95: [f64; 2],
+    /// Per cell of the first kind, whether its interval is within 1.10.
+    #[serde(skip)]
+    light_verdicts: Vec<Verdict>,
     /// The largest share of the scene's vertices it mirrored in a cell.
     mirrored_vertex_share_max: f64,
     /// Its mean FLIP over the reflected screen minus `stencil`'s (full scene; NaN in a
@@ -142,17 +168,19 @@ pub struct MethodSummary {
 }
 
 #[derive(Debug, Serialize)]
+/// Each target met or not. Those on frame-time ratios are verdicts from the cells' intervals:
+/// met only where every cell's whole interval meets it.
 pub struct Targets {
-    geometric_within_5_percent_of_none: bool,
-    throughput_at_least_1_30: bool,
-    throughput_at_1m_at_least_1_8: Option<bool>,
+    geometric_within_5_percent_of_none: Verdict,
+    throughput_at_least_1_30: Verdict,
+    throughput_at_1m_at_least_1_8: Option<Verdict>,
     one_upload_per_video_frame: bool,
     /// `None` where FLIP was not measured (a browser).
     stencil_flip_floor_at_most_0_01: Option<bool>,
     geometric_flip_reflection_at_most_0_02: Option<bool>,
     corner_error_under_half_a_pixel: bool,
     /// `None` where `geometric-occluders` was not measured, or FLIP not measured (a browser).
-    occluders_within_1_10_of_geometric: Option<bool>,
+    occluders_within_1_10_of_geometric: Option<Verdict>,
     occluders_flip_within_0_005_of_stencil: Option<bool>,
 }
 
@@ -186,6 +214,8 @@ pub fn median(values: &mut [f64]) -> f64 {
 #[derive(Debug, Clone, Default)]
 pub struct Timing {
     pub frame_ms: Vec<f64>,
+    /// The mean frame time of each round.
+    pub round_ms: Vec<f64>,
     pub gpu_ms: Vec<f64>,
     pub uploads: u64,
     pub frames: u32,
@@ -233,8 +263,27 @@ impl Cell {
             gpu_ms_median: (!timing.gpu_ms.is_empty()).then(|| median(&mut timing.gpu_ms)),
             uploads_per_frame: timing.uploads as f64 / f64::from(timing.frames.max(1)),
             accuracy,
+            round_ms: timing.round_ms.clone(),
+            frame_time_over_none: None,
             mirrored: None,
         }
+    }
+
+    fn same_cell(&self, other: &Cell) -> bool {
+        (self.width, self.height, self.vertex_budget, &self.view)
+            == (other.width, other.height, other.vertex_budget, &other.view)
+    }
+
+    /// This cell's frame time over `base`'s (of the same cell), paired by round; from the
+    /// medians alone, with an interval of no width, for records that kept no rounds.
+    pub fn over(&self, base: &Cell) -> Ratio {
+        Ratio::paired(&self.round_ms, &base.round_ms).unwrap_or_else(|| {
+            let r = self.frame_ms_median / base.frame_ms_median;
+            Ratio {
+                median: r,
+                ci95: [r, r],
+            }
+        })
     }
 
     /// The record of what `method` mirrored in `scene`, where it chooses.
@@ -244,6 +293,22 @@ impl Cell {
                 .then(|| Mirrored::by_occluders(scene)),
             ..self
         }
+    }
+}
+
+/// Sets every cell's [`Cell::frame_time_over_none`] from the `none` cell beside it.
+pub fn pair_with_none(cells: &mut [Cell]) {
+    let ratios: Vec<Option<Ratio>> = cells
+        .iter()
+        .map(|c| {
+            let none = cells
+                .iter()
+                .find(|o| o.method == Method::NONE.name() && o.same_cell(c))?;
+            (c.method != none.method).then(|| c.over(none))
+        })
+        .collect();
+    for (cell, ratio) in cells.iter_mut().zip(ratios) {
+        cell.frame_time_over_none = ratio;
     }
 }
 
@@ -382,20 +447,17 @@ pub fn summarise(cells: &[Cell]) -> Summary {
             .expect("every method runs in every cell")
     };
     let geometric: Vec<&Cell> = cells.iter().filter(|c| c.method == "geometric").collect();
-    let over_none = geometric
-        .iter()
-        .map(|c| c.frame_ms_median / find(c, "none").frame_ms_median)
-        .fold(0.0, f64::max);
-    let throughput = |c: &&&Cell| find(c, "stencil").frame_ms_median / c.frame_ms_median;
-    let throughput_min = geometric
-        .iter()
-        .map(|c| throughput(&c))
-        .fold(f64::INFINITY, f64::min);
-    let at_1m = geometric
+    let over_none: Vec<Ratio> = geometric.iter().map(|c| c.over(find(c, "none"))).collect();
+    let throughput = |c: &Cell| find(c, "stencil").over(c);
+    let throughputs: Vec<Ratio> = geometric.iter().map(|c| throughput(c)).collect();
+    let at_1m: Vec<Ratio> = geometric
         .iter()
         .filter(|c| c.vertex_budget == 1_000_000)
-        .map(|c| throughput(&c))
-        .reduce(f64::min);
+        .map(|c| throughput(c))
+        .collect();
+    let over_none_max = extreme(&over_none, f64::max).expect("geometric runs in every cell");
+    let throughput_min = extreme(&throughputs, f64::min).expect("geometric runs in every cell");
+    let at_1m_min = extreme(&at_1m, f64::min);
     let frames: f64 = cells.iter().map(|c| f64::from(c.frames)).sum();
     let uploads: f64 = cells
         .iter()
@@ -418,7 +480,7 @@ pub fn summarise(cells: &[Cell]) -> Summary {
         let mut r: Vec<f64> = cells
             .iter()
             .filter(|c| c.method == method)
-            .map(|c| c.frame_ms_median / find(c, over).frame_ms_median)
+            .map(|c| c.over(find(c, over)).median)
             .collect();
         let m = median(&mut r);
         (m, [r[0], r[r.len() - 1]])
@@ -447,9 +509,12 @@ pub fn summarise(cells: &[Cell]) -> Summary {
     let geometric_flip = mean("geometric", |a| a.flip_reflection);
     let occluders = summarise_occluders(cells, &find, &mean);
     Summary {
-        geometric_over_none_frame_time_max: over_none,
-        geometric_over_stencil_throughput_min: throughput_min,
-        geometric_over_stencil_throughput_at_1m: at_1m,
+        geometric_over_none_frame_time_max: over_none_max.median,
+        geometric_over_none_frame_time_max_ci95: over_none_max.ci95,
+        geometric_over_stencil_throughput_min: throughput_min.median,
+        geometric_over_stencil_throughput_min_ci95: throughput_min.ci95,
+        geometric_over_stencil_throughput_at_1m: at_1m_min.map(|r| r.median),
+        geometric_over_stencil_throughput_at_1m_ci95: at_1m_min.map(|r| r.ci95),
         uploads_per_video_frame: uploads / frames,
         stencil_flip_floor_mean: stencil_flip_floor,
         geometric_flip_reflection_mean: geometric_flip,
@@ -458,9 +523,17 @@ pub fn summarise(cells: &[Cell]) -> Summary {
         corner_error_px_max: corner_max,
         methods: method_summaries,
         targets: Targets {
-            geometric_within_5_percent_of_none: over_none <= 1.05,
-            throughput_at_least_1_30: throughput_min >= 1.30,
-            throughput_at_1m_at_least_1_8: at_1m.map(|t| t >= 1.8),
+            geometric_within_5_percent_of_none: Verdict::all(
+                over_none.iter().map(|r| Verdict::at_most(r.ci95, 1.05)),
+            )
+            .expect("geometric runs in every cell"),
+            throughput_at_least_1_30: Verdict::all(
+                throughputs.iter().map(|r| Verdict::at_least(r.ci95, 1.30)),
+            )
+            .expect("geometric runs in every cell"),
+            throughput_at_1m_at_least_1_8: Verdict::all(
+                at_1m.iter().map(|r| Verdict::at_least(r.ci95, 1.8)),
+            ),
             one_upload_per_video_frame: cells.iter().all(|c| c.uploads_per_frame == 1.0),
             stencil_flip_floor_at_most_0_01: (!stencil_flip_floor.is_nan())
                 .then_some(stencil_flip_floor <= 0.01),
@@ -469,8 +542,7 @@ pub fn summarise(cells: &[Cell]) -> Summary {
             corner_error_under_half_a_pixel: corner_max < 0.5,
             occluders_within_1_10_of_geometric: occluders
                 .as_ref()
-                .filter(|o| o.cells_mirroring_under_a_tenth > 0)
-                .map(|o| o.frame_time_over_geometric_max <= 1.10),
+                .and_then(|o| Verdict::all(o.light_verdicts.iter().copied())),
             occluders_flip_within_0_005_of_stencil: occluders
                 .as_ref()
                 .filter(|o| !o.flip_reflection_minus_stencil.is_nan())
@@ -497,17 +569,33 @@ fn summarise_occluders<'c>(
     if measured.is_empty() {
         return None;
     }
-    let light: Vec<&(&Cell, f64)> = measured.iter().filter(|(_, share)| *share < 0.1).collect();
+    let light: Vec<Ratio> = measured
+        .iter()
+        .filter(|(_, share)| *share < 0.1)
+        .map(|(c, _)| c.over(find(c, "geometric")))
+        .collect();
+    let worst = extreme(&light, f64::max);
     Some(OccludersSummary {
         cells_mirroring_under_a_tenth: light.len(),
         cells_mirroring_more: measured.len() - light.len(),
-        frame_time_over_geometric_max: light
+        frame_time_over_geometric_max: worst.map_or(f64::NAN, |r| r.median),
+        frame_time_over_geometric_max_ci95: worst.map_or([f64::NAN; 2], |r| r.ci95),
+        light_verdicts: light
             .iter()
-            .map(|(c, _)| c.frame_ms_median / find(c, "geometric").frame_ms_median)
-            .fold(f64::NAN, f64::max),
+            .map(|r| Verdict::at_most(r.ci95, 1.10))
+            .collect(),
         mirrored_vertex_share_max: measured.iter().map(|(_, s)| *s).fold(0.0, f64::max),
         flip_reflection_minus_stencil: mean(name, |a| a.flip_reflection)
             - mean("stencil", |a| a.flip_reflection),
+    })
+}
+
+/// The largest (`pick` = max) or smallest (min) of several ratios, with an interval from the
+/// same pick over the lower ends and over the upper ends.
+fn extreme(ratios: &[Ratio], pick: fn(f64, f64) -> f64) -> Option<Ratio> {
+    ratios.iter().copied().reduce(|a, b| Ratio {
+        median: pick(a.median, b.median),
+        ci95: [pick(a.ci95[0], b.ci95[0]), pick(a.ci95[1], b.ci95[1])],
     })
 }
 

@@ -1,8 +1,9 @@
 //! The benchmark: methods x resolutions x scene complexity x the paper's two views. Per cell:
 //! frames forced to finish (wall time, and GPU time from timestamp queries where the adapter
-//! has them), warm-up discarded, methods interleaved in rounds so drift hits them alike; the
-//! video upload is part of every frame. Accuracy against the CPU ground truth per method,
-//! view and resolution.
+//! has them), warm-up discarded, methods interleaved in many short rounds in an order shuffled
+//! per round, so that drift and the machine's other loads hit them alike, and compared round
+//! by round (`bench::paired`, with bootstrap intervals); the video upload is part of every
+//! frame. Accuracy against the CPU ground truth per method, view and resolution.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -10,14 +11,17 @@ use std::time::Instant;
 
 use clap::Parser;
 use plotters::prelude::IntoDrawingArea;
+use rand::rngs::SmallRng;
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
 use video_reflection::headless::{render_to_rgba, Gpu, Native, TARGET_FORMAT};
 use video_reflection::render::{create_target, PassTimestamps};
 use video_reflection::scene::PAPER_VERTEX_COUNT;
 use video_reflection::{Method, Renderer, Scene};
 use video_reflection_lab::bench::{
-    camera, chart, corner_error_px, methods, methods_table, room, scenes, score, summarise, table3,
-    to_csv, Accuracies, Accuracy, Cell, Scores, Summary, Timing, COMPLEXITIES, PATTERN,
-    RESOLUTIONS, ROUNDS, VIDEO_FRAMES, VIEWS,
+    camera, chart, corner_error_px, methods, methods_table, pair_with_none, room, scenes, score,
+    summarise, table3, to_csv, Accuracies, Accuracy, Cell, Scores, Summary, Timing, COMPLEXITIES,
+    PATTERN, RESOLUTIONS, ROUND_FRAMES, VIDEO_FRAMES, VIEWS,
 };
 use video_reflection_lab::cli::method_parser;
 use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
@@ -38,7 +42,7 @@ struct Args {
     /// with), comma-separated: for a quick look at one method.
     #[arg(long, value_delimiter = ',', value_parser = method_parser())]
     methods: Vec<Method>,
-    /// Timed frames per cell.
+    /// Timed frames per method and cell, in rounds of `ROUND_FRAMES`.
     #[arg(long, default_value_t = 100)]
     frames: u32,
     /// Frames discarded per cell before timing.
@@ -55,6 +59,9 @@ struct FrameLoop<'a> {
     target: &'a wgpu::TextureView,
     size: (u32, u32),
     video: &'a [Vec<u8>],
+    /// The video frame the next frame uploads: they cycle across calls, so that every frame
+    /// uploads pixels unlike the last.
+    next_video: std::cell::Cell<usize>,
     timer: Option<&'a PassTimestamps>,
 }
 
@@ -63,8 +70,11 @@ impl FrameLoop<'_> {
     /// renders, submits and waits for the GPU to finish. Recorded into `timing` when given.
     fn run(&self, renderer: &mut Renderer, frames: u32, mut timing: Option<&mut Timing>) {
         let gpu = self.gpu;
-        for frame in 0..frames {
-            let pixels = &self.video[frame as usize % self.video.len()];
+        let first_timed = timing.as_ref().map(|t| t.frame_ms.len());
+        for _ in 0..frames {
+            let video_frame = self.next_video.get();
+            self.next_video.set((video_frame + 1) % self.video.len());
+            let pixels = &self.video[video_frame];
             let start = Instant::now();
             let before = renderer.video().uploads();
             renderer
@@ -85,6 +95,12 @@ impl FrameLoop<'_> {
                     );
                 }
             }
+        }
+        if let (Some(timing), Some(first)) = (timing, first_timed) {
+            let round = &timing.frame_ms[first..];
+            timing
+                .round_ms
+                .push(round.iter().sum::<f64>() / round.len().max(1) as f64);
         }
     }
 }
@@ -198,6 +214,8 @@ fn run(args: &Args) -> Result<(), String> {
     );
     let matrix = Matrix::of(args);
     let methods = || matrix.methods.iter().copied();
+    // Seeded: the same run shuffles its rounds the same way.
+    let mut rng = SmallRng::seed_from_u64(0x726f756e64);
     let video: Vec<Vec<u8>> = (0..VIDEO_FRAMES)
         .map(|f| test_pattern::frame_rgba(f, PATTERN.0, PATTERN.1))
         .collect();
@@ -239,16 +257,20 @@ fn run(args: &Args) -> Result<(), String> {
                     target: &target,
                     size,
                     video: &video,
+                    next_video: Default::default(),
                     timer: timer.as_ref(),
                 };
                 for method in methods() {
                     renderer.set_method(method);
                     frame_loop.run(&mut renderer, args.warmup, None);
                 }
-                for _ in 0..ROUNDS {
-                    for (method, timing) in methods().zip(&mut timings) {
-                        renderer.set_method(method);
-                        frame_loop.run(&mut renderer, args.frames.div_ceil(ROUNDS), Some(timing));
+                let mut order: Vec<usize> = (0..timings.len()).collect();
+                for _ in 0..args.frames.div_ceil(ROUND_FRAMES) {
+                    order.shuffle(&mut rng);
+                    for &i in &order {
+                        renderer.set_method(matrix.methods[i]);
+                        frame_loop.run(&mut renderer, 1, None);
+                        frame_loop.run(&mut renderer, ROUND_FRAMES, Some(&mut timings[i]));
                     }
                 }
                 for (method, timing) in methods().zip(&mut timings) {
@@ -260,6 +282,7 @@ fn run(args: &Args) -> Result<(), String> {
             }
         }
     }
+    pair_with_none(&mut cells);
     let summary = summarise(&cells);
     write_outputs(args, &gpu, &cells, &summary)?;
     println!(
@@ -291,9 +314,9 @@ fn write_outputs(args: &Args, gpu: &Gpu, cells: &[Cell], summary: &Summary) -> R
     std::fs::write(path("table.md"), table3(cells)).map_err(|e| fail(&e))?;
     std::fs::write(path("methods.md"), methods_table(summary)).map_err(|e| fail(&e))?;
     let chart_path = path("chart.svg");
-    let svg = plotters_svg::SVGBackend::new(&chart_path, (1200, 560)).into_drawing_area();
+    let svg = plotters_svg::SVGBackend::new(&chart_path, (1400, 760)).into_drawing_area();
     let title = format!(
-        "Frame time against error, software rendering ({}); one point per method, resolution, complexity, view",
+        "Cost against error on the same work, software rendering ({}): frame time relative to none in the same cell",
         gpu.adapter_info.name
     );
     chart::draw(&svg, cells, &title).map_err(|e| fail(&e))?;
