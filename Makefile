@@ -155,6 +155,7 @@ BENCH_FRAMES ?= 100
 bench: setup-e2e wasm-size web-lab
 	cargo run --release -p video-reflection-lab --bin bench -- --frames $(BENCH_FRAMES) --out-dir docs/bench
 	node tests/e2e/bench.mjs --frames $(BROWSER_FRAMES) --out docs/bench
+	node tests/e2e/compare.mjs --frames $(BROWSER_FRAMES) --out docs/bench
 
 ## bench-quick: a few cells at 1280x1024; the last line is a JSON summary
 bench-quick: setup-test

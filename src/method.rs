@@ -25,6 +25,8 @@ impl Method {
     /// `geometric`, plus the mirror images of the objects that can hide part of the
     /// reflection, drawn inside its polygon.
     pub const GEOMETRIC_OCCLUDERS: Method = Method("geometric-occluders");
+    /// `geometric` evaluated in the floor's fragment stage: the floor drawn once, no polygon.
+    pub const GEOMETRIC_FLOOR: Method = Method("geometric-floor");
     /// The paper taken literally: the same polygon with plain (u, v) per vertex, interpolated
     /// affinely, which warps the picture and breaks it along the triangles' diagonal.
     pub const GEOMETRIC_AFFINE: Method = Method("geometric-affine");

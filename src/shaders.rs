@@ -18,15 +18,19 @@ pub const GEOMETRIC: &str = wgsl_module!("geometric.wgsl");
 /// its own for the occluders.
 pub const OCCLUDERS: &str = wgsl_module!("scene.wgsl", "geometric.wgsl", "occluders.wgsl");
 
+/// The geometric method evaluated in the floor's own stage (bind group 2: its mapping).
+pub const FLOOR_MAPPED: &str = wgsl_module!("scene.wgsl", "floor_mapped.wgsl");
+
 /// The texture method's floor, which samples its reflection target (bind group 2: a module
 /// of its own, since the GL backend wants every binding a module declares in the layout).
 pub const TEXTURE: &str = wgsl_module!("scene.wgsl", "texture.wgsl");
 
 /// Every module by name, for validation.
-pub const ALL: [(&str, &str); 5] = [
+pub const ALL: [(&str, &str); 6] = [
     ("scene", SCENE),
     ("mirrored", MIRRORED),
     ("geometric", GEOMETRIC),
     ("texture", TEXTURE),
     ("occluders", OCCLUDERS),
+    ("floor_mapped", FLOOR_MAPPED),
 ];

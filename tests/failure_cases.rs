@@ -1,7 +1,8 @@
 //! Where each method fails, case by case, in two tables that `docs/failure-cases.md` holds:
 //!
 //! - **Corners**: where the reflected corners land, by the exact closed form (`geometric`, and
-//!   `geometric-affine` and `geometric-occluders`, which place the same corners) and by the paper's printed equations
+//!   `geometric-affine`, `geometric-floor` and `geometric-occluders`, which place the same
+//!   corners) and by the paper's printed equations
 //!   (`geometric-paper`, solved numerically), against the exact corners computed in f64.
 //! - **Pixels**: what every method draws on the GPU (the native software adapter) against the
 //!   ground-truth ray tracer (`video_reflection_lab::reference`), over the pixels where the floor
@@ -757,6 +758,7 @@ fn cases() -> Vec<Case> {
     const STENCIL: Method = Method::STENCIL;
     const GEOMETRIC: Method = Method::GEOMETRIC;
     const OCCLUDERS: Method = Method::GEOMETRIC_OCCLUDERS;
+    const FLOOR: Method = Method::GEOMETRIC_FLOOR;
     const AFFINE: Method = Method::GEOMETRIC_AFFINE;
     const PAPER: Method = Method::GEOMETRIC_PAPER;
     let room = Scene::default().room.depth;
@@ -838,6 +840,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Correct),
@@ -850,6 +853,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -862,6 +866,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -874,6 +879,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -886,6 +892,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -898,6 +905,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -910,6 +918,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -922,6 +931,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -934,6 +944,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Correct),
@@ -946,6 +957,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -958,6 +970,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -970,6 +983,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -982,6 +996,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -994,6 +1009,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Declines),
@@ -1006,6 +1022,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1018,6 +1035,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1030,6 +1048,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1042,6 +1061,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1054,6 +1074,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1066,6 +1087,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Correct),
@@ -1078,6 +1100,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1090,6 +1113,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Degraded),
+                (FLOOR, Degraded),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1102,6 +1126,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Degraded),
+                (FLOOR, Degraded),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1114,6 +1139,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Correct),
                 (PAPER, Degraded),
@@ -1126,6 +1152,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1138,6 +1165,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
+                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1152,6 +1180,7 @@ fn cases() -> Vec<Case> {
                 &[
                     (STENCIL, Correct),
                     (GEOMETRIC, Correct),
+                    (FLOOR, Correct),
                     (OCCLUDERS, Correct),
                     (AFFINE, Degraded),
                     (PAPER, Degraded),
@@ -1165,6 +1194,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
+                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1177,6 +1207,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Refused),
                 (GEOMETRIC, Refused),
+                (FLOOR, Refused),
                 (OCCLUDERS, Refused),
                 (AFFINE, Refused),
                 (PAPER, Refused),
@@ -1189,6 +1220,7 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Refused),
                 (GEOMETRIC, Refused),
+                (FLOOR, Refused),
                 (OCCLUDERS, Refused),
                 (AFFINE, Refused),
                 (PAPER, Refused),
@@ -1212,7 +1244,7 @@ fn corners_intro() -> String {
         "## Corners\n\n\
 The largest distance, at 1280x720, between a reflected corner as the method places it and the\n\
 exact one computed in f64; correct means at most {} px (band {} to {} px). `geometric-affine`\n\
-and `geometric-occluders` place the same corners as `geometric`.\n\n\
+`geometric-floor` and `geometric-occluders` place the same corners as `geometric`.\n\n\
 | case | geometric (closed form) | geometric-paper (printed equations, U = view up) |\n|---|---|---|\n",
         CORRECT_PX.at, CORRECT_PX.low, CORRECT_PX.high
     )

@@ -30,6 +30,7 @@ export type MethodName =
   | 'none'
   | 'stencil'
   | 'geometric'
+  | 'geometric-floor'
   | 'geometric-affine'
   | 'geometric-occluders'
   | 'geometric-paper'

@@ -14,3 +14,5 @@ pub mod test_pattern;
 
 #[cfg(target_arch = "wasm32")]
 pub mod web_bench;
+#[cfg(target_arch = "wasm32")]
+pub mod web_compare;

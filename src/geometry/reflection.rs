@@ -2,7 +2,7 @@
 //! the exact closed form of `shared/PAPER.md`, and the reflected polygon with projective
 //! texture coordinates, clipped to the floor's bounds and to the part of the screen above it.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use super::{clip_polygon, Clippable, Plane, Rect3};
 
@@ -70,6 +70,55 @@ pub struct ReflectionPolygon {
 }
 
 impl ReflectionPolygon {
+    /// The vertices' `projective_uv` as a function of the point on the floor: it is affine
+    /// there, so three rows `r` give `(r[0], r[1], r[2]) . (P, 1)` at any floor point P, inside
+    /// the polygon or not (outside it, the uv lies outside [0, 1]², or the screen point is below
+    /// the floor). Fitted through the three vertices spanning the largest triangle; all zero
+    /// (t = 0: nothing maps) for a polygon of no area.
+    pub fn projective_uv_map(&self, floor: &Plane) -> [Vec4; 3] {
+        let v = &self.vertices;
+        let area = |a: usize, b: usize, c: usize| {
+            (v[b].position - v[a].position)
+                .cross(v[c].position - v[a].position)
+                .length()
+        };
+        let mut best = (0, 1, 2);
+        for a in 0..v.len() {
+            for b in a + 1..v.len() {
+                for c in b + 1..v.len() {
+                    if area(a, b, c) > area(best.0, best.1, best.2) {
+                        best = (a, b, c);
+                    }
+                }
+            }
+        }
+        let (origin, first, second) = (v[best.0], v[best.1], v[best.2]);
+        let (x_axis, y_axis) = floor.axes();
+        let local = |p: Vec3| {
+            Vec2::new(
+                x_axis.dot(p - origin.position),
+                y_axis.dot(p - origin.position),
+            )
+        };
+        let (a, b) = (local(first.position), local(second.position));
+        let det = a.x * b.y - a.y * b.x;
+        // A polygon of no area (the screen seen edge-on) maps nothing: t = 0 everywhere.
+        if !det.is_normal() {
+            return [Vec4::ZERO; 3];
+        }
+        let (fa, fb) = (
+            first.projective_uv - origin.projective_uv,
+            second.projective_uv - origin.projective_uv,
+        );
+        // Per component k: f = f0 + gx x + gy y, (gx, gy) from the two edges by Cramer's rule.
+        [0, 1, 2].map(|k| {
+            let gx = (fa[k] * b.y - fb[k] * a.y) / det;
+            let gy = (a.x * fb[k] - b.x * fa[k]) / det;
+            let gradient = gx * x_axis + gy * y_axis;
+            gradient.extend(origin.projective_uv[k] - gradient.dot(origin.position))
+        })
+    }
+
     /// The polygon as a triangle list (a fan from the first vertex).
     pub fn triangles(&self) -> impl Iterator<Item = [ReflectionVertex; 3]> + '_ {
         let v = &self.vertices;

@@ -7,6 +7,7 @@
 //! changes. Bind groups: group 0 is the view (the real one, or the mirrored one for the
 //! stencil method's second pass); group 1 is the current video frame.
 
+mod floor_mapped;
 mod geometric;
 mod none;
 mod occluders;

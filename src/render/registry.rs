@@ -7,7 +7,7 @@
 //! shader in `shaders/`), declare the module in `src/render/mod.rs`, and add its entry here.
 
 use super::scene_draw::ScenePipelines;
-use super::{geometric, none, occluders, stencil, texture, ReflectionMethod};
+use super::{floor_mapped, geometric, none, occluders, stencil, texture, ReflectionMethod};
 use geometric::{CornerSolver, GeometricReflection, TextureMapping};
 use texture::{TargetSize, TexturePipelines, TextureReflection};
 
@@ -107,6 +107,16 @@ pub static METHODS: &[MethodSpec] = &[
         corners: PlacedCorners::Exact,
         variant: None,
         build: |b| geometric(b, CornerSolver::ClosedForm, TextureMapping::Projective),
+    },
+    MethodSpec {
+        name: "geometric-floor",
+        label: "Geometric, in the floor's shader",
+        description: "Lee & Lee's reflection evaluated per floor pixel (the corners' map from floor point to video coordinate): the floor drawn once, no polygon over it",
+        chart_colour: [188, 189, 34],
+        benchmarked: true,
+        corners: PlacedCorners::Exact,
+        variant: None,
+        build: |b| Box::new(floor_mapped::FloorMappedReflection::new(b)),
     },
     MethodSpec {
         name: "geometric-affine",

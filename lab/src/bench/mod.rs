@@ -282,6 +282,7 @@ impl Cell {
             Ratio {
                 median: r,
                 ci95: [r, r],
+                rounds: 0,
             }
         })
     }
@@ -524,15 +525,15 @@ pub fn summarise(cells: &[Cell]) -> Summary {
         methods: method_summaries,
         targets: Targets {
             geometric_within_5_percent_of_none: Verdict::all(
-                over_none.iter().map(|r| Verdict::at_most(r.ci95, 1.05)),
+                over_none.iter().map(|r| Verdict::at_most(r, 1.05)),
             )
             .expect("geometric runs in every cell"),
             throughput_at_least_1_30: Verdict::all(
-                throughputs.iter().map(|r| Verdict::at_least(r.ci95, 1.30)),
+                throughputs.iter().map(|r| Verdict::at_least(r, 1.30)),
             )
             .expect("geometric runs in every cell"),
             throughput_at_1m_at_least_1_8: Verdict::all(
-                at_1m.iter().map(|r| Verdict::at_least(r.ci95, 1.8)),
+                at_1m.iter().map(|r| Verdict::at_least(r, 1.8)),
             ),
             one_upload_per_video_frame: cells.iter().all(|c| c.uploads_per_frame == 1.0),
             stencil_flip_floor_at_most_0_01: (!stencil_flip_floor.is_nan())
@@ -580,10 +581,7 @@ fn summarise_occluders<'c>(
         cells_mirroring_more: measured.len() - light.len(),
         frame_time_over_geometric_max: worst.map_or(f64::NAN, |r| r.median),
         frame_time_over_geometric_max_ci95: worst.map_or([f64::NAN; 2], |r| r.ci95),
-        light_verdicts: light
-            .iter()
-            .map(|r| Verdict::at_most(r.ci95, 1.10))
-            .collect(),
+        light_verdicts: light.iter().map(|r| Verdict::at_most(r, 1.10)).collect(),
         mirrored_vertex_share_max: measured.iter().map(|(_, s)| *s).fold(0.0, f64::max),
         flip_reflection_minus_stencil: mean(name, |a| a.flip_reflection)
             - mean("stencil", |a| a.flip_reflection),
@@ -596,6 +594,7 @@ fn extreme(ratios: &[Ratio], pick: fn(f64, f64) -> f64) -> Option<Ratio> {
     ratios.iter().copied().reduce(|a, b| Ratio {
         median: pick(a.median, b.median),
         ci95: [pick(a.ci95[0], b.ci95[0]), pick(a.ci95[1], b.ci95[1])],
+        rounds: a.rounds.min(b.rounds),
     })
 }
 

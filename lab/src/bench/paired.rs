@@ -14,11 +14,18 @@ pub const RESAMPLES: usize = 2000;
 /// interval.
 const SEED: u64 = 0x5eed;
 
+/// Fewer rounds than this decide nothing: a bootstrap over two or three rounds gives an
+/// interval that looks narrow and means little.
+pub const MIN_ROUNDS: usize = 5;
+
 /// A ratio of frame times with its 95% confidence interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Ratio {
     pub median: f64,
     pub ci95: [f64; 2],
+    /// The rounds it comes from (0: from two medians, no rounds kept).
+    #[serde(default)]
+    pub rounds: usize,
 }
 
 impl Ratio {
@@ -50,6 +57,7 @@ impl Ratio {
         Some(Self {
             median: median(&mut ratios.clone()),
             ci95: [at(0.025), at(0.975)],
+            rounds: ratios.len(),
         })
     }
 
@@ -58,6 +66,7 @@ impl Ratio {
         Self {
             median: 1.0 / self.median,
             ci95: [1.0 / self.ci95[1], 1.0 / self.ci95[0]],
+            rounds: self.rounds,
         }
     }
 }
@@ -86,8 +95,23 @@ pub enum Verdict {
 }
 
 impl Verdict {
-    /// For "at most `bound`".
-    pub fn at_most(ci95: [f64; 2], bound: f64) -> Self {
+    /// For "`ratio` at most `bound`"; undecided on fewer than [`MIN_ROUNDS`] rounds.
+    pub fn at_most(ratio: &Ratio, bound: f64) -> Self {
+        if ratio.rounds < MIN_ROUNDS {
+            return Self::Undecided;
+        }
+        Self::interval_at_most(ratio.ci95, bound)
+    }
+
+    /// For "`ratio` at least `bound`", likewise.
+    pub fn at_least(ratio: &Ratio, bound: f64) -> Self {
+        if ratio.rounds < MIN_ROUNDS {
+            return Self::Undecided;
+        }
+        Self::interval_at_most([-ratio.ci95[1], -ratio.ci95[0]], -bound)
+    }
+
+    fn interval_at_most(ci95: [f64; 2], bound: f64) -> Self {
         if ci95[1] <= bound {
             Self::Met
         } else if ci95[0] > bound {
@@ -95,11 +119,6 @@ impl Verdict {
         } else {
             Self::Undecided
         }
-    }
-
-    /// For "at least `bound`".
-    pub fn at_least(ci95: [f64; 2], bound: f64) -> Self {
-        Self::at_most([-ci95[1], -ci95[0]], -bound)
     }
 
     /// For a target every one of several figures must meet: missed if any misses, met if
@@ -141,11 +160,21 @@ mod tests {
 
     #[test]
     fn verdicts_come_from_the_whole_interval() {
-        assert_eq!(Verdict::at_most([1.01, 1.04], 1.05), Verdict::Met);
-        assert_eq!(Verdict::at_most([1.03, 1.07], 1.05), Verdict::Undecided);
-        assert_eq!(Verdict::at_most([1.06, 1.07], 1.05), Verdict::Missed);
-        assert_eq!(Verdict::at_least([1.4, 1.5], 1.3), Verdict::Met);
-        assert_eq!(Verdict::at_least([1.2, 1.5], 1.3), Verdict::Undecided);
+        let r = |low, high| Ratio {
+            median: 0.5 * (low + high),
+            ci95: [low, high],
+            rounds: 20,
+        };
+        assert_eq!(Verdict::at_most(&r(1.01, 1.04), 1.05), Verdict::Met);
+        assert_eq!(Verdict::at_most(&r(1.03, 1.07), 1.05), Verdict::Undecided);
+        assert_eq!(Verdict::at_most(&r(1.06, 1.07), 1.05), Verdict::Missed);
+        assert_eq!(Verdict::at_least(&r(1.4, 1.5), 1.3), Verdict::Met);
+        assert_eq!(Verdict::at_least(&r(1.2, 1.5), 1.3), Verdict::Undecided);
+        let few = Ratio {
+            rounds: 2,
+            ..r(1.06, 1.07)
+        };
+        assert_eq!(Verdict::at_most(&few, 1.05), Verdict::Undecided);
         use Verdict::*;
         assert_eq!(Verdict::all([Met, Undecided, Met]), Some(Undecided));
         assert_eq!(Verdict::all([Met, Missed, Undecided]), Some(Missed));
