@@ -145,15 +145,17 @@ screenshots: setup-test
 	done
 
 ## bench: the full matrix (methods x resolutions x complexity x views) on the native software
-## adapter, written to docs/bench/ (results.json, results.csv, chart.svg, table.md); the release
-## wasm's size; then in headless Chromium on each backend the time to the first drawn frame and
-## the quick matrix (docs/bench/browser.json). BROWSER_FRAMES: timed frames per browser cell
-## (SwiftShader needs about a second per frame at 1,000,000 vertices); BENCH_FRAMES: timed
-## frames per native cell.
+## adapter, written to docs/bench/ (results.json, results.csv, chart.svg, table.md,
+## methods.md), and the crowded room (docs/bench/crowded/); the release wasm's size; then in
+## headless Chromium on each backend the time to the first drawn frame and the quick matrix
+## (docs/bench/browser.json), and three.js side by side (docs/bench/three.*). BROWSER_FRAMES:
+## timed frames per method and browser cell (SwiftShader needs about a second per frame at
+## 1,000,000 vertices); BENCH_FRAMES: timed frames per method and native cell, two per round.
 BROWSER_FRAMES ?= 20
 BENCH_FRAMES ?= 100
 bench: setup-e2e wasm-size web-lab
 	cargo run --release -p video-reflection-lab --bin bench -- --frames $(BENCH_FRAMES) --out-dir docs/bench
+	cargo run --release -p video-reflection-lab --bin bench -- --crowded --frames $(BENCH_FRAMES) --out-dir docs/bench/crowded
 	node tests/e2e/bench.mjs --frames $(BROWSER_FRAMES) --out docs/bench
 	node tests/e2e/compare.mjs --frames $(BROWSER_FRAMES) --out docs/bench
 
