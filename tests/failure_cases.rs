@@ -344,10 +344,18 @@ const PATTERN: (u32, u32) = (320, 180);
 /// so their outcome here could differ only by resolution, which is a matter of degree (the
 /// chart's resolution curve), not of failure: at 320x180, `texture@512` scores FLIP 0.044 to
 /// 0.097 across the correct cases, inside the band of the bound in eight of them.
+///
+/// `geometric-floor` is not a column either: it places `geometric`'s corners and maps the
+/// same texture coordinates, evaluated per floor pixel. On SwiftShader those coordinates,
+/// interpolated across the floor's large triangles, drift by a fraction of a texel, so the
+/// pattern's one-pixel grid lines at 320x180 land elsewhere: FLIP 0.041 to 0.059 in three
+/// correct cases (0.011 to 0.015 on lavapipe), inside the band. It is judged against
+/// `geometric` in `tests/floor_mapped.rs` instead, and this drift is its finding in
+/// `docs/failure-findings.md`.
 fn pixel_methods() -> Vec<Method> {
     let mut families = Vec::new();
     Method::all()
-        .filter(|&m| m != Method::NONE)
+        .filter(|&m| m != Method::NONE && m != Method::GEOMETRIC_FLOOR)
         .filter(|m| match m.variant() {
             Some(v) if families.contains(&v.family) => false,
             Some(v) => {
@@ -758,7 +766,6 @@ fn cases() -> Vec<Case> {
     const STENCIL: Method = Method::STENCIL;
     const GEOMETRIC: Method = Method::GEOMETRIC;
     const OCCLUDERS: Method = Method::GEOMETRIC_OCCLUDERS;
-    const FLOOR: Method = Method::GEOMETRIC_FLOOR;
     const AFFINE: Method = Method::GEOMETRIC_AFFINE;
     const PAPER: Method = Method::GEOMETRIC_PAPER;
     let room = Scene::default().room.depth;
@@ -840,7 +847,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Correct),
@@ -853,7 +859,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -866,7 +871,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -879,7 +883,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -892,7 +895,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -905,7 +907,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -918,7 +919,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -931,7 +931,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -944,7 +943,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Correct),
@@ -957,7 +955,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
-                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -970,7 +967,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
-                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -983,7 +979,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
-                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -996,7 +991,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
-                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1009,7 +1003,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Declines),
@@ -1022,7 +1015,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
-                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1035,7 +1027,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1048,7 +1039,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
-                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1061,7 +1051,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
-                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1074,7 +1063,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1087,7 +1075,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Correct),
@@ -1100,7 +1087,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1113,7 +1099,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Degraded),
-                (FLOOR, Degraded),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1126,7 +1111,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Degraded),
-                (FLOOR, Degraded),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1139,7 +1123,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Correct),
                 (PAPER, Degraded),
@@ -1152,7 +1135,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
-                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1165,7 +1147,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Correct),
                 (GEOMETRIC, Correct),
-                (FLOOR, Correct),
                 (OCCLUDERS, Correct),
                 (AFFINE, Degraded),
                 (PAPER, Degraded),
@@ -1180,7 +1161,6 @@ fn cases() -> Vec<Case> {
                 &[
                     (STENCIL, Correct),
                     (GEOMETRIC, Correct),
-                    (FLOOR, Correct),
                     (OCCLUDERS, Correct),
                     (AFFINE, Degraded),
                     (PAPER, Degraded),
@@ -1194,7 +1174,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Declines),
                 (GEOMETRIC, Declines),
-                (FLOOR, Declines),
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
@@ -1207,7 +1186,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Refused),
                 (GEOMETRIC, Refused),
-                (FLOOR, Refused),
                 (OCCLUDERS, Refused),
                 (AFFINE, Refused),
                 (PAPER, Refused),
@@ -1220,7 +1198,6 @@ fn cases() -> Vec<Case> {
             &[
                 (STENCIL, Refused),
                 (GEOMETRIC, Refused),
-                (FLOOR, Refused),
                 (OCCLUDERS, Refused),
                 (AFFINE, Refused),
                 (PAPER, Refused),

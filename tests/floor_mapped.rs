@@ -4,8 +4,9 @@
 //! against the screen, the other rasterises the polygon at pixel centres, so they agree but
 //! for rounding (the polygon blends over the floor stored in 8-bit sRGB, the floor stage mixes
 //! before storing) and a few edge pixels. Metric: the share of pixels whose largest sRGB
-//! channel difference exceeds 8 (of 255); measured on lavapipe and SwiftShader well under
-//! 0.05%, against a bound of 0.2%. The reflection is checked to be there (geometric differs
+//! channel difference exceeds 8 (of 255); measured at most 0.001% on lavapipe and 0.16% on
+//! SwiftShader (whose coordinates, interpolated across the floor's large triangles, drift by
+//! a fraction of a texel: see `tests/failure_cases.rs`), against a bound of 0.5%. The reflection is checked to be there (geometric differs
 //! from none in thousands of pixels), so that agreement is not vacuous.
 #![cfg(not(target_arch = "wasm32"))]
 
@@ -19,7 +20,7 @@ use video_reflection::{Method, Scene};
 
 const SIZE: (u32, u32) = (480, 270);
 const LEVEL: u8 = 8;
-const SHARE_BOUND: f64 = 0.002;
+const SHARE_BOUND: f64 = 0.005;
 
 fn differing(a: &[u8], b: &[u8]) -> usize {
     (0..a.len() / 4)

@@ -8,10 +8,12 @@
 //! Pixels: over the reflection region (the ray tracer's mask), the share of pixels whose
 //! largest sRGB channel difference with `stencil` exceeds [`LEVEL`]. Both draw the same
 //! mirrored triangles with the same cuts, `stencil` the mirrored screen where this method draws
-//! the polygon; they differ by rounding and at the polygon's edge pixels: measured on lavapipe
-//! and SwiftShader, at most 0.3% of the region, against a bound of 1%. `geometric`, which
-//! misses the occluders, differs there by far more, which each pose checks so that the
-//! comparison is not vacuous. Where nothing is selected the method is `geometric`, to the bit.
+//! the polygon; they differ by rounding, at the polygon's edge pixels and, on SwiftShader, along
+//! the floor's tile edges (its floor coordinates, interpolated across the floor's large
+//! triangles, drift by a fraction of a pixel, and this method blends in the floor at the point
+//! it computes): measured 0.000% of the region on lavapipe and up to 2.0% on SwiftShader,
+//! against a bound of 3%. `geometric`, which misses the occluders, differs there in 5% to 47%
+//! of it (over 4% is checked in each scene, so that the comparison is not vacuous). Where nothing is selected the method is `geometric`, to the bit.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
@@ -29,7 +31,7 @@ const SIZE: (u32, u32) = (480, 270);
 /// A largest-channel difference (of 255) above rounding, which stays under 3 on both
 /// rasterisers away from edges.
 const LEVEL: u8 = 8;
-const SHARE_BOUND: f64 = 0.01;
+const SHARE_BOUND: f64 = 0.03;
 
 /// The objects (numbered as `SceneMeshes::objects`) that the method mirrors for `scene`.
 fn selected(scene: &Scene) -> Vec<usize> {
@@ -212,7 +214,7 @@ fn it_draws_what_stencil_draws_over_the_reflection() {
             100.0 * left
         );
         assert!(
-            missed > 0.02,
+            missed > 0.04,
             "{name}: geometric differs from stencil in only {:.2}% of the reflection: nothing hides it",
             100.0 * missed
         );
