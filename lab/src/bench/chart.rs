@@ -115,12 +115,13 @@ pub fn draw<DB: DrawingBackend>(
             .margin(10)
             .x_label_area_size(34)
             .y_label_area_size(48)
-            .build_cartesian_2d((min_cost..max_cost).log_scale(), 0.0..max_error)?;
+            .build_cartesian_2d(min_cost..max_cost, 0.0..max_error)?;
         chart
             .configure_mesh()
-            .x_desc("frame time / none's, same cell (log)")
+            .x_desc("frame time / none's, same cell")
             .y_desc(error_label)
-            .x_labels(6)
+            .x_labels(8)
+            .x_label_formatter(&|x| format!("{x:.1}"))
             .draw()?;
         let groups: Vec<MethodPoints> = methods
             .iter()

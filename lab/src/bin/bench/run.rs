@@ -38,6 +38,9 @@ struct Args {
     /// what the reflection shows cannot save anything.
     #[arg(long, conflicts_with = "quick")]
     crowded: bool,
+    /// Draw the chart and the tables again from `OUT_DIR/results.json`, measuring nothing.
+    #[arg(long)]
+    redraw: bool,
     /// Only these methods besides none, stencil and geometric (which the summary compares
     /// with), comma-separated: for a quick look at one method.
     #[arg(long, value_delimiter = ',', value_parser = method_parser())]
@@ -201,6 +204,16 @@ fn accuracy(
 
 fn run(args: &Args) -> Result<(), String> {
     let gpu = Gpu::new().map_err(|e| e.to_string())?;
+    if args.redraw {
+        let path = args.out_dir.join("results.json");
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let json: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| format!("{} is not JSON: {e}", path.display()))?;
+        let cells: Vec<Cell> = serde_json::from_value(json["cells"].clone())
+            .map_err(|e| format!("{}: cells: {e}", path.display()))?;
+        return write_outputs(args, &gpu, &cells, &summarise(&cells));
+    }
     let timer = PassTimestamps::new(&gpu.device, &gpu.queue, 1);
     eprintln!(
         "bench: adapter {:?} ({:?}), GPU timestamps: {}",
