@@ -6,6 +6,7 @@
 
 mod camera;
 mod clip;
+mod frustum;
 mod occluders;
 mod paper;
 mod plane;
@@ -13,6 +14,7 @@ mod reflection;
 
 pub use camera::Camera;
 pub use clip::{clip_polygon, Clippable};
+pub use frustum::Frustum;
 pub use occluders::{Aabb, OccluderVolume};
 pub use paper::{
     paper_reflection_corners, paper_reflection_point, paper_reflection_polygon,

@@ -46,16 +46,16 @@ impl Aabb {
 
     /// The corner farthest along `direction`: if it is behind a plane facing `direction`,
     /// the whole box is.
-    fn farthest_along(&self, direction: Vec3) -> Vec3 {
+    pub(super) fn farthest_along(&self, direction: Vec3) -> Vec3 {
         Vec3::select(direction.cmpge(Vec3::ZERO), self.max, self.min)
     }
 }
 
 /// A half-space `normal . x + offset >= 0`, the normal not necessarily of unit length.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct HalfSpace {
-    normal: Vec3,
-    offset: f32,
+pub(super) struct HalfSpace {
+    pub(super) normal: Vec3,
+    pub(super) offset: f32,
 }
 
 impl HalfSpace {
@@ -69,6 +69,12 @@ impl HalfSpace {
 
     fn distance(&self, x: Vec3) -> f32 {
         self.normal.dot(x) + self.offset
+    }
+
+    /// Whether `bounds` lies wholly outside, by more than `tolerance` (a distance).
+    pub(super) fn excludes(&self, bounds: &Aabb, tolerance: f32) -> bool {
+        let corner = bounds.farthest_along(self.normal);
+        self.distance(corner) < -tolerance * self.normal.length()
     }
 }
 
@@ -136,10 +142,9 @@ impl OccluderVolume {
     /// Whether anything inside `bounds` may lie in the volume: false only when the box lies
     /// wholly outside one of its half-spaces.
     pub fn may_hold(&self, bounds: &Aabb) -> bool {
-        self.half_spaces.iter().all(|h| {
-            let length = h.normal.length();
-            let corner = bounds.farthest_along(h.normal);
-            h.distance(corner) >= -self.tolerance * length
-        })
+        !self
+            .half_spaces
+            .iter()
+            .any(|h| h.excludes(bounds, self.tolerance))
     }
 }

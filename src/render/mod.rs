@@ -26,7 +26,7 @@ use std::borrow::Cow;
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
 
-use crate::geometry::Rect3;
+use crate::geometry::{Frustum, Rect3};
 use crate::scene::{Scene, SceneError};
 use crate::Method;
 
@@ -256,6 +256,26 @@ fn relative_frame<'a>(scene: &'a Scene, floor: &Rect3, origin: Vec3) -> (Cow<'a,
     (Cow::Owned(scene), floor)
 }
 
+/// The index ranges of the `objects` that `frustum` may see (all when `culling` is off) into
+/// `ranges`, neighbours merged into one draw.
+fn cull(
+    objects: &[crate::scene::SceneObject],
+    culling: bool,
+    frustum: &Frustum,
+    ranges: &mut Vec<std::ops::Range<u32>>,
+) {
+    ranges.clear();
+    for object in objects
+        .iter()
+        .filter(|o| !culling || frustum.may_hold(&o.bounds))
+    {
+        match ranges.last_mut() {
+            Some(last) if last.end == object.indices.start => last.end = object.indices.end,
+            _ => ranges.push(object.indices.clone()),
+        }
+    }
+}
+
 /// A method as the renderer holds it, with the drawing size it was last told of.
 struct BuiltMethod {
     method: Box<dyn ReflectionMethod>,
@@ -318,6 +338,11 @@ pub struct Renderer {
     buffers: SceneBuffers,
     /// The solids one by one, relative to `origin`.
     objects: Vec<crate::scene::SceneObject>,
+    /// Whether objects outside a view's frustum are skipped (on unless a test turns it off).
+    culling: bool,
+    /// This frame's solids (index ranges) for the real view and the mirrored one.
+    real_solids: Vec<std::ops::Range<u32>>,
+    mirrored_solids: Vec<std::ops::Range<u32>>,
     real_view: ViewBinding,
     mirrored_view: ViewBinding,
     video: VideoTexture,
@@ -399,6 +424,9 @@ impl Renderer {
             queue: queue.clone(),
             vertex_count: meshes.vertex_count(),
             objects: meshes.objects,
+            culling: true,
+            real_solids: Vec::new(),
+            mirrored_solids: Vec::new(),
             scene,
             floor,
             origin,
@@ -456,6 +484,28 @@ impl Renderer {
         scene.validate()?;
         self.scene.camera = camera;
         Ok(())
+    }
+
+    /// Turns per-object frustum culling off or on (on by default): the pictures are the same
+    /// either way, which the tests check.
+    pub fn set_culling(&mut self, culling: bool) {
+        self.culling = culling;
+    }
+
+    /// The objects (walls, benches, pillars) the last frame drew in the real view and in the
+    /// mirrored one, whichever method drew it: what culling kept.
+    pub fn objects_drawn(&self) -> (usize, usize) {
+        let count = |ranges: &[std::ops::Range<u32>]| {
+            self.objects
+                .iter()
+                .filter(|o| {
+                    ranges
+                        .iter()
+                        .any(|r| r.start <= o.indices.start && o.indices.end <= r.end)
+                })
+                .count()
+        };
+        (count(&self.real_solids), count(&self.mirrored_solids))
     }
 
     /// The vertices of the scene's meshes, drawn once per view.
@@ -517,6 +567,20 @@ impl Renderer {
         let mirrored = ViewUniforms::new(&scene, &floor, clip_from_world * mirror_from_world);
         self.real_view.write(&self.queue, &real);
         self.mirrored_view.write(&self.queue, &mirrored);
+        let mirrored_frustum =
+            Frustum::from_clip(clip_from_world * mirror_from_world).in_front_of(floor.plane());
+        cull(
+            &self.objects,
+            self.culling,
+            &Frustum::from_clip(clip_from_world),
+            &mut self.real_solids,
+        );
+        cull(
+            &self.objects,
+            self.culling,
+            &mirrored_frustum,
+            &mut self.mirrored_solids,
+        );
 
         let built = &mut self.methods[self.method.index()];
         if built.size != Some(size) {
@@ -535,6 +599,8 @@ impl Renderer {
                 pipelines: &self.pipelines,
                 buffers: &self.buffers,
                 objects: &self.objects,
+                real_solids: &self.real_solids,
+                mirrored_solids: &self.mirrored_solids,
                 real_view: &self.real_view.bind_group,
                 mirrored_view: &self.mirrored_view.bind_group,
             },

@@ -144,7 +144,7 @@ impl ReflectionMethod for OccluderReflection {
         self.geometric
             .draw_polygon(&mut pass, &self.marked_reflection);
         pass.set_pipeline(&self.solid_unmarking);
-        scene.buffers.draw_solids(&mut pass);
+        scene.draw_solids(&mut pass);
         pass.set_pipeline(&self.screen_unmarking);
         scene.buffers.draw_screen(&mut pass);
 

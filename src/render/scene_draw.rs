@@ -121,7 +121,6 @@ impl ScenePipelines {
 pub(crate) struct SceneBuffers {
     solid_vertices: wgpu::Buffer,
     solid_indices: wgpu::Buffer,
-    solid_index_count: u32,
     screen: wgpu::Buffer,
     floor: wgpu::Buffer,
 }
@@ -159,7 +158,6 @@ impl SceneBuffers {
                 bytemuck::cast_slice(&meshes.solids.indices),
                 wgpu::BufferUsages::INDEX,
             ),
-            solid_index_count: meshes.solids.indices.len() as u32,
             screen: buffer(
                 "screen",
                 bytemuck::cast_slice(&screen),
@@ -171,10 +169,6 @@ impl SceneBuffers {
                 wgpu::BufferUsages::VERTEX,
             ),
         }
-    }
-
-    pub fn draw_solids(&self, pass: &mut wgpu::RenderPass<'_>) {
-        self.draw_solid_objects(pass, std::iter::once(0..self.solid_index_count));
     }
 
     /// Some of the solids: each range is an object's triangles ([`crate::scene::SceneObject`]).
@@ -207,6 +201,10 @@ pub(crate) struct SceneDraw<'a> {
     pub buffers: &'a SceneBuffers,
     /// The solids one by one, relative to the render origin like the buffers.
     pub objects: &'a [crate::scene::SceneObject],
+    /// The index ranges of the solids the real view may see, and the mirrored view (culled
+    /// per object on the CPU; everything when culling is off).
+    pub real_solids: &'a [std::ops::Range<u32>],
+    pub mirrored_solids: &'a [std::ops::Range<u32>],
     pub real_view: &'a wgpu::BindGroup,
     pub mirrored_view: &'a wgpu::BindGroup,
 }
@@ -215,9 +213,21 @@ impl SceneDraw<'_> {
     /// The solids and the video screen as they are, seen through the real view.
     pub fn draw_objects(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_pipeline(&self.pipelines.solid);
-        self.buffers.draw_solids(pass);
+        self.draw_solids(pass);
         pass.set_pipeline(&self.pipelines.screen);
         self.buffers.draw_screen(pass);
+    }
+
+    /// The solids the real view may see, with the pipeline set.
+    pub fn draw_solids(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.buffers
+            .draw_solid_objects(pass, self.real_solids.iter().cloned());
+    }
+
+    /// The solids the mirrored view may see, with the pipeline set.
+    pub fn draw_solids_mirrored(&self, pass: &mut wgpu::RenderPass<'_>) {
+        self.buffers
+            .draw_solid_objects(pass, self.mirrored_solids.iter().cloned());
     }
 
     /// The floor without any reflection.

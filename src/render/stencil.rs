@@ -89,7 +89,7 @@ impl ReflectionMethod for StencilReflection {
 
         pass.set_bind_group(0, scene.mirrored_view, &[]);
         pass.set_pipeline(&self.solid_mirrored);
-        scene.buffers.draw_solids(pass);
+        scene.draw_solids_mirrored(pass);
         pass.set_pipeline(&self.screen_mirrored);
         scene.buffers.draw_screen(pass);
 

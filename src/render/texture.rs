@@ -214,7 +214,7 @@ impl TextureReflection {
         pass.set_bind_group(0, frame.draw.mirrored_view, &[]);
         pass.set_bind_group(1, frame.video.bind_group(), &[]);
         pass.set_pipeline(&self.pipelines.solid_mirrored);
-        frame.draw.buffers.draw_solids(&mut pass);
+        frame.draw.draw_solids_mirrored(&mut pass);
         pass.set_pipeline(&self.pipelines.screen_mirrored);
         frame.draw.buffers.draw_screen(&mut pass);
     }
