@@ -66,6 +66,20 @@ fn offscreen(gpu: &BrowserGpu, size: (u32, u32), usage: wgpu::TextureUsages) -> 
     create_target(&gpu.device, "benchmark target", size, TARGET_FORMAT, usage)
 }
 
+/// A device on `backend` ("webgpu", "webgl2", or none for the best available), through a
+/// canvas of its own that is never shown: the lab draws into offscreen targets.
+pub(crate) async fn connect_offscreen(backend: Option<&str>) -> Result<BrowserGpu, JsError> {
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or_else(|| js_error("no document"))?;
+    let canvas: web_sys::HtmlCanvasElement = document
+        .create_element("canvas")
+        .map_err(|_| js_error("cannot create a canvas"))?
+        .dyn_into()
+        .map_err(|_| js_error("cannot create a canvas"))?;
+    connect(&canvas, backend).await.map_err(js_error)
+}
+
 /// Runs the benchmark; resolves to `{ machine, summary, cells, csv }`. `onProgress(fraction,
 /// label)` is called as it goes.
 #[wasm_bindgen(js_name = runBenchmark)]
@@ -87,17 +101,7 @@ pub async fn run_benchmark(
             "benchmark option `frames` must be within {BATCH}..=10000"
         )));
     }
-    let document = web_sys::window()
-        .and_then(|w| w.document())
-        .ok_or_else(|| js_error("no document"))?;
-    let canvas: web_sys::HtmlCanvasElement = document
-        .create_element("canvas")
-        .map_err(|_| js_error("cannot create a canvas"))?
-        .dyn_into()
-        .map_err(|_| js_error("cannot create a canvas"))?;
-    let gpu = connect(&canvas, options.backend.as_deref())
-        .await
-        .map_err(js_error)?;
+    let gpu = connect_offscreen(options.backend.as_deref()).await?;
     let mut bench = Benchmark {
         timer: PassTimestamps::new(&gpu.device, &gpu.queue, BATCH),
         finish_probe: offscreen(&gpu, (1, 1), wgpu::TextureUsages::COPY_SRC),

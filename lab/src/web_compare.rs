@@ -15,7 +15,6 @@ use std::rc::Rc;
 
 use glam::Vec2;
 use wasm_bindgen::prelude::*;
-use wasm_bindgen::JsCast;
 use wasm_bindgen_futures::future_to_promise;
 
 use crate::bench::PATTERN;
@@ -23,7 +22,9 @@ use crate::test_pattern;
 use video_reflection::geometry::Camera;
 use video_reflection::render::{create_target, read_texture_rgba};
 use video_reflection::scene::{PAPER_VERTEX_COUNT, PAPER_VIEWS};
-use video_reflection::web::{connect, yield_to_event_loop, Browser, BrowserGpu};
+use video_reflection::web::{yield_to_event_loop, Browser, BrowserGpu};
+
+use crate::web_bench::connect_offscreen;
 use video_reflection::{Method, Renderer, Scene};
 
 /// The format web_bench draws into: an sRGB target, so blending happens on linear values.
@@ -303,6 +304,18 @@ impl Drop for Busy {
 }
 
 impl Inner {
+    /// One frame as every frame is timed: the test pattern uploaded, then the current method
+    /// drawn into `target`.
+    fn draw_frame(&mut self, target: &wgpu::TextureView) -> Result<(), JsValue> {
+        let (device, queue) = (&self.gpu.device, &self.gpu.queue);
+        self.renderer
+            .video_mut()
+            .upload_rgba(device, queue, PATTERN.0, PATTERN.1, &self.pattern)
+            .map_err(js_value_error)?;
+        self.renderer.render(target, self.size);
+        Ok(())
+    }
+
     fn finish_parts(&self) -> (wgpu::Device, wgpu::Queue, wgpu::Texture) {
         (
             self.gpu.device.clone(),
@@ -334,17 +347,7 @@ impl CompareRenderer {
     /// canvas of its own and builds the renderer for the paper's model in view (b) at
     /// 800x600; `setCell` changes that.
     pub async fn create(backend: Option<String>) -> Result<CompareRenderer, JsError> {
-        let document = web_sys::window()
-            .and_then(|w| w.document())
-            .ok_or_else(|| js_error("no document"))?;
-        let canvas: web_sys::HtmlCanvasElement = document
-            .create_element("canvas")
-            .map_err(|_| js_error("cannot create a canvas"))?
-            .dyn_into()
-            .map_err(|_| js_error("cannot create a canvas"))?;
-        let gpu = connect(&canvas, backend.as_deref())
-            .await
-            .map_err(js_error)?;
+        let gpu = connect_offscreen(backend.as_deref()).await?;
         let size = (800, 600);
         let scene = cell_scene(PAPER_VERTEX_COUNT, "b").map_err(js_error)?;
         let renderer =
@@ -457,16 +460,9 @@ impl CompareRenderer {
             let start = now_ms();
             let parts = {
                 let mut state = inner.borrow_mut();
-                let state = &mut *state;
                 let view = state.target.create_view(&Default::default());
                 for _ in 0..frames {
-                    let (device, queue) = (&state.gpu.device, &state.gpu.queue);
-                    state
-                        .renderer
-                        .video_mut()
-                        .upload_rgba(device, queue, PATTERN.0, PATTERN.1, &state.pattern)
-                        .map_err(js_value_error)?;
-                    state.renderer.render(&view, state.size);
+                    state.draw_frame(&view)?;
                 }
                 state.finish_parts()
             };
@@ -507,16 +503,14 @@ impl CompareRenderer {
             let busy = Busy::take(&inner)?;
             let (device, queue, texture) = {
                 let mut state = inner.borrow_mut();
-                let state = &mut *state;
-                let (device, queue) = (&state.gpu.device, &state.gpu.queue);
-                state
-                    .renderer
-                    .video_mut()
-                    .upload_rgba(device, queue, PATTERN.0, PATTERN.1, &state.pattern)
-                    .map_err(js_value_error)?;
                 let view = state.image_target.create_view(&Default::default());
-                state.renderer.render(&view, state.size);
-                (device.clone(), queue.clone(), state.image_target.clone())
+                state.draw_frame(&view)?;
+                let gpu = &state.gpu;
+                (
+                    gpu.device.clone(),
+                    gpu.queue.clone(),
+                    state.image_target.clone(),
+                )
             };
             let pixels = read_texture_rgba(&device, &queue, &texture, &Browser)
                 .await

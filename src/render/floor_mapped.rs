@@ -9,7 +9,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 
-use super::pipeline::PipelineSpec;
+use super::pipeline::{PipelineSpec, UNIFORM_BLOCK};
 use super::registry::MethodBuild;
 use super::scene_draw::FLOOR_LAYOUT;
 use super::{Frame, ReflectionMethod};
@@ -44,23 +44,11 @@ impl FloorMappedReflection {
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
+                ty: UNIFORM_BLOCK,
                 count: None,
             }],
         });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("geometric-floor"),
-            bind_group_layouts: &[
-                Some(shared.view_layout()),
-                Some(shared.video_layout()),
-                Some(&mapping_layout),
-            ],
-            immediate_size: 0,
-        });
+        let layout = shared.layout_with(device, "geometric-floor", &mapping_layout);
         let floor = PipelineSpec::opaque(
             "geometric-floor: floor",
             &module,
@@ -97,9 +85,8 @@ impl FloorMappedReflection {
     fn mapping(frame: &Frame<'_>) -> FloorMapping {
         let (eye, corners) = (frame.scene.camera.eye, &frame.scene.screen.corners);
         let plane = frame.floor.plane();
-        let [top_left, top_right, _, bottom_left] = *corners;
-        let front = (bottom_left - top_left).cross(top_right - top_left);
-        let front_seen = front.dot(plane.mirror_point(eye) - top_left) > 0.0;
+        let mirrored_eye = plane.mirror_point(eye).extend(1.0);
+        let front_seen = super::screen_plane(corners).dot(mirrored_eye) > 0.0;
         let rows = reflection_polygon(frame.floor, eye, corners)
             .filter(|_| front_seen)
             .map_or([Vec4::ZERO; 3], |p| p.projective_uv_map(plane));

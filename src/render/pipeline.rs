@@ -91,6 +91,13 @@ impl<'a> PipelineSpec<'a> {
     }
 }
 
+/// A uniform block, bound whole: what every method's uniform binding is.
+pub(crate) const UNIFORM_BLOCK: wgpu::BindingType = wgpu::BindingType::Buffer {
+    ty: wgpu::BufferBindingType::Uniform,
+    has_dynamic_offset: false,
+    min_binding_size: None,
+};
+
 /// Blends `src * src.a + dst * (1 - src.a)` on colour.
 pub(crate) const ALPHA_BLEND: wgpu::BlendState = wgpu::BlendState {
     color: wgpu::BlendComponent {

@@ -4,7 +4,7 @@
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use super::pipeline::PipelineSpec;
+use super::pipeline::{PipelineSpec, UNIFORM_BLOCK};
 use crate::scene::{MeshVertex, SceneMeshes};
 
 /// A screen vertex: position and texture coordinate.
@@ -55,11 +55,7 @@ impl ScenePipelines {
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
+                ty: UNIFORM_BLOCK,
                 count: None,
             }],
         });
@@ -108,12 +104,27 @@ impl ScenePipelines {
         &self.view_layout
     }
 
-    pub fn video_layout(&self) -> &wgpu::BindGroupLayout {
-        &self.video_layout
-    }
-
     pub fn layout(&self) -> &wgpu::PipelineLayout {
         &self.layout
+    }
+
+    /// The shared layout with a method's own bind group 2 (for a stage that reads more than
+    /// the view and the video).
+    pub fn layout_with(
+        &self,
+        device: &wgpu::Device,
+        label: &str,
+        group_2: &wgpu::BindGroupLayout,
+    ) -> wgpu::PipelineLayout {
+        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &[
+                Some(&self.view_layout),
+                Some(&self.video_layout),
+                Some(group_2),
+            ],
+            immediate_size: 0,
+        })
     }
 }
 

@@ -20,7 +20,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use super::pipeline::PipelineSpec;
+use super::pipeline::{PipelineSpec, UNIFORM_BLOCK};
 use super::registry::MethodBuild;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{begin_cleared_pass, Frame, OwnedTarget, ReflectionMethod, StencilUse, DEPTH_FORMAT};
@@ -111,14 +111,7 @@ impl TexturePipelines {
         let reflection_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("texture: reflection"),
             entries: &[
-                texture_entry(
-                    0,
-                    wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                ),
+                texture_entry(0, UNIFORM_BLOCK),
                 texture_entry(
                     1,
                     wgpu::BindingType::Texture {
@@ -133,15 +126,7 @@ impl TexturePipelines {
                 ),
             ],
         });
-        let floor_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("texture: floor"),
-            bind_group_layouts: &[
-                Some(shared.view_layout()),
-                Some(shared.video_layout()),
-                Some(&reflection_layout),
-            ],
-            immediate_size: 0,
-        });
+        let floor_layout = shared.layout_with(device, "texture: floor", &reflection_layout);
         let floor_reflected = PipelineSpec::opaque(
             "texture: floor reflected",
             &floor_module,
