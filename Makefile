@@ -26,7 +26,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench bench-quick wasm-size failure-table
+.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench startup bench-quick wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web web-lab
@@ -147,8 +147,8 @@ screenshots: setup-test
 ## bench: the full matrix (methods x resolutions x complexity x views) on the native software
 ## adapter, written to docs/bench/ (results.json, results.csv, chart.svg, table.md,
 ## methods.md), and the crowded room (docs/bench/crowded/); the release wasm's size; then in
-## headless Chromium on each backend the time to the first drawn frame and the quick matrix
-## (docs/bench/browser.json), and three.js side by side (docs/bench/three.*). BROWSER_FRAMES:
+## headless Chromium on each backend the start-up step by step (docs/bench/startup.*), the
+## quick matrix (docs/bench/browser.json), and three.js side by side (docs/bench/three.*). BROWSER_FRAMES:
 ## timed frames per method and browser cell (SwiftShader needs about a second per frame at
 ## 1,000,000 vertices); BENCH_FRAMES: timed frames per method and native cell, two per round.
 BROWSER_FRAMES ?= 20
@@ -156,8 +156,14 @@ BENCH_FRAMES ?= 100
 bench: setup-e2e wasm-size web-lab
 	cargo run --release -p video-reflection-lab --bin bench -- --frames $(BENCH_FRAMES) --out-dir docs/bench
 	cargo run --release -p video-reflection-lab --bin bench -- --crowded --frames $(BENCH_FRAMES) --out-dir docs/bench/crowded
+	node tests/e2e/startup.mjs --out docs/bench
 	node tests/e2e/bench.mjs --frames $(BROWSER_FRAMES) --out docs/bench
 	node tests/e2e/compare.mjs --frames $(BROWSER_FRAMES) --out docs/bench
+
+## startup: where the demo's start-up goes in headless Chromium, each backend, step by step
+## (navigation, wasm download and compile, adapter, renderer, first frame, first video frame)
+startup: setup-e2e web
+	node tests/e2e/startup.mjs --out target/bench
 
 ## bench-quick: a few cells at 1280x1024; the last line is a JSON summary
 bench-quick: setup-test

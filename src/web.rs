@@ -359,6 +359,16 @@ pub struct App {
     video_error: Option<String>,
     device_error: Arc<Mutex<Option<String>>>,
     device_lost: Arc<Mutex<Option<String>>>,
+    /// When `create` had its device, and when its renderer (`performance.now()`, ms).
+    startup: [(&'static str, f64); 2],
+}
+
+/// `performance.now()`: milliseconds since the page's navigation started (0 without a
+/// window, as in a worker without `performance`).
+fn now_ms() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map_or(0.0, |p| p.now())
 }
 
 /// What kind of failure an error thrown to JavaScript is, as its `kind` property says, so
@@ -466,6 +476,7 @@ impl App {
                 ConnectError::UnknownBackend(_) => js_error(e),
                 ConnectError::Unavailable(_) => failure(ErrorKind::Gpu, e),
             })?;
+        let connected = now_ms();
         let device_error = Arc::new(Mutex::new(None));
         let sink = Arc::clone(&device_error);
         // Report validation and out-of-memory errors through `frame()` instead of panicking.
@@ -520,7 +531,9 @@ impl App {
         gpu.surface.configure(&gpu.device, &config);
         let renderer = Renderer::new(&gpu.device, &gpu.queue, view_format, Scene::default())
             .map_err(js_error)?;
+        let startup = [("connected", connected), ("rendererBuilt", now_ms())];
         Ok(App {
+            startup,
             renderer,
             frames: FrameWatcher::new(&video),
             gpu,
@@ -533,6 +546,32 @@ impl App {
             device_error,
             device_lost,
         })
+    }
+
+    /// When [`App::create`] reached its steps, in `performance.now()` milliseconds:
+    /// `{ connected }` (adapter and device), `{ rendererBuilt }` (the scene's pipelines and
+    /// meshes; each method's own are built by its first frame).
+    #[wasm_bindgen(js_name = startupMarks)]
+    pub fn startup_marks(&self) -> js_sys::Object {
+        let marks = js_sys::Object::new();
+        for (name, ms) in self.startup {
+            set_field(&marks, name, ms);
+        }
+        marks
+    }
+
+    /// Builds one method not built yet (each is built by its first frame otherwise, which a
+    /// switch to it would wait for); false when all were. The component calls it between
+    /// frames until it returns false.
+    #[wasm_bindgen(js_name = buildNextMethod)]
+    pub fn build_next_method(&mut self) -> bool {
+        self.renderer.build_next_method()
+    }
+
+    /// How many methods are built, of [`App::methods`]'s.
+    #[wasm_bindgen(js_name = methodsBuilt)]
+    pub fn methods_built(&self) -> usize {
+        self.renderer.methods_built()
     }
 
     /// "WebGPU" or "WebGL2".

@@ -264,3 +264,34 @@ fn a_changed_scene_draws_as_a_new_renderer_would() {
         }
     }
 }
+
+/// Start-up builds only the method drawn; the others are built between frames, one a call. A
+/// method drawn on the frame that built it draws what it draws once every method is built, to
+/// the bit (the same pipelines on the same rasteriser).
+#[test]
+fn methods_are_built_when_first_drawn_or_asked_for_and_draw_alike() {
+    let count = Method::all().count();
+    let mut warm = pattern_renderer(Scene::default());
+    assert_eq!(warm.methods_built(), 0, "built before any frame");
+    draw(&mut warm, Method::GEOMETRIC);
+    assert_eq!(warm.methods_built(), 1, "only the method drawn");
+    for built in 2..=count {
+        assert!(warm.build_next_method());
+        assert_eq!(warm.methods_built(), built);
+    }
+    assert!(!warm.build_next_method(), "all were built");
+    for method in Method::all() {
+        let mut fresh = pattern_renderer(Scene::default());
+        let first = draw(&mut fresh, method);
+        assert_eq!(fresh.methods_built(), 1);
+        let late = draw(&mut warm, method);
+        let largest = max_abs_difference(&first, &late);
+        if largest != 0 {
+            let path = save_failure("built-late", SIZE, &[("fresh", &first), ("warm", &late)]);
+            panic!(
+                "{method}: differs by up to {largest}; see {}",
+                path.display()
+            );
+        }
+    }
+}

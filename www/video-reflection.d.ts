@@ -129,6 +129,25 @@ export interface Stats {
 
 export type Point = [x: number, y: number];
 
+/** Where a view's start-up went: each a performance.now() time, in ms since the page's
+ * navigation started; null where that step has not happened yet. */
+export interface StartupProfile {
+  /** The wasm module asked for (its first load on this page). */
+  moduleRequested: number | null;
+  /** Its .wasm file downloaded (Resource Timing's responseEnd). */
+  wasmFetched: number | null;
+  /** Compiled and instantiated. */
+  moduleReady: number | null;
+  /** The GPU adapter and device obtained. */
+  connected: number | null;
+  /** The renderer built: the scene's meshes and shared pipelines. */
+  rendererBuilt: number | null;
+  /** The first frame drawn (the method shown is built by it). */
+  firstFrame: number | null;
+  /** The first frame drawn with a frame of the video in it. */
+  firstVideoFrame: number | null;
+}
+
 export declare class VideoReflection extends EventTarget {
   readonly backend: 'WebGPU' | 'WebGL2';
   readonly adapter: string;
@@ -165,6 +184,7 @@ export declare class VideoReflection extends EventTarget {
   /** setSize([width, height]) */
   resize(width: number, height: number): void;
   stats(): Stats;
+  startupProfile(): StartupProfile;
   /** The reflection points of the screen's corners (TL, TR, BR, BL) in drawing-buffer pixels, or null. */
   reflectionCornersPx(): [Point, Point, Point, Point] | null;
   screenCornersPx(): [Point, Point, Point, Point] | null;

@@ -13,16 +13,32 @@
 // 'videoerror' events and through options.onError; the scene keeps drawing where it can.
 
 // The renderer comes in two builds (make web): WebGPU only, several times smaller, and one
-// with the WebGL2 backend too. A page loads the one its browser can use. The imports are
-// literal so that a bundler (Vite, Rollup, webpack) sees both builds, emits each as a chunk of
-// its own with its .wasm, and still loads only one.
+// with the WebGL2 backend too. A page loads the one its browser can use. The imports and the
+// .wasm addresses are literal so that a bundler (Vite, Rollup, webpack) sees both builds,
+// emits each as a chunk of its own with its .wasm, and still loads only one.
 const BUILDS = {
-  webgpu: () => import('./pkg-webgpu/video_reflection.js'),
-  full: () => import('./pkg/video_reflection.js'),
+  webgpu: {
+    glue: () => import('./pkg-webgpu/video_reflection.js'),
+    wasm: () => new URL('./pkg-webgpu/video_reflection_bg.wasm', import.meta.url),
+  },
+  full: {
+    glue: () => import('./pkg/video_reflection.js'),
+    wasm: () => new URL('./pkg/video_reflection_bg.wasm', import.meta.url),
+  },
 };
+const glues = {}; // name -> Promise of the build's JavaScript glue (imported, not initialised)
 const builds = {}; // name -> Promise of the initialised module
+const loadTimes = {}; // name -> { requested, ready }: performance.now() of its first load
 let current = null; // the module loaded last, for methods() and paperViews()
 let autoBuild = null; // the build for the best backend, decided once
+
+function glue(build) {
+  glues[build] ??= BUILDS[build].glue().catch((err) => {
+    delete glues[build];
+    throw err;
+  });
+  return glues[build];
+}
 
 async function webgpuAdapterAvailable() {
   try {
@@ -37,7 +53,12 @@ async function webgpuAdapterAvailable() {
 async function buildFor(backend, wasmUrl) {
   if (wasmUrl || backend === 'webgl2') return 'full';
   if (backend === 'webgpu') return 'webgpu';
-  autoBuild ??= webgpuAdapterAvailable().then((available) => (available ? 'webgpu' : 'full'));
+  if (!autoBuild) {
+    // The first adapter starts the browser's GPU side, the longest wait before the module can
+    // load; the WebGPU build's glue, the likely one and small, loads meanwhile.
+    if (navigator.gpu) glue('webgpu').catch(() => {});
+    autoBuild = webgpuAdapterAvailable().then((available) => (available ? 'webgpu' : 'full'));
+  }
   return autoBuild;
 }
 
@@ -45,15 +66,20 @@ async function buildFor(backend, wasmUrl) {
  * once (later calls for the same build share the first load); resolves to the module. */
 export async function loadModule(wasmUrl, backend) {
   const build = await buildFor(backend, wasmUrl);
-  builds[build] ??= BUILDS[build]()
-    .then(async (module) => {
-      await module.default(wasmUrl ? { module_or_path: wasmUrl } : undefined);
-      return module;
-    })
-    .catch((err) => {
-      delete builds[build];
-      throw new Error(`could not load the WebAssembly module: ${errorText(err)}`);
-    });
+  loadTimes[build] ??= { requested: performance.now(), ready: null };
+  builds[build] ??= (async () => {
+    // The .wasm downloads (and compiles, streaming) beside the glue script, not after it.
+    const wasm = fetch(wasmUrl ?? BUILDS[build].wasm());
+    wasm.catch(() => {}); // a failure is reported by the init that awaits it
+    const module = await glue(build);
+    await module.default({ module_or_path: wasm });
+    loadTimes[build].ready ??= performance.now();
+    return module;
+  })().catch((err) => {
+    delete builds[build];
+    delete loadTimes[build];
+    throw new Error(`could not load the WebAssembly module: ${errorText(err)}`);
+  });
   current = await builds[build];
   return current;
 }
@@ -227,6 +253,15 @@ export class VideoReflection extends EventTarget {
   #videoListeners = new AbortController();
   #samples = []; // { t, ms, uploads, presented }
   #firstFrame = false;
+  /** performance.now() after the first frame drawn, and after the first with a video frame. */
+  #firstFrameAt = null;
+  #firstVideoFrameAt = null;
+  /** The start-up's earlier steps: { requested, ready } of the module, App.startupMarks(). */
+  #loadTime;
+  #createMarks;
+  /** The app whose methods are all built, and whether a build is scheduled. */
+  #allBuiltFor = null;
+  #buildScheduled = false;
   #videoSrc = '';
   #videoName = '';
   /** The wasm module's App class, of the build this instance runs on. */
@@ -235,9 +270,10 @@ export class VideoReflection extends EventTarget {
   #uploadError = null;
 
   /** Use createVideoReflection(). */
-  constructor(canvas, video, ownsVideo, options, src = '', App) {
+  constructor(canvas, video, ownsVideo, options, src = '', App, loadTime = null) {
     super();
     this.#App = App;
+    this.#loadTime = loadTime;
     this.#videoSrc = src;
     this.#canvas = canvas;
     this.#video = video;
@@ -247,6 +283,7 @@ export class VideoReflection extends EventTarget {
 
   async _start(app) {
     this.#app = app;
+    this.#createMarks = app.startupMarks();
     const o = this.#options;
     this.#size = toSize(o.size);
     if (o.scene !== undefined) this.setScene(o.scene);
@@ -499,8 +536,13 @@ export class VideoReflection extends EventTarget {
     app.frame();
     const ms = performance.now() - t0;
     const s = this.#samples;
-    s.push({ t: t0, ms, uploads: app.uploads(), presented: app.videoFramesPresented() });
+    const uploads = app.uploads();
+    s.push({ t: t0, ms, uploads, presented: app.videoFramesPresented() });
     if (s.length > HISTORY) s.splice(0, s.length - HISTORY);
+    const t1 = t0 + ms;
+    this.#firstFrameAt ??= t1;
+    if (uploads > 0) this.#firstVideoFrameAt ??= t1;
+    if (this.#allBuiltFor !== app) this.#buildNextMethodSoon(app);
     if (!this.#firstFrame) {
       this.#firstFrame = true;
       this.dispatchEvent(new CustomEvent('ready'));
@@ -517,6 +559,26 @@ export class VideoReflection extends EventTarget {
   /** Whether a frame has been drawn (the 'ready' event has fired). */
   get ready() {
     return this.#firstFrame;
+  }
+
+  /**
+   * Where this view's start-up went, each a performance.now() time (ms since navigation),
+   * null where not reached yet: see StartupProfile in video-reflection.d.ts.
+   */
+  startupProfile() {
+    const wasm = performance
+      .getEntriesByType('resource')
+      .filter((e) => e.name.endsWith('.wasm'))
+      .sort((a, b) => a.startTime - b.startTime)[0];
+    return {
+      moduleRequested: this.#loadTime?.requested ?? null,
+      wasmFetched: wasm ? wasm.responseEnd : null,
+      moduleReady: this.#loadTime?.ready ?? null,
+      connected: this.#createMarks?.connected ?? null,
+      rendererBuilt: this.#createMarks?.rendererBuilt ?? null,
+      firstFrame: this.#firstFrameAt,
+      firstVideoFrame: this.#firstVideoFrameAt,
+    };
   }
 
   #frame() {
@@ -540,6 +602,23 @@ export class VideoReflection extends EventTarget {
       return;
     }
     this.#raf = requestAnimationFrame((t) => this.#frame(t));
+  }
+
+  // The methods not shown are built between frames, one after each frame, so that the first
+  // frame waits for none of them and, soon after, a switch to any costs nothing.
+  #buildNextMethodSoon(app) {
+    if (this.#buildScheduled) return;
+    this.#buildScheduled = true;
+    setTimeout(() => {
+      this.#buildScheduled = false;
+      if (this.#destroyed || this.#fatal || this.#app !== app) return;
+      try {
+        if (!app.buildNextMethod()) this.#allBuiltFor = app;
+      } catch (err) {
+        this.#stopLoop();
+        this.#report(`The renderer stopped on an internal error (${errorText(err)}); reload the page.`, err, true, 'internal');
+      }
+    }, 0);
   }
 
   #rebuild(why) {
@@ -742,6 +821,7 @@ export async function createVideoReflection(canvas, options = {}) {
     throw new Error(`createVideoReflection needs a <canvas> element, got ${canvas}`);
   }
   const { App } = await loadModule(options.wasmUrl, options.backend);
+  const loadTime = loadTimes[await buildFor(options.backend, options.wasmUrl)];
   let video = options.video;
   let owns = false;
   let src = '';
@@ -768,7 +848,7 @@ export async function createVideoReflection(canvas, options = {}) {
     failure.kind = err?.kind ?? 'internal';
     throw failure;
   }
-  const view = new VideoReflection(target, video, owns, options, src, App);
+  const view = new VideoReflection(target, video, owns, options, src, App, loadTime);
   try {
     await view._start(app);
   } catch (err) {

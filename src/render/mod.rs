@@ -324,8 +324,9 @@ impl Drop for OwnedTarget {
     }
 }
 
-/// Draws the scene with the chosen method. Pipelines for every method are built at creation,
-/// so switching methods costs nothing.
+/// Draws the scene with the chosen method. A method is built (its pipelines and buffers) by its
+/// first frame, so that start-up pays for the method shown only; a caller that wants switching
+/// to cost nothing builds the others between frames ([`Renderer::build_next_method`]).
 pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
@@ -348,8 +349,12 @@ pub struct Renderer {
     video: VideoTexture,
     /// The video's upload count when the last frame was drawn.
     uploads_drawn: u64,
-    /// One per entry of the registry, in its order.
-    methods: Vec<BuiltMethod>,
+    target_format: wgpu::TextureFormat,
+    /// The texture method's pipelines, built by its first size and shared by the others.
+    texture_pipelines: std::cell::OnceCell<texture::TexturePipelines>,
+    /// One per entry of the registry, in its order; `None` until built (see
+    /// [`Renderer::build_method`]).
+    methods: Vec<Option<BuiltMethod>>,
     method: Method,
     depth: Option<OwnedTarget>,
 }
@@ -385,7 +390,7 @@ impl ViewBinding {
 }
 
 impl Renderer {
-    /// Builds every method's pipelines for targets of `target_format` (an sRGB format, so the
+    /// Prepares to draw into targets of `target_format` (an sRGB format, so the
     /// video's sRGB values reach the screen unchanged) and uploads `scene`.
     pub fn new(
         device: &wgpu::Device,
@@ -403,20 +408,6 @@ impl Renderer {
         let origin = render_origin(&scene);
         let meshes = scene.meshes().relative_to(origin);
         let buffers = SceneBuffers::new(device, &meshes);
-        let texture_pipelines = std::cell::OnceCell::new();
-        let build = MethodBuild {
-            device,
-            pipelines: &pipelines,
-            target_format,
-            texture_pipelines: &texture_pipelines,
-        };
-        let methods = registry::METHODS
-            .iter()
-            .map(|spec| BuiltMethod {
-                method: (spec.build)(&build),
-                size: None,
-            })
-            .collect();
         Ok(Self {
             real_view: ViewBinding::new(device, pipelines.view_layout(), "view: real"),
             mirrored_view: ViewBinding::new(device, pipelines.view_layout(), "view: mirrored"),
@@ -434,7 +425,9 @@ impl Renderer {
             buffers,
             video,
             uploads_drawn: 0,
-            methods,
+            target_format,
+            texture_pipelines: std::cell::OnceCell::new(),
+            methods: registry::METHODS.iter().map(|_| None).collect(),
             method: Method::GEOMETRIC,
             depth: None,
         })
@@ -448,9 +441,10 @@ impl Renderer {
     /// it holds, so that only the method drawn holds memory for them.
     pub fn set_method(&mut self, method: Method) {
         if method != self.method {
-            let left = &mut self.methods[self.method.index()];
-            left.method.release();
-            left.size = None;
+            if let Some(left) = &mut self.methods[self.method.index()] {
+                left.method.release();
+                left.size = None;
+            }
         }
         self.method = method;
     }
@@ -557,6 +551,8 @@ impl Renderer {
         timestamps: Option<(&PassTimestamps, u32)>,
     ) {
         let size = (size.0.max(1), size.1.max(1));
+        let current = self.method.index();
+        self.build_method(current);
         let depth = self.depth_view(size).clone();
         let aspect = size.0 as f32 / size.1 as f32;
         // Everything the GPU sees is relative to the render origin, like the meshes.
@@ -582,7 +578,7 @@ impl Renderer {
             &mut self.mirrored_solids,
         );
 
-        let built = &mut self.methods[self.method.index()];
+        let built = self.methods[current].as_mut().expect("built above");
         if built.size != Some(size) {
             built.method.resize(&self.device, size);
             built.size = Some(size);
@@ -621,5 +617,39 @@ impl Renderer {
         }
         self.queue.submit([encoder.finish()]);
         self.uploads_drawn = self.video.uploads();
+    }
+
+    /// Builds one method not built yet, in the registry's order; false when all were built.
+    /// The component calls it after each frame, outside the frame, until it returns false.
+    pub fn build_next_method(&mut self) -> bool {
+        match self.methods.iter().position(Option::is_none) {
+            Some(next) => {
+                self.build_method(next);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// How many of the registry's methods are built: none before the first frame.
+    pub fn methods_built(&self) -> usize {
+        self.methods.iter().filter(|m| m.is_some()).count()
+    }
+
+    /// Builds the `index`th method of the registry (its pipelines and buffers) unless it is.
+    fn build_method(&mut self, index: usize) {
+        if self.methods[index].is_some() {
+            return;
+        }
+        let build = MethodBuild {
+            device: &self.device,
+            pipelines: &self.pipelines,
+            target_format: self.target_format,
+            texture_pipelines: &self.texture_pipelines,
+        };
+        self.methods[index] = Some(BuiltMethod {
+            method: (registry::METHODS[index].build)(&build),
+            size: None,
+        });
     }
 }

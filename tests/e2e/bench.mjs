@@ -1,6 +1,6 @@
 // The browser half of `make bench`: on each backend (WebGPU with SwiftShader's flags; WebGL2
-// with WebGPU unavailable), the time from navigation to the demo's first drawn frame, then the
-// benchmark of www/benchmark.html (the same matrix and scoring as the native one, in wasm).
+// with WebGPU unavailable), the benchmark of www/benchmark.html (the same matrix and scoring
+// as the native one, in wasm). The start-up is tests/e2e/startup.mjs's.
 //
 //   node tests/e2e/bench.mjs [--full] [--frames N] [--out docs/bench]
 
@@ -17,7 +17,6 @@ const option = (name, fallback) => {
 const full = args.includes('--full');
 const frames = Number(option('--frames', '100'));
 const outDir = path.resolve(option('--out', 'target/bench'));
-const STARTS = 3;
 
 const server = await serve('.');
 const report = { machine: { note: 'headless Chromium, software rendering (SwiftShader)' }, backends: {} };
@@ -26,21 +25,6 @@ try {
     const browser = await launch(backend);
     report.machine.browser = browser.version();
     try {
-      const starts = [];
-      for (let i = 0; i < STARTS; i += 1) {
-        const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-        await page.goto(`${server.url}/`);
-        await page.waitForFunction(() => document.body.dataset.ready === '1' || document.body.dataset.error, null, { polling: 'raf', timeout: 120000 });
-        const started = await page.evaluate(() => ({
-          ms: performance.now(),
-          error: document.body.dataset.error || null,
-          backend: window.videoReflection?.app?.backend?.() ?? null,
-        }));
-        if (started.error) throw new Error(`${backend}: the page failed: ${started.error}`);
-        starts.push(started);
-        await page.close();
-      }
-      console.error(`bench: ${backend}: first frame after ${starts.map((s) => s.ms.toFixed(0)).join(', ')} ms`);
       const page = await browser.newPage();
       page.on('pageerror', (e) => console.error(`bench: ${backend}: page error: ${e.message}`));
       await page.goto(`${server.url}/www/benchmark.html?autorun=1&quick=${full ? 0 : 1}&frames=${frames}`);
@@ -48,13 +32,7 @@ try {
       const result = await page.evaluate(() => window.benchmarkResult || { error: window.benchmarkError });
       if (result.error) throw new Error(`${backend}: the benchmark failed: ${result.error}`);
       await page.close();
-      const sorted = starts.map((s) => s.ms).sort((a, b) => a - b);
-      report.backends[backend] = {
-        first_frame_ms_median: sorted[Math.floor(sorted.length / 2)],
-        first_frame_ms: sorted,
-        page_backend: starts[0].backend,
-        benchmark: result,
-      };
+      report.backends[backend] = { benchmark: result };
       console.error(`bench: ${backend}: ${JSON.stringify(result.summary)}`);
     } finally {
       await browser.close();
@@ -68,7 +46,6 @@ writeFileSync(path.join(outDir, 'browser.json'), JSON.stringify(report, null, 2)
 const summary = Object.fromEntries(
   Object.entries(report.backends).map(([name, b]) => [name, {
     backend: b.benchmark.machine.backend,
-    first_frame_ms_median: Math.round(b.first_frame_ms_median),
     geometric_over_stencil_throughput_min: b.benchmark.summary.geometric_over_stencil_throughput_min,
     geometric_over_none_frame_time_max: b.benchmark.summary.geometric_over_none_frame_time_max,
   }]),

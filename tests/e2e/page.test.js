@@ -94,6 +94,14 @@ describeEachBackend('page', (backend, browser) => {
     await waitFrames(page, 3);
     const after = await stats(page);
     assert.ok(after.uploads > s.uploads || after.uploads >= 3, `video frames are uploaded (${s.uploads} -> ${after.uploads})`);
+    // The start-up's steps, each reached, in the order they happen.
+    const profile = await page.evaluate(() => window.videoReflection.view.startupProfile());
+    const order = ['moduleRequested', 'moduleReady', 'connected', 'rendererBuilt', 'firstFrame', 'firstVideoFrame'];
+    for (const mark of [...order, 'wasmFetched']) assert.equal(typeof profile[mark], 'number', `startupProfile().${mark}: ${JSON.stringify(profile)}`);
+    order.slice(1).forEach((mark, i) => assert.ok(profile[order[i]] <= profile[mark], `${order[i]} before ${mark}: ${JSON.stringify(profile)}`));
+    assert.ok(profile.moduleRequested <= profile.wasmFetched && profile.wasmFetched <= profile.moduleReady, JSON.stringify(profile));
+    // The first frame built the method shown only; the others are built between frames.
+    await page.waitForFunction(() => window.videoReflection.view.app.methodsBuilt() === window.videoReflection.view.methods.length, null, { timeout: 60000 });
     assert.equal(await page.isHidden('#loading'), true, 'the loading indicator is gone');
     const img = await canvasPixels(page, `${backend}-first-frame.png`);
     assert.ok(brightness(img).std > 20, 'the canvas shows a scene, not a flat colour');

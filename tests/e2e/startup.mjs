@@ -1,0 +1,107 @@
+// Start-up, step by step: the demo page opened afresh in headless Chromium on each backend
+// (WebGPU on SwiftShader; WebGL2 with WebGPU unavailable), the served (optimised) wasm, and
+// where the time from navigation to the first drawn frame and to the first video frame on the
+// screen went, from the component's startupProfile() (see StartupProfile in
+// www/video-reflection.d.ts). Each page is a new browser context, so nothing is cached.
+//
+//   node tests/e2e/startup.mjs [--starts N] [--out docs/bench]
+//
+// Writes startup.json (every start) and startup.md (the medians, step by step).
+
+import { mkdirSync, writeFileSync } from 'node:fs';
+import path from 'node:path';
+import { launch } from './browser.js';
+import { serve } from './server.js';
+
+const args = process.argv.slice(2);
+const option = (name, fallback) => {
+  const i = args.indexOf(name);
+  return i >= 0 ? args[i + 1] : fallback;
+};
+const starts = Number(option('--starts', '5'));
+const outDir = path.resolve(option('--out', 'target/bench'));
+
+// The profile's marks in the order they happen, and what the step ending at each one does.
+const STEPS = [
+  ['moduleRequested', 'page and scripts loaded, the module asked for'],
+  ['wasmFetched', 'the .wasm downloaded'],
+  ['moduleReady', 'the wasm compiled and instantiated'],
+  ['connected', 'GPU adapter and device'],
+  ['rendererBuilt', 'the renderer: meshes, shared pipelines'],
+  ['firstFrame', 'the first frame: the method shown built, drawn'],
+  ['firstVideoFrame', 'the first video frame drawn'],
+];
+
+const median = (values) => {
+  const sorted = [...values].sort((a, b) => a - b);
+  const mid = Math.floor(sorted.length / 2);
+  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+};
+
+async function profileOnce(browser, url) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });
+  try {
+    const page = await context.newPage();
+    await page.goto(url);
+    await page.waitForFunction(
+      () => document.body.dataset.error || window.videoReflection?.view?.startupProfile().firstVideoFrame != null,
+      null,
+      { polling: 'raf', timeout: 120000 },
+    );
+    return await page.evaluate(() => ({
+      error: document.body.dataset.error || null,
+      backend: window.videoReflection?.view?.backend ?? null,
+      profile: window.videoReflection?.view?.startupProfile() ?? null,
+    }));
+  } finally {
+    await context.close();
+  }
+}
+
+const server = await serve('.');
+const report = { machine: { note: 'headless Chromium, software rendering (SwiftShader)' }, starts, backends: {} };
+try {
+  for (const backend of ['webgpu', 'webgl2']) {
+    const browser = await launch(backend);
+    report.machine.browser = browser.version();
+    try {
+      const runs = [];
+      // One start first, not counted: the server's and the disk's caches warmed.
+      for (let i = 0; i <= starts; i += 1) {
+        const run = await profileOnce(browser, `${server.url}/`);
+        if (run.error) throw new Error(`${backend}: the page failed: ${run.error}`);
+        if (i > 0) runs.push(run);
+      }
+      const medians = Object.fromEntries(STEPS.map(([mark]) => [mark, median(runs.map((r) => r.profile[mark]))]));
+      report.backends[backend] = { page_backend: runs[0].backend, medians, runs: runs.map((r) => r.profile) };
+      console.error(`startup: ${backend} (${runs[0].backend}): first frame ${medians.firstFrame.toFixed(0)} ms, first video frame ${medians.firstVideoFrame.toFixed(0)} ms`);
+    } finally {
+      await browser.close();
+    }
+  }
+} finally {
+  await server.close();
+}
+
+const backends = Object.keys(report.backends);
+const rows = STEPS.map(([mark, what], i) => {
+  const cells = backends.map((b) => {
+    const m = report.backends[b].medians;
+    const step = m[mark] - (i > 0 ? m[STEPS[i - 1][0]] : 0);
+    return `${step.toFixed(0)} (${m[mark].toFixed(0)})`;
+  });
+  return `| ${what} | ${cells.join(' | ')} |`;
+});
+const table = [
+  `Start-up of the demo page, median of ${starts} fresh starts per backend (${report.machine.browser}, ${report.machine.note}),`,
+  'by `tests/e2e/startup.mjs`: each step in ms, and in brackets the time since navigation.',
+  '',
+  `| step | ${backends.map((b) => report.backends[b].page_backend).join(' | ')} |`,
+  `|---|${backends.map(() => '---:').join('|')}|`,
+  ...rows,
+  '',
+].join('\n');
+mkdirSync(outDir, { recursive: true });
+writeFileSync(path.join(outDir, 'startup.json'), JSON.stringify(report, null, 2));
+writeFileSync(path.join(outDir, 'startup.md'), table);
+console.log(table);
