@@ -134,6 +134,9 @@ export type Point = [x: number, y: number];
 export interface StartupProfile {
   /** The wasm module asked for (its first load on this page). */
   moduleRequested: number | null;
+  /** Its build chosen (with no backend named: once the browser said whether it gives a
+   * WebGPU adapter). */
+  buildChosen: number | null;
   /** Its .wasm file downloaded (Resource Timing's responseEnd). */
   wasmFetched: number | null;
   /** Compiled and instantiated. */
@@ -142,8 +145,11 @@ export interface StartupProfile {
   connected: number | null;
   /** The renderer built: the scene's meshes and shared pipelines. */
   rendererBuilt: number | null;
-  /** The first frame drawn (the method shown is built by it). */
+  /** The first frame drawn (the method shown is built by it), its commands given to the
+   * browser. */
   firstFrame: number | null;
+  /** The animation frame after it: the browser has drawn and shown it. */
+  firstFrameShown: number | null;
   /** The first frame drawn with a frame of the video in it. */
   firstVideoFrame: number | null;
 }

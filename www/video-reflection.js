@@ -28,7 +28,7 @@ const BUILDS = {
 };
 const glues = {}; // name -> Promise of the build's JavaScript glue (imported, not initialised)
 const builds = {}; // name -> Promise of the initialised module
-const loadTimes = {}; // name -> { requested, ready }: performance.now() of its first load
+const loadTimes = {}; // name -> { requested, chosen, ready }: performance.now() of its first load
 let current = null; // the module loaded last, for methods() and paperViews()
 let autoBuild = null; // the build for the best backend, decided once
 
@@ -65,8 +65,9 @@ async function buildFor(backend, wasmUrl) {
 /** Loads and initialises the wasm module for `backend` ('webgpu', 'webgl2' or the best one)
  * once (later calls for the same build share the first load); resolves to the module. */
 export async function loadModule(wasmUrl, backend) {
+  const requested = performance.now();
   const build = await buildFor(backend, wasmUrl);
-  loadTimes[build] ??= { requested: performance.now(), ready: null };
+  loadTimes[build] ??= { requested, chosen: performance.now(), ready: null };
   builds[build] ??= (async () => {
     // The .wasm downloads (and compiles, streaming) beside the glue script, not after it.
     const wasm = fetch(wasmUrl ?? BUILDS[build].wasm());
@@ -253,8 +254,10 @@ export class VideoReflection extends EventTarget {
   #videoListeners = new AbortController();
   #samples = []; // { t, ms, uploads, presented }
   #firstFrame = false;
-  /** performance.now() after the first frame drawn, and after the first with a video frame. */
+  /** performance.now() after the first frame drawn, at the animation frame after it (the
+   * browser has shown it), and after the first frame with a video frame. */
   #firstFrameAt = null;
+  #firstFrameShownAt = null;
   #firstVideoFrameAt = null;
   /** The start-up's earlier steps: { requested, ready } of the module, App.startupMarks(). */
   #loadTime;
@@ -540,7 +543,12 @@ export class VideoReflection extends EventTarget {
     s.push({ t: t0, ms, uploads, presented: app.videoFramesPresented() });
     if (s.length > HISTORY) s.splice(0, s.length - HISTORY);
     const t1 = t0 + ms;
-    this.#firstFrameAt ??= t1;
+    if (this.#firstFrameAt === null) {
+      this.#firstFrameAt = t1;
+      requestAnimationFrame(() => {
+        this.#firstFrameShownAt = performance.now();
+      });
+    }
     if (uploads > 0) this.#firstVideoFrameAt ??= t1;
     if (this.#allBuiltFor !== app) this.#buildNextMethodSoon(app);
     if (!this.#firstFrame) {
@@ -572,11 +580,13 @@ export class VideoReflection extends EventTarget {
       .sort((a, b) => a.startTime - b.startTime)[0];
     return {
       moduleRequested: this.#loadTime?.requested ?? null,
+      buildChosen: this.#loadTime?.chosen ?? null,
       wasmFetched: wasm ? wasm.responseEnd : null,
       moduleReady: this.#loadTime?.ready ?? null,
       connected: this.#createMarks?.connected ?? null,
       rendererBuilt: this.#createMarks?.rendererBuilt ?? null,
       firstFrame: this.#firstFrameAt,
+      firstFrameShown: this.#firstFrameShownAt,
       firstVideoFrame: this.#firstVideoFrameAt,
     };
   }

@@ -95,9 +95,11 @@ describeEachBackend('page', (backend, browser) => {
     const after = await stats(page);
     assert.ok(after.uploads > s.uploads || after.uploads >= 3, `video frames are uploaded (${s.uploads} -> ${after.uploads})`);
     // The start-up's steps, each reached, in the order they happen.
+    await page.waitForFunction(() => window.videoReflection.view.startupProfile().firstFrameShown !== null);
     const profile = await page.evaluate(() => window.videoReflection.view.startupProfile());
-    const order = ['moduleRequested', 'moduleReady', 'connected', 'rendererBuilt', 'firstFrame', 'firstVideoFrame'];
-    for (const mark of [...order, 'wasmFetched']) assert.equal(typeof profile[mark], 'number', `startupProfile().${mark}: ${JSON.stringify(profile)}`);
+    const order = ['moduleRequested', 'buildChosen', 'moduleReady', 'connected', 'rendererBuilt', 'firstFrame', 'firstFrameShown'];
+    assert.ok(profile.firstFrame <= profile.firstVideoFrame, JSON.stringify(profile));
+    for (const mark of [...order, 'wasmFetched', 'firstVideoFrame']) assert.equal(typeof profile[mark], 'number', `startupProfile().${mark}: ${JSON.stringify(profile)}`);
     order.slice(1).forEach((mark, i) => assert.ok(profile[order[i]] <= profile[mark], `${order[i]} before ${mark}: ${JSON.stringify(profile)}`));
     assert.ok(profile.moduleRequested <= profile.wasmFetched && profile.wasmFetched <= profile.moduleReady, JSON.stringify(profile));
     // The first frame built the method shown only; the others are built between frames.

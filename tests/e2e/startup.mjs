@@ -1,7 +1,7 @@
 // Start-up, step by step: the demo page opened afresh in headless Chromium on each backend
 // (WebGPU on SwiftShader; WebGL2 with WebGPU unavailable), the served (optimised) wasm, and
-// where the time from navigation to the first drawn frame and to the first video frame on the
-// screen went, from the component's startupProfile() (see StartupProfile in
+// where the time from navigation to the first frame on the screen went (and when the first
+// frame with the video in it was drawn), from the component's startupProfile() (see StartupProfile in
 // www/video-reflection.d.ts). Each page is a new browser context, so nothing is cached.
 //
 //   node tests/e2e/startup.mjs [--starts N] [--out docs/bench]
@@ -23,13 +23,14 @@ const outDir = path.resolve(option('--out', 'target/bench'));
 
 // The profile's marks in the order they happen, and what the step ending at each one does.
 const STEPS = [
-  ['moduleRequested', 'page and scripts loaded, the module asked for'],
+  ['moduleRequested', 'the page and its scripts loaded, the module asked for'],
+  ['buildChosen', 'the build chosen (is there a WebGPU adapter?)'],
   ['wasmFetched', 'the .wasm downloaded'],
   ['moduleReady', 'the wasm compiled and instantiated'],
   ['connected', 'GPU adapter and device'],
   ['rendererBuilt', 'the renderer: meshes, shared pipelines'],
-  ['firstFrame', 'the first frame: the method shown built, drawn'],
-  ['firstVideoFrame', 'the first video frame drawn'],
+  ['firstFrame', 'the first frame: the method shown built, its commands given'],
+  ['firstFrameShown', 'the first frame drawn by the GPU and shown'],
 ];
 
 const median = (values) => {
@@ -44,7 +45,10 @@ async function profileOnce(browser, url) {
     const page = await context.newPage();
     await page.goto(url);
     await page.waitForFunction(
-      () => document.body.dataset.error || window.videoReflection?.view?.startupProfile().firstVideoFrame != null,
+      () => {
+        const profile = window.videoReflection?.view?.startupProfile();
+        return document.body.dataset.error || (profile?.firstVideoFrame != null && profile?.firstFrameShown != null);
+      },
       null,
       { polling: 'raf', timeout: 120000 },
     );
@@ -72,9 +76,10 @@ try {
         if (run.error) throw new Error(`${backend}: the page failed: ${run.error}`);
         if (i > 0) runs.push(run);
       }
-      const medians = Object.fromEntries(STEPS.map(([mark]) => [mark, median(runs.map((r) => r.profile[mark]))]));
+      const marks = [...STEPS.map(([mark]) => mark), 'firstVideoFrame'];
+      const medians = Object.fromEntries(marks.map((mark) => [mark, median(runs.map((r) => r.profile[mark]))]));
       report.backends[backend] = { page_backend: runs[0].backend, medians, runs: runs.map((r) => r.profile) };
-      console.error(`startup: ${backend} (${runs[0].backend}): first frame ${medians.firstFrame.toFixed(0)} ms, first video frame ${medians.firstVideoFrame.toFixed(0)} ms`);
+      console.error(`startup: ${backend} (${runs[0].backend}): first frame shown ${medians.firstFrameShown.toFixed(0)} ms, first video frame drawn ${medians.firstVideoFrame.toFixed(0)} ms`);
     } finally {
       await browser.close();
     }
@@ -94,11 +99,13 @@ const rows = STEPS.map(([mark, what], i) => {
 });
 const table = [
   `Start-up of the demo page, median of ${starts} fresh starts per backend (${report.machine.browser}, ${report.machine.note}),`,
-  'by `tests/e2e/startup.mjs`: each step in ms, and in brackets the time since navigation.',
+  'by `tests/e2e/startup.mjs`: each step in ms (the difference of its median from the one before), and in brackets the time since navigation.',
   '',
   `| step | ${backends.map((b) => report.backends[b].page_backend).join(' | ')} |`,
   `|---|${backends.map(() => '---:').join('|')}|`,
   ...rows,
+  '',
+  `The first frame with the video in it was drawn at ${backends.map((b) => `${report.backends[b].medians.firstVideoFrame.toFixed(0)} ms (${report.backends[b].page_backend})`).join(' and ')}.`,
   '',
 ].join('\n');
 mkdirSync(outDir, { recursive: true });

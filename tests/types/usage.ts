@@ -16,7 +16,7 @@ import {
 } from '../../www/video-reflection.js';
 import { createVideoReflection as elementApi, TAG_NAME, VideoReflectionElement } from '../../www/video-reflection-element.js';
 import type { ElementErrorDetail } from '../../www/video-reflection-element.js';
-import type { Camera, CameraState, ErrorDetail, ErrorKind, MethodInfo, RendererError, MethodName, Options, Point, Size, Stats, Vec3 } from '../../www/video-reflection.js';
+import type { Camera, CameraState, ErrorDetail, ErrorKind, MethodInfo, RendererError, MethodName, Options, Point, Size, StartupProfile, Stats, Vec3 } from '../../www/video-reflection.js';
 
 export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): Promise<void> {
   await loadModule();
@@ -172,6 +172,11 @@ export async function refused(canvas: HTMLCanvasElement, view: VideoReflection):
   });
   // @ts-expect-error stats() has no fps100
   console.log(view.stats().fps100);
+  const startup: StartupProfile = view.startupProfile();
+  const shown: number | null = startup.firstFrameShown;
+  console.log(shown === null ? 'not yet' : shown - (startup.moduleRequested ?? 0));
+  // @ts-expect-error a step not yet reached is null: not a number to compute with
+  console.log(startup.firstVideoFrame.toFixed(0));
   // @ts-expect-error setVideo resolves to the element, not a string
   const src: string = await view.setVideo('clip.webm');
   console.log(src);
