@@ -6,6 +6,7 @@
 pub mod bench;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
+pub mod glossy;
 pub mod metrics;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod png_file;

@@ -8,6 +8,8 @@
 use glam::{Vec2, Vec3};
 
 use video_reflection::geometry::Rect3;
+
+use crate::glossy::{hammersley, reflect, GlossyMaterial};
 use video_reflection::scene::{Scene, BACKGROUND};
 
 /// One video frame: sRGB RGBA8, top row first.
@@ -342,6 +344,101 @@ impl<'a> ReferenceScene<'a> {
             ]);
         });
         pixels
+    }
+}
+
+/// How the glossy ground truth integrates each floor pixel's lobe.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GlossySampling {
+    /// Visible normals drawn per floor pixel (one for a mirror, whose lobe is one direction).
+    pub samples: u32,
+    /// Seeds each pixel's shift of the sample set: another seed, another estimate.
+    pub seed: u32,
+}
+
+impl ReferenceScene<'_> {
+    /// The image with the floor of `material`: at each floor pixel the specular lobe is
+    /// integrated by sampling the normals the eye sees ([`crate::glossy`]), each sample's
+    /// reflected ray traced into the scene and weighted `F G2 / G1`; the floor's own lit colour
+    /// keeps what the lobe does not reflect. Deterministic for a `sampling`. For a mirror
+    /// material it is [`ReferenceScene::render`], to the bit.
+    pub fn render_glossy(
+        &self,
+        size: (u32, u32),
+        video: &VideoFrame,
+        material: &GlossyMaterial,
+        sampling: GlossySampling,
+    ) -> Vec<u8> {
+        let mut pixels = Vec::with_capacity(4 * (size.0 * size.1) as usize);
+        let mut pixel = 0u32;
+        let seed = crate::glossy::hash(sampling.seed);
+        self.for_each_ray(size, |origin, direction, near, far| {
+            let colour = match self.first_seen(origin, direction, (near, far)) {
+                Ok(point) => {
+                    let shift = crate::glossy::shift_for(pixel ^ seed);
+                    self.glossy_floor(point, direction, far, video, material, sampling, shift)
+                }
+                Err(object) => object.map_or(BACKGROUND, |hit| self.shade(&hit, video)),
+            };
+            pixel += 1;
+            pixels.extend([
+                linear_to_srgb(colour.x),
+                linear_to_srgb(colour.y),
+                linear_to_srgb(colour.z),
+                255,
+            ]);
+        });
+        pixels
+    }
+
+    /// The linear colour of the floor at `point`, seen along `direction`.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "one pixel's whole context; a struct would be built per pixel for nothing"
+    )]
+    fn glossy_floor(
+        &self,
+        point: Vec3,
+        direction: Vec3,
+        far: f32,
+        video: &VideoFrame,
+        material: &GlossyMaterial,
+        sampling: GlossySampling,
+        shift: Vec2,
+    ) -> Vec3 {
+        let plane = self.floor.plane();
+        let n = plane.normal();
+        let own = self.lit(self.floor_albedo(point), n);
+        let (x, y) = plane.axes();
+        let to_eye = -direction;
+        let v = Vec3::new(to_eye.dot(x), to_eye.dot(y), to_eye.dot(n));
+        let ggx = material.ggx();
+        let mirror = ggx.alpha == 0.0;
+        let count = if mirror { 1 } else { sampling.samples.max(1) };
+        let reflectivity = self.scene.floor.reflectivity;
+        let (mut weight, mut light) = (0.0, Vec3::ZERO);
+        for i in 0..count {
+            let h = ggx.sample_visible_normal(v, hammersley(i, count, shift));
+            let l = reflect(v, h);
+            if l.z <= 0.0 {
+                continue;
+            }
+            let w = material.reflectance(reflectivity, v.dot(h)) * ggx.masking_shadowing(v.z, l.z)
+                / ggx.masking(v.z);
+            // A mirror's one ray as `trace` computes it, so that the two agree to the bit.
+            let world = if mirror {
+                direction - 2.0 * direction.dot(n) * n
+            } else {
+                l.x * x + l.y * y + l.z * n
+            };
+            let seen = self
+                .nearest(point, world, (1e-4, far))
+                .map_or(BACKGROUND, |hit| self.shade(&hit, video));
+            weight += w;
+            light += seen * w;
+        }
+        let count = count as f32;
+        own * (1.0 - weight / count) + light / count
     }
 }
 

@@ -178,6 +178,31 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
             ],
             "cannot be vertical",
         ),
+        // The glossy ground truth's material: checked, and only with --ground-truth.
+        (
+            vec![
+                "--method",
+                "stencil",
+                "--ground-truth",
+                "--roughness",
+                "1.5",
+            ],
+            "roughness is 1.5",
+        ),
+        (
+            vec![
+                "--method",
+                "stencil",
+                "--ground-truth",
+                "--fresnel-f0",
+                "-0.1",
+            ],
+            "fresnel_f0 is -0.1",
+        ),
+        (
+            vec!["--method", "stencil", "--roughness", "0.3"],
+            "--ground-truth",
+        ),
     ];
     for (args, expected) in cases {
         let mut all: Vec<&str> = base.to_vec();

@@ -10,7 +10,8 @@ use video_reflection::headless::{render_to_rgba, Gpu};
 use video_reflection::render::registry::PlacedCorners;
 use video_reflection::{Method, Renderer, Scene};
 use video_reflection_lab::cli::method_parser;
-use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
+use video_reflection_lab::glossy::GlossyMaterial;
+use video_reflection_lab::reference::{GlossySampling, ReferenceScene, VideoFrame};
 use video_reflection_lab::{png_file, test_pattern};
 
 /// Draws one frame of a reflection method to a PNG (the camera's up is world +y).
@@ -42,6 +43,24 @@ struct Args {
     /// describes the method's corners).
     #[arg(long)]
     ground_truth: bool,
+    /// With --ground-truth: the floor's GGX roughness (0, a mirror, unless given).
+    #[arg(
+        long,
+        requires = "ground_truth",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    roughness: f32,
+    /// With --ground-truth: Schlick's Fresnel with this reflectance at normal incidence
+    /// (0.04 for polished stone) instead of the scene's constant reflectivity.
+    #[arg(long, requires = "ground_truth", allow_hyphen_values = true)]
+    fresnel_f0: Option<f32>,
+    /// With --ground-truth and a rough floor: samples of the lobe per floor pixel, and the
+    /// seed of their per-pixel shifts.
+    #[arg(long, requires = "ground_truth", default_value_t = 1024)]
+    samples: u32,
+    #[arg(long, requires = "ground_truth", default_value_t = 1)]
+    seed: u32,
     /// Print a JSON report as the last line on stdout; its `reflection_corners_px` are the
     /// screen's reflected corners where the chosen method places them.
     #[arg(long)]
@@ -119,9 +138,18 @@ fn run(args: Args) -> Result<(), String> {
             height: ph,
             rgba: &pattern,
         };
+        let material = GlossyMaterial {
+            roughness: args.roughness,
+            fresnel_f0: args.fresnel_f0,
+        };
+        material.validate()?;
+        let sampling = GlossySampling {
+            samples: args.samples,
+            seed: args.seed,
+        };
         ReferenceScene::new(renderer.scene())
             .map_err(|e| e.to_string())?
-            .render(size, &video)
+            .render_glossy(size, &video, &material, sampling)
     } else {
         render_to_rgba(&mut renderer, size).map_err(|e| e.to_string())?
     };
