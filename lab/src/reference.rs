@@ -336,12 +336,7 @@ impl<'a> ReferenceScene<'a> {
         let mut pixels = Vec::with_capacity(4 * (size.0 * size.1) as usize);
         self.for_each_ray(size, |origin, direction, near, far| {
             let colour = self.trace(origin, direction, near, far, video);
-            pixels.extend([
-                linear_to_srgb(colour.x),
-                linear_to_srgb(colour.y),
-                linear_to_srgb(colour.z),
-                255,
-            ]);
+            pixels.extend(opaque_srgb(colour));
         });
         pixels
     }
@@ -381,12 +376,7 @@ impl ReferenceScene<'_> {
                 Err(object) => object.map_or(BACKGROUND, |hit| self.shade(&hit, video)),
             };
             pixel += 1;
-            pixels.extend([
-                linear_to_srgb(colour.x),
-                linear_to_srgb(colour.y),
-                linear_to_srgb(colour.z),
-                255,
-            ]);
+            pixels.extend(opaque_srgb(colour));
         });
         pixels
     }
@@ -440,6 +430,16 @@ impl ReferenceScene<'_> {
         let count = count as f32;
         own * (1.0 - weight / count) + light / count
     }
+}
+
+/// A linear colour as an opaque sRGB RGBA8 pixel.
+fn opaque_srgb(colour: Vec3) -> [u8; 4] {
+    [
+        linear_to_srgb(colour.x),
+        linear_to_srgb(colour.y),
+        linear_to_srgb(colour.z),
+        255,
+    ]
 }
 
 /// Pixel masks, rows top first.
