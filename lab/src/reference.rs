@@ -352,36 +352,45 @@ pub struct GlossySampling {
 }
 
 impl ReferenceScene<'_> {
-    /// The image with the floor of `material`: at each floor pixel the specular lobe is
+    /// The images with the floor of `material`: at each floor pixel the specular lobe is
     /// integrated by sampling the normals the eye sees ([`crate::glossy`]), each sample's
     /// reflected ray traced into the scene and weighted `F G2 / G1`; the floor's own lit colour
     /// keeps what the lobe does not reflect. Deterministic for a `sampling`. For a mirror
-    /// material it is [`ReferenceScene::render`], to the bit.
+    /// material `full` is [`ReferenceScene::render`], to the bit.
     pub fn render_glossy(
         &self,
         size: (u32, u32),
         video: &VideoFrame,
         material: &GlossyMaterial,
         sampling: GlossySampling,
-    ) -> Vec<u8> {
-        let mut pixels = Vec::with_capacity(4 * (size.0 * size.1) as usize);
+    ) -> GlossyImages {
+        let capacity = 4 * (size.0 * size.1) as usize;
+        let mut images = GlossyImages {
+            full: Vec::with_capacity(capacity),
+            screen_only: Vec::with_capacity(capacity),
+        };
         let mut pixel = 0u32;
         let seed = crate::glossy::hash(sampling.seed);
         self.for_each_ray(size, |origin, direction, near, far| {
-            let colour = match self.first_seen(origin, direction, (near, far)) {
+            let (full, screen_only) = match self.first_seen(origin, direction, (near, far)) {
                 Ok(point) => {
                     let shift = crate::glossy::shift_for(pixel ^ seed);
                     self.glossy_floor(point, direction, far, video, material, sampling, shift)
                 }
-                Err(object) => object.map_or(BACKGROUND, |hit| self.shade(&hit, video)),
+                Err(object) => {
+                    let seen = object.map_or(BACKGROUND, |hit| self.shade(&hit, video));
+                    (seen, seen)
+                }
             };
             pixel += 1;
-            pixels.extend(opaque_srgb(colour));
+            images.full.extend(opaque_srgb(full));
+            images.screen_only.extend(opaque_srgb(screen_only));
         });
-        pixels
+        images
     }
 
-    /// The linear colour of the floor at `point`, seen along `direction`.
+    /// The linear colour of the floor at `point`, seen along `direction`: in the scene, and
+    /// with the screen alone reflected (see [`GlossyImages::screen_only`]).
     #[allow(
         clippy::too_many_arguments,
         reason = "one pixel's whole context; a struct would be built per pixel for nothing"
@@ -395,7 +404,7 @@ impl ReferenceScene<'_> {
         material: &GlossyMaterial,
         sampling: GlossySampling,
         shift: Vec2,
-    ) -> Vec3 {
+    ) -> (Vec3, Vec3) {
         let plane = self.floor.plane();
         let n = plane.normal();
         let own = self.lit(self.floor_albedo(point), n);
@@ -406,7 +415,9 @@ impl ReferenceScene<'_> {
         let mirror = ggx.alpha == 0.0;
         let count = if mirror { 1 } else { sampling.samples.max(1) };
         let reflectivity = self.scene.floor.reflectivity;
+        let screen = self.shapes.last().expect("the screen is always there").0;
         let (mut weight, mut light) = (0.0, Vec3::ZERO);
+        let (mut screen_weight, mut screen_light) = (0.0, Vec3::ZERO);
         for i in 0..count {
             let h = ggx.sample_visible_normal(v, hammersley(i, count, shift));
             let l = reflect(v, h);
@@ -426,10 +437,29 @@ impl ReferenceScene<'_> {
                 .map_or(BACKGROUND, |hit| self.shade(&hit, video));
             weight += w;
             light += seen * w;
+            if let Some((distance, _)) = intersect(screen, point, world) {
+                let on_screen = video.sample(self.screen_uv(point + world * distance));
+                screen_weight += w;
+                screen_light += on_screen * w;
+            }
         }
         let count = count as f32;
-        own * (1.0 - weight / count) + light / count
+        (
+            own * (1.0 - weight / count) + light / count,
+            own * (1.0 - screen_weight / count) + screen_light / count,
+        )
     }
+}
+
+/// The glossy ground truth's two images of one set of samples (sRGB RGBA8, top row first).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GlossyImages {
+    /// The scene as it is.
+    pub full: Vec<u8>,
+    /// The floor reflecting the screen alone, as if the room held nothing else (so nothing
+    /// hides it either): a sample whose ray misses the screen leaves the floor its own colour.
+    /// This is the geometric method's model, which reflects the video and nothing else.
+    pub screen_only: Vec<u8>,
 }
 
 /// A linear colour as an opaque sRGB RGBA8 pixel.

@@ -50,7 +50,7 @@ fn a_mirror_floor_is_todays_truth_to_the_bit() {
             let reference = ReferenceScene::new(&scene).unwrap();
             let mirror = reference.render_glossy(SIZE, video, &GlossyMaterial::MIRROR, SAMPLING);
             assert!(
-                mirror == reference.render(SIZE, video),
+                mirror.full == reference.render(SIZE, video),
                 "{eye:?}: not today's truth"
             );
             // Schlick with F0 = 1 reflects everything at every angle: the mirror truth of a
@@ -65,7 +65,7 @@ fn a_mirror_floor_is_todays_truth_to_the_bit() {
                 .unwrap()
                 .render(SIZE, video);
             assert!(
-                reference.render_glossy(SIZE, video, &total, SAMPLING) == expected,
+                reference.render_glossy(SIZE, video, &total, SAMPLING).full == expected,
                 "{eye:?}: F0 = 1 is not a perfect mirror"
             );
         }
@@ -87,14 +87,14 @@ fn the_glossy_truth_is_deterministic_and_its_noise_is_small() {
             roughness: 0.3,
             fresnel_f0: None,
         };
-        let first = reference.render_glossy(SIZE, video, &rough, SAMPLING);
-        let again = reference.render_glossy(SIZE, video, &rough, SAMPLING);
+        let first = reference.render_glossy(SIZE, video, &rough, SAMPLING).full;
+        let again = reference.render_glossy(SIZE, video, &rough, SAMPLING).full;
         assert!(first == again, "the same seed gave another image");
         let other = GlossySampling {
             seed: 2,
             ..SAMPLING
         };
-        let second = reference.render_glossy(SIZE, video, &rough, other);
+        let second = reference.render_glossy(SIZE, video, &rough, other).full;
         let noise = metrics::flip(&first, &second, SIZE, &regions.reflection);
         let blur = metrics::flip(&mirror, &first, SIZE, &regions.reflection);
         println!(
@@ -182,7 +182,9 @@ fn the_glossy_truth_blurs_far_edges_more_than_near_ones() {
         roughness: 0.2,
         fresnel_f0: None,
     };
-    let glossy = reference.render_glossy(SLICE, &video, &rough, SAMPLING);
+    let glossy = reference
+        .render_glossy(SLICE, &video, &rough, SAMPLING)
+        .full;
     let (near, far) = edge_widths(&profile(&glossy));
     println!("edge widths (rows): mirror {mirror_near:.2} and {mirror_far:.2}, roughness 0.2 {near:.2} near the floor and {far:.2} far from it");
     assert!(
@@ -197,4 +199,45 @@ fn the_glossy_truth_blurs_far_edges_more_than_near_ones() {
         far >= 1.5 * near,
         "the far edge ({far:.2} rows) is not blurred more than the near one ({near:.2})"
     );
+}
+
+/// The screen-only image (the geometric method's model): for a mirror in the bare room it is
+/// the full truth wherever the floor reflects the screen and the floor's own colour (the truth
+/// of a floor that reflects nothing) everywhere else, to the bit. With roughness, part of the
+/// lobe leaves the screen and meets the walls, which only the full image shows: the two part
+/// more, over the reflection region, the rougher the floor.
+#[test]
+fn the_screen_only_truth_reflects_the_screen_and_nothing_else() {
+    with_pattern(|video| {
+        let scene = bare_scene();
+        let reference = ReferenceScene::new(&scene).unwrap();
+        let regions = reference.regions(SIZE);
+        let mirror = reference.render_glossy(SIZE, video, &GlossyMaterial::MIRROR, SAMPLING);
+        let mut matte = scene.clone();
+        matte.floor.reflectivity = 0.0;
+        let unreflecting = ReferenceScene::new(&matte).unwrap().render(SIZE, video);
+        for (i, &inside) in regions.reflection.iter().enumerate() {
+            let expected = if inside { &mirror.full } else { &unreflecting };
+            let pixels = 4 * i..4 * i + 4;
+            assert_eq!(
+                mirror.screen_only[pixels.clone()],
+                expected[pixels],
+                "pixel {i} (in the reflection: {inside})"
+            );
+        }
+        let parting = |roughness: f32| {
+            let material = GlossyMaterial {
+                roughness,
+                fresnel_f0: None,
+            };
+            let images = reference.render_glossy(SIZE, video, &material, SAMPLING);
+            metrics::flip(&images.full, &images.screen_only, SIZE, &regions.reflection)
+        };
+        let (smooth, rough) = (parting(0.15), parting(0.3));
+        println!("FLIP full vs screen-only over the reflection: roughness 0.15 {smooth:.4}, 0.3 {rough:.4}");
+        assert!(
+            smooth > 0.0 && rough > 1.5 * smooth,
+            "{smooth:.4}, {rough:.4}"
+        );
+    });
 }

@@ -61,6 +61,10 @@ struct Args {
     samples: u32,
     #[arg(long, requires = "ground_truth", default_value_t = 1)]
     seed: u32,
+    /// With --ground-truth: the floor reflecting the screen alone (the geometric method's
+    /// model, against which it is judged) instead of the whole room.
+    #[arg(long, requires = "ground_truth")]
+    screen_only: bool,
     /// Print a JSON report as the last line on stdout; its `reflection_corners_px` are the
     /// screen's reflected corners where the chosen method places them.
     #[arg(long)]
@@ -147,9 +151,14 @@ fn run(args: Args) -> Result<(), String> {
             samples: args.samples,
             seed: args.seed,
         };
-        ReferenceScene::new(renderer.scene())
+        let images = ReferenceScene::new(renderer.scene())
             .map_err(|e| e.to_string())?
-            .render_glossy(size, &video, &material, sampling)
+            .render_glossy(size, &video, &material, sampling);
+        if args.screen_only {
+            images.screen_only
+        } else {
+            images.full
+        }
     } else {
         render_to_rgba(&mut renderer, size).map_err(|e| e.to_string())?
     };
