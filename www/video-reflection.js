@@ -259,7 +259,7 @@ export class VideoReflection extends EventTarget {
   #firstFrameAt = null;
   #firstFrameShownAt = null;
   #firstVideoFrameAt = null;
-  /** The start-up's earlier steps: { requested, ready } of the module, App.startupMarks(). */
+  /** The start-up's earlier steps: { requested, chosen, ready } of the module, App.startupMarks(). */
   #loadTime;
   #createMarks;
   /** The app whose methods are all built, and whether a build is scheduled. */
