@@ -363,12 +363,12 @@ pub struct App {
     startup: [(&'static str, f64); 2],
 }
 
-/// `performance.now()`: milliseconds since the page's navigation started (0 without a
-/// window, as in a worker without `performance`).
-fn now_ms() -> f64 {
+/// `performance.now()`: milliseconds since the page's navigation started (`Date.now()`
+/// where there is no window or no `performance`).
+pub fn now_ms() -> f64 {
     web_sys::window()
         .and_then(|w| w.performance())
-        .map_or(0.0, |p| p.now())
+        .map_or_else(js_sys::Date::now, |p| p.now())
 }
 
 /// What kind of failure an error thrown to JavaScript is, as its `kind` property says, so
@@ -444,7 +444,8 @@ fn vec3_arg(value: &JsValue, name: &str) -> Result<Vec3, JsValue> {
     Ok(Vec3::from_array(out))
 }
 
-fn set_field(object: &js_sys::Object, key: &str, value: impl Into<JsValue>) {
+/// Sets `object[key] = value` (on a plain object just made, which cannot fail).
+pub fn set_field(object: &js_sys::Object, key: &str, value: impl Into<JsValue>) {
     let _ = js_sys::Reflect::set(object, &key.into(), &value.into());
 }
 

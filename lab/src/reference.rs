@@ -161,6 +161,11 @@ impl<'a> ReferenceScene<'a> {
         })
     }
 
+    /// The screen: always the last shape.
+    fn screen_shape(&self) -> Shape {
+        self.shapes.last().expect("the screen is always there").0
+    }
+
     fn lit(&self, albedo: Vec3, normal: Vec3) -> Vec3 {
         let ambient = self.scene.light.ambient;
         albedo * (ambient + (1.0 - ambient) * normal.dot(self.light).max(0.0))
@@ -256,8 +261,7 @@ impl<'a> ReferenceScene<'a> {
             Ok(point) => {
                 let plane = self.floor.plane();
                 let own = self.lit(self.floor_albedo(point), plane.normal());
-                let reflected_direction =
-                    direction - 2.0 * direction.dot(plane.normal()) * plane.normal();
+                let reflected_direction = mirrored(direction, plane.normal());
                 let mirrored = self
                     .nearest(point, reflected_direction, (1e-4, far))
                     .map_or(BACKGROUND, |hit| self.shade(&hit, video));
@@ -272,12 +276,12 @@ impl<'a> ReferenceScene<'a> {
     /// mirror direction there meets the screen (the screen's reflection, occluders ignored).
     pub fn regions(&self, size: (u32, u32)) -> Regions {
         let mut regions = Regions::default();
-        let screen = self.shapes.last().expect("the screen is always there").0;
+        let screen = self.screen_shape();
         self.for_each_ray(size, |origin, direction, near, far| {
             let floor = self.first_seen(origin, direction, (near, far)).ok();
             let reflects_screen = floor.is_some_and(|point| {
                 let n = self.floor.plane().normal();
-                intersect(screen, point, direction - 2.0 * direction.dot(n) * n).is_some()
+                intersect(screen, point, mirrored(direction, n)).is_some()
             });
             regions.floor.push(floor.is_some());
             regions.reflection.push(reflects_screen);
@@ -293,13 +297,13 @@ impl<'a> ReferenceScene<'a> {
         &self,
         size: (u32, u32),
     ) -> std::collections::BTreeSet<usize> {
-        let screen = self.shapes.last().expect("the screen is always there").0;
+        let screen = self.screen_shape();
         let n = self.floor.plane().normal();
         let mut hiding = std::collections::BTreeSet::new();
         self.for_each_ray(size, |origin, direction, near, far| {
             let floor = self.first_seen(origin, direction, (near, far)).ok();
             if let Some(point) = floor {
-                let reflected = direction - 2.0 * direction.dot(n) * n;
+                let reflected = mirrored(direction, n);
                 if intersect(screen, point, reflected).is_some() {
                     let first = self.nearest(point, reflected, (1e-4, far));
                     hiding.extend(first.and_then(|hit| hit.object));
@@ -415,7 +419,7 @@ impl ReferenceScene<'_> {
         let mirror = ggx.alpha == 0.0;
         let count = if mirror { 1 } else { sampling.samples.max(1) };
         let reflectivity = self.scene.floor.reflectivity;
-        let screen = self.shapes.last().expect("the screen is always there").0;
+        let screen = self.screen_shape();
         let (mut weight, mut light) = (0.0, Vec3::ZERO);
         let (mut screen_weight, mut screen_light) = (0.0, Vec3::ZERO);
         for i in 0..count {
@@ -426,9 +430,9 @@ impl ReferenceScene<'_> {
             }
             let w = material.reflectance(reflectivity, v.dot(h)) * ggx.masking_shadowing(v.z, l.z)
                 / ggx.masking(v.z);
-            // A mirror's one ray as `trace` computes it, so that the two agree to the bit.
+            // A mirror's one ray through `mirrored`, as `trace` casts it: the two agree to the bit.
             let world = if mirror {
-                direction - 2.0 * direction.dot(n) * n
+                mirrored(direction, n)
             } else {
                 l.x * x + l.y * y + l.z * n
             };
@@ -460,6 +464,11 @@ pub struct GlossyImages {
     /// hides it either): a sample whose ray misses the screen leaves the floor its own colour.
     /// This is the geometric method's model, which reflects the video and nothing else.
     pub screen_only: Vec<u8>,
+}
+
+/// `direction` mirrored in a plane of unit normal `n`.
+fn mirrored(direction: Vec3, n: Vec3) -> Vec3 {
+    direction - 2.0 * direction.dot(n) * n
 }
 
 /// A linear colour as an opaque sRGB RGBA8 pixel.

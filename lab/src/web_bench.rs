@@ -22,7 +22,7 @@ use crate::reference::{ReferenceScene, VideoFrame};
 use crate::test_pattern;
 use video_reflection::render::{create_target, read_texture_rgba, PassTimestamps};
 use video_reflection::scene::PAPER_VERTEX_COUNT;
-use video_reflection::web::{connect, yield_to_event_loop, BrowserGpu};
+use video_reflection::web::{connect, now_ms, yield_to_event_loop, BrowserGpu};
 use video_reflection::web::{Browser, UploadVideoElement};
 use video_reflection::{Method, Renderer, Scene};
 
@@ -54,12 +54,6 @@ impl Default for Options {
 
 fn js_error(message: impl std::fmt::Display) -> JsError {
     JsError::new(&message.to_string())
-}
-
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or_else(js_sys::Date::now, |p| p.now())
 }
 
 fn offscreen(gpu: &BrowserGpu, size: (u32, u32), usage: wgpu::TextureUsages) -> wgpu::Texture {

@@ -22,7 +22,7 @@ use crate::test_pattern;
 use video_reflection::geometry::Camera;
 use video_reflection::render::{create_target, read_texture_rgba};
 use video_reflection::scene::{PAPER_VERTEX_COUNT, PAPER_VIEWS};
-use video_reflection::web::{yield_to_event_loop, Browser, BrowserGpu};
+use video_reflection::web::{now_ms, set_field, yield_to_event_loop, Browser, BrowserGpu};
 
 use crate::web_bench::connect_offscreen;
 use video_reflection::{Method, Renderer, Scene};
@@ -41,17 +41,6 @@ fn js_error(message: impl std::fmt::Display) -> JsError {
 
 fn js_value_error(message: impl std::fmt::Display) -> JsValue {
     JsValue::from(js_sys::Error::new(&message.to_string()))
-}
-
-fn now_ms() -> f64 {
-    web_sys::window()
-        .and_then(|w| w.performance())
-        .map_or_else(js_sys::Date::now, |p| p.now())
-}
-
-fn set(object: &js_sys::Object, key: &str, value: impl Into<JsValue>) {
-    // Setting a property of a plain object just made cannot fail.
-    let _ = js_sys::Reflect::set(object, &key.into(), &value.into());
 }
 
 fn triple(v: glam::Vec3) -> js_sys::Array {
@@ -105,40 +94,40 @@ pub fn compare_scene(vertex_budget: u32, view: &str) -> Result<JsValue, JsError>
     let scene = cell_scene(vertex_budget, view).map_err(js_error)?;
     let meshes = scene.meshes();
     let out = js_sys::Object::new();
-    set(&out, "sceneJson", scene.to_json_pretty());
-    set(&out, "vertexCount", meshes.vertex_count() as f64);
+    set_field(&out, "sceneJson", scene.to_json_pretty());
+    set_field(&out, "vertexCount", meshes.vertex_count() as f64);
 
     let camera = js_sys::Object::new();
-    set(&camera, "eye", triple(scene.camera.eye));
-    set(&camera, "lookAt", triple(scene.camera.look_at));
-    set(&camera, "fovYDeg", scene.camera.fov_y_deg);
-    set(&camera, "near", scene.camera.near);
-    set(&camera, "far", scene.camera.far);
-    set(&camera, "rollDeg", scene.camera.roll_deg);
-    set(&out, "camera", camera);
+    set_field(&camera, "eye", triple(scene.camera.eye));
+    set_field(&camera, "lookAt", triple(scene.camera.look_at));
+    set_field(&camera, "fovYDeg", scene.camera.fov_y_deg);
+    set_field(&camera, "near", scene.camera.near);
+    set_field(&camera, "far", scene.camera.far);
+    set_field(&camera, "rollDeg", scene.camera.roll_deg);
+    set_field(&out, "camera", camera);
 
     // The shaders light with the unit vector; the scene stores any length.
     let light = js_sys::Object::new();
     let towards = scene.light.direction.normalize_or(glam::Vec3::Y);
-    set(&light, "direction", triple(towards));
-    set(&light, "ambient", scene.light.ambient);
-    set(&out, "light", light);
+    set_field(&light, "direction", triple(towards));
+    set_field(&light, "ambient", scene.light.ambient);
+    set_field(&out, "light", light);
 
     let floor = js_sys::Object::new();
     let corners: js_sys::Array = meshes.floor.iter().map(|&c| triple(c)).collect();
-    set(&floor, "corners", corners);
-    set(
+    set_field(&floor, "corners", corners);
+    set_field(
         &floor,
         "normal",
         triple(scene.floor.normal.normalize_or_zero()),
     );
-    set(&floor, "color", triple(scene.floor.color));
-    set(&floor, "reflectivity", scene.floor.reflectivity);
-    set(&out, "floor", floor);
+    set_field(&floor, "color", triple(scene.floor.color));
+    set_field(&floor, "reflectivity", scene.floor.reflectivity);
+    set_field(&out, "floor", floor);
 
     let screen: js_sys::Array = meshes.screen.iter().map(|&c| triple(c)).collect();
-    set(&out, "screen", screen);
-    set(
+    set_field(&out, "screen", screen);
+    set_field(
         &out,
         "background",
         triple(video_reflection::scene::BACKGROUND),
@@ -150,10 +139,10 @@ pub fn compare_scene(vertex_budget: u32, view: &str) -> Result<JsValue, JsError>
         js_sys::Float32Array::from(values.as_slice())
     };
     let arrays = js_sys::Object::new();
-    set(&arrays, "positions", flat(|v| v.position));
-    set(&arrays, "normals", flat(|v| v.normal));
-    set(&arrays, "colors", flat(|v| v.color));
-    set(
+    set_field(&arrays, "positions", flat(|v| v.position));
+    set_field(&arrays, "normals", flat(|v| v.normal));
+    set_field(&arrays, "colors", flat(|v| v.color));
+    set_field(
         &arrays,
         "indices",
         js_sys::Uint32Array::from(solids.indices.as_slice()),
@@ -170,11 +159,11 @@ pub fn compare_scene(vertex_budget: u32, view: &str) -> Result<JsValue, JsError>
         .zip(kinds)
         .map(|(object, kind)| {
             let entry = js_sys::Object::new();
-            set(&entry, "kind", kind);
-            set(&entry, "firstVertex", first_vertex);
-            set(&entry, "vertexCount", object.vertex_count);
-            set(&entry, "firstIndex", object.indices.start);
-            set(
+            set_field(&entry, "kind", kind);
+            set_field(&entry, "firstVertex", first_vertex);
+            set_field(&entry, "vertexCount", object.vertex_count);
+            set_field(&entry, "firstIndex", object.indices.start);
+            set_field(
                 &entry,
                 "indexCount",
                 object.indices.end - object.indices.start,
@@ -183,8 +172,8 @@ pub fn compare_scene(vertex_budget: u32, view: &str) -> Result<JsValue, JsError>
             JsValue::from(entry)
         })
         .collect();
-    set(&arrays, "objects", objects);
-    set(&out, "solids", arrays);
+    set_field(&arrays, "objects", objects);
+    set_field(&out, "solids", arrays);
     Ok(out.into())
 }
 
@@ -220,8 +209,8 @@ pub fn compare_corners_px(
         _ => None,
     };
     let out = js_sys::Object::new();
-    set(&out, "screen", polygon(screen));
-    set(
+    set_field(&out, "screen", polygon(screen));
+    set_field(
         &out,
         "reflection",
         polygon(scene.reflection_corners_px(size)),
@@ -234,10 +223,10 @@ pub fn compare_corners_px(
 #[wasm_bindgen(js_name = testPattern)]
 pub fn test_pattern() -> JsValue {
     let out = js_sys::Object::new();
-    set(&out, "width", PATTERN.0);
-    set(&out, "height", PATTERN.1);
+    set_field(&out, "width", PATTERN.0);
+    set_field(&out, "height", PATTERN.1);
     let rgba = test_pattern::frame_rgba(0, PATTERN.0, PATTERN.1);
-    set(&out, "rgba", js_sys::Uint8Array::from(rgba.as_slice()));
+    set_field(&out, "rgba", js_sys::Uint8Array::from(rgba.as_slice()));
     out.into()
 }
 
@@ -246,10 +235,10 @@ pub fn test_pattern() -> JsValue {
 pub fn compare_defaults() -> JsValue {
     let out = js_sys::Object::new();
     let views: js_sys::Array = PAPER_VIEWS.iter().map(|v| JsValue::from(v.0)).collect();
-    set(&out, "views", views);
-    set(&out, "paperVertexCount", PAPER_VERTEX_COUNT);
+    set_field(&out, "views", views);
+    set_field(&out, "paperVertexCount", PAPER_VERTEX_COUNT);
     let methods: js_sys::Array = Method::names().into_iter().map(JsValue::from).collect();
-    set(&out, "methods", methods);
+    set_field(&out, "methods", methods);
     out.into()
 }
 
