@@ -8,6 +8,7 @@
 //! `headless` natively, `web` in a browser.
 
 pub mod geometry;
+pub mod glossy;
 mod method;
 pub mod render;
 pub mod scene;

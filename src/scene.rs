@@ -9,6 +9,7 @@ use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::geometry::{reflection_corners, Aabb, Camera, PlaneError, Rect3};
+use crate::glossy::GlossyMaterial;
 
 /// The vertex count of the paper's model.
 pub const PAPER_VERTEX_COUNT: u32 = 10_494;
@@ -122,6 +123,36 @@ pub struct Floor {
     pub reflectivity: f32,
     /// Linear RGB of the tiles, lit.
     pub color: Vec3,
+    /// GGX roughness of the polish, in [0, 1] (`alpha = roughness^2`, see [`crate::glossy`]):
+    /// the reflection blurs more the farther the reflected thing stands from the floor. 0, the
+    /// default, is a perfect mirror.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub roughness: f32,
+    /// Schlick's reflectance at normal incidence, in [0, 1] (0.04 for polished stone): the
+    /// reflection then strengthens towards grazing angles and `reflectivity` is not used.
+    /// Absent (the default), the reflectivity holds at every angle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fresnel_f0: Option<f32>,
+}
+
+fn is_zero(value: &f32) -> bool {
+    *value == 0.0
+}
+
+impl Floor {
+    /// The floor's microfacet material.
+    pub fn material(&self) -> GlossyMaterial {
+        GlossyMaterial {
+            roughness: self.roughness,
+            fresnel_f0: self.fresnel_f0,
+        }
+    }
+
+    /// Whether the floor is today's mirror blended with a constant reflectivity: every method
+    /// then draws exactly what it drew before the floor had a material.
+    pub fn is_mirror(&self) -> bool {
+        self.material() == GlossyMaterial::MIRROR
+    }
 }
 
 /// The video's display rectangle: world corners top-left, top-right, bottom-right,
@@ -226,6 +257,8 @@ impl Default for Scene {
                 size: Vec2::new(width, depth),
                 reflectivity: 0.45,
                 color: Vec3::new(0.42, 0.40, 0.38),
+                roughness: 0.0,
+                fresnel_f0: None,
             },
             screen: Screen {
                 corners: [
@@ -445,6 +478,11 @@ impl Scene {
             ("floor.normal".into(), self.floor.normal.to_array().into()),
             ("floor.size".into(), self.floor.size.to_array().into()),
             ("floor.reflectivity".into(), vec![self.floor.reflectivity]),
+            ("floor.roughness".into(), vec![self.floor.roughness]),
+            (
+                "floor.fresnel_f0".into(),
+                self.floor.fresnel_f0.into_iter().collect(),
+            ),
             ("floor.color".into(), self.floor.color.to_array().into()),
             (
                 "light.direction".into(),
@@ -507,8 +545,14 @@ impl Scene {
                 })
             }
         };
-        let r = self.floor.reflectivity;
-        in_range("floor.reflectivity", r, (0.0..=1.0).contains(&r), "[0, 1]")?;
+        let unit = |field: &str, value: f32| {
+            in_range(field, value, (0.0..=1.0).contains(&value), "[0, 1]")
+        };
+        unit("floor.reflectivity", self.floor.reflectivity)?;
+        unit("floor.roughness", self.floor.roughness)?;
+        if let Some(f0) = self.floor.fresnel_f0 {
+            unit("floor.fresnel_f0", f0)?;
+        }
         let a = self.light.ambient;
         in_range("light.ambient", a, (0.0..=1.0).contains(&a), "[0, 1]")?;
         let fov = self.camera.fov_y_deg;
@@ -581,7 +625,7 @@ impl Scene {
     }
 
     /// Whether [`Scene::meshes`] gives the same for both: only the camera, the light and the
-    /// floor's colour and reflectivity differ, which the renderer keeps in uniforms.
+    /// floor's colour, reflectivity and material differ, which the renderer keeps in uniforms.
     pub fn has_meshes_of(&self, other: &Scene) -> bool {
         self.room == other.room
             && self.benches == other.benches

@@ -244,6 +244,37 @@ fn scene_json_round_trips_and_bad_fields_are_named() {
     assert!(error.contains("room"), "{error}");
 }
 
+/// The floor's material is optional in the JSON: a scene written before it existed reads as a
+/// mirror and is written back unchanged; a glossy one round-trips; out-of-range values are
+/// refused by their field's name.
+#[test]
+fn the_floor_material_is_optional_round_trips_and_is_checked_by_name() {
+    let mirror = Scene::default();
+    let text = mirror.to_json_pretty();
+    assert!(
+        !text.contains("roughness") && !text.contains("fresnel_f0"),
+        "{text}"
+    );
+    assert!(mirror.floor.is_mirror());
+    let mut glossy = mirror.clone();
+    glossy.floor.roughness = 0.3;
+    glossy.floor.fresnel_f0 = Some(0.04);
+    assert!(!glossy.floor.is_mirror());
+    assert!(
+        glossy.has_meshes_of(&mirror),
+        "the material lives in uniforms"
+    );
+    assert_eq!(Scene::from_json(&glossy.to_json_pretty()).unwrap(), glossy);
+    for (field, value) in [("roughness", 1.5), ("roughness", -0.1), ("fresnel_f0", 2.0)] {
+        let mut value_json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        value_json["floor"][field] = value.into();
+        let error = Scene::from_json(&value_json.to_string())
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains(&format!("floor.{field}")), "{error}");
+    }
+}
+
 /// A floor of random orientation and size, and a random screen rectangle.
 fn floor_and_screen() -> impl Strategy<Value = (Rect3, [Vec3; 4])> {
     (

@@ -178,7 +178,7 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
             ],
             "cannot be vertical",
         ),
-        // The glossy ground truth's material: checked, and only with --ground-truth.
+        // The floor's material: checked as the scene's fields are.
         (
             vec![
                 "--method",
@@ -187,21 +187,11 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
                 "--roughness",
                 "1.5",
             ],
-            "roughness is 1.5",
+            "`floor.roughness` is 1.5",
         ),
         (
-            vec![
-                "--method",
-                "stencil",
-                "--ground-truth",
-                "--fresnel-f0",
-                "-0.1",
-            ],
-            "fresnel_f0 is -0.1",
-        ),
-        (
-            vec!["--method", "stencil", "--roughness", "0.3"],
-            "--ground-truth",
+            vec!["--method", "geometric", "--fresnel-f0", "-0.1"],
+            "`floor.fresnel_f0` is -0.1",
         ),
     ];
     for (args, expected) in cases {

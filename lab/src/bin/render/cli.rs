@@ -10,7 +10,6 @@ use video_reflection::headless::{render_to_rgba, Gpu};
 use video_reflection::render::registry::PlacedCorners;
 use video_reflection::{Method, Renderer, Scene};
 use video_reflection_lab::cli::method_parser;
-use video_reflection_lab::glossy::GlossyMaterial;
 use video_reflection_lab::reference::{GlossySampling, ReferenceScene, VideoFrame};
 use video_reflection_lab::{png_file, test_pattern};
 
@@ -43,17 +42,12 @@ struct Args {
     /// describes the method's corners).
     #[arg(long)]
     ground_truth: bool,
-    /// With --ground-truth: the floor's GGX roughness (0, a mirror, unless given).
-    #[arg(
-        long,
-        requires = "ground_truth",
-        default_value_t = 0.0,
-        allow_hyphen_values = true
-    )]
-    roughness: f32,
-    /// With --ground-truth: Schlick's Fresnel with this reflectance at normal incidence
-    /// (0.04 for polished stone) instead of the scene's constant reflectivity.
-    #[arg(long, requires = "ground_truth", allow_hyphen_values = true)]
+    /// The floor's GGX roughness (default: the scene's, a mirror in the built-in scene).
+    #[arg(long, allow_hyphen_values = true)]
+    roughness: Option<f32>,
+    /// Schlick's Fresnel with this reflectance at normal incidence (0.04 for polished stone)
+    /// instead of the scene's constant reflectivity.
+    #[arg(long, allow_hyphen_values = true)]
     fresnel_f0: Option<f32>,
     /// With --ground-truth and a rough floor: samples of the lobe per floor pixel, and the
     /// seed of their per-pixel shifts.
@@ -112,6 +106,8 @@ fn run(args: Args) -> Result<(), String> {
     };
     scene.camera.eye = args.eye.unwrap_or(scene.camera.eye);
     scene.camera.look_at = args.look_at.unwrap_or(scene.camera.look_at);
+    scene.floor.roughness = args.roughness.unwrap_or(scene.floor.roughness);
+    scene.floor.fresnel_f0 = args.fresnel_f0.or(scene.floor.fresnel_f0);
     scene.validate().map_err(|e| e.to_string())?;
     if args.dump_scene {
         println!("{}", scene.to_json_pretty());
@@ -142,11 +138,7 @@ fn run(args: Args) -> Result<(), String> {
             height: ph,
             rgba: &pattern,
         };
-        let material = GlossyMaterial {
-            roughness: args.roughness,
-            fresnel_f0: args.fresnel_f0,
-        };
-        material.validate()?;
+        let material = renderer.scene().floor.material();
         let sampling = GlossySampling {
             samples: args.samples,
             seed: args.seed,

@@ -1,7 +1,8 @@
-//! The glossy floor's microfacet model, for the ground truth: GGX (Trowbridge-Reitz) normals
-//! with `alpha = roughness^2`, Smith height-correlated masking, Schlick's Fresnel, and the
-//! sampling of the normals the eye sees (Heitz 2018, "Sampling the GGX Distribution of Visible
-//! Normals", JCGT 7(4)). See `../shared/GLOSSY.md`.
+//! The glossy floor's microfacet model: GGX (Trowbridge-Reitz) normals with
+//! `alpha = roughness^2`, Smith height-correlated masking, Schlick's Fresnel, and the sampling
+//! of the normals the eye sees (Heitz 2018, "Sampling the GGX Distribution of Visible
+//! Normals", JCGT 7(4)). The lab's ground truth integrates the lobe with it; the renderer
+//! summarises it per viewing angle in a [`LobeTable`]. Plain maths, no GPU types.
 //!
 //! Directions are in the floor's frame: z along its normal, every vector of unit length.
 
@@ -23,20 +24,6 @@ impl GlossyMaterial {
         roughness: 0.0,
         fresnel_f0: None,
     };
-
-    /// Refuses what is not a material, naming the field: roughness and F0 must be finite and
-    /// in [0, 1].
-    pub fn validate(&self) -> Result<(), String> {
-        let check = |name: &str, value: f32| {
-            if value.is_finite() && (0.0..=1.0).contains(&value) {
-                Ok(())
-            } else {
-                Err(format!("{name} is {value}, outside [0, 1]"))
-            }
-        };
-        check("roughness", self.roughness)?;
-        self.fresnel_f0.map_or(Ok(()), |f0| check("fresnel_f0", f0))
-    }
 
     pub fn ggx(&self) -> Ggx {
         Ggx::from_roughness(self.roughness)
@@ -155,6 +142,114 @@ pub fn shift_for(key: u32) -> Vec2 {
     Vec2::new(a as f32, b as f32) * (1.0 / 4_294_967_296.0)
 }
 
+/// Bins of the viewing angle's cosine in a [`LobeTable`].
+pub const LOBE_BINS: usize = 32;
+
+/// Samples of the lobe per bin of a [`LobeTable`]: 32 x 256 samples take well under a
+/// millisecond, so a dragged roughness slider recomputes the table every frame it moves.
+const LOBE_SAMPLES: u32 = 256;
+
+/// The floor's specular lobe for one viewing angle, as a renderer uses it: how much light it
+/// reflects, and how far and which way it spreads the reflected rays about the mirror
+/// direction. Angles in radians.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Lobe {
+    /// The share of the light arriving along the lobe that reaches the eye (directional albedo,
+    /// `E[F G2 / G1]`): the floor's reflectivity for a mirror without Fresnel.
+    pub albedo: f32,
+    /// The reflected directions' spread in the plane of incidence (the normal and the eye) and
+    /// across it: their interquartile range over 1.349, a Gaussian's sigma. GGX's tails are too
+    /// heavy for a standard deviation (it diverges), so the quartiles describe the core.
+    pub spread_in_plane: f32,
+    pub spread_across: f32,
+    /// The reflected directions' median deviation from the mirror direction in the plane of
+    /// incidence, positive towards the normal: GGX's off-specular shift.
+    pub shift: f32,
+}
+
+/// The lobe at `LOBE_BINS` viewing angles, `cos = (i + 0.5) / LOBE_BINS` between the floor's
+/// normal and the eye, from the same visible-normal samples the ground truth draws.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LobeTable {
+    pub bins: [Lobe; LOBE_BINS],
+}
+
+impl LobeTable {
+    /// The table of `material` on a floor of constant `reflectivity` (used where the material
+    /// has no Fresnel term).
+    pub fn new(material: &GlossyMaterial, reflectivity: f32) -> Self {
+        let ggx = material.ggx();
+        let mut bins = [Lobe::default(); LOBE_BINS];
+        let mut in_plane = Vec::with_capacity(LOBE_SAMPLES as usize);
+        let mut across = Vec::with_capacity(LOBE_SAMPLES as usize);
+        for (i, bin) in bins.iter_mut().enumerate() {
+            let cos = (i as f32 + 0.5) / LOBE_BINS as f32;
+            let v = Vec3::new((1.0 - cos * cos).sqrt(), 0.0, cos);
+            let mirror = Vec3::new(-v.x, -v.y, v.z);
+            // Across the plane of incidence, and in it at right angles to the mirror direction,
+            // towards the normal: the axes the shaders build from the normal and the eye.
+            let e_across = Vec3::Z.cross(v).normalize();
+            let e_in_plane = e_across.cross(mirror);
+            let mut albedo = 0.0;
+            in_plane.clear();
+            across.clear();
+            for s in 0..LOBE_SAMPLES {
+                let h = ggx.sample_visible_normal(v, hammersley(s, LOBE_SAMPLES, Vec2::ZERO));
+                let l = reflect(v, h);
+                if l.z <= 0.0 {
+                    continue;
+                }
+                albedo += material.reflectance(reflectivity, v.dot(h))
+                    * ggx.masking_shadowing(v.z, l.z)
+                    / ggx.masking(v.z);
+                let along = l.dot(mirror);
+                in_plane.push(l.dot(e_in_plane).atan2(along));
+                across.push(l.dot(e_across).atan2(along));
+            }
+            *bin = Lobe {
+                albedo: albedo / LOBE_SAMPLES as f32,
+                spread_in_plane: interquartile_sigma(&mut in_plane),
+                spread_across: interquartile_sigma(&mut across),
+                shift: quantile(&mut in_plane, 0.5),
+            };
+        }
+        Self { bins }
+    }
+
+    /// The lobe at the viewing angle of cosine `cos`, interpolated linearly between bins and
+    /// held at the outermost ones.
+    pub fn at(&self, cos: f32) -> Lobe {
+        let x = (cos * LOBE_BINS as f32 - 0.5).clamp(0.0, (LOBE_BINS - 1) as f32);
+        let i = (x as usize).min(LOBE_BINS - 2);
+        let t = x - i as f32;
+        let (a, b) = (self.bins[i], self.bins[i + 1]);
+        let mix = |a: f32, b: f32| a + (b - a) * t;
+        Lobe {
+            albedo: mix(a.albedo, b.albedo),
+            spread_in_plane: mix(a.spread_in_plane, b.spread_in_plane),
+            spread_across: mix(a.spread_across, b.spread_across),
+            shift: mix(a.shift, b.shift),
+        }
+    }
+}
+
+/// The `q` quantile of `values` (sorted in place), interpolated; 0 for none.
+fn quantile(values: &mut [f32], q: f32) -> f32 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    values.sort_by(f32::total_cmp);
+    let x = q * (values.len() - 1) as f32;
+    let i = x as usize;
+    let next = values[(i + 1).min(values.len() - 1)];
+    values[i] + (next - values[i]) * (x - i as f32)
+}
+
+/// The sigma of the Gaussian with the interquartile range of `values`.
+fn interquartile_sigma(values: &mut [f32]) -> f32 {
+    (quantile(values, 0.75) - quantile(values, 0.25)) / 1.349
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -247,5 +342,45 @@ mod tests {
                 "shift {shift}: {cells:?}"
             );
         }
+    }
+
+    /// For a small alpha the lobe is GGX's slope distribution doubled by the reflection: its
+    /// normals' slope marginal has quartiles at +-alpha / sqrt(3), so their sigma is
+    /// 2 alpha / (sqrt(3) 1.349), and the reflection turns twice as far as the normal: in the
+    /// plane of incidence, and that times the viewing cosine across it. A mirror spreads nothing
+    /// and reflects its reflectivity; more roughness spreads more.
+    #[test]
+    fn the_lobe_table_spreads_as_the_slope_distribution_predicts() {
+        let expected_per_alpha = 2.0 * 2.0 / (3f32.sqrt() * 1.349);
+        let material = |roughness| GlossyMaterial {
+            roughness,
+            fresnel_f0: None,
+        };
+        let mirror = LobeTable::new(&GlossyMaterial::MIRROR, 0.35);
+        for bin in mirror.bins {
+            assert_eq!(bin.spread_in_plane, 0.0);
+            assert_eq!(bin.spread_across, 0.0);
+            assert!((bin.albedo - 0.35).abs() < 1e-6, "{bin:?}");
+        }
+        let alpha: f32 = 0.02;
+        let smooth = LobeTable::new(&material(alpha.sqrt()), 1.0);
+        for cos in [0.3, 0.6, 0.9] {
+            let lobe = smooth.at(cos);
+            let in_plane = lobe.spread_in_plane / alpha;
+            let across = lobe.spread_across / (alpha * cos);
+            for (name, ratio) in [("in plane", in_plane), ("across", across)] {
+                assert!(
+                    (ratio / expected_per_alpha - 1.0).abs() < 0.15,
+                    "cos {cos}, {name}: sigma / alpha {ratio:.3}, predicted {expected_per_alpha:.3}"
+                );
+            }
+            assert!(lobe.albedo > 0.95 && lobe.albedo <= 1.0, "{lobe:?}");
+        }
+        let rough = LobeTable::new(&material(0.5), 1.0);
+        for cos in [0.3, 0.6, 0.9] {
+            assert!(rough.at(cos).spread_in_plane > 5.0 * smooth.at(cos).spread_in_plane);
+        }
+        // Interpolation lands on a bin's own value at its centre.
+        assert_eq!(rough.at(0.5 / LOBE_BINS as f32), rough.bins[0]);
     }
 }
