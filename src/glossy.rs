@@ -1,8 +1,10 @@
 //! The glossy floor's microfacet model: GGX (Trowbridge-Reitz) normals with
 //! `alpha = roughness^2`, Smith height-correlated masking, Schlick's Fresnel, and the sampling
 //! of the normals the eye sees (Heitz 2018, "Sampling the GGX Distribution of Visible
-//! Normals", JCGT 7(4)). The lab's ground truth integrates the lobe with it; the renderer
-//! summarises it per viewing angle in a [`LobeTable`]. Plain maths, no GPU types.
+//! Normals", JCGT 7(4)). The lab's ground truth integrates the lobe with it, the glossy
+//! shader samples it the same way (`shaders/geometric_glossy.wgsl`), and the renderer sizes
+//! the blur's reach from its summary per viewing angle, a [`LobeTable`]. Plain maths, no GPU
+//! types.
 //!
 //! Directions are in the floor's frame: z along its normal, every vector of unit length.
 

@@ -25,12 +25,21 @@ pub const FLOOR_MAPPED: &str = wgsl_module!("scene.wgsl", "floor_mapped.wgsl");
 /// of its own, since the GL backend wants every binding a module declares in the layout).
 pub const TEXTURE: &str = wgsl_module!("scene.wgsl", "texture.wgsl");
 
+/// `geometric` on a rough floor: the polygon's vertex layout, its own stages (bind group 2: the
+/// lobe and the prefiltered video).
+pub const GEOMETRIC_GLOSSY: &str = wgsl_module!("geometric.wgsl", "geometric_glossy.wgsl");
+
+/// The prefiltered video chain's passes; standalone, since they bind nothing of the scene's.
+pub const PREFILTER: &str = include_str!("../shaders/prefilter.wgsl");
+
 /// Every module by name, for validation.
-pub const ALL: [(&str, &str); 6] = [
+pub const ALL: [(&str, &str); 8] = [
     ("scene", SCENE),
     ("mirrored", MIRRORED),
     ("geometric", GEOMETRIC),
     ("texture", TEXTURE),
     ("occluders", OCCLUDERS),
     ("floor_mapped", FLOOR_MAPPED),
+    ("geometric_glossy", GEOMETRIC_GLOSSY),
+    ("prefilter", PREFILTER),
 ];

@@ -146,11 +146,13 @@ async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<Br
 }
 
 /// The scene's fields as the setters' arguments name them.
-const API_NAMES: [(&str, &str); 5] = [
+const API_NAMES: [(&str, &str); 7] = [
     ("scene field `camera.look_at`", "lookAt"),
     ("`camera.eye`", "eye"),
     ("scene field `camera.fov_y_deg`", "fovYDeg"),
     ("scene field `floor.reflectivity`", "reflectivity"),
+    ("scene field `floor.roughness`", "roughness"),
+    ("scene field `floor.fresnel_f0`", "fresnelF0"),
     ("scene field `vertex_budget`", "vertexBudget"),
 ];
 
@@ -688,6 +690,36 @@ impl App {
         self.renderer.set_scene(scene).map_err(in_api_names)
     }
 
+    /// The floor's GGX roughness in [0, 1]: 0 is a mirror.
+    pub fn roughness(&self) -> f64 {
+        self.renderer.scene().floor.roughness as f64
+    }
+
+    /// Sets the floor's roughness; outside [0, 1] (or not a number) throws and changes
+    /// nothing. Only uniforms change: a dragged slider rebuilds no meshes.
+    #[wasm_bindgen(js_name = setRoughness)]
+    pub fn set_roughness(&mut self, roughness: f64) -> Result<(), JsValue> {
+        let mut scene = self.renderer.scene().clone();
+        scene.floor.roughness = roughness as f32;
+        self.renderer.set_scene(scene).map_err(in_api_names)
+    }
+
+    /// Schlick's reflectance at normal incidence, or `null` when the floor reflects its
+    /// constant reflectivity at every angle.
+    #[wasm_bindgen(js_name = fresnelF0)]
+    pub fn fresnel_f0(&self) -> Option<f64> {
+        self.renderer.scene().floor.fresnel_f0.map(f64::from)
+    }
+
+    /// Turns Schlick's Fresnel on with this reflectance at normal incidence (0.04 for polished
+    /// stone), or off with `null`; a value outside [0, 1] throws and changes nothing.
+    #[wasm_bindgen(js_name = setFresnelF0)]
+    pub fn set_fresnel_f0(&mut self, f0: Option<f64>) -> Result<(), JsValue> {
+        let mut scene = self.renderer.scene().clone();
+        scene.floor.fresnel_f0 = f0.map(|f0| f0 as f32);
+        self.renderer.set_scene(scene).map_err(in_api_names)
+    }
+
     /// The scene's `vertex_budget`: about how many vertices its meshes have.
     #[wasm_bindgen(js_name = vertexBudget)]
     pub fn vertex_budget(&self) -> u32 {
@@ -809,8 +841,10 @@ impl App {
     }
 
     /// A snapshot, as a plain object: `{ backend, adapter, method, width, height,
-    /// vertexCount, vertexBudget, reflectivity, framesDrawn, uploads, videoFramesPresented,
-    /// videoError, wasmMemoryBytes }` (`videoError` is `null` when there is none;
+    /// vertexCount, vertexBudget, reflectivity, roughness, fresnelF0, framesDrawn, uploads,
+    /// prefilters, videoFramesPresented, videoError, wasmMemoryBytes }` (`fresnelF0` and
+    /// `videoError` are `null` when there is none; `prefilters` counts the video frames
+    /// prefiltered for a rough floor;
     /// `wasmMemoryBytes` is the module's linear memory, which only grows: a leak shows there).
     pub fn stats(&self) -> js_sys::Object {
         let out = js_sys::Object::new();
@@ -822,8 +856,15 @@ impl App {
         set_field(&out, "vertexCount", self.vertex_count());
         set_field(&out, "vertexBudget", self.vertex_budget());
         set_field(&out, "reflectivity", self.reflectivity());
+        set_field(&out, "roughness", self.roughness());
+        set_field(
+            &out,
+            "fresnelF0",
+            self.fresnel_f0().map_or(JsValue::NULL, JsValue::from),
+        );
         set_field(&out, "framesDrawn", self.frames_drawn as f64);
         set_field(&out, "uploads", self.uploads());
+        set_field(&out, "prefilters", self.renderer.prefilters() as f64);
         set_field(&out, "videoFramesPresented", self.video_frames_presented());
         set_field(
             &out,

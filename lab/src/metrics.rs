@@ -57,23 +57,29 @@ pub fn ssim(reference: &[u8], test: &[u8], size: (u32, u32), mask: &[bool]) -> f
     values.iter().sum::<f64>() / values.len() as f64
 }
 
-/// Mean FLIP error (0 = identical, 1 = maximal) over the masked pixels, at FLIP's default
+/// FLIP's error per pixel (0 = identical, 1 = maximal), top row first, at FLIP's default
 /// viewing condition (67 pixels per degree).
 #[cfg(not(target_arch = "wasm32"))]
-pub fn flip(reference: &[u8], test: &[u8], (width, height): (u32, u32), mask: &[bool]) -> f64 {
+pub fn flip_map(reference: &[u8], test: &[u8], (width, height): (u32, u32)) -> Vec<f32> {
     let rgb = |image: &[u8]| -> Vec<u8> {
         image
             .chunks_exact(4)
             .flat_map(|p| [p[0], p[1], p[2]])
             .collect()
     };
-    let error = nv_flip::flip(
+    nv_flip::flip(
         nv_flip::FlipImageRgb8::with_data(width, height, &rgb(reference)),
         nv_flip::FlipImageRgb8::with_data(width, height, &rgb(test)),
         nv_flip::DEFAULT_PIXELS_PER_DEGREE,
     )
-    .to_vec();
-    let values: Vec<f64> = error
+    .to_vec()
+}
+
+/// Mean FLIP error (0 = identical, 1 = maximal) over the masked pixels, at FLIP's default
+/// viewing condition (67 pixels per degree).
+#[cfg(not(target_arch = "wasm32"))]
+pub fn flip(reference: &[u8], test: &[u8], size: (u32, u32), mask: &[bool]) -> f64 {
+    let values: Vec<f64> = flip_map(reference, test, size)
         .iter()
         .zip(mask)
         .filter(|(_, &m)| m)
@@ -99,4 +105,51 @@ pub fn flip_of_region(reference: &[u8], test: &[u8], size: (u32, u32), mask: &[b
         .copied()
         .collect();
     flip(reference, &region_only, size, mask)
+}
+
+/// Each row's mean linear green (the sRGB decoded) over `image` (`size` pixels, RGBA), or
+/// `None` for a row not wholly inside `mask`: the brightness profile down a thin vertical
+/// slice of a picture, for [`edge_widths`].
+pub fn row_profile(image: &[u8], (width, height): (u32, u32), mask: &[bool]) -> Vec<Option<f32>> {
+    let width = width as usize;
+    (0..height as usize)
+        .map(|y| {
+            let row = y * width..(y + 1) * width;
+            mask[row.clone()].iter().all(|&inside| inside).then(|| {
+                row.map(|i| crate::reference::srgb_to_linear(image[4 * i + 1]))
+                    .sum::<f32>()
+                    / width as f32
+            })
+        })
+        .collect()
+}
+
+/// The 20%-80% widths, in rows, of the two edges of the bright band in `profile` (one value
+/// per row, top first, `None` off the floor): the upper edge first (in the image: the
+/// reflection of the screen's bottom, nearest the floor), then the lower.
+pub fn edge_widths(profile: &[Option<f32>]) -> (f32, f32) {
+    let peak = profile.iter().flatten().fold(0.0f32, |a, &b| a.max(b));
+    // Where, walking the rows in `order`, the profile first rises through `level` (in rows,
+    // interpolated between the two rows it lies between).
+    let crossing = |order: &mut dyn Iterator<Item = usize>, level: f32| -> f32 {
+        let mut previous: Option<(usize, f32)> = None;
+        for row in order {
+            let Some(value) = profile[row] else { continue };
+            if value >= level * peak {
+                return match previous {
+                    Some((p, before)) => {
+                        let t = (level * peak - before) / (value - before);
+                        p as f32 + t * (row as f32 - p as f32)
+                    }
+                    None => row as f32,
+                };
+            }
+            previous = Some((row, value));
+        }
+        panic!("the profile never reaches {level} of its peak");
+    };
+    let rows = profile.len();
+    let upper = crossing(&mut (0..rows), 0.8) - crossing(&mut (0..rows), 0.2);
+    let lower = crossing(&mut (0..rows).rev(), 0.2) - crossing(&mut (0..rows).rev(), 0.8);
+    (upper, lower)
 }

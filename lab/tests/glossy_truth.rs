@@ -113,36 +113,6 @@ fn the_glossy_truth_is_deterministic_and_its_noise_is_small() {
     });
 }
 
-/// The 20%-80% widths, in rows, of the two edges of the bright band in `profile` (one value
-/// per row, top first, `None` off the floor): the upper edge first (in the image: the
-/// reflection of the screen's bottom, nearest the floor), then the lower.
-fn edge_widths(profile: &[Option<f32>]) -> (f32, f32) {
-    let peak = profile.iter().flatten().fold(0.0f32, |a, &b| a.max(b));
-    // Where, walking the rows in `order`, the profile first rises through `level` (in rows,
-    // interpolated between the two rows it lies between).
-    let crossing = |order: &mut dyn Iterator<Item = usize>, level: f32| -> f32 {
-        let mut previous: Option<(usize, f32)> = None;
-        for row in order {
-            let Some(value) = profile[row] else { continue };
-            if value >= level * peak {
-                return match previous {
-                    Some((p, before)) => {
-                        let t = (level * peak - before) / (value - before);
-                        p as f32 + t * (row as f32 - p as f32)
-                    }
-                    None => row as f32,
-                };
-            }
-            previous = Some((row, value));
-        }
-        panic!("the profile never reaches {level} of its peak");
-    };
-    let rows = profile.len();
-    let upper = crossing(&mut (0..rows), 0.8) - crossing(&mut (0..rows), 0.2);
-    let lower = crossing(&mut (0..rows).rev(), 0.2) - crossing(&mut (0..rows).rev(), 0.8);
-    (upper, lower)
-}
-
 /// Contact hardening, in the truth: a rough floor blurs a reflection more the farther what it
 /// reflects stands from the floor. A white screen in a black room (the floor black too, its
 /// reflectivity 1, so the floor shows the lobe alone): the reflection of the screen's bottom
@@ -165,19 +135,9 @@ fn the_glossy_truth_blurs_far_edges_more_than_near_ones() {
     scene.camera.look_at = Vec3::new(0.0, 0.5, -4.0);
     let reference = ReferenceScene::new(&scene).unwrap();
     let floor = reference.regions(SLICE).floor;
-    let profile = |image: &[u8]| -> Vec<Option<f32>> {
-        (0..SLICE.1 as usize)
-            .map(|y| {
-                let row = y * SLICE.0 as usize..(y + 1) * SLICE.0 as usize;
-                floor[row.clone()].iter().all(|&f| f).then(|| {
-                    row.map(|i| video_reflection_lab::reference::srgb_to_linear(image[4 * i + 1]))
-                        .sum::<f32>()
-                        / SLICE.0 as f32
-                })
-            })
-            .collect()
-    };
-    let (mirror_near, mirror_far) = edge_widths(&profile(&reference.render(SLICE, &video)));
+    let profile = |image: &[u8]| metrics::row_profile(image, SLICE, &floor);
+    let (mirror_near, mirror_far) =
+        metrics::edge_widths(&profile(&reference.render(SLICE, &video)));
     let rough = GlossyMaterial {
         roughness: 0.2,
         fresnel_f0: None,
@@ -185,7 +145,7 @@ fn the_glossy_truth_blurs_far_edges_more_than_near_ones() {
     let glossy = reference
         .render_glossy(SLICE, &video, &rough, SAMPLING)
         .full;
-    let (near, far) = edge_widths(&profile(&glossy));
+    let (near, far) = metrics::edge_widths(&profile(&glossy));
     println!("edge widths (rows): mirror {mirror_near:.2} and {mirror_far:.2}, roughness 0.2 {near:.2} near the floor and {far:.2} far from it");
     assert!(
         mirror_near <= 1.5 && mirror_far <= 1.5,

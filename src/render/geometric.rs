@@ -2,9 +2,15 @@
 //! computed on the CPU (see `geometry::reflection_polygon`) and the current video frame is
 //! drawn on it with projective texture coordinates, blended with the floor's reflectivity.
 //! No second scene render, no stencil.
+//!
+//! On a rough floor (`floor.roughness` or `floor.fresnel_f0` set) `geometric` draws the glossy
+//! reflection instead ([`super::glossy`]): the screen grown by the blur's reach, reflected, and
+//! drawn with the prefiltered video. The paper's variants (`geometric-affine`,
+//! `geometric-paper`) stay mirrors: they are there to show the paper's own errors.
 
 use bytemuck::{Pod, Zeroable};
 
+use super::glossy::GlossyPolygon;
 use super::pipeline::{PipelineSpec, ALPHA_BLEND};
 use super::registry::MethodBuild;
 use super::{Frame, ReflectionMethod};
@@ -54,6 +60,9 @@ pub(crate) struct GeometricReflection {
     pipeline: wgpu::RenderPipeline,
     vertices: wgpu::Buffer,
     vertex_count: u32,
+    target_format: wgpu::TextureFormat,
+    /// Built by the first frame on a rough floor; only the exact method has one.
+    glossy: Option<GlossyPolygon>,
 }
 
 impl GeometricReflection {
@@ -89,7 +98,14 @@ impl GeometricReflection {
                 mapped_at_creation: false,
             }),
             vertex_count: 0,
+            target_format,
+            glossy: None,
         }
+    }
+
+    /// Whether this variant draws rough floors rough: the exact corners, mapped exactly.
+    fn draws_gloss(&self) -> bool {
+        (self.corners, self.mapping) == (CornerSolver::ClosedForm, TextureMapping::Projective)
     }
 
     /// The polygon on the CPU, uploaded before the pass; `None` when there is none.
@@ -107,6 +123,12 @@ impl GeometricReflection {
                     .flatten()
             }
         };
+        self.upload(queue, polygon.as_ref());
+        polygon
+    }
+
+    /// `polygon`'s triangles into the vertex buffer, mapped as this variant maps.
+    fn upload(&mut self, queue: &wgpu::Queue, polygon: Option<&ReflectionPolygon>) {
         let triangles: Vec<ReflectionVertex> = polygon
             .iter()
             .flat_map(|p| p.triangles())
@@ -124,7 +146,6 @@ impl GeometricReflection {
         if !triangles.is_empty() {
             queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&triangles));
         }
-        polygon
     }
 
     /// The polygon [`GeometricReflection::prepare`] uploaded, drawn by `pipeline` (one whose
@@ -148,11 +169,70 @@ impl GeometricReflection {
         self.draw_polygon(&mut pass, &self.pipeline);
         frame.draw.draw_objects(&mut pass);
     }
+
+    /// The frame on a rough floor: the chain and uniforms brought up to date, the screen grown
+    /// by the blur's reach reflected into the polygon, drawn with the glossy pipeline.
+    fn encode_glossy(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
+        let glossy = self.glossy.get_or_insert_with(|| {
+            GlossyPolygon::new(
+                frame.device,
+                frame.draw.pipelines,
+                frame.video.bind_group_layout(),
+                self.target_format,
+            )
+        });
+        let margin = glossy.prepare(frame, encoder);
+        let grown = grown_screen(&frame.scene.screen.corners, margin);
+        let polygon = reflection_polygon(frame.floor, frame.scene.camera.eye, &grown);
+        self.upload(frame.queue, polygon.as_ref());
+        let glossy = self.glossy.as_ref().expect("made above");
+        let mut pass = frame.begin_main_pass(encoder, "geometric, glossy");
+        frame.draw.draw_floor_opaque(&mut pass);
+        let pipeline = glossy.bind(&mut pass);
+        self.draw_polygon(&mut pass, pipeline);
+        frame.draw.draw_objects(&mut pass);
+    }
+
+    /// Video frames prefiltered for rough floors so far.
+    pub(super) fn prefilters(&self) -> u64 {
+        self.glossy.as_ref().map_or(0, GlossyPolygon::prefilters)
+    }
+}
+
+/// The screen's corners moved out by `margin` of its width and height each side, in its own
+/// plane: the texture coordinates of the grown screen's corners are (0, 0) to (1, 1), so
+/// `uv = grown_uv (1 + 2 margin) - margin`.
+fn grown_screen(corners: &[glam::Vec3; 4], margin: f32) -> [glam::Vec3; 4] {
+    let [top_left, top_right, bottom_right, bottom_left] = *corners;
+    let (across, down) = (
+        (top_right - top_left) * margin,
+        (bottom_left - top_left) * margin,
+    );
+    [
+        top_left - across - down,
+        top_right + across - down,
+        bottom_right + across + down,
+        bottom_left - across + down,
+    ]
 }
 
 impl ReflectionMethod for GeometricReflection {
+    fn release(&mut self) {
+        if let Some(glossy) = &mut self.glossy {
+            glossy.release();
+        }
+    }
+
     fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
-        self.prepare(frame.queue, frame);
-        self.encode_prepared(frame, encoder);
+        if self.draws_gloss() && !frame.scene.floor.is_mirror() {
+            self.encode_glossy(frame, encoder);
+        } else {
+            self.prepare(frame.queue, frame);
+            self.encode_prepared(frame, encoder);
+        }
+    }
+
+    fn prefilters(&self) -> u64 {
+        GeometricReflection::prefilters(self)
     }
 }

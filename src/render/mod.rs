@@ -9,6 +9,7 @@
 
 mod floor_mapped;
 mod geometric;
+mod glossy;
 mod none;
 mod occluders;
 mod pipeline;
@@ -230,6 +231,11 @@ pub(crate) trait ReflectionMethod {
     /// first, then as many passes as it needs, the last leaving the picture in
     /// `frame.target`.
     fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder);
+
+    /// How many video frames it prefiltered for a rough floor (once per new frame drawn).
+    fn prefilters(&self) -> u64 {
+        0
+    }
 }
 
 /// The point drawn as (0, 0, 0) on the GPU: the floor's centre, rounded to even coordinates
@@ -629,6 +635,16 @@ impl Renderer {
             }
             None => false,
         }
+    }
+
+    /// How many video frames the methods prefiltered for a rough floor, all together: at most
+    /// one per upload drawn, none on a mirror floor.
+    pub fn prefilters(&self) -> u64 {
+        self.methods
+            .iter()
+            .flatten()
+            .map(|built| built.method.prefilters())
+            .sum()
     }
 
     /// How many of the registry's methods are built: none before the first frame.

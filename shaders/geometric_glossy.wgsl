@@ -1,0 +1,178 @@
+// `geometric` on a rough floor. The polygon is the reflection of the screen grown by the
+// blur's reach. Each of its fragments traces a fixed set of the GGX lobe's directions to the
+// screen's plane, exactly, and looks each up in the prefiltered video chain (prefilter.wgsl)
+// blurred by the share of the lobe it stands for at the distance it travels: sharp where the
+// screen touches the floor, soft far from it, with no depth pass and no second scene. The
+// screen is a textured area light and this is its filtered importance sampling. See
+// ../shared/GLOSSY.md.
+
+// Group 2. Mirrors `GlossyUniforms` in src/render/glossy.rs.
+struct Glossy {
+    // xyz: the screen's top-left corner.
+    screen_origin: vec4<f32>,
+    // xyz: the screen's top edge (left to right) over its squared length, so that a world
+    // offset dotted with it is an offset in u; w: the video's width in texels.
+    u_from_world: vec4<f32>,
+    // The same down the left edge, for v; w: the video's height in texels.
+    v_from_world: vec4<f32>,
+    // x: the chain's border (uv each side); y: its levels.
+    chain: vec4<f32>,
+    // x: GGX alpha; y: Schlick's F0, or negative for the constant reflectivity z; w: the
+    // lobe's samples per fragment.
+    material: vec4<f32>,
+}
+
+@group(2) @binding(0) var<uniform> glossy: Glossy;
+@group(2) @binding(1) var chain_texture: texture_2d<f32>;
+@group(2) @binding(2) var chain_sampler: sampler;
+
+struct GlossyOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) projective_uv: vec3<f32>,
+    @location(1) world: vec3<f32>,
+}
+
+@vertex
+fn vs_glossy(in: ReflectionIn) -> GlossyOut {
+    var out: GlossyOut;
+    out.clip = view.clip_from_world * vec4<f32>(in.position, 1.0);
+    out.projective_uv = in.projective_uv;
+    out.world = in.position;
+    return out;
+}
+
+// The blur a level of the chain adds, as a multiple of 2^level video texels: each level holds
+// a blur of half its own texel (the fixed point of prefilter.wgsl's kernel, variance 1/4
+// texel^2) and bilinear reconstruction adds a tent's variance, 1/6: sqrt(5/12) of a texel,
+// each texel 2^(level + 1) video texels wide.
+const CHAIN_SIGMA: f32 = 1.291;
+// The raw video's own blur, bilinear reconstruction only: variance 1/6 texel^2.
+const RAW_VARIANCE: f32 = 0.1667;
+
+// The screen premultiplied by its coverage, (rgb c, c), blurred by a Gaussian of `sigma`
+// video texels around `uv`: the raw video where the blur is under a level-0 texel's, the
+// chain above. Between two levels (or the raw video and level 0) the mix is weighted so that
+// the variances add up to sigma's, which a mix by the logarithm would overshoot by up to a
+// quarter.
+fn screen_blurred(uv: vec2<f32>, sigma: f32) -> vec4<f32> {
+    let border = glossy.chain.x;
+    let chain_uv = (uv + border) / (1.0 + 2.0 * border);
+    let scale = clamp(log2(max(sigma, CHAIN_SIGMA) / CHAIN_SIGMA), 0.0, glossy.chain.y - 1.0);
+    let whole = floor(scale);
+    let level = whole + (exp2(2.0 * (scale - whole)) - 1.0) / 3.0;
+    // Past the chain's square the blurred screen is taken as nothing; the clamping sampler
+    // would repeat the square's edge, which at coarse levels holds part of the screen.
+    let in_chain = all(chain_uv >= vec2<f32>(0.0)) && all(chain_uv <= vec2<f32>(1.0));
+    let to_chain = clamp((sigma * sigma - RAW_VARIANCE) / (CHAIN_SIGMA * CHAIN_SIGMA - RAW_VARIANCE),
+        0.0, 1.0);
+    var blurred = vec4<f32>(0.0);
+    if to_chain > 0.0 && in_chain {
+        blurred = textureSampleLevel(chain_texture, chain_sampler, chain_uv, level);
+    }
+    var raw = vec4<f32>(0.0);
+    let on_screen = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
+    if to_chain < 1.0 && on_screen {
+        raw = vec4<f32>(textureSampleLevel(video_texture, video_sampler, uv, 0.0).rgb, 1.0);
+    }
+    return mix(raw, blurred, to_chain);
+}
+
+// Smith's Lambda for GGX, a direction at cosine `mu` from the normal.
+fn smith_lambda(alpha: f32, mu: f32) -> f32 {
+    let mu2 = mu * mu;
+    return 0.5 * (sqrt(1.0 + alpha * alpha * max(1.0 - mu2, 0.0) / mu2) - 1.0);
+}
+
+// A normal of the GGX distribution of `alpha` from those the eye along `v` (floor frame, z
+// the normal) sees, `u` in the unit square: Heitz 2018, as src/glossy.rs draws it.
+fn visible_normal(v: vec3<f32>, alpha: f32, u: vec2<f32>) -> vec3<f32> {
+    let vh = normalize(vec3<f32>(alpha * v.x, alpha * v.y, v.z));
+    let len2 = vh.x * vh.x + vh.y * vh.y;
+    var t1 = vec3<f32>(1.0, 0.0, 0.0);
+    if len2 > 0.0 {
+        t1 = vec3<f32>(-vh.y, vh.x, 0.0) / sqrt(len2);
+    }
+    let t2 = cross(vh, t1);
+    let r = sqrt(u.x);
+    let phi = 6.2831853 * u.y;
+    let p1 = r * cos(phi);
+    let s = 0.5 * (1.0 + vh.z);
+    let p2 = (1.0 - s) * sqrt(max(1.0 - p1 * p1, 0.0)) + s * r * sin(phi);
+    let nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
+    return normalize(vec3<f32>(alpha * nh.x, alpha * nh.y, max(nh.z, 0.0)));
+}
+
+// How much larger than its share of the lobe's solid angle, as a length, each sample's blur
+// is: enough that neighbouring samples' blurs overlap into one smooth image instead of
+// copies of the screen.
+const SAMPLE_BLUR: f32 = 0.5;
+
+// Filtered importance sampling (Colbert & Krivanek 2007): a fixed set of the lobe's
+// directions, the same for every pixel, each traced to the screen's plane exactly and
+// looked up in the chain blurred by the share of the lobe it stands for (its solid angle,
+// 1 / (samples pdf), spread over the screen at the distance it travels). Weighted
+// F G2 / G1 as the truth weights them: the lobe's skew at grazing angles, its heavy tails,
+// Fresnel per facet and the distance each ray travels are all exact but for the count.
+// Premultiplied, blended `src + dst (1 - src.a)`: floor (1 - W c) + W video_blurred.
+@fragment
+fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
+    let n = view.floor_plane.xyz;
+    let to_eye = normalize(view.eye.xyz - in.world);
+    var tangent = cross(n, vec3<f32>(0.0, 0.0, 1.0));
+    if dot(tangent, tangent) < 1e-6 {
+        tangent = cross(n, vec3<f32>(1.0, 0.0, 0.0));
+    }
+    tangent = normalize(tangent);
+    let bitangent = cross(n, tangent);
+    let v = vec3<f32>(dot(to_eye, tangent), dot(to_eye, bitangent), max(dot(to_eye, n), 1e-4));
+    let alpha = glossy.material.x;
+    let count = u32(glossy.material.w);
+    let alpha2 = alpha * alpha;
+    let masking_v = 1.0 / (1.0 + smith_lambda(alpha, v.z));
+    let screen_normal = view.screen_plane.xyz;
+    let to_screen = -dot(view.screen_plane, vec4<f32>(in.world, 1.0));
+    let texel_area = 1.0 / (glossy.u_from_world.w * glossy.v_from_world.w
+        * sqrt(dot(glossy.u_from_world.xyz, glossy.u_from_world.xyz)
+        * dot(glossy.v_from_world.xyz, glossy.v_from_world.xyz)));
+    var sum = vec4<f32>(0.0);
+    for (var i = 0u; i < count; i++) {
+        let u = vec2<f32>((f32(i) + 0.5) / f32(count), f32(reverseBits(i)) * 2.3283064e-10);
+        var h = vec3<f32>(0.0, 0.0, 1.0);
+        if alpha > 0.0 {
+            h = visible_normal(v, alpha, u);
+        }
+        let v_dot_h = dot(v, h);
+        let l = 2.0 * v_dot_h * h - v;
+        if l.z <= 0.0 {
+            continue;
+        }
+        let direction = l.x * tangent + l.y * bitangent + l.z * n;
+        let facing = dot(screen_normal, direction);
+        let travel = to_screen / facing;
+        if facing >= 0.0 || travel <= 0.0 {
+            continue;
+        }
+        var reflectance = glossy.material.z;
+        if glossy.material.y >= 0.0 {
+            reflectance = glossy.material.y
+                + (1.0 - glossy.material.y) * pow(1.0 - clamp(v_dot_h, 0.0, 1.0), 5.0);
+        }
+        let weight = reflectance * (1.0 + smith_lambda(alpha, v.z))
+            / (1.0 + smith_lambda(alpha, v.z) + smith_lambda(alpha, l.z));
+        let hit = in.world + travel * direction;
+        let uv = vec2<f32>(dot(hit - glossy.screen_origin.xyz, glossy.u_from_world.xyz),
+            dot(hit - glossy.screen_origin.xyz, glossy.v_from_world.xyz));
+        // The sample's share of the lobe: solid angle 1 / (count pdf), pdf = G1 D / (4 v.z)
+        // per solid angle of l, as an area on the screen's plane, in video texels.
+        var sigma = 0.0;
+        if alpha > 0.0 {
+            let d = h.z * h.z * (alpha2 - 1.0) + 1.0;
+            let distribution = alpha2 / (3.14159265 * d * d);
+            let solid_angle = 4.0 * v.z / (f32(count) * masking_v * distribution);
+            let area = solid_angle * travel * travel / abs(facing);
+            sigma = SAMPLE_BLUR * sqrt(area / texel_area);
+        }
+        sum += weight * screen_blurred(uv, sigma);
+    }
+    return sum / f32(count);
+}

@@ -1,0 +1,422 @@
+//! The rough floor's GPU side, for `geometric`: the prefiltered video chain (built once per new
+//! video frame, `shaders/prefilter.wgsl`), the material and the screen in a uniform block, and
+//! the glossy polygon's pipeline (`shaders/geometric_glossy.wgsl`, which samples the lobe and
+//! looks each sample up in the chain). The polygon itself is the reflection of the screen
+//! grown by the blur's reach ([`blur_margin`], from the lobe table), drawn by the geometric
+//! method as it draws its mirror polygon. See `../shared/GLOSSY.md`.
+
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+
+use super::pipeline::{PipelineSpec, UNIFORM_BLOCK};
+use super::scene_draw::ScenePipelines;
+use super::Frame;
+use crate::geometry::{reflection_corners, Plane};
+use crate::glossy::{GlossyMaterial, LobeTable};
+
+/// The chain's border each side, in screen widths and heights, where the blurred screen fades
+/// to nothing. Mirrors `BORDER` in `shaders/prefilter.wgsl`. Half the screen: at roughness 0.5
+/// the lobe's core reaches about that far past the edge from the top of a screen its own
+/// height above the floor; the tails beyond it are cut.
+pub(crate) const BORDER: f32 = 0.5;
+
+/// The lobe's directions per fragment, each a lookup in the chain (see `fs_glossy`). Measured
+/// against the truth (`tests/glossy.rs`, bare room, 240x144): 16 samples reach mean FLIP 0.04-0.06
+/// over the reflection at roughness 0.15-0.5, 32 reach 0.02-0.04; the truth's own noise there
+/// is about 0.013.
+const LOBE_SAMPLES: u32 = 32;
+
+/// 8-bit sRGB, which renders and filters on WebGPU and WebGL2 alike; premultiplied linear
+/// colour, decoded before filtering.
+const CHAIN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// Mirrors `Glossy` in `shaders/geometric_glossy.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+struct GlossyUniforms {
+    screen_origin: [f32; 4],
+    u_from_world: [f32; 4],
+    v_from_world: [f32; 4],
+    chain: [f32; 4],
+    material: [f32; 4],
+}
+
+/// The video frame blurred at every scale, in a bordered square: one texture, a level per
+/// halving.
+struct VideoChain {
+    texture: wgpu::Texture,
+    /// Every level, for the floor's sampling.
+    all_levels: wgpu::TextureView,
+    /// One view per level, each the target of one pass.
+    levels: Vec<wgpu::TextureView>,
+    /// `sources[k]` reads level k for the pass that writes level k + 1.
+    sources: Vec<wgpu::BindGroup>,
+    /// The video size it was made for.
+    video_size: (u32, u32),
+}
+
+impl Drop for VideoChain {
+    fn drop(&mut self) {
+        self.texture.destroy();
+    }
+}
+
+/// What the glossy `geometric` draws with; built by the first rough frame, so that a mirror
+/// floor's start-up pays nothing for it.
+pub(crate) struct GlossyPolygon {
+    pipeline: wgpu::RenderPipeline,
+    first_level: wgpu::RenderPipeline,
+    next_level: wgpu::RenderPipeline,
+    /// Group 2 of the glossy polygon: the uniforms and the chain.
+    layout: wgpu::BindGroupLayout,
+    /// The video's own layout (a texture and a sampler), which the chain's passes read.
+    source_layout: wgpu::BindGroupLayout,
+    level_sampler: wgpu::Sampler,
+    chain_sampler: wgpu::Sampler,
+    uniforms: wgpu::Buffer,
+    chain: Option<(VideoChain, wgpu::BindGroup)>,
+    /// The video upload the chain holds.
+    chain_upload: Option<u64>,
+    /// The table and what it was computed for: recomputed only when the material changes.
+    table: Option<(GlossyMaterial, f32, LobeTable)>,
+    prefilters: u64,
+}
+
+impl GlossyPolygon {
+    pub fn new(
+        device: &wgpu::Device,
+        shared: &ScenePipelines,
+        video_layout: &wgpu::BindGroupLayout,
+        target_format: wgpu::TextureFormat,
+    ) -> Self {
+        let module = |label, source: &str| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(source.into()),
+            })
+        };
+        let polygon_module = module(
+            "geometric: geometric_glossy.wgsl",
+            crate::shaders::GEOMETRIC_GLOSSY,
+        );
+        let prefilter_module = module("geometric: prefilter.wgsl", crate::shaders::PREFILTER);
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty,
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("geometric: glossy"),
+            entries: &[
+                entry(0, UNIFORM_BLOCK),
+                entry(
+                    1,
+                    wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                ),
+                entry(
+                    2,
+                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                ),
+            ],
+        });
+        let mut spec = PipelineSpec::opaque(
+            "geometric: glossy reflection",
+            &polygon_module,
+            "vs_glossy",
+            "fs_glossy",
+            super::geometric::LAYOUT,
+        );
+        spec.blend = Some(PREMULTIPLIED_BLEND);
+        // As the mirror polygon: on the floor, right after it, no depth test (see geometric.rs).
+        spec.depth_write = false;
+        spec.depth_compare = wgpu::CompareFunction::Always;
+        let polygon_layout = shared.layout_with(device, "geometric: glossy", &layout);
+        let pipeline = spec.build(device, &polygon_layout, target_format);
+
+        let prefilter_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("geometric: prefilter"),
+            bind_group_layouts: &[Some(video_layout)],
+            immediate_size: 0,
+        });
+        let pass = |label, fragment_entry| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&prefilter_layout),
+                vertex: wgpu::VertexState {
+                    module: &prefilter_module,
+                    entry_point: Some("vs_fullscreen"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &prefilter_module,
+                    entry_point: Some(fragment_entry),
+                    compilation_options: Default::default(),
+                    targets: &[Some(CHAIN_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let linear = |label, mipmap_filter| {
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some(label),
+                mag_filter: wgpu::FilterMode::Linear,
+                min_filter: wgpu::FilterMode::Linear,
+                mipmap_filter,
+                ..Default::default()
+            })
+        };
+        Self {
+            pipeline,
+            first_level: pass("geometric: prefilter, level 0", "fs_first_level"),
+            next_level: pass("geometric: prefilter, next level", "fs_next_level"),
+            layout,
+            source_layout: video_layout.clone(),
+            level_sampler: linear("geometric: chain level", wgpu::MipmapFilterMode::Nearest),
+            chain_sampler: linear("geometric: chain", wgpu::MipmapFilterMode::Linear),
+            uniforms: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("geometric: glossy"),
+                size: std::mem::size_of::<GlossyUniforms>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            chain: None,
+            chain_upload: None,
+            table: None,
+            prefilters: 0,
+        }
+    }
+
+    /// How many times the chain was rebuilt: once per new video frame drawn rough.
+    pub fn prefilters(&self) -> u64 {
+        self.prefilters
+    }
+
+    /// Frees the chain (the method is no longer drawn).
+    pub fn release(&mut self) {
+        self.chain = None;
+        self.chain_upload = None;
+    }
+
+    /// The chain brought up to the current video frame (its passes into `encoder`, before the
+    /// frame's), the uniforms written; returns the margin, in uv, by which the screen is grown
+    /// for the polygon.
+    pub fn prepare(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) -> f32 {
+        let video = frame.video.texture();
+        let video_size = (video.width(), video.height());
+        if self
+            .chain
+            .as_ref()
+            .is_none_or(|(chain, _)| chain.video_size != video_size)
+        {
+            let chain = self.create_chain(frame.device, video_size);
+            let bind_group = frame.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("geometric: glossy"),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: self.uniforms.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(&chain.all_levels),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Sampler(&self.chain_sampler),
+                    },
+                ],
+            });
+            self.chain = Some((chain, bind_group));
+            self.chain_upload = None;
+        }
+        if self.chain_upload != Some(frame.video.uploads()) {
+            self.prefilter(frame, encoder);
+            self.chain_upload = Some(frame.video.uploads());
+            self.prefilters += 1;
+        }
+        let floor = &frame.scene.floor;
+        let material = floor.material();
+        if self
+            .table
+            .as_ref()
+            .is_none_or(|(m, r, _)| (*m, *r) != (material, floor.reflectivity))
+        {
+            let table = LobeTable::new(&material, floor.reflectivity);
+            self.table = Some((material, floor.reflectivity, table));
+        }
+        let table = &self.table.as_ref().expect("just made").2;
+        let corners = &frame.scene.screen.corners;
+        let margin = blur_margin(table, frame.floor.plane(), frame.scene.camera.eye, corners);
+        let [top_left, top_right, _, bottom_left] = *corners;
+        let (across, down) = (top_right - top_left, bottom_left - top_left);
+        let levels = self.chain.as_ref().map_or(1, |(c, _)| c.levels.len());
+        let uniforms = GlossyUniforms {
+            screen_origin: top_left.extend(0.0).to_array(),
+            u_from_world: (across / across.length_squared())
+                .extend(video_size.0 as f32)
+                .to_array(),
+            v_from_world: (down / down.length_squared())
+                .extend(video_size.1 as f32)
+                .to_array(),
+            chain: [BORDER, levels as f32, 0.0, 0.0],
+            material: [
+                material.ggx().alpha,
+                material.fresnel_f0.unwrap_or(-1.0),
+                floor.reflectivity,
+                LOBE_SAMPLES as f32,
+            ],
+        };
+        frame
+            .queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        margin
+    }
+
+    /// Binds group 2 into `pass`; the pipeline to draw the grown polygon with.
+    pub fn bind(&self, pass: &mut wgpu::RenderPass<'_>) -> &wgpu::RenderPipeline {
+        let (_, bind_group) = self.chain.as_ref().expect("prepare made the chain");
+        pass.set_bind_group(2, bind_group, &[]);
+        &self.pipeline
+    }
+
+    fn create_chain(&self, device: &wgpu::Device, video_size: (u32, u32)) -> VideoChain {
+        // Each level-0 texel spans two video texels; the border widens the square.
+        let side = |video: u32| ((video as f32 * (1.0 + 2.0 * BORDER) / 2.0).ceil() as u32).max(1);
+        let size = (side(video_size.0), side(video_size.1));
+        let level_count = 32 - size.0.max(size.1).leading_zeros();
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("geometric: prefiltered video"),
+            size: wgpu::Extent3d {
+                width: size.0,
+                height: size.1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: level_count,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: CHAIN_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let levels: Vec<wgpu::TextureView> = (0..level_count)
+            .map(|level| {
+                texture.create_view(&wgpu::TextureViewDescriptor {
+                    label: Some("geometric: prefiltered video level"),
+                    base_mip_level: level,
+                    mip_level_count: Some(1),
+                    ..Default::default()
+                })
+            })
+            .collect();
+        let sources = levels[..levels.len() - 1]
+            .iter()
+            .map(|view| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("geometric: prefilter source"),
+                    layout: &self.source_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: wgpu::BindingResource::TextureView(view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::Sampler(&self.level_sampler),
+                        },
+                    ],
+                })
+            })
+            .collect();
+        VideoChain {
+            all_levels: texture.create_view(&wgpu::TextureViewDescriptor::default()),
+            texture,
+            levels,
+            sources,
+            video_size,
+        }
+    }
+
+    /// One pass per level: level 0 from the video, each next from the last.
+    fn prefilter(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
+        let (chain, _) = self.chain.as_ref().expect("made before");
+        for (level, target) in chain.levels.iter().enumerate() {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("geometric: prefilter"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if level == 0 {
+                pass.set_pipeline(&self.first_level);
+                pass.set_bind_group(0, frame.video.bind_group(), &[]);
+            } else {
+                pass.set_pipeline(&self.next_level);
+                pass.set_bind_group(0, &chain.sources[level - 1], &[]);
+            }
+            pass.draw(0..3, 0..1);
+        }
+    }
+}
+
+/// Blends a premultiplied colour: `src + dst (1 - src.a)`.
+const PREMULTIPLIED_BLEND: wgpu::BlendState = wgpu::BlendState {
+    color: wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
+        operation: wgpu::BlendOperation::Add,
+    },
+    alpha: wgpu::BlendComponent::REPLACE,
+};
+
+/// How far past its edges, in uv, the blurred screen still shows in the floor: three sigmas
+/// of the lobe's wide Gaussian (the shader's halo, 2.7 times its quartile sigma) plus its shift, where the rays from the screen's corners travel farthest
+/// relative to how squarely they meet it; at most the chain's border, past which the chain
+/// holds nothing.
+pub(crate) fn blur_margin(table: &LobeTable, floor: &Plane, eye: Vec3, corners: &[Vec3; 4]) -> f32 {
+    let Some(reflections) = reflection_corners(floor, eye, corners) else {
+        return BORDER;
+    };
+    let [top_left, top_right, _, bottom_left] = *corners;
+    let screen_normal = (bottom_left - top_left).cross(top_right - top_left);
+    let (width, height) = (
+        (top_right - top_left).length(),
+        (bottom_left - top_left).length(),
+    );
+    let n = floor.normal();
+    let mut margin: f32 = 0.0;
+    for (corner, reflection) in corners.iter().zip(reflections) {
+        let lobe = table.at((eye - reflection)
+            .normalize_or_zero()
+            .dot(n)
+            .clamp(0.0, 1.0));
+        let ray = *corner - reflection;
+        let facing = ray
+            .normalize_or_zero()
+            .dot(screen_normal.normalize_or_zero())
+            .abs();
+        let reach = ray.length() * (3.0 * 2.7 * lobe.spread_in_plane + lobe.shift.abs());
+        margin = margin.max(reach / facing.max(1e-3) / width.min(height));
+    }
+    margin.min(BORDER)
+}

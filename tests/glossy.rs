@@ -1,0 +1,233 @@
+//! The glossy floor on the GPU against the GGX ground truth (`ReferenceScene::render_glossy`):
+//! `geometric` on a rough floor matches the truth of its own model (the floor reflecting the
+//! screen alone) and blurs far edges more than near ones as the truth does; roughness is a
+//! uniform, so a dragged slider rebuilds nothing and roughness 0 is the mirror again, exactly;
+//! the video is prefiltered once per new frame.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use common::{gpu, renderer_showing, save_failure};
+use glam::Vec3;
+use video_reflection::headless::render_to_rgba;
+use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::metrics;
+use video_reflection_lab::reference::{GlossySampling, ReferenceScene, VideoFrame};
+use video_reflection_lab::test_pattern;
+
+const SIZE: (u32, u32) = (240, 144);
+const PATTERN: (u32, u32) = (320, 180);
+
+/// Samples of the lobe per floor pixel of the truth. Its own noise, FLIP between two seeds over
+/// the reflection at roughness 0.3, is 0.019 at 256 samples (`glossy_truth.rs`), about 1.4
+/// times one estimate's error: some 0.013, a quarter of the 0.05 target.
+const SAMPLING: GlossySampling = GlossySampling {
+    samples: 256,
+    seed: 1,
+};
+
+/// The issue's target for glossy `geometric` against its model's truth, over the reflection.
+const GLOSSY_FLIP_TARGET: f64 = 0.05;
+
+/// The room and the screen only: the scene the glossy targets are set in.
+fn bare_scene(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
+    let mut scene = Scene {
+        pillars: vec![],
+        benches: vec![],
+        ..Scene::default()
+    };
+    scene.camera.eye = Vec3::from(eye);
+    scene.camera.look_at = Vec3::from(look_at);
+    scene
+}
+
+fn pattern() -> Vec<u8> {
+    test_pattern::frame_rgba(5, PATTERN.0, PATTERN.1)
+}
+
+fn draw(scene: &Scene, size: (u32, u32), rgba: &[u8], video_size: (u32, u32)) -> Vec<u8> {
+    let mut renderer = renderer_showing(scene.clone(), video_size, rgba);
+    renderer.set_method(Method::GEOMETRIC);
+    render_to_rgba(&mut renderer, size).unwrap()
+}
+
+/// In the bare room, the paper's view (b) and a view from higher up, at three roughnesses and
+/// with Schlick's Fresnel: mean FLIP over the reflection region against the screen-only truth
+/// within the target. Against the full truth (the walls' reflection too, which `geometric`
+/// never draws) it is printed, not bounded. Not vacuous: the mirror drawing scores well over
+/// the target against the rough truth.
+#[test]
+fn rough_geometric_matches_the_truth_of_the_screen_reflected_alone() {
+    let rgba = pattern();
+    let video = VideoFrame {
+        width: PATTERN.0,
+        height: PATTERN.1,
+        rgba: &rgba,
+    };
+    let cases = [
+        ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.15, None),
+        ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.3, None),
+        ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.5, None),
+        ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.3, Some(0.04)),
+        ([0.0, 3.0, 5.0], [0.0, 0.0, -1.0], 0.3, None),
+    ];
+    let mut failures = Vec::new();
+    for (eye, look_at, roughness, fresnel_f0) in cases {
+        let mirror_scene = bare_scene(eye, look_at);
+        let mut scene = mirror_scene.clone();
+        scene.floor.roughness = roughness;
+        scene.floor.fresnel_f0 = fresnel_f0;
+        let reference = ReferenceScene::new(&scene).unwrap();
+        let region = reference.regions(SIZE).reflection;
+        let truth = reference.render_glossy(SIZE, &video, &scene.floor.material(), SAMPLING);
+        let glossy = draw(&scene, SIZE, &rgba, PATTERN);
+        let score = metrics::flip_of_region(&truth.screen_only, &glossy, SIZE, &region);
+        let against_full = metrics::flip_of_region(&truth.full, &glossy, SIZE, &region);
+        let mirror = draw(&mirror_scene, SIZE, &rgba, PATTERN);
+        let mirror_score = metrics::flip_of_region(&truth.screen_only, &mirror, SIZE, &region);
+        let case = format!("eye {eye:?}, roughness {roughness}, F0 {fresnel_f0:?}");
+        println!(
+            "{case}: FLIP {score:.4} against the screen-only truth, {against_full:.4} against \
+             the full one; the mirror drawing {mirror_score:.4}"
+        );
+        if score > GLOSSY_FLIP_TARGET {
+            let dir = save_failure(
+                &format!("glossy-geometric-{roughness}"),
+                SIZE,
+                &[("truth", &truth.screen_only), ("geometric", &glossy)],
+            );
+            failures.push(format!("{case}: {score:.4} (images in {})", dir.display()));
+        }
+        if roughness >= 0.3 {
+            assert!(
+                mirror_score > 1.5 * GLOSSY_FLIP_TARGET,
+                "{case}: the mirror scores {mirror_score:.4}: the judge cannot tell roughness"
+            );
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "over {GLOSSY_FLIP_TARGET}: {failures:?}"
+    );
+}
+
+/// Contact hardening, measured as the issue states it: a white screen in a black room, its
+/// reflection's edge nearest the floor (the screen's bottom, 1.2 m up) and farthest from it
+/// (its top, 4.8 m up), each as the 20%-80% width of the brightness down a thin vertical slice
+/// through the screen's centre; `geometric`'s widths within 20% of the truth's. Not vacuous:
+/// the truth's far edge is wider than its near one by half again, and the mirror's are sharp.
+#[test]
+fn rough_geometric_blurs_far_edges_more_than_near_ones_as_the_truth_does() {
+    const SLICE: (u32, u32) = (24, 256);
+    let white = vec![255u8; 4 * 640 * 360];
+    let video = VideoFrame {
+        width: 640,
+        height: 360,
+        rgba: &white,
+    };
+    for roughness in [0.15, 0.25] {
+        let mut scene = bare_scene([0.0, 2.0, 6.0], [0.0, 0.5, -4.0]);
+        scene.room.wall_color = Vec3::ZERO;
+        scene.floor.color = Vec3::ZERO;
+        scene.floor.reflectivity = 1.0;
+        scene.floor.roughness = roughness;
+        let reference = ReferenceScene::new(&scene).unwrap();
+        let floor = reference.regions(SLICE).floor;
+        let sampling = GlossySampling {
+            samples: 1024,
+            seed: 1,
+        };
+        let truth = reference.render_glossy(SLICE, &video, &scene.floor.material(), sampling);
+        let (truth_near, truth_far) =
+            metrics::edge_widths(&metrics::row_profile(&truth.screen_only, SLICE, &floor));
+        let glossy = draw(&scene, SLICE, &white, (640, 360));
+        let (near, far) = metrics::edge_widths(&metrics::row_profile(&glossy, SLICE, &floor));
+        println!(
+            "roughness {roughness}: edge widths (rows) near the floor {near:.2} (truth \
+             {truth_near:.2}), far from it {far:.2} (truth {truth_far:.2})"
+        );
+        assert!(
+            truth_far >= 1.5 * truth_near,
+            "the truth's contact hardening: {truth_near:.2} and {truth_far:.2}"
+        );
+        for (what, drawn, expected) in [("near", near, truth_near), ("far", far, truth_far)] {
+            assert!(
+                (drawn / expected - 1.0).abs() <= 0.2,
+                "roughness {roughness}, the {what} edge: {drawn:.2} rows, the truth's \
+                 {expected:.2}: not within 20% (images in {})",
+                save_failure(
+                    &format!("glossy-contact-{roughness}"),
+                    SLICE,
+                    &[("truth", &truth.screen_only), ("geometric", &glossy)],
+                )
+                .display()
+            );
+        }
+    }
+}
+
+fn rendered(renderer: &mut Renderer) -> Vec<u8> {
+    render_to_rgba(renderer, SIZE).unwrap()
+}
+
+/// Roughness and Fresnel live in uniforms: changing them keeps the meshes, and setting the
+/// mirror back draws exactly what a new renderer of the mirror draws. A barely rough floor is
+/// barely different from the mirror (the slider is continuous at 0), and the video is
+/// prefiltered once per new frame while the floor is rough, never while it is a mirror.
+#[test]
+fn roughness_is_a_uniform_and_zero_is_the_mirror_exactly() {
+    let rgba = pattern();
+    let mirror = bare_scene([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
+    let mut renderer = renderer_showing(mirror.clone(), PATTERN, &rgba);
+    renderer.set_method(Method::GEOMETRIC);
+    let before = rendered(&mut renderer);
+    let vertices = renderer.vertex_count();
+    assert_eq!(renderer.prefilters(), 0);
+
+    let mut rough = mirror.clone();
+    rough.floor.roughness = 0.3;
+    renderer.set_scene(rough.clone()).unwrap();
+    let glossy = rendered(&mut renderer);
+    rendered(&mut renderer);
+    assert_eq!(
+        renderer.prefilters(),
+        1,
+        "one video frame, prefiltered once"
+    );
+    assert_ne!(glossy, before, "roughness changes the picture");
+    assert_eq!(renderer.vertex_count(), vertices);
+    let gpu = gpu();
+    renderer
+        .video_mut()
+        .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, &rgba)
+        .unwrap();
+    rendered(&mut renderer);
+    assert_eq!(
+        renderer.prefilters(),
+        2,
+        "a new video frame, prefiltered again"
+    );
+
+    let mut barely = mirror.clone();
+    barely.floor.roughness = 0.02;
+    renderer.set_scene(barely).unwrap();
+    let nearly = rendered(&mut renderer);
+    let differing = nearly
+        .chunks_exact(4)
+        .zip(before.chunks_exact(4))
+        .filter(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > 8))
+        .count();
+    assert!(
+        differing * 200 <= nearly.len() / 4,
+        "roughness 0.02: {differing} pixels differ from the mirror's by more than 8 levels"
+    );
+
+    renderer.set_scene(mirror.clone()).unwrap();
+    let prefilters = renderer.prefilters();
+    assert_eq!(rendered(&mut renderer), before, "roughness 0 is the mirror");
+    assert_eq!(
+        renderer.prefilters(),
+        prefilters,
+        "a mirror prefilters nothing"
+    );
+}
