@@ -26,7 +26,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench startup bench-quick wasm-size failure-table
+.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web web-lab
@@ -146,16 +146,21 @@ screenshots: setup-test
 
 ## bench: the full matrix (methods x resolutions x complexity x views) on the native software
 ## adapter, written to docs/bench/ (results.json, results.csv, chart.svg, table.md,
-## methods.md), and the crowded room (docs/bench/crowded/); the release wasm's size; then in
+## methods.md), the crowded room (docs/bench/crowded/), the rough floor (docs/bench/glossy/:
+## results.json, glossy.md); the release wasm's size; then in
 ## headless Chromium on each backend the start-up step by step (docs/bench/startup.*), the
 ## quick matrix (docs/bench/browser.json), and three.js side by side (docs/bench/three.*). BROWSER_FRAMES:
 ## timed frames per method and browser cell (SwiftShader needs about a second per frame at
 ## 1,000,000 vertices); BENCH_FRAMES: timed frames per method and native cell, two per round.
 BROWSER_FRAMES ?= 20
 BENCH_FRAMES ?= 100
+# GLOSSY_FRAMES: timed frames per roughness and cell of the rough floor (docs/bench/glossy/),
+# each tens of mirror frames on a software rasteriser.
+GLOSSY_FRAMES ?= 20
 bench: setup-e2e wasm-size web-lab
 	cargo run --release -p video-reflection-lab --bin bench -- --frames $(BENCH_FRAMES) --out-dir docs/bench
 	cargo run --release -p video-reflection-lab --bin bench -- --crowded --frames $(BENCH_FRAMES) --out-dir docs/bench/crowded
+	cargo run --release -p video-reflection-lab --bin bench -- --glossy --frames $(GLOSSY_FRAMES) --out-dir docs/bench/glossy
 	node tests/e2e/startup.mjs --out docs/bench
 	node tests/e2e/bench.mjs --frames $(BROWSER_FRAMES) --out docs/bench
 	node tests/e2e/compare.mjs --frames $(BROWSER_FRAMES) --out docs/bench
@@ -168,6 +173,11 @@ startup: setup-e2e web
 ## bench-quick: a few cells at 1280x1024; the last line is a JSON summary
 bench-quick: setup-test
 	cargo run --release -p video-reflection-lab --bin bench -- --quick --out-dir target/bench-quick
+
+## bench-glossy: the rough floor alone, one cell (1280x1024, the paper's complexity), accuracy
+## at 400x300: into docs/bench/glossy-quick/ (results.json, glossy.md)
+bench-glossy: setup-test
+	cargo run --release -p video-reflection-lab --bin bench -- --glossy --quick --frames $(GLOSSY_FRAMES) --out-dir docs/bench/glossy-quick
 
 ## failure-table: regenerate docs/failure-cases.md and .png (the test checks that the .md
 ## lists the same cases and outcomes; its figures are this machine's)

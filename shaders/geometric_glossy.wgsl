@@ -67,7 +67,12 @@ fn screen_blurred(uv: vec2<f32>, sigma: f32) -> vec4<f32> {
         0.0, 1.0);
     var blurred = vec4<f32>(0.0);
     if to_chain > 0.0 && in_chain {
-        blurred = textureSampleLevel(chain_texture, chain_sampler, chain_uv, level);
+        // Gradients that select `level`: software rasterisers take one level per 2x2 quad
+        // from gradients, where an explicit level costs a level per pixel (several times
+        // slower on llvmpipe).
+        let reach = exp2(level) / vec2<f32>(textureDimensions(chain_texture, 0));
+        blurred = textureSampleGrad(chain_texture, chain_sampler, chain_uv,
+            vec2<f32>(reach.x, 0.0), vec2<f32>(0.0, reach.y));
     }
     var raw = vec4<f32>(0.0);
     let on_screen = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
@@ -100,6 +105,19 @@ fn visible_normal(v: vec3<f32>, alpha: f32, u: vec2<f32>) -> vec3<f32> {
     let p2 = (1.0 - s) * sqrt(max(1.0 - p1 * p1, 0.0)) + s * r * sin(phi);
     let nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
     return normalize(vec3<f32>(alpha * nh.x, alpha * nh.y, max(nh.z, 0.0)));
+}
+
+// Van der Corput's radical inverse in base 2: `i`'s 32 bits mirrored about the binary point,
+// the Hammersley set's second coordinate. The same value as `reverseBits(i) * 2^-32`, by
+// shifts and masks: naga writes reverseBits as GLSL's bitfieldReverse, which GLSL ES 3.00
+// (WebGL2) lacks, so the pipeline would not build there.
+fn radical_inverse(i: u32) -> f32 {
+    var b = (i << 16u) | (i >> 16u);
+    b = ((b & 0x55555555u) << 1u) | ((b & 0xAAAAAAAAu) >> 1u);
+    b = ((b & 0x33333333u) << 2u) | ((b & 0xCCCCCCCCu) >> 2u);
+    b = ((b & 0x0F0F0F0Fu) << 4u) | ((b & 0xF0F0F0F0u) >> 4u);
+    b = ((b & 0x00FF00FFu) << 8u) | ((b & 0xFF00FF00u) >> 8u);
+    return f32(b) * 2.3283064e-10;
 }
 
 // How much larger than its share of the lobe's solid angle, as a length, each sample's blur
@@ -136,7 +154,7 @@ fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
         * dot(glossy.v_from_world.xyz, glossy.v_from_world.xyz)));
     var sum = vec4<f32>(0.0);
     for (var i = 0u; i < count; i++) {
-        let u = vec2<f32>((f32(i) + 0.5) / f32(count), f32(reverseBits(i)) * 2.3283064e-10);
+        let u = vec2<f32>((f32(i) + 0.5) / f32(count), radical_inverse(i));
         var h = vec3<f32>(0.0, 0.0, 1.0);
         if alpha > 0.0 {
             h = visible_normal(v, alpha, u);

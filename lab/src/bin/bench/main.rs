@@ -2,7 +2,12 @@
 //! (the full matrix) and `make bench-quick`. Native, on the software adapter.
 
 #[cfg(not(target_arch = "wasm32"))]
+mod glossy;
+#[cfg(not(target_arch = "wasm32"))]
 mod run;
+
+#[cfg(not(target_arch = "wasm32"))]
+use run::{FrameLoop, View};
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> std::process::ExitCode {

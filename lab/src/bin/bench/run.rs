@@ -38,6 +38,11 @@ struct Args {
     /// what the reflection shows cannot save anything.
     #[arg(long, conflicts_with = "quick")]
     crowded: bool,
+    /// The rough floor (`glossy.rs`): `geometric` at roughness 0.15, 0.3 and 0.5 timed
+    /// against the mirror, every method scored against the GGX ground truth; with --quick,
+    /// one resolution and complexity. Writes results.json and glossy.md.
+    #[arg(long, conflicts_with_all = ["crowded", "redraw"])]
+    glossy: bool,
     /// Draw the chart and the tables again from `OUT_DIR/results.json`, measuring nothing.
     #[arg(long)]
     redraw: bool,
@@ -57,21 +62,21 @@ struct Args {
 }
 
 /// What every frame of one cell draws with.
-struct FrameLoop<'a> {
-    gpu: &'a Gpu,
-    target: &'a wgpu::TextureView,
-    size: (u32, u32),
-    video: &'a [Vec<u8>],
+pub(crate) struct FrameLoop<'a> {
+    pub gpu: &'a Gpu,
+    pub target: &'a wgpu::TextureView,
+    pub size: (u32, u32),
+    pub video: &'a [Vec<u8>],
     /// The video frame the next frame uploads: they cycle across calls, so that every frame
     /// uploads pixels unlike the last.
-    next_video: std::cell::Cell<usize>,
-    timer: Option<&'a PassTimestamps>,
+    pub next_video: std::cell::Cell<usize>,
+    pub timer: Option<&'a PassTimestamps>,
 }
 
 impl FrameLoop<'_> {
     /// Runs `frames` frames of the renderer's current method: each uploads a new video frame,
     /// renders, submits and waits for the GPU to finish. Recorded into `timing` when given.
-    fn run(&self, renderer: &mut Renderer, frames: u32, mut timing: Option<&mut Timing>) {
+    pub fn run(&self, renderer: &mut Renderer, frames: u32, mut timing: Option<&mut Timing>) {
         let gpu = self.gpu;
         let first_timed = timing.as_ref().map(|t| t.frame_ms.len());
         for _ in 0..frames {
@@ -108,7 +113,7 @@ impl FrameLoop<'_> {
     }
 }
 
-type View = (&'static str, [f32; 3], [f32; 3]);
+pub(crate) type View = (&'static str, [f32; 3], [f32; 3]);
 
 /// What one run measures: every method in every cell of views x resolutions x complexities.
 struct Matrix {
@@ -213,6 +218,9 @@ fn run(args: &Args) -> Result<(), String> {
         let cells: Vec<Cell> = serde_json::from_value(json["cells"].clone())
             .map_err(|e| format!("{}: cells: {e}", path.display()))?;
         return write_outputs(args, &gpu, &cells, &summarise(&cells));
+    }
+    if args.glossy {
+        return crate::glossy::run(&gpu, args.quick, args.frames, args.warmup, &args.out_dir);
     }
     let timer = PassTimestamps::new(&gpu.device, &gpu.queue, 1);
     eprintln!(

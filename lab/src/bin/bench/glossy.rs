@@ -1,0 +1,404 @@
+//! `bench --glossy`: what a rough floor costs and how right it is. Per cell (views x
+//! resolutions x complexities) `geometric` is timed on the mirror floor and at each roughness,
+//! beside `none`, in the same shuffled rounds, and compared round by round (`bench::paired`);
+//! per view and roughness every method's picture is scored against the GGX ground truth, in
+//! the full room and the bare one (screen, floor, walls), and `geometric` also against the
+//! truth of its own model (the floor reflecting the screen alone). The mirror-only methods are
+//! scored as they draw, mirrors: their error grows with roughness, and the table says so.
+
+use std::path::Path;
+
+use rand::rngs::SmallRng;
+use rand::seq::SliceRandom;
+use rand::SeedableRng;
+use serde::Serialize;
+use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
+use video_reflection::render::create_target;
+use video_reflection::scene::PAPER_VERTEX_COUNT;
+use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::bench::{
+    camera, methods, room, scenes, Ratio, Timing, Verdict, COMPLEXITIES, PATTERN, RESOLUTIONS,
+    ROUND_FRAMES, VIDEO_FRAMES, VIEWS,
+};
+use video_reflection_lab::metrics;
+use video_reflection_lab::reference::{GlossySampling, ReferenceScene, VideoFrame};
+use video_reflection_lab::test_pattern;
+
+use crate::{FrameLoop, View};
+
+/// The roughnesses measured besides the mirror.
+pub const ROUGHNESSES: [f32; 3] = [0.15, 0.3, 0.5];
+
+/// The issue's targets: glossy `geometric` within 0.05 mean FLIP of its model's truth over
+/// the reflection, in the bare room, and within 1.15 times the mirror `geometric`'s frame time.
+const FLIP_TARGET: f64 = 0.05;
+const COST_TARGET: f64 = 1.15;
+
+/// Lobe samples per floor pixel of the truth: its own noise, FLIP between two seeds over the
+/// reflection, is about 0.016-0.019 at 256 (`tests/glossy.rs`, `lab/tests/glossy_truth.rs`).
+const TRUTH_SAMPLING: GlossySampling = GlossySampling {
+    samples: 256,
+    seed: 1,
+};
+
+/// One cell's timing at one roughness.
+#[derive(Debug, Serialize)]
+struct GlossyCell {
+    view: String,
+    width: u32,
+    height: u32,
+    vertex_budget: u32,
+    vertices: usize,
+    roughness: f32,
+    frame_ms_median: f64,
+    /// `geometric` at this roughness over `geometric` on the mirror floor, paired by round.
+    over_mirror: Option<Ratio>,
+    /// The same over `none`.
+    over_none: Option<Ratio>,
+    /// Video frames prefiltered per frame drawn (each frame uploads a new one).
+    prefilters_per_frame: f64,
+}
+
+/// One method's picture at one view and roughness, against the truths.
+#[derive(Debug, Serialize)]
+struct GlossyScore {
+    view: String,
+    roughness: f32,
+    method: String,
+    /// Mean FLIP over the reflection, against the full room's truth.
+    flip_reflection: f64,
+    /// The same in the bare room.
+    flip_reflection_bare: f64,
+    /// In the bare room, against the truth of the screen reflected alone: `geometric`'s model.
+    flip_reflection_bare_screen_only: f64,
+    /// Over the whole visible floor, full room.
+    flip_floor: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct GlossySummary {
+    /// The largest `flip_reflection_bare_screen_only` of `geometric` over views and
+    /// roughnesses, and its verdict against 0.05.
+    geometric_flip_max: f64,
+    geometric_flip_at_most_0_05: bool,
+    /// The largest `over_mirror` over cells and roughnesses, its interval's largest ends, and
+    /// the verdict against 1.15 from the intervals.
+    geometric_over_mirror_max: f64,
+    geometric_over_mirror_max_ci95: [f64; 2],
+    geometric_over_mirror_at_most_1_15: Verdict,
+}
+
+/// Runs the glossy matrix and writes `results.json` and `glossy.md` into `out_dir`.
+pub fn run(gpu: &Gpu, quick: bool, frames: u32, warmup: u32, out_dir: &Path) -> Result<(), String> {
+    // A rough frame costs tens of mirror frames on a software rasteriser (32 chain lookups
+    // per reflection pixel): the smallest and a large resolution, the paper's complexity and
+    // the largest, not the whole matrix.
+    let (resolutions, complexities, accuracy_size) = if quick {
+        (vec![(1280, 1024)], vec![PAPER_VERTEX_COUNT], (400, 300))
+    } else {
+        (
+            vec![RESOLUTIONS[0], RESOLUTIONS[2]],
+            vec![PAPER_VERTEX_COUNT, COMPLEXITIES[2]],
+            (800, 600),
+        )
+    };
+    let video: Vec<Vec<u8>> = (0..VIDEO_FRAMES)
+        .map(|f| test_pattern::frame_rgba(f, PATTERN.0, PATTERN.1))
+        .collect();
+    let mut scores = Vec::new();
+    for view in &VIEWS {
+        for roughness in ROUGHNESSES {
+            eprintln!(
+                "bench --glossy: accuracy, view ({}), roughness {roughness}, {}x{}",
+                view.0, accuracy_size.0, accuracy_size.1
+            );
+            scores.extend(accuracy(gpu, view, roughness, accuracy_size, &video[0]));
+        }
+    }
+    let cells = timing(gpu, &resolutions, &complexities, frames, warmup, &video);
+    let summary = summarise(&cells, &scores);
+    let fail = |e: &dyn std::fmt::Display| format!("cannot write to {}: {e}", out_dir.display());
+    std::fs::create_dir_all(out_dir).map_err(|e| fail(&e))?;
+    let machine = serde_json::json!({
+        "adapter": gpu.adapter_info.name,
+        "device_type": format!("{:?}", gpu.adapter_info.device_type),
+        "cpus": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0),
+        "accuracy_size": [accuracy_size.0, accuracy_size.1],
+        "truth_samples": TRUTH_SAMPLING.samples,
+    });
+    let json = serde_json::json!({
+        "machine": machine, "summary": summary, "cells": cells, "scores": scores,
+    });
+    std::fs::write(
+        out_dir.join("results.json"),
+        serde_json::to_string_pretty(&json).map_err(|e| fail(&e))?,
+    )
+    .map_err(|e| fail(&e))?;
+    std::fs::write(
+        out_dir.join("glossy.md"),
+        table(&cells, &scores, &summary, gpu),
+    )
+    .map_err(|e| fail(&e))?;
+    println!(
+        "{}",
+        serde_json::to_string(&summary).map_err(|e| e.to_string())?
+    );
+    Ok(())
+}
+
+/// Every benchmarked method's picture at `view` and `roughness`, scored.
+fn accuracy(
+    gpu: &Gpu,
+    view: &View,
+    roughness: f32,
+    size: (u32, u32),
+    pattern: &[u8],
+) -> Vec<GlossyScore> {
+    let video = VideoFrame {
+        width: PATTERN.0,
+        height: PATTERN.1,
+        rgba: pattern,
+    };
+    let (mut full, mut bare) = scenes(&room(false), view);
+    full.floor.roughness = roughness;
+    bare.floor.roughness = roughness;
+    // The two truths, one per core.
+    let truth = |scene: &Scene| {
+        let reference = ReferenceScene::new(scene).expect("a valid scene");
+        let images = reference.render_glossy(size, &video, &scene.floor.material(), TRUTH_SAMPLING);
+        (images, reference.regions(size))
+    };
+    let ((full_truth, full_regions), (bare_truth, bare_regions)) = std::thread::scope(|s| {
+        let full_job = s.spawn(|| truth(&full));
+        let bare = truth(&bare);
+        (full_job.join().expect("the truth renders"), bare)
+    });
+    let draw = |scene: &Scene, method: Method| {
+        let mut renderer = Renderer::new(&gpu.device, &gpu.queue, TARGET_FORMAT, scene.clone())
+            .expect("a valid scene");
+        renderer
+            .video_mut()
+            .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, pattern)
+            .expect("the pattern fits");
+        renderer.set_method(method);
+        render_to_rgba(&mut renderer, size).expect("readback")
+    };
+    methods()
+        .into_iter()
+        .map(|method| {
+            let (image, image_bare) = (draw(&full, method), draw(&bare, method));
+            let region = |truth: &[u8], image: &[u8], mask: &[bool]| {
+                metrics::flip_of_region(truth, image, size, mask)
+            };
+            GlossyScore {
+                view: view.0.into(),
+                roughness,
+                method: method.name().into(),
+                flip_reflection: region(&full_truth.full, &image, &full_regions.reflection),
+                flip_reflection_bare: region(
+                    &bare_truth.full,
+                    &image_bare,
+                    &bare_regions.reflection,
+                ),
+                flip_reflection_bare_screen_only: region(
+                    &bare_truth.screen_only,
+                    &image_bare,
+                    &bare_regions.reflection,
+                ),
+                flip_floor: metrics::flip(&full_truth.full, &image, size, &full_regions.floor),
+            }
+        })
+        .collect()
+}
+
+/// What is timed in each cell: `none`, then `geometric` on the mirror floor and at each
+/// roughness.
+fn entries() -> Vec<(Method, f32)> {
+    let mut entries = vec![(Method::NONE, 0.0), (Method::GEOMETRIC, 0.0)];
+    entries.extend(ROUGHNESSES.map(|r| (Method::GEOMETRIC, r)));
+    entries
+}
+
+/// Switches to an entry: the method and the floor's roughness (uniforms only).
+fn switch_to(renderer: &mut Renderer, (method, roughness): (Method, f32)) {
+    let mut scene = renderer.scene().clone();
+    scene.floor.roughness = roughness;
+    renderer.set_scene(scene).expect("a valid roughness");
+    renderer.set_method(method);
+}
+
+fn timing(
+    gpu: &Gpu,
+    resolutions: &[(u32, u32)],
+    complexities: &[u32],
+    frames: u32,
+    warmup: u32,
+    video: &[Vec<u8>],
+) -> Vec<GlossyCell> {
+    let entries = entries();
+    let mut rng = SmallRng::seed_from_u64(0x676c6f737379);
+    let mut cells = Vec::new();
+    for &budget in complexities {
+        for view in &VIEWS {
+            let mut scene = Scene {
+                vertex_budget: budget,
+                ..room(false)
+            };
+            scene.camera = camera(view);
+            let mut renderer = Renderer::new(&gpu.device, &gpu.queue, TARGET_FORMAT, scene)
+                .expect("a valid scene");
+            for &size in resolutions {
+                eprintln!(
+                    "bench --glossy: timing {budget} vertices, view ({}), {}x{}",
+                    view.0, size.0, size.1
+                );
+                let texture = create_target(
+                    &gpu.device,
+                    "bench target",
+                    size,
+                    TARGET_FORMAT,
+                    wgpu::TextureUsages::empty(),
+                );
+                let target = texture.create_view(&Default::default());
+                let frame_loop = FrameLoop {
+                    gpu,
+                    target: &target,
+                    size,
+                    video,
+                    next_video: Default::default(),
+                    timer: None,
+                };
+                let mut timings: Vec<Timing> = entries.iter().map(|_| Timing::default()).collect();
+                let mut prefilters = vec![0u64; entries.len()];
+                for &entry in &entries {
+                    switch_to(&mut renderer, entry);
+                    frame_loop.run(&mut renderer, warmup, None);
+                }
+                let mut order: Vec<usize> = (0..entries.len()).collect();
+                for _ in 0..frames.div_ceil(ROUND_FRAMES) {
+                    order.shuffle(&mut rng);
+                    for &i in &order {
+                        switch_to(&mut renderer, entries[i]);
+                        // The switch's own frame (a new lobe table, the chain's first fill) is
+                        // not the method's.
+                        frame_loop.run(&mut renderer, 1, None);
+                        let before = renderer.prefilters();
+                        frame_loop.run(&mut renderer, ROUND_FRAMES, Some(&mut timings[i]));
+                        prefilters[i] += renderer.prefilters() - before;
+                    }
+                }
+                let (none, mirror) = (&timings[0], &timings[1]);
+                for (i, &(_, roughness)) in entries.iter().enumerate().skip(2) {
+                    let timing = &timings[i];
+                    let mut sorted = timing.frame_ms.clone();
+                    cells.push(GlossyCell {
+                        view: view.0.into(),
+                        width: size.0,
+                        height: size.1,
+                        vertex_budget: budget,
+                        vertices: renderer.vertex_count(),
+                        roughness,
+                        frame_ms_median: video_reflection_lab::bench::median(&mut sorted),
+                        over_mirror: Ratio::paired(&timing.round_ms, &mirror.round_ms),
+                        over_none: Ratio::paired(&timing.round_ms, &none.round_ms),
+                        prefilters_per_frame: prefilters[i] as f64 / timing.frames.max(1) as f64,
+                    });
+                }
+            }
+        }
+    }
+    cells
+}
+
+fn summarise(cells: &[GlossyCell], scores: &[GlossyScore]) -> GlossySummary {
+    let geometric_flip_max = scores
+        .iter()
+        .filter(|s| s.method == Method::GEOMETRIC.name())
+        .map(|s| s.flip_reflection_bare_screen_only)
+        .fold(0.0, f64::max);
+    let ratios: Vec<Ratio> = cells.iter().filter_map(|c| c.over_mirror).collect();
+    let worst = ratios
+        .iter()
+        .max_by(|a, b| a.median.total_cmp(&b.median))
+        .copied();
+    let largest = |end: usize| ratios.iter().map(|r| r.ci95[end]).fold(0.0, f64::max);
+    GlossySummary {
+        geometric_flip_max,
+        geometric_flip_at_most_0_05: geometric_flip_max <= FLIP_TARGET,
+        geometric_over_mirror_max: worst.map_or(f64::NAN, |r| r.median),
+        geometric_over_mirror_max_ci95: [largest(0), largest(1)],
+        geometric_over_mirror_at_most_1_15: Verdict::all(
+            ratios.iter().map(|r| Verdict::at_most(r, COST_TARGET)),
+        )
+        .unwrap_or(Verdict::Undecided),
+    }
+}
+
+/// The Markdown tables: accuracy per method and roughness, then cost per cell.
+fn table(
+    cells: &[GlossyCell],
+    scores: &[GlossyScore],
+    summary: &GlossySummary,
+    gpu: &Gpu,
+) -> String {
+    let mut out = format!(
+        "Generated by `make bench` (`bench --glossy`) on {}: mean FLIP over the reflection \
+         against the GGX ground truth ({} lobe samples per pixel), per view and roughness; \
+         `geometric` also against the truth of the screen reflected alone, its model. Only \
+         `geometric` draws the floor rough; the others draw a mirror at every roughness.\n\n",
+        gpu.adapter_info.name, TRUTH_SAMPLING.samples
+    );
+    out += "| method | view | roughness | full room | bare room | bare, screen alone |\n";
+    out += "|---|---|---|---|---|---|\n";
+    for s in scores {
+        out += &format!(
+            "| {} | ({}) | {} | {:.3} | {:.3} | {:.3} |\n",
+            s.method,
+            s.view,
+            s.roughness,
+            s.flip_reflection,
+            s.flip_reflection_bare,
+            s.flip_reflection_bare_screen_only
+        );
+    }
+    out += &format!(
+        "\n`geometric`'s largest FLIP against its model's truth: {:.3} (target 0.05: {}).\n\n",
+        summary.geometric_flip_max,
+        if summary.geometric_flip_at_most_0_05 {
+            "met"
+        } else {
+            "missed"
+        }
+    );
+    out += "Frame time of `geometric` on the rough floor over the mirror floor's (and over \
+            `none`'s), median over rounds with its 95% bootstrap interval; each frame uploads \
+            and prefilters a new video frame.\n\n";
+    out += "| view | size | vertices | roughness | over mirror | over none | prefilters/frame |\n";
+    out += "|---|---|---|---|---|---|---|\n";
+    let ratio = |r: &Option<Ratio>| {
+        r.map_or("-".into(), |r| {
+            format!("{:.2} ({:.2}-{:.2})", r.median, r.ci95[0], r.ci95[1])
+        })
+    };
+    for c in cells {
+        out += &format!(
+            "| ({}) | {}x{} | {} | {} | {} | {} | {:.2} |\n",
+            c.view,
+            c.width,
+            c.height,
+            c.vertices,
+            c.roughness,
+            ratio(&c.over_mirror),
+            ratio(&c.over_none),
+            c.prefilters_per_frame
+        );
+    }
+    out += &format!(
+        "\nWorst cell over the mirror: {:.2}, interval ends up to {:.2}-{:.2} (target 1.15: {:?}).\n",
+        summary.geometric_over_mirror_max,
+        summary.geometric_over_mirror_max_ci95[0],
+        summary.geometric_over_mirror_max_ci95[1],
+        summary.geometric_over_mirror_at_most_1_15
+    );
+    out
+}
