@@ -27,12 +27,14 @@ impl GlossyMaterial {
         fresnel_f0: None,
     };
 
+    #[inline]
     pub fn ggx(&self) -> Ggx {
         Ggx::from_roughness(self.roughness)
     }
 
     /// The microfacet's reflectance for the angle `cos_d` between the eye and the facet's
     /// normal: the scene's `reflectivity` without Fresnel, Schlick's with it.
+    #[inline]
     pub fn reflectance(&self, reflectivity: f32, cos_d: f32) -> f32 {
         match self.fresnel_f0 {
             None => reflectivity,
@@ -42,6 +44,7 @@ impl GlossyMaterial {
 }
 
 /// Schlick's approximation of the Fresnel reflectance.
+#[inline]
 pub fn schlick(f0: f32, cos_d: f32) -> f32 {
     f0 + (1.0 - f0) * (1.0 - cos_d.clamp(0.0, 1.0)).powi(5)
 }
@@ -53,6 +56,7 @@ pub struct Ggx {
 }
 
 impl Ggx {
+    #[inline]
     pub fn from_roughness(roughness: f32) -> Self {
         Self {
             alpha: roughness * roughness,
@@ -60,6 +64,7 @@ impl Ggx {
     }
 
     /// The density of normals `h` (per solid angle, projected: it integrates `D cos` to 1).
+    #[inline]
     pub fn distribution(&self, h: Vec3) -> f32 {
         let a2 = self.alpha * self.alpha;
         let d = h.z * h.z * (a2 - 1.0) + 1.0;
@@ -67,6 +72,7 @@ impl Ggx {
     }
 
     /// Smith's Lambda for a direction at `cos` from the normal.
+    #[inline]
     fn lambda(&self, cos: f32) -> f32 {
         if self.alpha == 0.0 {
             return 0.0; // a mirror masks nothing, even edge-on (where tan is infinite)
@@ -77,17 +83,20 @@ impl Ggx {
     }
 
     /// The share of facets a direction at `cos` from the normal sees unmasked.
+    #[inline]
     pub fn masking(&self, cos: f32) -> f32 {
         1.0 / (1.0 + self.lambda(cos))
     }
 
     /// Height-correlated masking and shadowing of the pair `v`, `l`.
+    #[inline]
     pub fn masking_shadowing(&self, cos_v: f32, cos_l: f32) -> f32 {
         1.0 / (1.0 + self.lambda(cos_v) + self.lambda(cos_l))
     }
 
     /// A normal drawn from those the eye along `v` sees, `u` uniform in the unit square:
     /// density `masking(v.z) max(0, v.h) D(h) / v.z`. At alpha 0 the floor's own normal.
+    #[inline]
     pub fn sample_visible_normal(&self, v: Vec3, u: Vec2) -> Vec3 {
         if self.alpha == 0.0 {
             return Vec3::Z;
@@ -114,23 +123,27 @@ impl Ggx {
 }
 
 /// The direction `v` reflected about the normal `h`.
+#[inline]
 pub fn reflect(v: Vec3, h: Vec3) -> Vec3 {
     2.0 * v.dot(h) * h - v
 }
 
 /// The `i`th of `n` points of a Hammersley set in the unit square, moved by `shift` (wrapped):
 /// evenly spread, deterministic, and each pixel's own with its own shift.
+#[inline]
 pub fn hammersley(i: u32, n: u32, shift: Vec2) -> Vec2 {
     let u = Vec2::new((i as f32 + 0.5) / n as f32, radical_inverse(i)) + shift;
     u - u.floor()
 }
 
 /// `i`'s bits mirrored about the binary point (van der Corput, base 2).
+#[inline]
 fn radical_inverse(i: u32) -> f32 {
     i.reverse_bits() as f32 * (1.0 / 4_294_967_296.0)
 }
 
 /// A well-mixed 32-bit hash (PCG's output permutation over one step).
+#[inline]
 pub fn hash(x: u32) -> u32 {
     let state = x.wrapping_mul(747_796_405).wrapping_add(2_891_336_453);
     let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277_803_737);
@@ -138,6 +151,7 @@ pub fn hash(x: u32) -> u32 {
 }
 
 /// A shift in the unit square from `key`, for [`hammersley`].
+#[inline]
 pub fn shift_for(key: u32) -> Vec2 {
     let a = hash(key);
     let b = hash(a ^ 0x9e37_79b9);
