@@ -8,7 +8,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-use super::pipeline::{PipelineSpec, UNIFORM_BLOCK};
+use super::pipeline::{uniform_texture_sampler_layout, PipelineSpec};
 use super::scene_draw::ScenePipelines;
 use super::Frame;
 use crate::geometry::{reflection_corners, Plane};
@@ -100,30 +100,7 @@ impl GlossyPolygon {
             crate::shaders::GEOMETRIC_GLOSSY,
         );
         let prefilter_module = module("geometric: prefilter.wgsl", crate::shaders::PREFILTER);
-        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty,
-            count: None,
-        };
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("geometric: glossy"),
-            entries: &[
-                entry(0, UNIFORM_BLOCK),
-                entry(
-                    1,
-                    wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                ),
-                entry(
-                    2,
-                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                ),
-            ],
-        });
+        let layout = uniform_texture_sampler_layout(device, "geometric: glossy");
         let mut spec = PipelineSpec::opaque(
             "geometric: glossy reflection",
             &polygon_module,

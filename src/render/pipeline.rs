@@ -91,6 +91,38 @@ impl<'a> PipelineSpec<'a> {
     }
 }
 
+/// A fragment stage's group of a uniform block (binding 0), a filterable 2D texture (1) and a
+/// filtering sampler (2): the texture method's reflection target, the glossy polygon's chain.
+pub(crate) fn uniform_texture_sampler_layout(
+    device: &wgpu::Device,
+    label: &str,
+) -> wgpu::BindGroupLayout {
+    let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty,
+        count: None,
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[
+            entry(0, UNIFORM_BLOCK),
+            entry(
+                1,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+            ),
+            entry(
+                2,
+                wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+            ),
+        ],
+    })
+}
+
 /// A uniform block, bound whole: what every method's uniform binding is.
 pub(crate) const UNIFORM_BLOCK: wgpu::BindingType = wgpu::BindingType::Buffer {
     ty: wgpu::BufferBindingType::Uniform,

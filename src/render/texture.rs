@@ -20,7 +20,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use super::pipeline::{PipelineSpec, UNIFORM_BLOCK};
+use super::pipeline::{uniform_texture_sampler_layout, PipelineSpec};
 use super::registry::MethodBuild;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{begin_cleared_pass, Frame, OwnedTarget, ReflectionMethod, StencilUse, DEPTH_FORMAT};
@@ -102,30 +102,7 @@ impl TexturePipelines {
             spec.front_face = wgpu::FrontFace::Cw;
             spec.build(device, shared.layout(), REFLECTION_FORMAT)
         };
-        let texture_entry = |binding, ty| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty,
-            count: None,
-        };
-        let reflection_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("texture: reflection"),
-            entries: &[
-                texture_entry(0, UNIFORM_BLOCK),
-                texture_entry(
-                    1,
-                    wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                ),
-                texture_entry(
-                    2,
-                    wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                ),
-            ],
-        });
+        let reflection_layout = uniform_texture_sampler_layout(device, "texture: reflection");
         let floor_layout = shared.layout_with(device, "texture: floor", &reflection_layout);
         let floor_reflected = PipelineSpec::opaque(
             "texture: floor reflected",

@@ -13,7 +13,6 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use serde::Serialize;
 use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
-use video_reflection::render::create_target;
 use video_reflection::scene::PAPER_VERTEX_COUNT;
 use video_reflection::{Method, Renderer, Scene};
 use video_reflection_lab::bench::{
@@ -24,7 +23,7 @@ use video_reflection_lab::metrics;
 use video_reflection_lab::reference::{GlossySampling, ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
 
-use crate::{FrameLoop, View};
+use crate::{bench_target, FrameLoop, View};
 
 /// The roughnesses measured besides the mirror.
 pub const ROUGHNESSES: [f32; 3] = [0.15, 0.3, 0.5];
@@ -252,14 +251,7 @@ fn timing(
                     "bench --glossy: timing {budget} vertices, view ({}), {}x{}",
                     view.0, size.0, size.1
                 );
-                let texture = create_target(
-                    &gpu.device,
-                    "bench target",
-                    size,
-                    TARGET_FORMAT,
-                    wgpu::TextureUsages::empty(),
-                );
-                let target = texture.create_view(&Default::default());
+                let target = bench_target(gpu, size);
                 let frame_loop = FrameLoop {
                     gpu,
                     target: &target,

@@ -7,7 +7,7 @@ mod glossy;
 mod run;
 
 #[cfg(not(target_arch = "wasm32"))]
-use run::{FrameLoop, View};
+use run::{bench_target, FrameLoop, View};
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() -> std::process::ExitCode {

@@ -113,6 +113,18 @@ impl FrameLoop<'_> {
     }
 }
 
+/// A target of `size` pixels for a cell's frames (the view keeps its texture).
+pub(crate) fn bench_target(gpu: &Gpu, size: (u32, u32)) -> wgpu::TextureView {
+    create_target(
+        &gpu.device,
+        "bench target",
+        size,
+        TARGET_FORMAT,
+        wgpu::TextureUsages::empty(),
+    )
+    .create_view(&Default::default())
+}
+
 pub(crate) type View = (&'static str, [f32; 3], [f32; 3]);
 
 /// What one run measures: every method in every cell of views x resolutions x complexities.
@@ -264,14 +276,7 @@ fn run(args: &Args) -> Result<(), String> {
                     "bench: timing {budget} vertices, view ({}), {}x{}",
                     view.0, size.0, size.1
                 );
-                let texture = create_target(
-                    &gpu.device,
-                    "bench target",
-                    size,
-                    TARGET_FORMAT,
-                    wgpu::TextureUsages::empty(),
-                );
-                let target = texture.create_view(&Default::default());
+                let target = bench_target(&gpu, size);
                 let mut timings: Vec<Timing> = methods().map(|_| Timing::default()).collect();
                 let frame_loop = FrameLoop {
                     gpu: &gpu,
