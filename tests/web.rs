@@ -434,3 +434,265 @@ async fn webgpu_screen_and_reflection_show_the_same_frame() {
 async fn webgl2_screen_and_reflection_show_the_same_frame() {
     frame_sync("webgl2").await;
 }
+
+/// The message of an error the App threw.
+fn error_message(error: &wasm_bindgen::JsValue) -> String {
+    js_sys::Reflect::get(error, &"message".into())
+        .unwrap()
+        .as_string()
+        .unwrap_or_default()
+}
+
+/// A number field of `App.stats()`; `None` where it is `null`.
+fn stat(app: &App, field: &str) -> Option<f64> {
+    js_sys::Reflect::get(&app.stats(), &field.into())
+        .unwrap()
+        .as_f64()
+}
+
+/// `setRoughness` and `setFresnelF0` take values in [0, 1] (the getters and `stats()` report
+/// them; `null` turns Fresnel off), refuse the rest with a message naming the argument, keep
+/// the value before; a rough floor on `geometric` prefilters at most once per uploaded video
+/// frame, a mirror floor never.
+async fn floor_material_setters(backend: &str) {
+    let (video, _source) = solid_colour_video().await;
+    let mut app = App::create(canvas(SIZE.0, SIZE.1), video.clone(), Some(backend.into()))
+        .await
+        .unwrap();
+    app.set_method("geometric").unwrap();
+    assert_eq!(app.roughness(), 0.0, "{backend}: a mirror by default");
+    assert_eq!(app.fresnel_f0(), None, "{backend}: Fresnel off by default");
+    assert_eq!(
+        stat(&app, "fresnelF0"),
+        None,
+        "{backend}: stats().fresnelF0 is null when off"
+    );
+    for _ in 0..3 {
+        app.frame().unwrap();
+        sleep_ms(20).await;
+    }
+    assert_eq!(
+        stat(&app, "prefilters"),
+        Some(0.0),
+        "{backend}: a mirror floor prefilters nothing"
+    );
+
+    let near = |a: f64, b: f64| (a - b).abs() < 1e-6;
+    app.set_roughness(0.3).unwrap();
+    app.set_fresnel_f0(Some(0.04)).unwrap();
+    assert!(
+        near(app.roughness(), 0.3),
+        "{backend}: roughness() is {}",
+        app.roughness()
+    );
+    assert!(
+        near(stat(&app, "roughness").unwrap(), 0.3),
+        "{backend}: stats().roughness"
+    );
+    assert!(
+        app.fresnel_f0().is_some_and(|f0| near(f0, 0.04)),
+        "{backend}: fresnelF0() is {:?}",
+        app.fresnel_f0()
+    );
+    assert!(
+        stat(&app, "fresnelF0").is_some_and(|f0| near(f0, 0.04)),
+        "{backend}: stats().fresnelF0"
+    );
+
+    for bad in [1.5, -0.1, f64::NAN] {
+        let refused = app
+            .set_roughness(bad)
+            .expect_err("a roughness outside [0, 1] is refused");
+        let message = error_message(&refused);
+        assert!(
+            message.contains("roughness"),
+            "{backend}: setRoughness({bad}) says {message:?}"
+        );
+        assert!(
+            !message.contains("floor."),
+            "{backend}: in the API's names: {message:?}"
+        );
+        let kind = js_sys::Reflect::get(&refused, &"kind".into()).unwrap();
+        assert_eq!(
+            kind.as_string().as_deref(),
+            Some("input"),
+            "the error says its kind"
+        );
+        assert!(
+            near(app.roughness(), 0.3),
+            "{backend}: setRoughness({bad}) changed the roughness to {}",
+            app.roughness()
+        );
+    }
+    let message = error_message(&app.set_roughness(1.5).unwrap_err());
+    assert_eq!(message, "roughness is 1.5, outside [0, 1]");
+    for bad in [2.0, f64::NAN] {
+        let refused = app
+            .set_fresnel_f0(Some(bad))
+            .expect_err("an F0 outside [0, 1] is refused");
+        let message = error_message(&refused);
+        assert!(
+            message.contains("fresnelF0"),
+            "{backend}: setFresnelF0({bad}) says {message:?}"
+        );
+        assert!(
+            !message.contains("floor."),
+            "{backend}: in the API's names: {message:?}"
+        );
+        assert!(
+            app.fresnel_f0().is_some_and(|f0| near(f0, 0.04)),
+            "{backend}: setFresnelF0({bad}) changed F0 to {:?}",
+            app.fresnel_f0()
+        );
+    }
+
+    // Rough on `geometric`: drawn, and prefiltered at most once per video frame uploaded.
+    let (uploads, prefilters) = (app.uploads(), stat(&app, "prefilters").unwrap());
+    for _ in 0..6 {
+        app.frame().unwrap();
+        sleep_ms(20).await;
+    }
+    let (drawn, filtered) = (
+        app.uploads() - uploads,
+        stat(&app, "prefilters").unwrap() - prefilters,
+    );
+    assert!(
+        filtered >= 1.0,
+        "{backend}: a rough floor prefiltered no video frame ({drawn} uploads)"
+    );
+    assert!(
+        filtered <= drawn + 1.0,
+        "{backend}: {filtered} prefilters for {drawn} new video frames"
+    );
+
+    app.set_fresnel_f0(None).unwrap();
+    assert_eq!(app.fresnel_f0(), None, "{backend}: null turns Fresnel off");
+    assert_eq!(stat(&app, "fresnelF0"), None);
+    app.set_roughness(0.0).unwrap();
+    assert_eq!(app.roughness(), 0.0);
+    // A mirror again: no more prefiltering.
+    let prefilters = stat(&app, "prefilters").unwrap();
+    for _ in 0..3 {
+        app.frame().unwrap();
+        sleep_ms(20).await;
+    }
+    assert_eq!(
+        stat(&app, "prefilters"),
+        Some(prefilters),
+        "{backend}: a mirror floor prefiltered again"
+    );
+}
+
+#[wasm_bindgen_test]
+async fn webgpu_floor_material_setters() {
+    floor_material_setters("webgpu").await;
+}
+
+#[wasm_bindgen_test]
+async fn webgl2_floor_material_setters() {
+    floor_material_setters("webgl2").await;
+}
+
+/// Mean absolute difference of two RGBA images' RGB, 0..255.
+fn mean_difference(a: &[u8], b: &[u8]) -> f64 {
+    let (sum, n) = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .flat_map(|(p, q)| (0..3).map(move |c| p[c].abs_diff(q[c])))
+        .fold((0u64, 0u64), |(s, n), d| (s + u64::from(d), n + 1));
+    sum as f64 / n.max(1) as f64
+}
+
+/// Roughness 0.3 on `geometric` blurs the reflection of a video with sharp edges: the floor's
+/// pixels change, the screen's do not, the meshes are the same, and the video is prefiltered
+/// once for the one uploaded frame; back at 0 the mirror's pixels come back.
+async fn rough_floor_pixels(backend: &str) {
+    const SOURCE: (u32, u32) = (320, 180);
+    let source = canvas(SOURCE.0, SOURCE.1);
+    let context: CanvasRenderingContext2d = source
+        .get_context("2d")
+        .unwrap()
+        .unwrap()
+        .dyn_into()
+        .unwrap();
+    paint_pattern(&context, 1, SOURCE);
+    let video = video_of_canvas(&source, || paint_pattern(&context, 1, SOURCE)).await;
+    let gpu = connect(&canvas(8, 8), Some(backend)).await.unwrap();
+    let mut scene = bare_scene();
+    scene.floor.reflectivity = 1.0;
+    let mut renderer = srgb_renderer(&gpu, scene.clone());
+    renderer
+        .video_mut()
+        .upload_video_element(&gpu.device, &gpu.queue, &video)
+        .unwrap();
+    let vertices = renderer.vertex_count();
+    let mirror = render_offscreen(&gpu, &mut renderer, Method::GEOMETRIC, SIZE).await;
+    assert_eq!(
+        renderer.prefilters(),
+        0,
+        "{backend}: a mirror prefilters nothing"
+    );
+
+    let mut rough_scene = scene.clone();
+    rough_scene.floor.roughness = 0.3;
+    renderer.set_scene(rough_scene).unwrap();
+    let rough = render_offscreen(&gpu, &mut renderer, Method::GEOMETRIC, SIZE).await;
+    let again = render_offscreen(&gpu, &mut renderer, Method::GEOMETRIC, SIZE).await;
+    assert_eq!(
+        renderer.vertex_count(),
+        vertices,
+        "{backend}: roughness changed the meshes"
+    );
+    assert_eq!(
+        renderer.prefilters(),
+        1,
+        "{backend}: one upload, prefiltered once"
+    );
+    assert_eq!(
+        rough, again,
+        "{backend}: the same rough frame drawn twice differs"
+    );
+    let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);
+    let screen_centre = scene
+        .camera
+        .project_to_pixels(scene.screen.corners.iter().sum::<Vec3>() / 4.0, size)
+        .unwrap();
+    assert_eq!(
+        pixel(&rough, screen_centre),
+        pixel(&mirror, screen_centre),
+        "{backend}: the screen itself changed with the floor's roughness"
+    );
+    let changed = mean_difference(&mirror, &rough);
+    assert!(
+        changed > 1.0,
+        "{backend}: roughness 0.3 changed the picture by {changed:.3} of 255 on average"
+    );
+
+    renderer.set_scene(scene).unwrap();
+    let back = render_offscreen(&gpu, &mut renderer, Method::GEOMETRIC, SIZE).await;
+    assert_eq!(renderer.vertex_count(), vertices);
+    let restored = mean_difference(&mirror, &back);
+    assert!(
+        restored == 0.0,
+        "{backend}: back at roughness 0 the picture differs from the mirror's by {restored:.3}"
+    );
+    assert_eq!(
+        renderer.prefilters(),
+        1,
+        "{backend}: a mirror again prefilters nothing"
+    );
+    web_sys::console::log_1(
+        &format!("{backend}: roughness 0.3 changed the picture by {changed:.2} of 255 on average")
+            .into(),
+    );
+}
+
+#[wasm_bindgen_test]
+async fn webgpu_rough_floor_changes_the_reflection() {
+    rough_floor_pixels("webgpu").await;
+}
+
+#[wasm_bindgen_test]
+async fn webgl2_rough_floor_changes_the_reflection() {
+    rough_floor_pixels("webgl2").await;
+}

@@ -5,6 +5,9 @@
 //   backend=webgpu|webgl2   method=<a name of App.methods()>   view=a|b
 //   eye=x,y,z&at=x,y,z      (a camera of your own; overrides view)
 //   res=fit|800x600|1024x768|1280x1024|1920x1080   verts=<vertex budget>   refl=<0..1>
+//   rough=<0..1>            (the floor's roughness; left out: 0, a mirror; only the geometric
+//                           method draws it rough)
+//   f0=<0..1>               (Schlick's Fresnel with this F0, e.g. 0.04; left out: Fresnel off)
 //
 // For tests and the curious: window.videoReflection = { view, ready, state } and
 // document.body.dataset.ready = "1" once the first frame is drawn; a fatal error sets
@@ -31,7 +34,7 @@ const VIEWS = {
   a: { label: '(a) Reflection', title: 'The paper’s view (a): looking down at the floor, only the reflection in view' },
   b: { label: '(b) Screen + reflection', title: 'The paper’s view (b): the screen and its reflection' },
 };
-const DEFAULTS = { method: 'geometric', view: 'b', res: 'fit', verts: 10494, refl: 0.45 };
+const DEFAULTS = { method: 'geometric', view: 'b', res: 'fit', verts: 10494, refl: 0.45, rough: 0, f0: null };
 
 const canvas = document.getElementById('scene');
 const stage = document.getElementById('stage');
@@ -136,6 +139,22 @@ function readUrl() {
     if (Number.isFinite(r) && r >= 0 && r <= 1) state.refl = r;
     else warnings.push(`refl=${params.get('refl')} is outside 0..1; using ${DEFAULTS.refl}.`);
   }
+  // As refl, and a blank value is refused too (Number('') is 0).
+  const unit = (name) => {
+    const text = params.get(name);
+    const v = Number(text);
+    return text.trim() !== '' && Number.isFinite(v) && v >= 0 && v <= 1 ? v : null;
+  };
+  if (params.has('rough')) {
+    const r = unit('rough');
+    if (r !== null) state.rough = r;
+    else warnings.push(`rough=${params.get('rough')} is outside 0..1; using ${DEFAULTS.rough} (a mirror floor).`);
+  }
+  if (params.has('f0')) {
+    const f0 = unit('f0');
+    if (f0 !== null) state.f0 = f0;
+    else warnings.push(`f0=${params.get('f0')} is outside 0..1; using no Fresnel (off).`);
+  }
   return warnings;
 }
 
@@ -153,6 +172,9 @@ function writeUrl() {
     params.set('res', state.res);
     params.set('verts', String(state.verts));
     params.set('refl', String(round(state.refl)));
+    // Left out at their defaults: a mirror floor, Fresnel off.
+    if (state.rough) params.set('rough', String(round(state.rough)));
+    if (state.f0 !== null) params.set('f0', String(round(state.f0)));
     const url = `${window.location.pathname}?${params}${window.location.hash}`;
     try {
       history.replaceState(history.state, '', url);
@@ -218,21 +240,46 @@ function resetView() {
   setView(lastPreset);
 }
 
-let reflectivityPending = null;
-function setReflectivity(value) {
-  // Coalesced to one scene update per animation frame while the slider moves.
-  const first = reflectivityPending === null;
-  reflectivityPending = value;
-  if (!first) return;
-  requestAnimationFrame(() => {
-    const v = reflectivityPending;
-    reflectivityPending = null;
-    if (guarded('reflectivity', 'Could not set the reflectivity', () => view.setReflectivity(v))) {
-      state.refl = v;
-      writeUrl();
-    }
-  });
+/**
+ * `apply(value)` coalesced to one call per animation frame, with the latest value, while a
+ * slider moves (its input events come faster than frames are drawn).
+ */
+function perFrame(apply) {
+  let pending;
+  let scheduled = false;
+  return (value) => {
+    pending = value;
+    if (scheduled) return;
+    scheduled = true;
+    requestAnimationFrame(() => {
+      scheduled = false;
+      apply(pending);
+    });
+  };
 }
+
+const setReflectivity = perFrame((v) => {
+  if (guarded('reflectivity', 'Could not set the reflectivity', () => view.setReflectivity(v))) {
+    state.refl = v;
+    writeUrl();
+  }
+});
+
+// Only uniforms change (no meshes are rebuilt); only the geometric method draws it rough.
+const setRoughness = perFrame((v) => {
+  if (guarded('roughness', 'Could not set the roughness', () => view.setRoughness(v))) {
+    state.rough = view.roughness;
+    writeUrl();
+  }
+});
+
+/** f0: Schlick's F0 in [0, 1], or null: Fresnel off. */
+const setFresnel = perFrame((f0) => {
+  if (guarded('fresnel', 'Could not set Fresnel', () => view.setFresnelF0(f0))) {
+    state.f0 = view.fresnelF0;
+    writeUrl();
+  }
+});
 
 function setResolution(key) {
   const size = key === 'fit' ? 'fit' : key.split('x').map(Number);
@@ -559,6 +606,10 @@ async function main() {
   }
   if (state.refl !== DEFAULTS.refl && !guarded('reflectivity', 'refl in the URL', () => view.setReflectivity(state.refl))) state.refl = view.reflectivity;
   state.refl = view.reflectivity;
+  if (state.rough !== DEFAULTS.rough && !guarded('roughness', 'rough in the URL', () => view.setRoughness(state.rough))) state.rough = view.roughness;
+  state.rough = view.roughness;
+  if (state.f0 !== DEFAULTS.f0 && !guarded('fresnel', 'f0 in the URL', () => view.setFresnelF0(state.f0))) state.f0 = view.fresnelF0;
+  state.f0 = view.fresnelF0;
   if (state.verts !== view.vertexBudget) {
     setLoading(`Building the scene with ${state.verts.toLocaleString('en-US')} vertices…`);
     if (!guarded('complexity', 'verts in the URL', () => view.setVertexBudget(state.verts))) state.verts = view.vertexBudget;
@@ -581,6 +632,8 @@ async function main() {
       view: setView,
       reset: resetView,
       reflectivity: setReflectivity,
+      roughness: setRoughness,
+      fresnel: setFresnel,
       resolution: setResolution,
       complexity: setComplexity,
       sample: useSample,
@@ -598,7 +651,7 @@ async function main() {
       hide: togglePanel,
     },
   });
-  panel.set({ method: view.method, view: state.view, reflectivity: state.refl, resolution: state.res, complexity: view.vertexBudget });
+  panel.set({ method: view.method, view: state.view, reflectivity: state.refl, roughness: state.rough, fresnelF0: state.f0, resolution: state.res, complexity: view.vertexBudget });
   updateVideo();
   mountBenchmarkSection();
 

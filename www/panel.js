@@ -2,7 +2,8 @@
 // page (main.js) owns the state and the renderer.
 //
 //   const panel = buildPanel(container, { methods, resolutions, complexities, views, on: {...} });
-//   panel.set({ method, view, reflectivity, resolution, complexity });   // reflect state
+//   panel.set({ method, view, reflectivity, roughness, fresnelF0, resolution, complexity });
+//                                                   // reflect state (fresnelF0 null: off)
 //   panel.setVideo({ label, paused, time, duration, loop, loading });
 //   panel.setStats(stats);   // VideoReflection.stats()
 //   panel.setEnabled(false);
@@ -41,8 +42,8 @@ const GRAPH_MS = 100; // the graph's full height, ms
  * @param {number[]} o.complexities
  * @param {{key: string, label: string, title: string, shortcut: string}[]} o.views
  * @param {object} o.on  callbacks: method(name), view(key), reset(), reflectivity(v),
- *   resolution(key), complexity(n), sample(), file(File), url(string), webcam(),
- *   playPause(), seek(seconds), loop(bool), hide()
+ *   roughness(v), fresnel(f0, or null: off), resolution(key), complexity(n), sample(),
+ *   file(File), url(string), webcam(), playPause(), seek(seconds), loop(bool), hide()
  */
 export function buildPanel(container, o) {
   const on = o.on;
@@ -131,6 +132,51 @@ export function buildPanel(container, o) {
     on.reflectivity(Number(reflectivity.value));
   });
 
+  // The floor's material: roughness (0 is a mirror) and Schlick's Fresnel, off or on with its
+  // F0. Only the geometric method draws it; the hint says so, louder when another is shown.
+  const roughness = el('input', { type: 'range', id: 'roughness', min: '0', max: '1', step: '0.01', value: '0', 'aria-describedby': 'roughness-hint' });
+  const roughnessOut = el('output', { for: 'roughness', id: 'roughness-value', text: '0.00' });
+  roughness.addEventListener('input', () => {
+    roughnessOut.textContent = Number(roughness.value).toFixed(2);
+    updateMaterialHint();
+    on.roughness(Number(roughness.value));
+  });
+  // Inline flex: none, as the slider row's inputs otherwise stretch.
+  const fresnel = el('input', { type: 'checkbox', id: 'fresnel', 'aria-describedby': 'roughness-hint', style: 'flex: none; margin: 0' });
+  const f0 = el('input', {
+    type: 'number',
+    id: 'fresnel-f0',
+    min: '0',
+    max: '1',
+    step: '0.01',
+    value: '0.04',
+    'aria-label': 'Fresnel F0: the reflectance at normal incidence (0.04: polished stone)',
+    title: 'F0: the reflectance looking straight down (0.04: polished stone); grazing views reflect more',
+    style: 'flex: none; width: 5em',
+  });
+  // valueAsNumber: NaN for an empty field, which the renderer refuses with a message.
+  const fresnelValue = () => (fresnel.checked ? f0.valueAsNumber : null);
+  fresnel.addEventListener('change', () => {
+    updateMaterialHint();
+    on.fresnel(fresnelValue());
+  });
+  f0.addEventListener('input', () => {
+    if (fresnel.checked) on.fresnel(fresnelValue());
+  });
+  const geometricLabel = o.methods.find((m) => m.name === 'geometric')?.label ?? 'geometric';
+  const materialHint = el('p', { className: 'hint', id: 'roughness-hint', style: 'grid-column: 1 / -1' });
+  let shownMethod = null; // the method panel.set last reflected
+  function updateMaterialHint() {
+    const rough = Number(roughness.value) > 0 || fresnel.checked;
+    const other = shownMethod !== null && shownMethod !== 'geometric';
+    const label = o.methods.find((m) => m.name === shownMethod)?.label ?? shownMethod;
+    materialHint.textContent = rough && other
+      ? `Only ${geometricLabel} draws the floor rough: ${label} shows a mirror.`
+      : `Roughness and Fresnel: only the ${geometricLabel} method draws them; the others show a mirror.`;
+    materialHint.dataset.inactive = String(rough && other);
+  }
+  updateMaterialHint();
+
   const resolution = el('select', { id: 'resolution', title: 'The drawing buffer size; the canvas is scaled to the window' });
   for (const r of o.resolutions) resolution.append(el('option', { value: r.key, text: r.label }));
   resolution.addEventListener('change', () => on.resolution(resolution.value));
@@ -144,6 +190,11 @@ export function buildPanel(container, o) {
   const settings = el('div', { className: 'grid' }, [
     el('label', { for: 'reflectivity', text: 'Reflectivity' }),
     el('span', { className: 'slider' }, [reflectivity, reflectivityOut]),
+    el('label', { for: 'roughness', text: 'Roughness' }),
+    el('span', { className: 'slider' }, [roughness, roughnessOut]),
+    el('label', { for: 'fresnel', text: 'Fresnel' }),
+    el('span', { className: 'slider' }, [fresnel, el('label', { for: 'fresnel-f0', text: 'F0' }), f0]),
+    materialHint,
     el('label', { for: 'resolution', text: 'Resolution' }),
     resolution,
     el('label', { for: 'complexity', text: 'Vertices' }),
@@ -250,12 +301,27 @@ export function buildPanel(container, o) {
       const select = variantSelects.get(state.method);
       if (select) select.value = state.method;
     }
+    if (state.method !== undefined) {
+      shownMethod = state.method;
+      updateMaterialHint();
+    }
     if (state.view !== undefined) {
       for (const [key, button] of viewButtons) button.setAttribute('aria-pressed', String(key === state.view));
     }
     if (state.reflectivity !== undefined && document.activeElement !== reflectivity) {
       reflectivity.value = String(state.reflectivity);
       reflectivityOut.textContent = Number(state.reflectivity).toFixed(2);
+    }
+    if (state.roughness !== undefined && document.activeElement !== roughness) {
+      roughness.value = String(state.roughness);
+      roughnessOut.textContent = Number(state.roughness).toFixed(2);
+      updateMaterialHint();
+    }
+    // null: Fresnel off; the F0 field keeps its last value for the next time it is turned on.
+    if (state.fresnelF0 !== undefined && document.activeElement !== fresnel && document.activeElement !== f0) {
+      fresnel.checked = state.fresnelF0 !== null;
+      if (state.fresnelF0 !== null) f0.value = String(Math.round(state.fresnelF0 * 1000) / 1000);
+      updateMaterialHint();
     }
     if (state.resolution !== undefined) resolution.value = state.resolution;
     if (state.complexity !== undefined) {

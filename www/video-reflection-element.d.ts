@@ -30,7 +30,8 @@ export interface VideoReflectionElementEventMap extends Omit<HTMLElementEventMap
 }
 
 /**
- * `<video-reflection src method reflectivity camera size vertex-budget backend>`. Each setting
+ * `<video-reflection src method reflectivity roughness fresnel-f0 camera size vertex-budget
+ * backend>`. Each setting
  * is an attribute and a property kept in sync; a property reads the live value while the
  * renderer runs (else the attribute's, or null), and setting it sets the attribute. A refused
  * value is an 'error' event (kind 'input') and a message in the element, never an exception.
@@ -46,6 +47,13 @@ export declare class VideoReflectionElement extends HTMLElement {
   set method(value: MethodName | null);
   get reflectivity(): number | null;
   set reflectivity(value: number | null);
+  /** The floor's GGX roughness in [0, 1] (0, the default, is a mirror); only the `geometric`
+   * method draws it rough. */
+  get roughness(): number | null;
+  set roughness(value: number | null);
+  /** The attribute: fresnel-f0, Schlick's F0 in [0, 1]; null (no attribute): Fresnel off. */
+  get fresnelF0(): number | null;
+  set fresnelF0(value: number | null);
   /** The attribute: "eyeX,eyeY,eyeZ lookAtX,lookAtY,lookAtZ [fovYDeg]". */
   get camera(): Camera | null;
   set camera(value: Camera | null);

@@ -7,8 +7,9 @@
 //
 // The source is the `src` attribute, or else a <video> child (yours to control). Attributes
 // and properties of the same name (properties in camelCase) are kept in sync: method,
-// reflectivity, camera ("eyeX,eyeY,eyeZ lookAtX,lookAtY,lookAtZ [fovYDeg]"), size ("fit" or
-// "WIDTHxHEIGHT"), vertex-budget; backend ("webgpu" or "webgl2") is read when the renderer
+// reflectivity, roughness (0 is a mirror; only `geometric` draws it rough), fresnel-f0
+// (Schlick's F0; without the attribute Fresnel is off), camera ("eyeX,eyeY,eyeZ
+// lookAtX,lookAtY,lookAtZ [fovYDeg]"), size ("fit" or "WIDTHxHEIGHT"), vertex-budget; backend ("webgpu" or "webgl2") is read when the renderer
 // starts. The element is sized by CSS (300x150 by default, like a <video>); its drawing buffer
 // follows. It starts the renderer when connected and destroys it when removed, and a move
 // within the page keeps it. Failures never throw: they are 'error' events on the element and
@@ -82,12 +83,15 @@ function formatSize(size) {
  * The settings an attribute and a property keep in sync. `parse`: the attribute's text to the
  * value the VideoReflection takes (throws naming the problem); `format`: a property's value to
  * the attribute's text; `apply` and `read`: set and get it on the live VideoReflection, which
- * checks the value itself. A new setting (roughness, say) is one more entry here and one line
- * in video-reflection-element.d.ts.
+ * checks the value itself. A new setting is one more entry here and one line in
+ * video-reflection-element.d.ts.
  */
 const SETTINGS = [
   { attribute: 'method', property: 'method', parse: (text) => text.trim(), format: String, apply: (view, name) => view.setMethod(name), read: (view) => view.method },
   { attribute: 'reflectivity', property: 'reflectivity', parse: parseNumber('reflectivity'), format: String, apply: (view, r) => view.setReflectivity(r), read: (view) => view.reflectivity },
+  { attribute: 'roughness', property: 'roughness', parse: parseNumber('roughness'), format: String, apply: (view, r) => view.setRoughness(r), read: (view) => view.roughness },
+  // Removing the attribute (or setting the property to null) turns Fresnel off: its default.
+  { attribute: 'fresnel-f0', property: 'fresnelF0', parse: parseNumber('fresnel-f0'), format: String, apply: (view, f0) => view.setFresnelF0(f0), read: (view) => view.fresnelF0 },
   { attribute: 'camera', property: 'camera', parse: parseCamera, format: formatCamera, apply: (view, camera) => view.setCamera(camera), read: (view) => view.camera },
   { attribute: 'size', property: 'size', parse: parseSize, format: formatSize, apply: (view, size) => view.setSize(size), read: (view) => view.size },
   { attribute: 'vertex-budget', property: 'vertexBudget', parse: parseNumber('vertex-budget'), format: String, apply: (view, n) => view.setVertexBudget(n), read: (view) => view.vertexBudget },

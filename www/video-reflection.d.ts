@@ -82,6 +82,12 @@ export interface Options {
   camera?: Camera;
   /** The floor's reflectivity, in [0, 1]. Default 0.45. */
   reflectivity?: number;
+  /** The floor's GGX roughness, in [0, 1]; 0 (default) is a mirror. Only the `geometric`
+   * method draws it rough; the others keep a mirror floor. */
+  roughness?: number;
+  /** Schlick's Fresnel reflectance at normal incidence, in [0, 1] (0.04: polished stone), or
+   * null (default): Fresnel off, the reflectivity at every angle. */
+  fresnelF0?: number | null;
   /** About how many vertices the scene has: 10,494 (the paper's, default) to 4,000,000. */
   vertexBudget?: number;
   /** A whole scene: JSON text or an object of its shape (see sceneJson()). */
@@ -108,9 +114,15 @@ export interface Stats {
   vertexCount: number;
   vertexBudget: number;
   reflectivity: number;
+  roughness: number;
+  /** null when Fresnel is off. */
+  fresnelF0: number | null;
   framesDrawn: number;
   /** Video frames copied into the texture so far. */
   uploads: number;
+  /** Video frames prefiltered for a rough floor so far: at most one per new video frame, none
+   * while the floor is a mirror (or the method is not `geometric`). */
+  prefilters: number;
   /** Frames the current video element has presented (requestVideoFrameCallback). */
   videoFramesPresented: number;
   /** Why the current video's frames cannot be used, or null. */
@@ -163,6 +175,10 @@ export declare class VideoReflection extends EventTarget {
   readonly method: MethodName;
   readonly camera: CameraState;
   readonly reflectivity: number;
+  /** The floor's GGX roughness, in [0, 1]; 0 is a mirror. */
+  readonly roughness: number;
+  /** Schlick's F0, or null when Fresnel is off. */
+  readonly fresnelF0: number | null;
   readonly vertexBudget: number;
   readonly size: Size;
   readonly video: HTMLVideoElement;
@@ -177,6 +193,12 @@ export declare class VideoReflection extends EventTarget {
   setCamera(camera: Camera): void;
   setCamera(eye: Vec3, lookAt: Vec3, fovYDeg?: number): void;
   setReflectivity(value: number): void;
+  /** In [0, 1]; only `geometric` draws a rough floor. Outside [0, 1] or NaN throws
+   * ("roughness is 1.5, outside [0, 1]") and changes nothing. */
+  setRoughness(value: number): void;
+  /** In [0, 1] turns Fresnel on, null (or undefined) turns it off; a bad value throws
+   * ("fresnelF0 is 2, outside [0, 1]") and changes nothing. */
+  setFresnelF0(value: number | null | undefined): void;
   setVertexBudget(vertices: number): void;
   /** The whole scene as JSON text. */
   sceneJson(): string;

@@ -293,6 +293,8 @@ export class VideoReflection extends EventTarget {
     if (o.method !== undefined) this.setMethod(o.method);
     if (o.camera !== undefined) this.setCamera(o.camera);
     if (o.reflectivity !== undefined) this.setReflectivity(o.reflectivity);
+    if (o.roughness !== undefined) this.setRoughness(o.roughness);
+    if (o.fresnelF0 !== undefined) this.setFresnelF0(o.fresnelF0);
     if (o.vertexBudget !== undefined) this.setVertexBudget(o.vertexBudget);
     const signal = this.#listeners.signal;
     this.#canvas.addEventListener(
@@ -728,6 +730,28 @@ export class VideoReflection extends EventTarget {
     this.#alive().setReflectivity(Number(value));
   }
 
+  get roughness() {
+    return this.#alive().roughness();
+  }
+
+  /** The floor's GGX roughness, in [0, 1]: 0 is a mirror. Only `geometric` draws it rough;
+   * every other method keeps a mirror floor. Only uniforms change (no meshes are rebuilt). */
+  setRoughness(value) {
+    this.#alive().setRoughness(Number(value));
+  }
+
+  /** Schlick's reflectance at normal incidence, or null when Fresnel is off (the floor
+   * reflects its reflectivity at every angle). */
+  get fresnelF0() {
+    return this.#alive().fresnelF0() ?? null;
+  }
+
+  /** Turns Schlick's Fresnel on with this F0 in [0, 1] (0.04: polished stone), or off with
+   * null (or undefined). */
+  setFresnelF0(value) {
+    this.#alive().setFresnelF0(value === null || value === undefined ? undefined : Number(value));
+  }
+
   get vertexBudget() {
     return this.#alive().vertexBudget();
   }
@@ -760,7 +784,9 @@ export class VideoReflection extends EventTarget {
 
   /**
    * Live figures: the App's snapshot (backend, adapter, method, width, height, vertexCount,
-   * vertexBudget, reflectivity, framesDrawn, uploads, videoFramesPresented, videoError) plus
+   * vertexBudget, reflectivity, roughness, fresnelF0 (null when off), framesDrawn, uploads,
+   * prefilters (video frames prefiltered for a rough floor: at most one per new video frame,
+   * none while the floor is a mirror), videoFramesPresented, videoError) plus
    * fps, frameMs (mean time between frames), frameTimes (the last frames' intervals, ms),
    * uploadsPerSecond and videoFramesPerSecond over the last second.
    */
@@ -821,7 +847,8 @@ export class VideoReflection extends EventTarget {
  * Creates the renderer on `canvas` (an element or a selector).
  * options.video: a <video> element, a URL, or a MediaStream (default: none: a grey screen
  * until setVideo); backend: 'webgpu' | 'webgl2' (default: WebGPU when the browser gives an
- * adapter, else WebGL2); method, camera, reflectivity, vertexBudget, scene: initial values;
+ * adapter, else WebGL2); method, camera, reflectivity, roughness, fresnelF0 (null: off),
+ * vertexBudget, scene: initial values;
  * size: 'fit' (default) or [width, height]; autoplay (default true): play the video;
  * autostart (default true): start drawing; onError(message, detail); wasmUrl.
  */

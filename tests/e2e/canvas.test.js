@@ -193,6 +193,22 @@ describeEachBackend('canvas', (backend, browser) => {
     assert.ok(after.jsHeap <= before.jsHeap * (1 + CODE_TOLERANCE), `V8's used heap: ${before.jsHeap} bytes before, ${after.jsHeap} after`);
     const img = await canvasPixels(page, `${backend}-after-storm.png`);
     assert.ok(brightness(img).std > SCENE_SPREAD, 'a scene is drawn after the storm');
+
+    // Part of it again on a rough floor: `geometric` then draws with the prefiltered video
+    // chain, freed each time another method is shown and made again on the way back.
+    await page.evaluate(() => window.videoReflection.view.setRoughness(0.3));
+    await waitFrames(page, 2);
+    const rough = await page.evaluate(() => window.videoReflection.view.stats());
+    assert.ok(rough.prefilters >= 1, `the rough floor is drawn (${rough.prefilters} prefilters)`);
+    await storm(STORM / 4, 777);
+    await settle();
+    const roughAfter = await page.evaluate(() => window.videoReflection.view.stats());
+    assert.ok(roughAfter.framesDrawn > rough.framesDrawn, 'frames keep coming on the rough floor');
+    assert.ok(roughAfter.prefilters > rough.prefilters, `the chain was made again on the way back to geometric (${rough.prefilters} -> ${roughAfter.prefilters} prefilters)`);
+    assert.ok(roughAfter.prefilters - rough.prefilters <= roughAfter.uploads - rough.uploads + STORM / 4, 'at most one prefilter per video frame per chain made');
+    assert.deepEqual(await problems(page, errors), [], 'no error during the storm on the rough floor');
+    const roughImg = await canvasPixels(page, `${backend}-after-rough-storm.png`);
+    assert.ok(brightness(roughImg).std > SCENE_SPREAD, 'a scene is drawn after the storm on the rough floor');
   });
 
   test('a hidden tab draws and uploads nothing; visible again, it resumes', T, async () => {

@@ -255,6 +255,187 @@ describeEachBackend('page', (backend, browser) => {
     await page.close();
   });
 
+  test('roughness and Fresnel from the panel and the URL: the floor blurs, the meshes stay', T, async () => {
+    const page = await openPage(browser());
+    assert.equal(await page.inputValue('#roughness'), '0');
+    assert.equal(await page.textContent('#roughness-value'), '0.00');
+    assert.equal(await page.isChecked('#fresnel'), false);
+    assert.equal(await page.inputValue('#fresnel-f0'), '0.04');
+    await pauseVideo(page);
+    const s0 = await stats(page);
+    assert.equal(s0.method, 'geometric');
+    assert.equal(s0.roughness, 0);
+    assert.equal(s0.fresnelF0, null);
+    assert.equal(s0.prefilters, 0, 'a mirror floor prefilters nothing');
+    const { reflection, screen } = await regions(page);
+    const mirror = await canvasPixels(page, `${backend}-roughness-0.png`);
+
+    // Drag the slider's thumb: many input events, coalesced into one update per frame.
+    await page.evaluate(() => {
+      const view = window.videoReflection.view;
+      const set = view.setRoughness.bind(view);
+      window.roughnessCalls = 0;
+      window.roughnessInputs = 0;
+      window.framesAtDrag = view.stats().framesDrawn;
+      view.setRoughness = (v) => {
+        window.roughnessCalls += 1;
+        set(v);
+      };
+      document.getElementById('roughness').addEventListener('input', () => (window.roughnessInputs += 1));
+    });
+    await page.locator('#roughness').scrollIntoViewIfNeeded();
+    const track = await page.locator('#roughness').boundingBox();
+    const y = track.y + track.height / 2;
+    await page.mouse.move(track.x + 2, y);
+    await page.mouse.down();
+    await page.mouse.move(track.x + 0.35 * track.width, y, { steps: 12 });
+    await page.mouse.up();
+    await page.waitForFunction(() => Math.abs(window.videoReflection.view.roughness - Number(document.getElementById('roughness').value)) < 1e-6);
+    const drag = await page.evaluate(() => ({
+      calls: window.roughnessCalls,
+      inputs: window.roughnessInputs,
+      frames: window.videoReflection.view.stats().framesDrawn - window.framesAtDrag,
+      value: Number(document.getElementById('roughness').value),
+      shown: document.getElementById('roughness-value').textContent,
+    }));
+    assert.ok(drag.value > 0.1 && drag.value < 0.6, `the drag moved the slider to ${drag.value}`);
+    assert.equal(drag.shown, drag.value.toFixed(2), 'the output shows the value to 2 decimals');
+    assert.ok(drag.calls >= 1 && drag.calls <= drag.inputs, `${drag.calls} updates for ${drag.inputs} input events`);
+    assert.ok(drag.calls <= drag.frames + 2, `coalesced per frame: ${drag.calls} updates over ${drag.frames} frames`);
+
+    await page.locator('#roughness').fill('0.3');
+    await page.waitForFunction(() => Math.abs(window.videoReflection.view.roughness - 0.3) < 1e-6);
+    assert.equal(await page.textContent('#roughness-value'), '0.30');
+    await page.waitForFunction(() => /[?&]rough=0\.3(&|$)/.test(location.search));
+    await waitFrames(page, 2);
+    const rough = await canvasPixels(page, `${backend}-roughness-0.3.png`);
+    const s1 = await stats(page);
+    assert.equal(s1.vertexCount, s0.vertexCount, 'roughness rebuilds no meshes');
+    const inReflection = insidePolygon(reflection, 4);
+    const floorChange = meanDiff(mirror, rough, inReflection);
+    const screenChange = meanDiff(mirror, rough, insidePolygon(screen, 4));
+    console.log(`# ${backend}: roughness 0.3 changes the reflection by ${floorChange.toFixed(2)}, the screen by ${screenChange.toFixed(2)} (of 255)`);
+    assert.ok(floorChange > 2, `the floor's reflection blurs (mean difference ${floorChange.toFixed(2)})`);
+    assert.ok(screenChange < 1.5, `the screen itself stays (mean difference ${screenChange.toFixed(2)})`);
+    // Paused: the one video frame is prefiltered once, however many frames are drawn.
+    assert.ok(s1.prefilters >= 1, `prefiltered once rough (${s1.prefilters})`);
+    await waitFrames(page, 4);
+    const paused = await stats(page);
+    assert.equal(paused.prefilters - s1.prefilters, paused.uploads - s1.uploads, 'no new video frame, no new prefilter');
+
+    // Playing: at most one prefilter per new video frame.
+    await page.click('#play');
+    await page.waitForFunction(() => !document.getElementById('video').paused);
+    await waitFrames(page, 2);
+    const p0 = await stats(page);
+    await page.waitForFunction((n) => window.videoReflection.view.stats().uploads >= n + 4, p0.uploads, { timeout: 60_000 });
+    await waitFrames(page, 1);
+    const p1 = await stats(page);
+    const [prefiltered, uploaded] = [p1.prefilters - p0.prefilters, p1.uploads - p0.uploads];
+    assert.ok(prefiltered >= 1 && prefiltered <= uploaded, `${prefiltered} prefilters for ${uploaded} new video frames`);
+    assert.equal(p1.vertexCount, s0.vertexCount);
+
+    // Fresnel on with the panel's F0, then off.
+    await page.check('#fresnel');
+    await page.waitForFunction(() => Math.abs(window.videoReflection.view.fresnelF0 - 0.04) < 1e-6);
+    await page.waitForFunction(() => /[?&]f0=0\.04(&|$)/.test(location.search));
+    await page.locator('#fresnel-f0').fill('0.1');
+    await page.waitForFunction(() => Math.abs(window.videoReflection.view.fresnelF0 - 0.1) < 1e-6);
+    await page.uncheck('#fresnel');
+    await page.waitForFunction(() => window.videoReflection.view.fresnelF0 === null);
+    await page.waitForFunction(() => !/[?&]f0=/.test(location.search));
+    assert.equal((await stats(page)).fresnelF0, null);
+    // Another method keeps a mirror floor, and the hint says so.
+    assert.equal(await page.getAttribute('#roughness-hint', 'data-inactive'), 'false');
+    await page.click('#method-stencil');
+    assert.equal(await page.getAttribute('#roughness-hint', 'data-inactive'), 'true');
+    assert.match(await page.textContent('#roughness-hint'), /only .*rough/i);
+    await page.click('#method-geometric');
+    assert.equal(await page.getAttribute('#roughness-hint', 'data-inactive'), 'false');
+    await waitFrames(page, 2);
+    assert.equal((await stats(page)).vertexCount, s0.vertexCount);
+    assert.deepEqual(await messages(page), []);
+    assert.deepEqual(page.problems, []);
+    await page.close();
+
+    // From the address: both set, the panel shows them.
+    const linked = await openPage(browser(), '?rough=0.3&f0=0.04');
+    const s2 = await stats(linked);
+    assert.ok(Math.abs(s2.roughness - 0.3) < 1e-6, `rough=0.3 gives ${s2.roughness}`);
+    assert.ok(Math.abs(s2.fresnelF0 - 0.04) < 1e-6, `f0=0.04 gives ${s2.fresnelF0}`);
+    assert.equal(await linked.inputValue('#roughness'), '0.3');
+    assert.equal(await linked.textContent('#roughness-value'), '0.30');
+    assert.equal(await linked.isChecked('#fresnel'), true);
+    assert.equal(await linked.inputValue('#fresnel-f0'), '0.04');
+    await linked.waitForFunction(() => window.videoReflection.view.stats().prefilters >= 1, null, { timeout: 30_000 });
+    assert.match(await linked.evaluate(() => location.search), /rough=0\.3&f0=0\.04/);
+    assert.deepEqual(await messages(linked), []);
+    await linked.close();
+
+    // A bad value: a warning naming it and the default used.
+    const bad = await openPage(browser(), '?rough=7&f0=-1');
+    const text = (await messages(bad)).join(' ');
+    assert.match(text, /rough=7 is outside 0\.\.1; using 0/, text);
+    assert.match(text, /f0=-1 is outside 0\.\.1; using no Fresnel/, text);
+    const s3 = await stats(bad);
+    assert.equal(s3.roughness, 0);
+    assert.equal(s3.fresnelF0, null);
+    assert.equal(await bad.inputValue('#roughness'), '0');
+    await waitFrames(bad, 2);
+    assert.doesNotMatch(await bad.evaluate(() => location.search), /rough=|f0=/, 'the defaults are left out of the address');
+    await bad.close();
+  });
+
+  test('<video-reflection>: the roughness and fresnel-f0 attributes, kept in sync with their properties', T, async () => {
+    const page = await newPage(browser());
+    const problems = [];
+    page.on('pageerror', (e) => problems.push(e.message));
+    // A page of the test server's origin, which imports the element from www/.
+    const address = `${server.url}/element-material.html`;
+    await page.route(address, (route) => route.fulfill({ contentType: 'text/html', body: `<!doctype html><body>
+      <video-reflection src="/www/media/sample.webm" method="geometric" roughness="0.3" fresnel-f0="0.04" style="width: 320px; height: 200px"></video-reflection>
+      <script type="module">
+        import '/www/video-reflection-element.js';
+        const room = document.querySelector('video-reflection');
+        window.elementErrors = [];
+        room.addEventListener('error', (e) => window.elementErrors.push(e.detail));
+      </script></body>` }));
+    await page.goto(address);
+    await page.waitForFunction(() => document.querySelector('video-reflection').view?.stats().prefilters >= 1, null, { timeout: 90_000 });
+    const result = await page.evaluate(async () => {
+      const room = document.querySelector('video-reflection');
+      const frame = () => new Promise((resolve) => requestAnimationFrame(resolve));
+      const out = { start: { roughness: room.roughness, fresnelF0: room.fresnelF0, stats: room.view.stats().roughness } };
+      room.setAttribute('roughness', '1.5');
+      out.refused = { roughness: room.roughness, errors: window.elementErrors.map((d) => [d.kind, d.attribute, d.message]) };
+      room.setAttribute('fresnel-f0', 'shiny');
+      out.refusedF0 = { fresnelF0: room.fresnelF0, errors: window.elementErrors.slice(1).map((d) => [d.kind, d.attribute, d.message]) };
+      room.roughness = 0.5;
+      room.fresnelF0 = 0.1;
+      out.set = { roughness: room.roughness, fresnelF0: room.fresnelF0, attributes: [room.getAttribute('roughness'), room.getAttribute('fresnel-f0')] };
+      room.removeAttribute('fresnel-f0');
+      room.roughness = null;
+      await frame();
+      out.defaults = { roughness: room.roughness, fresnelF0: room.fresnelF0, attributes: [room.getAttribute('roughness'), room.getAttribute('fresnel-f0')] };
+      return out;
+    });
+    const near = (a, b) => typeof a === 'number' && Math.abs(a - b) < 1e-6;
+    assert.ok(near(result.start.roughness, 0.3) && near(result.start.stats, 0.3), JSON.stringify(result.start));
+    assert.ok(near(result.start.fresnelF0, 0.04), JSON.stringify(result.start));
+    assert.ok(near(result.refused.roughness, 0.3), `a refused roughness keeps the value: ${JSON.stringify(result.refused)}`);
+    assert.equal(result.refused.errors.length, 1);
+    assert.deepEqual(result.refused.errors[0].slice(0, 2), ['input', 'roughness']);
+    assert.match(result.refused.errors[0][2], /roughness="1\.5": roughness is 1\.5, outside \[0, 1\]; kept 0\.3/);
+    assert.ok(near(result.refusedF0.fresnelF0, 0.04), JSON.stringify(result.refusedF0));
+    assert.deepEqual(result.refusedF0.errors.map((e) => e.slice(0, 2)), [['input', 'fresnel-f0']]);
+    assert.match(result.refusedF0.errors[0][2], /fresnel-f0="shiny" is not a number/);
+    assert.ok(near(result.set.roughness, 0.5) && near(result.set.fresnelF0, 0.1), JSON.stringify(result.set));
+    assert.deepEqual(result.set.attributes, ['0.5', '0.1']);
+    assert.deepEqual(result.defaults, { roughness: 0, fresnelF0: null, attributes: [null, null] }, 'without the attributes: a mirror, Fresnel off');
+    assert.deepEqual(problems, []);
+    await page.close();
+  });
+
   test('a local file and the webcam play on the screen', T, async () => {
     const page = await openPage(browser());
     const before = (await stats(page)).uploads;
@@ -377,6 +558,10 @@ describeEachBackend('page', (backend, browser) => {
         kept: JSON.stringify(v.camera) === JSON.stringify(camera),
         refl: attempt(() => v.setReflectivity(1.5)),
         reflKept: v.reflectivity,
+        rough: [1.5, -0.1, NaN].map((r) => attempt(() => v.setRoughness(r))),
+        roughKept: v.roughness,
+        f0: [2, NaN].map((f0) => attempt(() => v.setFresnelF0(f0))),
+        f0Kept: v.fresnelF0,
         budget: attempt(() => v.setVertexBudget(-3)),
         scene: attempt(() => v.setScene('{"room": 1}')),
         sceneField: attempt(() => {
@@ -396,6 +581,12 @@ describeEachBackend('page', (backend, browser) => {
     assert.equal(result.kept, true);
     assert.match(result.refl, /reflectivity is 1\.5, outside \[0, 1\]/);
     assert.ok(Math.abs(result.reflKept - 0.45) < 1e-6);
+    assert.match(result.rough[0], /roughness is 1\.5, outside \[0, 1\]/);
+    for (const message of result.rough) assert.match(message, /^roughness /);
+    assert.equal(result.roughKept, 0);
+    assert.match(result.f0[0], /fresnelF0 is 2, outside \[0, 1\]/);
+    for (const message of result.f0) assert.match(message, /^fresnelF0 /);
+    assert.equal(result.f0Kept, null);
     assert.match(result.budget, /vertexBudget/);
     assert.match(result.scene, /room/);
     assert.match(result.sceneField, /floor\.reflectivity/);
@@ -592,13 +783,35 @@ describe('failures of the GPU', () => {
     assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
   }
 
+  /** The floor's roughness (0.3 from the address) kept by a rebuild. */
+  function assertRough(round) {
+    assert.ok(Math.abs(round.stats.roughness - 0.3) < 1e-6, `roughness kept: ${round.stats.roughness}`);
+  }
+
+  /** Switches to `geometric`, the method that draws the rough floor, and waits until it has. */
+  async function drawRough(page) {
+    await page.evaluate(() => window.videoReflection.view.setMethod('geometric'));
+    await page.waitForFunction(() => window.videoReflection.view.stats().prefilters >= 1, null, { timeout: 30_000 });
+  }
+
+  /** After a loss on the rough `geometric`: the new renderer draws it rough again, no error. */
+  async function assertRoughAgain(page, round, backend) {
+    assertKept(round, { method: 'geometric', backend });
+    assertRough(round);
+    await page.waitForFunction(() => window.videoReflection.view.stats().prefilters >= 1, null, { timeout: 30_000 });
+    const img = await canvasPixels(page, `${backend.toLowerCase()}-after-loss-rough.png`);
+    assert.ok(brightness(img).std > 20, 'drawing again, rough');
+    assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+    assert.deepEqual(page.problems ?? [], []);
+  }
+
   /** The test options for a test that needs `backend`: skipped, and reported so, where E2E_BACKENDS leaves it out. */
   const needs = (backend) => ({ ...T, skip: !BACKENDS.includes(backend) && `E2E_BACKENDS leaves out ${backend}` });
 
   test('a lost WebGL context is reported, then rebuilt with method, camera and video kept, and no leak', needs('webgl2'), async () => {
     const browser = await launch('webgl2');
     try {
-      const page = await openPage(browser, '?method=texture@0.5&refl=0.8');
+      const page = await openPage(browser, '?method=texture@0.5&refl=0.8&rough=0.3');
       await prepare(page);
       const rounds = [];
       for (let i = 0; i < LOSSES; i += 1) {
@@ -612,9 +825,15 @@ describe('failures of the GPU', () => {
         await page.waitForFunction(() => !/WebGL context was lost/.test(document.getElementById('messages').textContent), null, { timeout: 10_000 });
         assertKept(round, { method: 'texture@0.5', backend: 'WebGL2' });
         assert.ok(Math.abs(round.stats.reflectivity - 0.8) < 1e-6);
+        assertRough(round);
         rounds.push(round);
       }
       await assertRecovered(page, rounds, 'WebGL2 context restores', 'webgl2-after-context-restore.png');
+      // Lost while the floor is drawn rough (the prefiltered chain on the GPU): rebuilt rough.
+      await drawRough(page);
+      await page.evaluate(() => window.loseContext.loseContext());
+      await page.waitForFunction(() => /WebGL context was lost/.test(document.getElementById('messages').textContent));
+      await assertRoughAgain(page, await restoreAndTime(page, () => window.loseContext.restoreContext()), 'WebGL2');
       assert.deepEqual(page.problems, []);
     } finally {
       await browser.close();
@@ -635,7 +854,7 @@ describe('failures of the GPU', () => {
           return device;
         };
       });
-      await page.goto(`${server.url}/index.html?method=texture@256&verts=25000`);
+      await page.goto(`${server.url}/index.html?method=texture@256&verts=25000&rough=0.3`);
       await page.waitForFunction(() => document.body.dataset.ready === '1', null, { timeout: 90_000 });
       await prepare(page);
       const rounds = [];
@@ -644,9 +863,13 @@ describe('failures of the GPU', () => {
         const round = await restoreAndTime(page, () => window.gpuDevices.at(-1).destroy());
         assert.equal(await page.evaluate(() => window.gpuDevices.length), i + 2, 'a new device each time');
         assertKept(round, { method: 'texture@256', backend: 'WebGPU', vertexBudget: 25000 });
+        assertRough(round);
         rounds.push(round);
       }
       await assertRecovered(page, rounds, 'WebGPU device rebuilds', 'webgpu-after-device-loss.png');
+      // Lost while the floor is drawn rough (the prefiltered chain on the GPU): rebuilt rough.
+      await drawRough(page);
+      await assertRoughAgain(page, await restoreAndTime(page, () => window.gpuDevices.at(-1).destroy()), 'WebGPU');
     } finally {
       await browser.close();
     }

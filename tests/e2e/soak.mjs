@@ -1,5 +1,7 @@
 // The soak (issue 5): the demo plays in headless Chromium while the methods and the views
-// are switched through the page's keys, on each backend in turn; wasm memory, the JS heap
+// are switched through the page's keys, and the floor's roughness through the panel's slider
+// (0 and 0.3 in turn, every third switch: not a divisor of the methods' count, so that
+// `geometric` is shown both rough and a mirror), on each backend in turn; wasm memory, the JS heap
 // and the live GPU objects are sampled (after forced garbage collections) and must stay flat
 // after a warm-up, and nothing may be logged as an error.
 //
@@ -24,6 +26,16 @@ const WARMUP = 0.25;
 const MEMORY_TOLERANCE = 0.05;
 const CODE_TOLERANCE = 0.1;
 const OBJECT_TOLERANCE = 2;
+// The panel's Roughness slider moved as a user's drag moves it (its input event), 0 to 0.3 or
+// back. Through CDP with one text, as the samples are taken: Playwright's locator actions
+// would inject their own script into the page at the first use, about 0.5 MB of JS values
+// that would read as the page's growth.
+const TOGGLE_ROUGHNESS = `(() => {
+  const slider = document.getElementById('roughness');
+  slider.value = Number(slider.value) > 0 ? '0' : '0.3';
+  slider.dispatchEvent(new Event('input', { bubbles: true }));
+  return Number(slider.value);
+})()`;
 
 if (!(SECONDS > 0)) {
   console.error(`SOAK_SECONDS=${process.env.SOAK_SECONDS} is not a positive number of seconds`);
@@ -43,6 +55,8 @@ async function soak(backend, seconds) {
     });
     // The panel's radios, one per method or family of variants (keys 1-9 pick them).
     const choices = await page.evaluate(() => new Set(window.videoReflection.view.methodInfo.map((m) => m.variant?.family ?? m.name)).size);
+    // The key of `geometric`, the method that draws a rough floor rough.
+    const geometricKey = await page.evaluate(() => [...new Set(window.videoReflection.view.methodInfo.map((m) => m.variant?.family ?? m.name))].indexOf('geometric') + 1);
     const sampleMs = Math.max(2000, Math.min(15_000, (seconds * 1000) / 20));
     const samples = [];
     // Sampled with the first method (`none`) drawn: a method left frees the targets of its
@@ -52,11 +66,13 @@ async function soak(backend, seconds) {
       await page.keyboard.press('1');
       await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
       const figures = await gpuFigures(page, cdp);
-      const s = await cdpEvaluate(cdp, '(({ framesDrawn, uploads, method }) => ({ framesDrawn, uploads, method }))(window.videoReflection.view.stats())');
+      const s = await cdpEvaluate(cdp, '(({ framesDrawn, uploads, prefilters, method }) => ({ framesDrawn, uploads, prefilters, method }))(window.videoReflection.view.stats())');
       samples.push({ t, ...figures, ...s });
     };
     const start = Date.now();
     let switches = 0;
+    let roughToggles = 0;
+    let roughGeometric = 0; // switches to `geometric` on a rough floor
     let nextSample = 0;
     while (Date.now() - start < seconds * 1000 && !crashed) {
       const t = Date.now() - start;
@@ -65,8 +81,16 @@ async function soak(backend, seconds) {
         nextSample += sampleMs;
       }
       // The page's own keys: 1-9 pick a method, A and B the paper's views.
-      await page.keyboard.press(String((switches % Math.min(choices, 9)) + 1));
+      const key = (switches % Math.min(choices, 9)) + 1;
+      await page.keyboard.press(String(key));
       if (switches % 2 === 1) await page.keyboard.press(switches % 4 === 1 ? 'a' : 'b');
+      // The panel's Roughness slider: a rough floor (`geometric` draws it with the prefiltered
+      // video chain, freed when another method is shown) and back to a mirror.
+      if (switches % 3 === 2) {
+        roughToggles += 1;
+        await cdpEvaluate(cdp, TOGGLE_ROUGHNESS);
+      }
+      if (key === geometricKey && roughToggles % 2 === 1) roughGeometric += 1;
       switches += 1;
       await page.waitForTimeout(SWITCH_MS);
     }
@@ -99,6 +123,11 @@ async function soak(backend, seconds) {
         check(`gpu.${kind}`, v, b, kind === 'texels' ? MEMORY_TOLERANCE * b : Math.max(OBJECT_TOLERANCE, MEMORY_TOLERANCE * b));
       }
     }
+    // A video frame is prefiltered at most once (a chain made again on the way back to
+    // `geometric` prefilters the frame it finds).
+    const [prefiltered, uploaded] = ['prefilters', 'uploads'].map((k) => samples[samples.length - 1][k] - samples[0][k]);
+    if (prefiltered > uploaded + switches) problems.push(`${prefiltered} prefilters for ${uploaded} uploads and ${switches} switches`);
+    if (roughGeometric > 0 && prefiltered === 0) problems.push(`geometric was shown ${roughGeometric} times on a rough floor, and prefiltered nothing`);
     // Drawing and uploading went on between every two samples.
     for (let i = 1; i < samples.length; i += 1) {
       if (samples[i].framesDrawn <= samples[i - 1].framesDrawn) problems.push(`no frame drawn between ${samples[i - 1].t} ms and ${samples[i].t} ms`);
@@ -111,6 +140,9 @@ async function soak(backend, seconds) {
       seconds: Math.round((last.t - first.t) / 100) / 10,
       warmupSeconds: Math.round(WARMUP * seconds * 10) / 10,
       switches,
+      roughToggles,
+      roughGeometric,
+      prefilters: last.prefilters - first.prefilters,
       samples: samples.length,
       framesDrawn: last.framesDrawn - first.framesDrawn,
       uploads: last.uploads - first.uploads,

@@ -38,6 +38,8 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
     method: 'geometric',
     camera: { eye: [4, 2.5, 5], lookAt: [0, 1.2, -4] },
     reflectivity: 0.7,
+    roughness: 0.3,
+    fresnelF0: 0.04,
     vertexBudget: 100_000,
     size: 'fit',
     autoplay: true,
@@ -47,7 +49,7 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   };
   const a: VideoReflection = await createVideoReflection(canvas, options);
   const b = await createVideoReflection('#b', { video: 'media/sample.webm', method: 'stencil', size: [640, 360] });
-  const c = await createVideoReflection('#c', { scene: a.sceneJson() });
+  const c = await createVideoReflection('#c', { scene: a.sceneJson(), fresnelF0: null });
 
   // Methods: the build's names and any string (new methods need no new types).
   for (const name of a.methods) a.setMethod(name);
@@ -78,6 +80,14 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   console.log(eye, x + y + z, state.fovYDeg, state.near, state.far);
 
   a.setReflectivity(0.6);
+  // The floor's material: roughness (0 is a mirror), Fresnel's F0 or null (off).
+  a.setRoughness(0.3);
+  a.setFresnelF0(0.04);
+  a.setFresnelF0(null);
+  a.setFresnelF0(undefined);
+  const roughness: number = a.roughness;
+  const f0: number | null = a.fresnelF0;
+  console.log(roughness.toFixed(2), f0 === null ? 'Fresnel off' : f0.toFixed(2));
   a.setVertexBudget(1_000_000);
   a.setScene(JSON.parse(a.sceneJson()) as object);
   a.setScene(b.sceneJson());
@@ -119,6 +129,8 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   const stats: Stats = a.stats();
   const backend: 'WebGPU' | 'WebGL2' = stats.backend;
   console.log(backend, stats.fps.toFixed(1), stats.frameMs, Math.max(...stats.frameTimes), stats.videoError?.length);
+  const statsF0: number | null = stats.fresnelF0;
+  console.log(stats.roughness.toFixed(2), statsF0 ?? 'off', stats.prefilters <= stats.uploads);
   const corners: [Point, Point, Point, Point] | null = a.reflectionCornersPx();
   if (corners) {
     const [[left, top]] = corners;
@@ -172,6 +184,25 @@ export async function refused(canvas: HTMLCanvasElement, view: VideoReflection):
   });
   // @ts-expect-error stats() has no fps100
   console.log(view.stats().fps100);
+  // @ts-expect-error roughness is a number
+  await createVideoReflection(canvas, { roughness: '0.3' });
+  // @ts-expect-error fresnelF0 is a number or null
+  await createVideoReflection(canvas, { fresnelF0: true });
+  // @ts-expect-error fresnelF0 may be null: not a number to compute with
+  console.log(view.fresnelF0.toFixed(2));
+  // @ts-expect-error the roughness is read-only; setRoughness changes it
+  view.roughness = 0.3;
+  // @ts-expect-error the F0 is read-only; setFresnelF0 changes it
+  view.fresnelF0 = 0.04;
+  // @ts-expect-error setRoughness takes a number
+  view.setRoughness('0.3');
+  // @ts-expect-error setFresnelF0 takes a number or null, not a flag
+  view.setFresnelF0(false);
+  // @ts-expect-error stats().fresnelF0 may be null too
+  console.log(view.stats().fresnelF0.toFixed(2));
+  // @ts-expect-error prefilters is a count
+  const prefilters: string = view.stats().prefilters;
+  console.log(prefilters);
   const startup: StartupProfile = view.startupProfile();
   const shown: number | null = startup.firstFrameShown;
   console.log(shown === null ? 'not yet' : shown - (startup.moduleRequested ?? 0));
@@ -191,6 +222,10 @@ export function element(parent: HTMLElement): void {
   room.method = 'geometric';
   room.method = null; // back to the default
   room.reflectivity = 0.6;
+  room.roughness = null; // back to the default
+  room.roughness = 0.3;
+  room.fresnelF0 = null; // Fresnel off
+  room.fresnelF0 = 0.04;
   room.camera = { eye: [0, 2, 6], lookAt: [0, 1.4, -4], fovYDeg: 50 };
   room.size = [800, 600];
   room.size = 'fit';
@@ -199,6 +234,7 @@ export function element(parent: HTMLElement): void {
   const method: MethodName | null = room.method;
   const camera: Camera | null = room.camera;
   console.log(method, camera?.eye, room.reflectivity?.toFixed(2), room.size, room.vertexBudget);
+  console.log(room.roughness?.toFixed(2), room.fresnelF0?.toFixed(2));
   room.addEventListener('error', (event) => {
     const detail: ElementErrorDetail = event.detail;
     if (detail.kind === 'input') console.warn(detail.attribute, detail.message);
@@ -213,6 +249,10 @@ export function element(parent: HTMLElement): void {
 
   // @ts-expect-error reflectivity is a number
   room.reflectivity = '0.6';
+  // @ts-expect-error roughness is a number
+  room.roughness = '0.3';
+  // @ts-expect-error fresnelF0 is a number (null: off)
+  room.fresnelF0 = false;
   // @ts-expect-error a camera is { eye, lookAt }
   room.camera = [0, 2, 6];
   // @ts-expect-error there is no 'webgl' backend
