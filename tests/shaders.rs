@@ -29,3 +29,51 @@ fn every_shader_file_is_in_a_module() {
         );
     }
 }
+
+/// Every module with a fragment stage translates to GLSL ES 3.00, what WebGL2 compiles: a
+/// WGSL built-in that naga writes as a later GLSL's (`reverseBits` as `bitfieldReverse`, ES
+/// 3.10) fails here instead of on WebGL2 only, where the pipeline would not build. Each entry
+/// point on its own, as wgpu's GL backend translates them.
+#[test]
+fn every_entry_point_translates_to_webgl2_glsl() {
+    use naga::back::glsl;
+    for (name, source) in video_reflection::shaders::ALL {
+        let module = naga::front::wgsl::parse_str(source).unwrap();
+        let info = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .unwrap();
+        for entry in &module.entry_points {
+            let options = glsl::Options {
+                version: glsl::Version::Embedded {
+                    version: 300,
+                    is_webgl: true,
+                },
+                ..Default::default()
+            };
+            let pipeline = glsl::PipelineOptions {
+                shader_stage: entry.stage,
+                entry_point: entry.name.clone(),
+                multiview: None,
+            };
+            let mut out = String::new();
+            glsl::Writer::new(
+                &mut out,
+                &module,
+                &info,
+                &options,
+                &pipeline,
+                naga::proc::BoundsCheckPolicies::default(),
+            )
+            .and_then(|mut writer| writer.write())
+            .unwrap_or_else(|e| panic!("{name}, {}: {e}", entry.name));
+            assert!(
+                !out.contains("bitfieldReverse"),
+                "{name}, {}: GLSL ES 3.00 has no bitfieldReverse",
+                entry.name
+            );
+        }
+    }
+}
