@@ -465,6 +465,16 @@ fn points_to_js(points: &[Vec2]) -> js_sys::Array {
         .collect()
 }
 
+impl App {
+    /// The scene changed by `change`, through the renderer's checks: on error the message
+    /// names the setter's argument and the previous scene stays.
+    fn change_scene(&mut self, change: impl FnOnce(&mut Scene)) -> Result<(), JsValue> {
+        let mut scene = self.renderer.scene().clone();
+        change(&mut scene);
+        self.renderer.set_scene(scene).map_err(in_api_names)
+    }
+}
+
 #[wasm_bindgen]
 impl App {
     /// Starts on `canvas` with `backend` ("webgpu", "webgl2", or nothing for the best one).
@@ -685,9 +695,7 @@ impl App {
     /// nothing.
     #[wasm_bindgen(js_name = setReflectivity)]
     pub fn set_reflectivity(&mut self, reflectivity: f64) -> Result<(), JsValue> {
-        let mut scene = self.renderer.scene().clone();
-        scene.floor.reflectivity = reflectivity as f32;
-        self.renderer.set_scene(scene).map_err(in_api_names)
+        self.change_scene(|scene| scene.floor.reflectivity = reflectivity as f32)
     }
 
     /// The floor's GGX roughness in [0, 1]: 0 is a mirror.
@@ -699,9 +707,7 @@ impl App {
     /// nothing. Only uniforms change: a dragged slider rebuilds no meshes.
     #[wasm_bindgen(js_name = setRoughness)]
     pub fn set_roughness(&mut self, roughness: f64) -> Result<(), JsValue> {
-        let mut scene = self.renderer.scene().clone();
-        scene.floor.roughness = roughness as f32;
-        self.renderer.set_scene(scene).map_err(in_api_names)
+        self.change_scene(|scene| scene.floor.roughness = roughness as f32)
     }
 
     /// Schlick's reflectance at normal incidence, or `null` when the floor reflects its
@@ -715,9 +721,7 @@ impl App {
     /// stone), or off with `null`; a value outside [0, 1] throws and changes nothing.
     #[wasm_bindgen(js_name = setFresnelF0)]
     pub fn set_fresnel_f0(&mut self, f0: Option<f64>) -> Result<(), JsValue> {
-        let mut scene = self.renderer.scene().clone();
-        scene.floor.fresnel_f0 = f0.map(|f0| f0 as f32);
-        self.renderer.set_scene(scene).map_err(in_api_names)
+        self.change_scene(|scene| scene.floor.fresnel_f0 = f0.map(|f0| f0 as f32))
     }
 
     /// The scene's `vertex_budget`: about how many vertices its meshes have.
@@ -736,9 +740,7 @@ impl App {
                 "vertexBudget is {budget}, not a whole number of vertices"
             )));
         }
-        let mut scene = self.renderer.scene().clone();
-        scene.vertex_budget = budget.min(f64::from(u32::MAX)) as u32;
-        self.renderer.set_scene(scene).map_err(in_api_names)
+        self.change_scene(|scene| scene.vertex_budget = budget.min(f64::from(u32::MAX)) as u32)
     }
 
     /// The vertices of the scene's meshes, drawn once per view.

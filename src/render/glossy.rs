@@ -8,7 +8,9 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-use super::pipeline::{uniform_texture_sampler_layout, PipelineSpec};
+use super::pipeline::{
+    uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
+};
 use super::scene_draw::ScenePipelines;
 use super::Frame;
 use crate::geometry::{reflection_corners, Plane};
@@ -77,8 +79,8 @@ pub(crate) struct GlossyPolygon {
     chain: Option<(VideoChain, wgpu::BindGroup)>,
     /// The video upload the chain holds.
     chain_upload: Option<u64>,
-    /// The table and what it was computed for: recomputed only when the material changes.
-    table: Option<(GlossyMaterial, f32, LobeTable)>,
+    /// The lobe table and the material it was computed for: recomputed only when that changes.
+    table: Option<(GlossyMaterial, LobeTable)>,
     prefilters: u64,
 }
 
@@ -196,24 +198,14 @@ impl GlossyPolygon {
             .is_none_or(|(chain, _)| chain.video_size != video_size)
         {
             let chain = self.create_chain(frame.device, video_size);
-            let bind_group = frame.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("geometric: glossy"),
-                layout: &self.layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: self.uniforms.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(&chain.all_levels),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: wgpu::BindingResource::Sampler(&self.chain_sampler),
-                    },
-                ],
-            });
+            let bind_group = uniform_texture_sampler_group(
+                frame.device,
+                "geometric: glossy",
+                &self.layout,
+                &self.uniforms,
+                &chain.all_levels,
+                &self.chain_sampler,
+            );
             self.chain = Some((chain, bind_group));
             self.chain_upload = None;
         }
@@ -224,15 +216,12 @@ impl GlossyPolygon {
         }
         let floor = &frame.scene.floor;
         let material = floor.material();
-        if self
-            .table
-            .as_ref()
-            .is_none_or(|(m, r, _)| (*m, *r) != (material, floor.reflectivity))
-        {
-            let table = LobeTable::new(&material, floor.reflectivity);
-            self.table = Some((material, floor.reflectivity, table));
+        // Only the spreads and the shift are used (the polygon's reach), which the
+        // reflectivity does not change: the table follows the material alone.
+        if self.table.as_ref().is_none_or(|(m, _)| *m != material) {
+            self.table = Some((material, LobeTable::new(&material, 1.0)));
         }
-        let table = &self.table.as_ref().expect("just made").2;
+        let table = &self.table.as_ref().expect("just made").1;
         let corners = &frame.scene.screen.corners;
         let margin = blur_margin(table, frame.floor.plane(), frame.scene.camera.eye, corners);
         let [top_left, top_right, _, bottom_left] = *corners;

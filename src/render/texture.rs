@@ -20,7 +20,9 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use super::pipeline::{uniform_texture_sampler_layout, PipelineSpec};
+use super::pipeline::{
+    uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
+};
 use super::registry::MethodBuild;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{begin_cleared_pass, Frame, OwnedTarget, ReflectionMethod, StencilUse, DEPTH_FORMAT};
@@ -207,24 +209,14 @@ impl ReflectionMethod for TextureReflection {
             DEPTH_FORMAT,
             wgpu::TextureUsages::empty(),
         );
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("texture: reflection"),
-            layout: &self.pipelines.reflection_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: self.uniforms.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::TextureView(colour.view()),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: wgpu::BindingResource::Sampler(&self.pipelines.sampler),
-                },
-            ],
-        });
+        let bind_group = uniform_texture_sampler_group(
+            device,
+            "texture: reflection",
+            &self.pipelines.reflection_layout,
+            &self.uniforms,
+            colour.view(),
+            &self.pipelines.sampler,
+        );
         self.target = Some(ReflectionTarget {
             colour,
             depth,
