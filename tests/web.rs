@@ -358,11 +358,20 @@ fn read_numbers(image: &[u8], scene: &Scene, size: (u32, u32)) -> (u32, u32) {
     )
 }
 
-/// While a clip that encodes its frame number plays and then pauses, the number read at the
-/// screen and at its reflection is the same in every rendered frame, for both methods.
-async fn frame_sync(backend: &str) {
-    const SOURCE: (u32, u32) = (320, 180);
-    const TARGET: (u32, u32) = (640, 360);
+/// The size of the canvas [`painted_video_in_a_mirror`] streams.
+const SOURCE: (u32, u32) = (320, 180);
+
+/// The pattern's frame 1 painted on a canvas streamed into a playing `<video>` (with the
+/// canvas's context, to paint other frames), a device on `backend`, and the bare room whose
+/// floor is a perfect mirror: the reflection shows the video's own pixels.
+async fn painted_video_in_a_mirror(
+    backend: &str,
+) -> (
+    CanvasRenderingContext2d,
+    HtmlVideoElement,
+    BrowserGpu,
+    Scene,
+) {
     let source = canvas(SOURCE.0, SOURCE.1);
     let context: CanvasRenderingContext2d = source
         .get_context("2d")
@@ -374,8 +383,15 @@ async fn frame_sync(backend: &str) {
     let video = video_of_canvas(&source, || paint_pattern(&context, 1, SOURCE)).await;
     let gpu = connect(&canvas(8, 8), Some(backend)).await.unwrap();
     let mut scene = bare_scene();
-    // A perfect mirror: the reflection shows the video's own black and white bits.
     scene.floor.reflectivity = 1.0;
+    (context, video, gpu, scene)
+}
+
+/// While a clip that encodes its frame number plays and then pauses, the number read at the
+/// screen and at its reflection is the same in every rendered frame, for both methods.
+async fn frame_sync(backend: &str) {
+    const TARGET: (u32, u32) = (640, 360);
+    let (context, video, gpu, scene) = painted_video_in_a_mirror(backend).await;
     let mut renderer = srgb_renderer(&gpu, scene.clone());
     let mut seen = Vec::new();
     for step in 0..16u32 {
@@ -607,19 +623,7 @@ fn mean_difference(a: &[u8], b: &[u8]) -> f64 {
 /// pixels change, the screen's do not, the meshes are the same, and the video is prefiltered
 /// once for the one uploaded frame; back at 0 the mirror's pixels come back.
 async fn rough_floor_pixels(backend: &str) {
-    const SOURCE: (u32, u32) = (320, 180);
-    let source = canvas(SOURCE.0, SOURCE.1);
-    let context: CanvasRenderingContext2d = source
-        .get_context("2d")
-        .unwrap()
-        .unwrap()
-        .dyn_into()
-        .unwrap();
-    paint_pattern(&context, 1, SOURCE);
-    let video = video_of_canvas(&source, || paint_pattern(&context, 1, SOURCE)).await;
-    let gpu = connect(&canvas(8, 8), Some(backend)).await.unwrap();
-    let mut scene = bare_scene();
-    scene.floor.reflectivity = 1.0;
+    let (_context, video, gpu, scene) = painted_video_in_a_mirror(backend).await;
     let mut renderer = srgb_renderer(&gpu, scene.clone());
     renderer
         .video_mut()
