@@ -82,49 +82,6 @@ fn screen_blurred(uv: vec2<f32>, sigma: f32) -> vec4<f32> {
     return mix(raw, blurred, to_chain);
 }
 
-// Smith's Lambda for GGX, a direction at cosine `mu` from the normal.
-fn smith_lambda(alpha: f32, mu: f32) -> f32 {
-    let mu2 = mu * mu;
-    return 0.5 * (sqrt(1.0 + alpha * alpha * max(1.0 - mu2, 0.0) / mu2) - 1.0);
-}
-
-// A normal of the GGX distribution of `alpha` from those the eye along `v` (floor frame, z
-// the normal) sees, `u` in the unit square: Heitz 2018, as src/glossy.rs draws it.
-fn visible_normal(v: vec3<f32>, alpha: f32, u: vec2<f32>) -> vec3<f32> {
-    let vh = normalize(vec3<f32>(alpha * v.x, alpha * v.y, v.z));
-    let len2 = vh.x * vh.x + vh.y * vh.y;
-    var t1 = vec3<f32>(1.0, 0.0, 0.0);
-    if len2 > 0.0 {
-        t1 = vec3<f32>(-vh.y, vh.x, 0.0) / sqrt(len2);
-    }
-    let t2 = cross(vh, t1);
-    let r = sqrt(u.x);
-    let phi = 6.2831853 * u.y;
-    let p1 = r * cos(phi);
-    let s = 0.5 * (1.0 + vh.z);
-    let p2 = (1.0 - s) * sqrt(max(1.0 - p1 * p1, 0.0)) + s * r * sin(phi);
-    let nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
-    return normalize(vec3<f32>(alpha * nh.x, alpha * nh.y, max(nh.z, 0.0)));
-}
-
-// Van der Corput's radical inverse in base 2: `i`'s 32 bits mirrored about the binary point,
-// the Hammersley set's second coordinate. The same value as `reverseBits(i) * 2^-32`, by
-// shifts and masks: naga writes reverseBits as GLSL's bitfieldReverse, which GLSL ES 3.00
-// (WebGL2) lacks, so the pipeline would not build there.
-fn radical_inverse(i: u32) -> f32 {
-    var b = (i << 16u) | (i >> 16u);
-    b = ((b & 0x55555555u) << 1u) | ((b & 0xAAAAAAAAu) >> 1u);
-    b = ((b & 0x33333333u) << 2u) | ((b & 0xCCCCCCCCu) >> 2u);
-    b = ((b & 0x0F0F0F0Fu) << 4u) | ((b & 0xF0F0F0F0u) >> 4u);
-    b = ((b & 0x00FF00FFu) << 8u) | ((b & 0xFF00FF00u) >> 8u);
-    return f32(b) * 2.3283064e-10;
-}
-
-// How much larger than its share of the lobe's solid angle, as a length, each sample's blur
-// is: enough that neighbouring samples' blurs overlap into one smooth image instead of
-// copies of the screen.
-const SAMPLE_BLUR: f32 = 0.5;
-
 // Filtered importance sampling (Colbert & Krivanek 2007): a fixed set of the lobe's
 // directions, the same for every pixel, each traced to the screen's plane exactly and
 // looked up in the chain blurred by the share of the lobe it stands for (its solid angle,
@@ -134,19 +91,8 @@ const SAMPLE_BLUR: f32 = 0.5;
 // Premultiplied, blended `src + dst (1 - src.a)`: floor (1 - W c) + W video_blurred.
 @fragment
 fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
-    let n = view.floor_plane.xyz;
-    let to_eye = normalize(view.eye.xyz - in.world);
-    var tangent = cross(n, vec3<f32>(0.0, 0.0, 1.0));
-    if dot(tangent, tangent) < 1e-6 {
-        tangent = cross(n, vec3<f32>(1.0, 0.0, 0.0));
-    }
-    tangent = normalize(tangent);
-    let bitangent = cross(n, tangent);
-    let v = vec3<f32>(dot(to_eye, tangent), dot(to_eye, bitangent), max(dot(to_eye, n), 1e-4));
-    let alpha = glossy.material.x;
+    let frame = floor_frame(in.world);
     let count = u32(glossy.material.w);
-    let alpha2 = alpha * alpha;
-    let masking_v = 1.0 / (1.0 + smith_lambda(alpha, v.z));
     let screen_normal = view.screen_plane.xyz;
     let to_screen = -dot(view.screen_plane, vec4<f32>(in.world, 1.0));
     let texel_area = 1.0 / (glossy.u_from_world.w * glossy.v_from_world.w
@@ -154,43 +100,19 @@ fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
         * dot(glossy.v_from_world.xyz, glossy.v_from_world.xyz)));
     var sum = vec4<f32>(0.0);
     for (var i = 0u; i < count; i++) {
-        let u = vec2<f32>((f32(i) + 0.5) / f32(count), radical_inverse(i));
-        var h = vec3<f32>(0.0, 0.0, 1.0);
-        if alpha > 0.0 {
-            h = visible_normal(v, alpha, u);
-        }
-        let v_dot_h = dot(v, h);
-        let l = 2.0 * v_dot_h * h - v;
-        if l.z <= 0.0 {
-            continue;
-        }
-        let direction = l.x * tangent + l.y * bitangent + l.z * n;
-        let facing = dot(screen_normal, direction);
+        let sample = lobe_sample(frame, i, count, glossy.material);
+        let facing = dot(screen_normal, sample.direction);
         let travel = to_screen / facing;
-        if facing >= 0.0 || travel <= 0.0 {
+        if sample.weight <= 0.0 || facing >= 0.0 || travel <= 0.0 {
             continue;
         }
-        var reflectance = glossy.material.z;
-        if glossy.material.y >= 0.0 {
-            reflectance = glossy.material.y
-                + (1.0 - glossy.material.y) * pow(1.0 - clamp(v_dot_h, 0.0, 1.0), 5.0);
-        }
-        let weight = reflectance * (1.0 + smith_lambda(alpha, v.z))
-            / (1.0 + smith_lambda(alpha, v.z) + smith_lambda(alpha, l.z));
-        let hit = in.world + travel * direction;
+        let hit = in.world + travel * sample.direction;
         let uv = vec2<f32>(dot(hit - glossy.screen_origin.xyz, glossy.u_from_world.xyz),
             dot(hit - glossy.screen_origin.xyz, glossy.v_from_world.xyz));
-        // The sample's share of the lobe: solid angle 1 / (count pdf), pdf = G1 D / (4 v.z)
-        // per solid angle of l, as an area on the screen's plane, in video texels.
-        var sigma = 0.0;
-        if alpha > 0.0 {
-            let d = h.z * h.z * (alpha2 - 1.0) + 1.0;
-            let distribution = alpha2 / (3.14159265 * d * d);
-            let solid_angle = 4.0 * v.z / (f32(count) * masking_v * distribution);
-            let area = solid_angle * travel * travel / abs(facing);
-            sigma = SAMPLE_BLUR * sqrt(area / texel_area);
-        }
-        sum += weight * screen_blurred(uv, sigma);
+        // The sample's solid angle as an area on the screen's plane, in video texels.
+        let area = sample.solid_angle * travel * travel / abs(facing);
+        let sigma = SAMPLE_BLUR * sqrt(area / texel_area);
+        sum += sample.weight * screen_blurred(uv, sigma);
     }
     return sum / f32(count);
 }

@@ -21,3 +21,45 @@ fn fs_screen_mirrored(in: ScreenOut) -> @location(0) vec4<f32> {
     }
     return colour;
 }
+
+// For a rough floor (the texture method's glossy floor, texture_glossy.wgsl) the target's alpha
+// holds how far each reflected point stands from where its ray meets the floor, the length
+// its blur grows with. Logarithmic, 8 bits: about 1.6% steps from a centimetre to 64 m; the
+// clear value 1 reads as far.
+const FAR_DISTANCE: f32 = 64.0;
+
+fn encode_reflected_distance(t: f32) -> f32 {
+    return log2(1.0 + t) / log2(1.0 + FAR_DISTANCE);
+}
+
+fn decode_reflected_distance(a: f32) -> f32 {
+    return exp2(a * log2(1.0 + FAR_DISTANCE)) - 1.0;
+}
+
+// The distance from `world` (above the floor) to the point where the ray from the eye to its
+// mirror image crosses the floor: the image's distance from the eye times the share of it
+// that lies beyond the floor.
+fn reflected_distance(world: vec3<f32>) -> f32 {
+    let n = view.floor_plane.xyz;
+    let above = floor_distance(world);
+    let image = world - 2.0 * above * n;
+    let eye_above = max(floor_distance(view.eye.xyz), 1e-6);
+    return length(image - view.eye.xyz) * above / (eye_above + above);
+}
+
+@fragment
+fn fs_solid_mirrored_distance(in: SolidOut) -> @location(0) vec4<f32> {
+    if floor_distance(in.world) < 0.0 {
+        discard;
+    }
+    return vec4<f32>(shade_solid(in).rgb, encode_reflected_distance(reflected_distance(in.world)));
+}
+
+@fragment
+fn fs_screen_mirrored_distance(in: ScreenOut) -> @location(0) vec4<f32> {
+    let colour = shade_screen(in);
+    if floor_distance(in.world) < 0.0 {
+        discard;
+    }
+    return vec4<f32>(colour.rgb, encode_reflected_distance(reflected_distance(in.world)));
+}

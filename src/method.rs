@@ -84,6 +84,11 @@ impl Method {
         self.spec().benchmarked
     }
 
+    /// Whether it draws a rough floor as such; the others draw every floor as a mirror.
+    pub fn draws_rough_floor(self) -> bool {
+        self.spec().rough_floor
+    }
+
     /// The family it is a variant of (`texture` for every `texture@…`), if any.
     pub fn variant(self) -> Option<&'static Variant> {
         self.spec().variant.as_ref()

@@ -27,13 +27,24 @@ pub const TEXTURE: &str = wgsl_module!("scene.wgsl", "texture.wgsl");
 
 /// `geometric` on a rough floor: the polygon's vertex layout, its own stages (bind group 2: the
 /// lobe and the prefiltered video).
-pub const GEOMETRIC_GLOSSY: &str = wgsl_module!("geometric.wgsl", "geometric_glossy.wgsl");
+pub const GEOMETRIC_GLOSSY: &str =
+    wgsl_module!("geometric.wgsl", "ggx.wgsl", "geometric_glossy.wgsl");
+
+/// The texture method on a rough floor: the mirrored scene's stages that also write each
+/// point's distance from the floor, and the glossy floor (bind group 2: the reflection target
+/// with its levels).
+pub const TEXTURE_GLOSSY: &str = wgsl_module!(
+    "scene.wgsl",
+    "mirrored.wgsl",
+    "ggx.wgsl",
+    "texture_glossy.wgsl"
+);
 
 /// The prefiltered video chain's passes; standalone, since they bind nothing of the scene's.
 pub const PREFILTER: &str = include_str!("../shaders/prefilter.wgsl");
 
 /// Every module by name, for validation.
-pub const ALL: [(&str, &str); 8] = [
+pub const ALL: [(&str, &str); 9] = [
     ("scene", SCENE),
     ("mirrored", MIRRORED),
     ("geometric", GEOMETRIC),
@@ -41,5 +52,6 @@ pub const ALL: [(&str, &str); 8] = [
     ("occluders", OCCLUDERS),
     ("floor_mapped", FLOOR_MAPPED),
     ("geometric_glossy", GEOMETRIC_GLOSSY),
+    ("texture_glossy", TEXTURE_GLOSSY),
     ("prefilter", PREFILTER),
 ];

@@ -606,7 +606,8 @@ impl App {
     }
 
     /// Every method of the registry, in the panel's order: `[{ name, label, description,
-    /// variant }]`, `variant` being `{ family, familyLabel, label }` or null.
+    /// variant, roughFloor }]`, `variant` being `{ family, familyLabel, label }` or null,
+    /// `roughFloor` whether it draws a rough floor as such (the others show a mirror).
     pub fn methods() -> js_sys::Array {
         Method::all()
             .map(|m| {
@@ -622,6 +623,7 @@ impl App {
                     variant.into()
                 });
                 set_field(&info, "variant", variant);
+                set_field(&info, "roughFloor", m.draws_rough_floor());
                 JsValue::from(info)
             })
             .collect()

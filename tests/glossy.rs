@@ -26,6 +26,18 @@ const SAMPLING: GlossySampling = GlossySampling {
     seed: 1,
 };
 
+/// The rough floors the accuracy tests draw, in the bare room: the paper's view (b) at three
+/// roughnesses and with Schlick's Fresnel, and a view from higher up. Eye, look-at point,
+/// roughness, F0.
+#[allow(clippy::type_complexity)]
+const ROUGH_CASES: [([f32; 3], [f32; 3], f32, Option<f32>); 5] = [
+    ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.15, None),
+    ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.3, None),
+    ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.5, None),
+    ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.3, Some(0.04)),
+    ([0.0, 3.0, 5.0], [0.0, 0.0, -1.0], 0.3, None),
+];
+
 /// The issue's target for glossy `geometric` against its model's truth, over the reflection.
 const GLOSSY_FLIP_TARGET: f64 = 0.05;
 
@@ -45,9 +57,15 @@ fn pattern() -> Vec<u8> {
     test_pattern::frame_rgba(5, PATTERN.0, PATTERN.1)
 }
 
-fn draw(scene: &Scene, size: (u32, u32), rgba: &[u8], video_size: (u32, u32)) -> Vec<u8> {
+fn draw(
+    method: Method,
+    scene: &Scene,
+    size: (u32, u32),
+    rgba: &[u8],
+    video_size: (u32, u32),
+) -> Vec<u8> {
     let mut renderer = renderer_showing(scene.clone(), video_size, rgba);
-    renderer.set_method(Method::GEOMETRIC);
+    renderer.set_method(method);
     render_to_rgba(&mut renderer, size).unwrap()
 }
 
@@ -64,15 +82,8 @@ fn rough_geometric_matches_the_truth_of_the_screen_reflected_alone() {
         height: PATTERN.1,
         rgba: &rgba,
     };
-    let cases = [
-        ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.15, None),
-        ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.3, None),
-        ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.5, None),
-        ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.3, Some(0.04)),
-        ([0.0, 3.0, 5.0], [0.0, 0.0, -1.0], 0.3, None),
-    ];
     let mut failures = Vec::new();
-    for (eye, look_at, roughness, fresnel_f0) in cases {
+    for (eye, look_at, roughness, fresnel_f0) in ROUGH_CASES {
         let mirror_scene = bare_scene(eye, look_at);
         let mut scene = mirror_scene.clone();
         scene.floor.roughness = roughness;
@@ -80,10 +91,10 @@ fn rough_geometric_matches_the_truth_of_the_screen_reflected_alone() {
         let reference = ReferenceScene::new(&scene).unwrap();
         let region = reference.regions(SIZE).reflection;
         let truth = reference.render_glossy(SIZE, &video, &scene.floor.material(), SAMPLING);
-        let glossy = draw(&scene, SIZE, &rgba, PATTERN);
+        let glossy = draw(Method::GEOMETRIC, &scene, SIZE, &rgba, PATTERN);
         let score = metrics::flip_of_region(&truth.screen_only, &glossy, SIZE, &region);
         let against_full = metrics::flip_of_region(&truth.full, &glossy, SIZE, &region);
-        let mirror = draw(&mirror_scene, SIZE, &rgba, PATTERN);
+        let mirror = draw(Method::GEOMETRIC, &mirror_scene, SIZE, &rgba, PATTERN);
         let mirror_score = metrics::flip_of_region(&truth.screen_only, &mirror, SIZE, &region);
         let case = format!("eye {eye:?}, roughness {roughness}, F0 {fresnel_f0:?}");
         println!(
@@ -111,13 +122,66 @@ fn rough_geometric_matches_the_truth_of_the_screen_reflected_alone() {
     );
 }
 
+/// The texture method on a rough floor against the full truth (it reflects the walls too), in
+/// the bare room, within the issue's target. At twice the size of the `geometric` test: its
+/// lookups read a picture of the scene rasterised at the drawing's resolution, which at 240x144
+/// aliases the screen's one-pixel grid lines (FLIP 0.08 there at roughness 0.15, 0.045 at
+/// 480x288). Not vacuous: the mirror drawing scores over 0.25 against every rough truth.
+#[test]
+fn rough_texture_matches_the_truth_of_the_room() {
+    const TEXTURE_SIZE: (u32, u32) = (480, 288);
+    let rgba = pattern();
+    let video = VideoFrame {
+        width: PATTERN.0,
+        height: PATTERN.1,
+        rgba: &rgba,
+    };
+    let mut failures = Vec::new();
+    for (eye, look_at, roughness, fresnel_f0) in ROUGH_CASES {
+        let mirror_scene = bare_scene(eye, look_at);
+        let mut scene = mirror_scene.clone();
+        scene.floor.roughness = roughness;
+        scene.floor.fresnel_f0 = fresnel_f0;
+        let reference = ReferenceScene::new(&scene).unwrap();
+        let region = reference.regions(TEXTURE_SIZE).reflection;
+        let truth =
+            reference.render_glossy(TEXTURE_SIZE, &video, &scene.floor.material(), SAMPLING);
+        let glossy = draw(Method::TEXTURE, &scene, TEXTURE_SIZE, &rgba, PATTERN);
+        let score = metrics::flip_of_region(&truth.full, &glossy, TEXTURE_SIZE, &region);
+        let mirror = draw(Method::TEXTURE, &mirror_scene, TEXTURE_SIZE, &rgba, PATTERN);
+        let mirror_score = metrics::flip_of_region(&truth.full, &mirror, TEXTURE_SIZE, &region);
+        let case = format!("eye {eye:?}, roughness {roughness}, F0 {fresnel_f0:?}");
+        println!(
+            "texture@1, {case}: FLIP {score:.4} against the full truth; the mirror \
+             {mirror_score:.4}"
+        );
+        assert!(
+            mirror_score > 0.25,
+            "{case}: the mirror scores {mirror_score:.4}: the judge cannot tell roughness"
+        );
+        if score > GLOSSY_FLIP_TARGET {
+            let dir = save_failure(
+                &format!("glossy-texture-{roughness}"),
+                TEXTURE_SIZE,
+                &[("truth", &truth.full), ("texture", &glossy)],
+            );
+            failures.push(format!("{case}: {score:.4} (images in {})", dir.display()));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "over {GLOSSY_FLIP_TARGET}: {failures:?}"
+    );
+}
+
 /// Contact hardening, measured as the issue states it: a white screen in a black room, its
 /// reflection's edge nearest the floor (the screen's bottom, 1.2 m up) and farthest from it
 /// (its top, 4.8 m up), each as the 20%-80% width of the brightness down a thin vertical slice
-/// through the screen's centre; `geometric`'s widths within 20% of the truth's. Not vacuous:
-/// the truth's far edge is wider than its near one by half again, and the mirror's are sharp.
+/// through the screen's centre; `geometric`'s and `texture`'s widths within 20% of the
+/// truth's. Not vacuous: the truth's far edge is wider than its near one by half again, and
+/// the mirror's are sharp.
 #[test]
-fn rough_geometric_blurs_far_edges_more_than_near_ones_as_the_truth_does() {
+fn rough_floors_blur_far_edges_more_than_near_ones_as_the_truth_does() {
     const SLICE: (u32, u32) = (24, 256);
     let white = vec![255u8; 4 * 640 * 360];
     let video = VideoFrame {
@@ -140,28 +204,31 @@ fn rough_geometric_blurs_far_edges_more_than_near_ones_as_the_truth_does() {
         let truth = reference.render_glossy(SLICE, &video, &scene.floor.material(), sampling);
         let (truth_near, truth_far) =
             metrics::edge_widths(&metrics::row_profile(&truth.screen_only, SLICE, &floor));
-        let glossy = draw(&scene, SLICE, &white, (640, 360));
-        let (near, far) = metrics::edge_widths(&metrics::row_profile(&glossy, SLICE, &floor));
-        println!(
-            "roughness {roughness}: edge widths (rows) near the floor {near:.2} (truth \
-             {truth_near:.2}), far from it {far:.2} (truth {truth_far:.2})"
-        );
         assert!(
             truth_far >= 1.5 * truth_near,
             "the truth's contact hardening: {truth_near:.2} and {truth_far:.2}"
         );
-        for (what, drawn, expected) in [("near", near, truth_near), ("far", far, truth_far)] {
-            assert!(
-                (drawn / expected - 1.0).abs() <= 0.2,
-                "roughness {roughness}, the {what} edge: {drawn:.2} rows, the truth's \
-                 {expected:.2}: not within 20% (images in {})",
-                save_failure(
-                    &format!("glossy-contact-{roughness}"),
-                    SLICE,
-                    &[("truth", &truth.screen_only), ("geometric", &glossy)],
-                )
-                .display()
+        // The room is black: the full truth is the screen's alone, whichever method draws.
+        for method in [Method::GEOMETRIC, Method::TEXTURE] {
+            let glossy = draw(method, &scene, SLICE, &white, (640, 360));
+            let (near, far) = metrics::edge_widths(&metrics::row_profile(&glossy, SLICE, &floor));
+            println!(
+                "{method}, roughness {roughness}: edge widths (rows) near the floor {near:.2} \
+                 (truth {truth_near:.2}), far from it {far:.2} (truth {truth_far:.2})"
             );
+            for (what, drawn, expected) in [("near", near, truth_near), ("far", far, truth_far)] {
+                assert!(
+                    (drawn / expected - 1.0).abs() <= 0.2,
+                    "{method}, roughness {roughness}, the {what} edge: {drawn:.2} rows, the \
+                     truth's {expected:.2}: not within 20% (images in {})",
+                    save_failure(
+                        &format!("glossy-contact-{method}-{roughness}"),
+                        SLICE,
+                        &[("truth", &truth.screen_only), ("drawn", &glossy)],
+                    )
+                    .display()
+                );
+            }
         }
     }
 }

@@ -261,7 +261,15 @@ async fn app_draws_on_a_canvas(backend: &str) {
                     .unwrap_or_default()
             };
             assert!(!field("label").is_empty() && !field("description").is_empty());
-            field("name")
+            let rough_floor = js_sys::Reflect::get(&info, &"roughFloor".into())
+                .unwrap()
+                .as_bool();
+            let name = field("name");
+            let method = video_reflection::Method::all()
+                .find(|m| m.name() == name)
+                .expect("a registry name");
+            assert_eq!(rough_floor, Some(method.draws_rough_floor()), "{name}");
+            name
         })
         .collect();
     assert_eq!(names, video_reflection::Method::names());
@@ -621,7 +629,8 @@ fn mean_difference(a: &[u8], b: &[u8]) -> f64 {
 
 /// Roughness 0.3 on `geometric` blurs the reflection of a video with sharp edges: the floor's
 /// pixels change, the screen's do not, the meshes are the same, and the video is prefiltered
-/// once for the one uploaded frame; back at 0 the mirror's pixels come back.
+/// once for the one uploaded frame; back at 0 the mirror's pixels come back. The same for
+/// `texture@1` but the prefiltering, which it has none of.
 async fn rough_floor_pixels(backend: &str) {
     let (_context, video, gpu, scene) = painted_video_in_a_mirror(backend).await;
     let mut renderer = srgb_renderer(&gpu, scene.clone());
@@ -672,7 +681,7 @@ async fn rough_floor_pixels(backend: &str) {
         "{backend}: roughness 0.3 changed the picture by {changed:.3} of 255 on average"
     );
 
-    renderer.set_scene(scene).unwrap();
+    renderer.set_scene(scene.clone()).unwrap();
     let back = render_offscreen(&gpu, &mut renderer, Method::GEOMETRIC, SIZE).await;
     assert_eq!(renderer.vertex_count(), vertices);
     let restored = mean_difference(&mirror, &back);
@@ -688,6 +697,31 @@ async fn rough_floor_pixels(backend: &str) {
     web_sys::console::log_1(
         &format!("{backend}: roughness 0.3 changed the picture by {changed:.2} of 255 on average")
             .into(),
+    );
+
+    // The texture method too: its floor blurs, its screen stays, and a mirror again is the
+    // mirror's picture exactly.
+    let mirror = render_offscreen(&gpu, &mut renderer, Method::TEXTURE, SIZE).await;
+    let mut rough_scene = scene.clone();
+    rough_scene.floor.roughness = 0.3;
+    renderer.set_scene(rough_scene).unwrap();
+    let rough = render_offscreen(&gpu, &mut renderer, Method::TEXTURE, SIZE).await;
+    assert_eq!(
+        pixel(&rough, screen_centre),
+        pixel(&mirror, screen_centre),
+        "{backend}: texture@1's screen changed with the floor's roughness"
+    );
+    let changed = mean_difference(&mirror, &rough);
+    assert!(
+        changed > 1.0,
+        "{backend}: roughness 0.3 changed texture@1's picture by {changed:.3} of 255 on average"
+    );
+    renderer.set_scene(scene).unwrap();
+    let back = render_offscreen(&gpu, &mut renderer, Method::TEXTURE, SIZE).await;
+    let restored = mean_difference(&mirror, &back);
+    assert!(
+        restored == 0.0,
+        "{backend}: texture@1 back at roughness 0 differs from the mirror by {restored:.3}"
     );
 }
 

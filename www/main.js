@@ -5,8 +5,8 @@
 //   backend=webgpu|webgl2   method=<a name of App.methods()>   view=a|b
 //   eye=x,y,z&at=x,y,z      (a camera of your own; overrides view)
 //   res=fit|800x600|1024x768|1280x1024|1920x1080   verts=<vertex budget>   refl=<0..1>
-//   rough=<0..1>            (the floor's roughness; left out: 0, a mirror; only the geometric
-//                           method draws it rough)
+//   rough=<0..1>            (the floor's roughness; left out: 0, a mirror; only geometric and
+//                           the texture methods draw it rough)
 //   f0=<0..1>               (Schlick's Fresnel with this F0, e.g. 0.04; left out: Fresnel off)
 //
 // For tests and the curious: window.videoReflection = { view, ready, state } and
@@ -265,7 +265,8 @@ const setReflectivity = perFrame((v) => {
   }
 });
 
-// Only uniforms change (no meshes are rebuilt); only the geometric method draws it rough.
+// Only uniforms change (no meshes are rebuilt); only geometric and the texture methods draw
+// it rough.
 const setRoughness = perFrame((v) => {
   if (guarded('roughness', 'Could not set the roughness', () => view.setRoughness(v))) {
     state.rough = view.roughness;

@@ -133,7 +133,8 @@ export function buildPanel(container, o) {
   });
 
   // The floor's material: roughness (0 is a mirror) and Schlick's Fresnel, off or on with its
-  // F0. Only the geometric method draws it; the hint says so, louder when another is shown.
+  // F0. Only some methods draw it (`roughFloor` in the registry); the hint says which, louder
+  // when another is shown.
   const roughness = el('input', { type: 'range', id: 'roughness', min: '0', max: '1', step: '0.01', value: '0', 'aria-describedby': 'roughness-hint' });
   const roughnessOut = el('output', { for: 'roughness', id: 'roughness-value', text: '0.00' });
   roughness.addEventListener('input', () => {
@@ -163,16 +164,19 @@ export function buildPanel(container, o) {
   f0.addEventListener('input', () => {
     if (fresnel.checked) on.fresnel(fresnelValue());
   });
-  const geometricLabel = o.methods.find((m) => m.name === 'geometric')?.label ?? 'geometric';
+  // The methods that draw a rough floor, one name per family ("Geometric, Render to texture").
+  const roughLabels = [...new Set(o.methods.filter((m) => m.roughFloor).map((m) => m.variant?.familyLabel ?? m.label))];
+  const roughList = roughLabels.join(' and ');
   const materialHint = el('p', { className: 'hint', id: 'roughness-hint', style: 'grid-column: 1 / -1' });
   let shownMethod = null; // the method panel.set last reflected
   function updateMaterialHint() {
     const rough = Number(roughness.value) > 0 || fresnel.checked;
-    const other = shownMethod !== null && shownMethod !== 'geometric';
-    const label = o.methods.find((m) => m.name === shownMethod)?.label ?? shownMethod;
+    const shown = o.methods.find((m) => m.name === shownMethod);
+    const other = shown !== undefined && !shown.roughFloor;
+    const label = shown?.label ?? shownMethod;
     materialHint.textContent = rough && other
-      ? `Only ${geometricLabel} draws the floor rough: ${label} shows a mirror.`
-      : `Roughness and Fresnel: only the ${geometricLabel} method draws them; the others show a mirror.`;
+      ? `Only ${roughList} draw the floor rough: ${label} shows a mirror.`
+      : `Roughness and Fresnel: only ${roughList} draw them; the others show a mirror.`;
     materialHint.dataset.inactive = String(rough && other);
   }
   updateMaterialHint();

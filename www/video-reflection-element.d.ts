@@ -47,8 +47,8 @@ export declare class VideoReflectionElement extends HTMLElement {
   set method(value: MethodName | null);
   get reflectivity(): number | null;
   set reflectivity(value: number | null);
-  /** The floor's GGX roughness in [0, 1] (0, the default, is a mirror); only the `geometric`
-   * method draws it rough. */
+  /** The floor's GGX roughness in [0, 1] (0, the default, is a mirror); only `geometric`
+   * and the `texture@…` methods draw it rough. */
   get roughness(): number | null;
   set roughness(value: number | null);
   /** The attribute: fresnel-f0, Schlick's F0 in [0, 1]; null (no attribute): Fresnel off. */

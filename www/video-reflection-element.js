@@ -7,7 +7,7 @@
 //
 // The source is the `src` attribute, or else a <video> child (yours to control). Attributes
 // and properties of the same name (properties in camelCase) are kept in sync: method,
-// reflectivity, roughness (0 is a mirror; only `geometric` draws it rough), fresnel-f0
+// reflectivity, roughness (0 is a mirror; only `geometric` and `texture@…` draw it rough), fresnel-f0
 // (Schlick's F0; without the attribute Fresnel is off), camera ("eyeX,eyeY,eyeZ
 // lookAtX,lookAtY,lookAtZ [fovYDeg]"), size ("fit" or "WIDTHxHEIGHT"), vertex-budget; backend ("webgpu" or "webgl2") is read when the renderer
 // starts. The element is sized by CSS (300x150 by default, like a <video>); its drawing buffer

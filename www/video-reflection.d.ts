@@ -49,6 +49,9 @@ export interface MethodInfo {
   /** Set for one of several methods that are one method with another parameter (its name
    * is `family@parameter`, as 'texture@0.5'): the panel shows the family as one choice. */
   variant: { family: string; familyLabel: string; label: string } | null;
+  /** Whether it draws a rough floor (roughness, Fresnel) as such: `geometric` and every
+   * `texture@…`; the others show a mirror. */
+  roughFloor: boolean;
 }
 
 /** The kind every error the renderer throws carries as its `kind` property (src/web.rs,
@@ -82,8 +85,9 @@ export interface Options {
   camera?: Camera;
   /** The floor's reflectivity, in [0, 1]. Default 0.45. */
   reflectivity?: number;
-  /** The floor's GGX roughness, in [0, 1]; 0 (default) is a mirror. Only the `geometric`
-   * method draws it rough; the others keep a mirror floor. */
+  /** The floor's GGX roughness, in [0, 1]; 0 (default) is a mirror. Only `geometric` and
+   * the `texture@…` methods draw it rough (`MethodInfo.roughFloor`); the others keep a mirror
+   * floor. */
   roughness?: number;
   /** Schlick's Fresnel reflectance at normal incidence, in [0, 1] (0.04: polished stone), or
    * null (default): Fresnel off, the reflectivity at every angle. */
@@ -193,7 +197,7 @@ export declare class VideoReflection extends EventTarget {
   setCamera(camera: Camera): void;
   setCamera(eye: Vec3, lookAt: Vec3, fovYDeg?: number): void;
   setReflectivity(value: number): void;
-  /** In [0, 1]; only `geometric` draws a rough floor. Outside [0, 1] or NaN throws
+  /** In [0, 1]; only the methods with `roughFloor` draw a rough floor. Outside [0, 1] or NaN throws
    * ("roughness is 1.5, outside [0, 1]") and changes nothing. */
   setRoughness(value: number): void;
   /** In [0, 1] turns Fresnel on, null (or undefined) turns it off; a bad value throws

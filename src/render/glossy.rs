@@ -8,6 +8,10 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
+use super::mip_chain::{
+    chain_sampler, level_pipeline, level_sampler, prefilter_module_and_layout, MipChain,
+    NEXT_LEVEL_ENTRY,
+};
 use super::pipeline::{
     uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
 };
@@ -15,6 +19,7 @@ use super::scene_draw::ScenePipelines;
 use super::Frame;
 use crate::geometry::{reflection_corners, Plane};
 use crate::glossy::{GlossyMaterial, LobeTable};
+use crate::scene::Floor;
 
 /// The chain's border each side, in screen widths and heights, where the blurred screen fades
 /// to nothing. Mirrors `BORDER` in `shaders/prefilter.wgsl`. Half the screen: at roughness 0.5
@@ -26,7 +31,7 @@ pub(crate) const BORDER: f32 = 0.5;
 /// against the truth (`tests/glossy.rs`, bare room, 240x144): 16 samples reach mean FLIP 0.04-0.06
 /// over the reflection at roughness 0.15-0.5, 32 reach 0.02-0.04; the truth's own noise there
 /// is about 0.013.
-const LOBE_SAMPLES: u32 = 32;
+pub(crate) const LOBE_SAMPLES: u32 = 32;
 
 /// 8-bit sRGB, which renders and filters on WebGPU and WebGL2 alike; premultiplied linear
 /// colour, decoded before filtering.
@@ -43,24 +48,11 @@ struct GlossyUniforms {
     material: [f32; 4],
 }
 
-/// The video frame blurred at every scale, in a bordered square: one texture, a level per
-/// halving.
+/// The video frame blurred at every scale, in a bordered square.
 struct VideoChain {
-    texture: wgpu::Texture,
-    /// Every level, for the floor's sampling.
-    all_levels: wgpu::TextureView,
-    /// One view per level, each the target of one pass.
-    levels: Vec<wgpu::TextureView>,
-    /// `sources[k]` reads level k for the pass that writes level k + 1.
-    sources: Vec<wgpu::BindGroup>,
+    levels: MipChain,
     /// The video size it was made for.
     video_size: (u32, u32),
-}
-
-impl Drop for VideoChain {
-    fn drop(&mut self) {
-        self.texture.destroy();
-    }
 }
 
 /// What the glossy `geometric` draws with; built by the first rough frame, so that a mirror
@@ -101,7 +93,6 @@ impl GlossyPolygon {
             "geometric: geometric_glossy.wgsl",
             crate::shaders::GEOMETRIC_GLOSSY,
         );
-        let prefilter_module = module("geometric: prefilter.wgsl", crate::shaders::PREFILTER);
         let layout = uniform_texture_sampler_layout(device, "geometric: glossy");
         let mut spec = PipelineSpec::opaque(
             "geometric: glossy reflection",
@@ -117,51 +108,26 @@ impl GlossyPolygon {
         let polygon_layout = shared.layout_with(device, "geometric: glossy", &layout);
         let pipeline = spec.build(device, &polygon_layout, target_format);
 
-        let prefilter_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("geometric: prefilter"),
-            bind_group_layouts: &[Some(video_layout)],
-            immediate_size: 0,
-        });
+        let (prefilter_module, prefilter_layout) =
+            prefilter_module_and_layout(device, "geometric: prefilter", video_layout);
         let pass = |label, fragment_entry| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&prefilter_layout),
-                vertex: wgpu::VertexState {
-                    module: &prefilter_module,
-                    entry_point: Some("vs_fullscreen"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: wgpu::PrimitiveState::default(),
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &prefilter_module,
-                    entry_point: Some(fragment_entry),
-                    compilation_options: Default::default(),
-                    targets: &[Some(CHAIN_FORMAT.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let linear = |label, mipmap_filter| {
-            device.create_sampler(&wgpu::SamplerDescriptor {
-                label: Some(label),
-                mag_filter: wgpu::FilterMode::Linear,
-                min_filter: wgpu::FilterMode::Linear,
-                mipmap_filter,
-                ..Default::default()
-            })
+            level_pipeline(
+                device,
+                label,
+                &prefilter_layout,
+                &prefilter_module,
+                fragment_entry,
+                CHAIN_FORMAT,
+            )
         };
         Self {
             pipeline,
             first_level: pass("geometric: prefilter, level 0", "fs_first_level"),
-            next_level: pass("geometric: prefilter, next level", "fs_next_level"),
+            next_level: pass("geometric: prefilter, next level", NEXT_LEVEL_ENTRY),
             layout,
             source_layout: video_layout.clone(),
-            level_sampler: linear("geometric: chain level", wgpu::MipmapFilterMode::Nearest),
-            chain_sampler: linear("geometric: chain", wgpu::MipmapFilterMode::Linear),
+            level_sampler: level_sampler(device, "geometric: chain level"),
+            chain_sampler: chain_sampler(device, "geometric: chain"),
             uniforms: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("geometric: glossy"),
                 size: std::mem::size_of::<GlossyUniforms>() as u64,
@@ -203,7 +169,7 @@ impl GlossyPolygon {
                 "geometric: glossy",
                 &self.layout,
                 &self.uniforms,
-                &chain.all_levels,
+                chain.levels.all_levels(),
                 &self.chain_sampler,
             );
             self.chain = Some((chain, bind_group));
@@ -226,7 +192,10 @@ impl GlossyPolygon {
         let margin = blur_margin(table, frame.floor.plane(), frame.scene.camera.eye, corners);
         let [top_left, top_right, _, bottom_left] = *corners;
         let (across, down) = (top_right - top_left, bottom_left - top_left);
-        let levels = self.chain.as_ref().map_or(1, |(c, _)| c.levels.len());
+        let levels = self
+            .chain
+            .as_ref()
+            .map_or(1, |(c, _)| c.levels.level_count());
         let uniforms = GlossyUniforms {
             screen_origin: top_left.extend(0.0).to_array(),
             u_from_world: (across / across.length_squared())
@@ -236,12 +205,7 @@ impl GlossyPolygon {
                 .extend(video_size.1 as f32)
                 .to_array(),
             chain: [BORDER, levels as f32, 0.0, 0.0],
-            material: [
-                material.ggx().alpha,
-                material.fresnel_f0.unwrap_or(-1.0),
-                floor.reflectivity,
-                LOBE_SAMPLES as f32,
-            ],
+            material: material_uniform(floor),
         };
         frame
             .queue
@@ -259,90 +223,42 @@ impl GlossyPolygon {
     fn create_chain(&self, device: &wgpu::Device, video_size: (u32, u32)) -> VideoChain {
         // Each level-0 texel spans two video texels; the border widens the square.
         let side = |video: u32| ((video as f32 * (1.0 + 2.0 * BORDER) / 2.0).ceil() as u32).max(1);
-        let size = (side(video_size.0), side(video_size.1));
-        let level_count = 32 - size.0.max(size.1).leading_zeros();
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("geometric: prefiltered video"),
-            size: wgpu::Extent3d {
-                width: size.0,
-                height: size.1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: level_count,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: CHAIN_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
-        let levels: Vec<wgpu::TextureView> = (0..level_count)
-            .map(|level| {
-                texture.create_view(&wgpu::TextureViewDescriptor {
-                    label: Some("geometric: prefiltered video level"),
-                    base_mip_level: level,
-                    mip_level_count: Some(1),
-                    ..Default::default()
-                })
-            })
-            .collect();
-        let sources = levels[..levels.len() - 1]
-            .iter()
-            .map(|view| {
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("geometric: prefilter source"),
-                    layout: &self.source_layout,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 0,
-                            resource: wgpu::BindingResource::TextureView(view),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: wgpu::BindingResource::Sampler(&self.level_sampler),
-                        },
-                    ],
-                })
-            })
-            .collect();
         VideoChain {
-            all_levels: texture.create_view(&wgpu::TextureViewDescriptor::default()),
-            texture,
-            levels,
-            sources,
+            levels: MipChain::new(
+                device,
+                "geometric: prefiltered video",
+                (side(video_size.0), side(video_size.1)),
+                CHAIN_FORMAT,
+                &self.source_layout,
+                &self.level_sampler,
+            ),
             video_size,
         }
     }
 
-    /// One pass per level: level 0 from the video, each next from the last.
+    /// Level 0 from the video, each next level from the last.
     fn prefilter(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let (chain, _) = self.chain.as_ref().expect("made before");
-        for (level, target) in chain.levels.iter().enumerate() {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("geometric: prefilter"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            if level == 0 {
-                pass.set_pipeline(&self.first_level);
-                pass.set_bind_group(0, frame.video.bind_group(), &[]);
-            } else {
-                pass.set_pipeline(&self.next_level);
-                pass.set_bind_group(0, &chain.sources[level - 1], &[]);
-            }
+        {
+            let mut pass = chain.levels.begin_level_pass(encoder, 0);
+            pass.set_pipeline(&self.first_level);
+            pass.set_bind_group(0, frame.video.bind_group(), &[]);
             pass.draw(0..3, 0..1);
         }
+        chain.levels.encode_next_levels(encoder, &self.next_level);
     }
+}
+
+/// The material as `lobe_sample` in `shaders/ggx.wgsl` takes it: GGX alpha, Schlick's F0 or
+/// -1 for the constant reflectivity, the reflectivity, and the samples per fragment.
+pub(crate) fn material_uniform(floor: &Floor) -> [f32; 4] {
+    let material = floor.material();
+    [
+        material.ggx().alpha,
+        material.fresnel_f0.unwrap_or(-1.0),
+        floor.reflectivity,
+        LOBE_SAMPLES as f32,
+    ]
 }
 
 /// Blends a premultiplied colour: `src + dst (1 - src.a)`.

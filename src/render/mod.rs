@@ -10,6 +10,7 @@
 mod floor_mapped;
 mod geometric;
 mod glossy;
+mod mip_chain;
 mod none;
 mod occluders;
 mod pipeline;
@@ -102,7 +103,7 @@ pub(crate) struct ViewUniforms {
 }
 
 impl ViewUniforms {
-    fn new(scene: &Scene, floor: &Rect3, clip_from_world: Mat4) -> Self {
+    pub(crate) fn new(scene: &Scene, floor: &Rect3, clip_from_world: Mat4) -> Self {
         let light = scene.light.direction.normalize_or(glam::Vec3::Y);
         Self {
             clip_from_world: clip_from_world.to_cols_array_2d(),
@@ -264,7 +265,7 @@ fn relative_frame<'a>(scene: &'a Scene, floor: &Rect3, origin: Vec3) -> (Cow<'a,
 
 /// The index ranges of the `objects` that `frustum` may see (all when `culling` is off) into
 /// `ranges`, neighbours merged into one draw.
-fn cull(
+pub(crate) fn cull(
     objects: &[crate::scene::SceneObject],
     culling: bool,
     frustum: &Frustum,
@@ -366,13 +367,13 @@ pub struct Renderer {
 }
 
 /// A uniform buffer for one view and its bind group.
-struct ViewBinding {
+pub(crate) struct ViewBinding {
     buffer: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
+    pub bind_group: wgpu::BindGroup,
 }
 
 impl ViewBinding {
-    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, label: &str) -> Self {
+    pub(crate) fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, label: &str) -> Self {
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),
             size: std::mem::size_of::<ViewUniforms>() as u64,
@@ -390,7 +391,7 @@ impl ViewBinding {
         Self { buffer, bind_group }
     }
 
-    fn write(&self, queue: &wgpu::Queue, uniforms: &ViewUniforms) {
+    pub(crate) fn write(&self, queue: &wgpu::Queue, uniforms: &ViewUniforms) {
         queue.write_buffer(&self.buffer, 0, bytemuck::bytes_of(uniforms));
     }
 }
@@ -601,6 +602,7 @@ impl Renderer {
                 pipelines: &self.pipelines,
                 buffers: &self.buffers,
                 objects: &self.objects,
+                culling: self.culling,
                 real_solids: &self.real_solids,
                 mirrored_solids: &self.mirrored_solids,
                 real_view: &self.real_view.bind_group,

@@ -58,6 +58,9 @@ pub struct MethodSpec {
     pub corners: PlacedCorners,
     /// Set when the entry is one variant of a family (its name is `family@parameter`).
     pub variant: Option<Variant>,
+    /// Whether it draws a rough floor (`floor.roughness`, `floor.fresnel_f0`) as such; the
+    /// others draw every floor as a mirror.
+    pub rough_floor: bool,
     pub(crate) build: fn(&MethodBuild) -> Box<dyn ReflectionMethod>,
 }
 
@@ -85,6 +88,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [120, 120, 120],
         benchmarked: true,
         corners: PlacedCorners::NoReflection,
+        rough_floor: false,
         variant: None,
         build: |_| Box::new(none::NoReflection),
     },
@@ -95,6 +99,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [31, 119, 180],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: false,
         variant: None,
         build: |b| Box::new(stencil::StencilReflection::new(b)),
     },
@@ -105,6 +110,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [214, 39, 40],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: true,
         variant: None,
         build: |b| geometric(b, CornerSolver::ClosedForm, TextureMapping::Projective),
     },
@@ -115,6 +121,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [188, 189, 34],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: false,
         variant: None,
         build: |b| Box::new(floor_mapped::FloorMappedReflection::new(b)),
     },
@@ -125,6 +132,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [255, 127, 14],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: false,
         variant: None,
         build: |b| geometric(b, CornerSolver::ClosedForm, TextureMapping::Affine),
     },
@@ -135,6 +143,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [227, 119, 194],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: false,
         variant: None,
         build: |b| Box::new(occluders::OccluderReflection::new(b)),
     },
@@ -147,6 +156,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [148, 103, 189],
         benchmarked: false,
         corners: PlacedCorners::PrintedEquations,
+        rough_floor: false,
         variant: None,
         build: |b| geometric(b, CornerSolver::PrintedEquations, TextureMapping::Projective),
     },
@@ -160,6 +170,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [44, 160, 44],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: true,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -174,6 +185,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [60, 190, 110],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: true,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -188,6 +200,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [120, 210, 160],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: true,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -202,6 +215,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [23, 190, 207],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: true,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -216,6 +230,7 @@ pub static METHODS: &[MethodSpec] = &[
         chart_colour: [140, 86, 75],
         benchmarked: true,
         corners: PlacedCorners::Exact,
+        rough_floor: true,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,

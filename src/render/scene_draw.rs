@@ -212,6 +212,9 @@ pub(crate) struct SceneDraw<'a> {
     pub buffers: &'a SceneBuffers,
     /// The solids one by one, relative to the render origin like the buffers.
     pub objects: &'a [crate::scene::SceneObject],
+    /// Whether objects outside a view are skipped (for a method that culls for a view of its
+    /// own).
+    pub culling: bool,
     /// The index ranges of the solids the real view may see, and the mirrored view (culled
     /// per object on the CPU; everything when culling is off).
     pub real_solids: &'a [std::ops::Range<u32>],

@@ -13,19 +13,36 @@
 //! The per-fragment cut gives the same pixels everywhere at the price of the fragments drawn
 //! below the floor and then discarded.
 //!
+//! On a rough floor the reflection pass also leaves each point's distance from the floor in the
+//! target's alpha, the target gets a mip chain, and the floor samples the GGX lobe in it
+//! (`shaders/texture_glossy.wgsl`): the blur from the reflection pass's own distances, as
+//! `geometric` takes it from the screen's plane.
+//!
 //! The target's size ([`TargetSize`]) is the method's parameter: a scale of the drawing size
 //! (`ReflectorNode`'s `resolution`), or a fixed square (`Reflector`'s 512, drei's 256). A
 //! square target is drawn with the view's own aspect, as those engines draw it, so on a wide
 //! view each of its texels covers more pixels across than down.
 
+use std::cell::OnceCell;
+use std::rc::Rc;
+
 use bytemuck::{Pod, Zeroable};
 
+use super::glossy::material_uniform;
+use super::mip_chain::{
+    chain_sampler, level_pipeline, level_sampler, prefilter_module_and_layout, MipChain,
+    NEXT_LEVEL_ENTRY,
+};
 use super::pipeline::{
     uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
 };
 use super::registry::MethodBuild;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
-use super::{begin_cleared_pass, Frame, OwnedTarget, ReflectionMethod, StencilUse, DEPTH_FORMAT};
+use super::{
+    begin_cleared_pass, cull, Frame, OwnedTarget, ReflectionMethod, StencilUse, ViewBinding,
+    ViewUniforms, DEPTH_FORMAT,
+};
+use crate::geometry::Frustum;
 
 /// The reflection target's format: 8-bit sRGB, like the drawing it stands in for (the
 /// stencil method draws the mirrored scene into the target itself), so the two methods
@@ -62,12 +79,29 @@ struct ReflectionUniforms {
     _padding: [f32; 2],
 }
 
+/// Mirrors `GlossyReflection` in `shaders/texture_glossy.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct GlossyReflectionUniforms {
+    placement: [f32; 4],
+    material: [f32; 4],
+    chain: [f32; 4],
+}
+
 /// The reflection target of one size: its colour, its depth, and the floor's bind group
 /// that reads it.
 struct ReflectionTarget {
     colour: OwnedTarget,
     depth: OwnedTarget,
     bind_group: wgpu::BindGroup,
+}
+
+/// Where a reflection pass draws, and through which view.
+struct Reflection<'a> {
+    colour: &'a wgpu::TextureView,
+    depth: &'a wgpu::TextureView,
+    view: &'a wgpu::BindGroup,
+    solids: &'a [std::ops::Range<u32>],
 }
 
 /// What every size of the method draws with, built once for all of them (a browser compiles
@@ -79,7 +113,109 @@ pub(crate) struct TexturePipelines {
     floor_reflected: wgpu::RenderPipeline,
     reflection_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
+    /// Built by the first rough frame of any size, shared by all.
+    glossy: Rc<OnceCell<GlossyPipelines>>,
 }
+
+/// What the texture method draws a rough floor with.
+struct GlossyPipelines {
+    solid_mirrored: wgpu::RenderPipeline,
+    screen_mirrored: wgpu::RenderPipeline,
+    floor: wgpu::RenderPipeline,
+    next_level: wgpu::RenderPipeline,
+    /// The video's layout (a texture and a sampler), which the level passes read through.
+    source_layout: wgpu::BindGroupLayout,
+    level_sampler: wgpu::Sampler,
+    chain_sampler: wgpu::Sampler,
+}
+
+impl GlossyPipelines {
+    fn new(
+        frame: &Frame<'_>,
+        reflection_layout: &wgpu::BindGroupLayout,
+        target_format: wgpu::TextureFormat,
+    ) -> Self {
+        let (device, shared) = (frame.device, frame.draw.pipelines);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("texture: texture_glossy.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::TEXTURE_GLOSSY.into()),
+        });
+        // As the mirror's reflection pass, alpha written too: it holds the distance.
+        let mirrored = |label, vertex_entry, fragment_entry, vertex_layout| {
+            let mut spec =
+                PipelineSpec::opaque(label, &module, vertex_entry, fragment_entry, vertex_layout);
+            spec.front_face = wgpu::FrontFace::Cw;
+            spec.color_writes = wgpu::ColorWrites::ALL;
+            spec.build(device, shared.layout(), REFLECTION_FORMAT)
+        };
+        let floor_layout = shared.layout_with(device, "texture: glossy floor", reflection_layout);
+        let source_layout = frame.video.bind_group_layout().clone();
+        let (prefilter_module, prefilter_layout) =
+            prefilter_module_and_layout(device, "texture: reflection levels", &source_layout);
+        Self {
+            solid_mirrored: mirrored(
+                "texture: solids mirrored, with distance",
+                "vs_solid",
+                "fs_solid_mirrored_distance",
+                SOLID_LAYOUT,
+            ),
+            screen_mirrored: mirrored(
+                "texture: screen mirrored, with distance",
+                "vs_screen",
+                "fs_screen_mirrored_distance",
+                SCREEN_LAYOUT,
+            ),
+            floor: PipelineSpec::opaque(
+                "texture: glossy floor",
+                &module,
+                "vs_floor",
+                "fs_floor_glossy",
+                FLOOR_LAYOUT,
+            )
+            .build(device, &floor_layout, target_format),
+            // The kernel's taps stay inside each level (a level's outer texel centre lies a
+            // whole texel of the level before inside it), so nothing past the picture's
+            // edge is ever read.
+            next_level: level_pipeline(
+                device,
+                "texture: reflection, next level",
+                &prefilter_layout,
+                &prefilter_module,
+                NEXT_LEVEL_ENTRY,
+                REFLECTION_FORMAT,
+            ),
+            source_layout,
+            level_sampler: level_sampler(device, "texture: reflection level"),
+            chain_sampler: chain_sampler(device, "texture: reflection levels"),
+        }
+    }
+}
+
+/// The rough floor's reflection target: the reflection at every scale, drawn through a view
+/// wider than the camera's by a guard band, and the floor's bind group that reads it.
+struct GlossyTarget {
+    chain: MipChain,
+    depth: OwnedTarget,
+    /// The mirrored view widened by the guard band.
+    view: ViewBinding,
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    size: (u32, u32),
+    /// The mirrored solids the widened view may see.
+    solids: Vec<std::ops::Range<u32>>,
+}
+
+/// How far past each edge of the view the rough floor's reflection is drawn, as a share of
+/// the view's width and height: the lobe's rays leave the camera's frustum, and a lookup past
+/// the target's edge would repeat it. Measured in the bare room (`tests/glossy.rs`, 480x288):
+/// without it, most of the lobe's weight lands outside the frame at roughness 0.5. In steps of
+/// an eighth, so that a dragged slider reallocates the target only now and then.
+fn guard_band(roughness: f32) -> f32 {
+    ((roughness * GUARD_PER_ROUGHNESS).min(MAX_GUARD) * 8.0).ceil() / 8.0
+}
+
+const GUARD_PER_ROUGHNESS: f32 = 1.0;
+const MAX_GUARD: f32 = 0.5;
 
 impl TexturePipelines {
     fn new(build: &MethodBuild) -> Self {
@@ -135,6 +271,7 @@ impl TexturePipelines {
                 min_filter: wgpu::FilterMode::Linear,
                 ..Default::default()
             }),
+            glossy: Rc::new(OnceCell::new()),
         }
     }
 }
@@ -144,6 +281,9 @@ pub(crate) struct TextureReflection {
     pipelines: TexturePipelines,
     uniforms: wgpu::Buffer,
     target: Option<ReflectionTarget>,
+    /// Made by the first rough frame at the target's size.
+    glossy: Option<GlossyTarget>,
+    target_format: wgpu::TextureFormat,
 }
 
 impl TextureReflection {
@@ -162,25 +302,166 @@ impl TextureReflection {
                 mapped_at_creation: false,
             }),
             target: None,
+            glossy: None,
+            target_format: build.target_format,
         }
     }
 
-    /// The reflection pass: the mirrored scene, above the floor only, into the target.
-    fn draw_reflection(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
-        let target = self.target.as_ref().expect("resize comes before encode");
+    /// The reflection pass: the mirrored scene, above the floor only.
+    fn draw_reflection(
+        frame: &Frame<'_>,
+        encoder: &mut wgpu::CommandEncoder,
+        reflection: Reflection<'_>,
+        [solid, screen]: [&wgpu::RenderPipeline; 2],
+    ) {
         let mut pass = begin_cleared_pass(
             encoder,
             "texture: reflection",
-            target.colour.view(),
-            target.depth.view(),
+            reflection.colour,
+            reflection.depth,
             StencilUse::Untouched,
         );
-        pass.set_bind_group(0, frame.draw.mirrored_view, &[]);
+        pass.set_bind_group(0, reflection.view, &[]);
         pass.set_bind_group(1, frame.video.bind_group(), &[]);
-        pass.set_pipeline(&self.pipelines.solid_mirrored);
-        frame.draw.draw_solids_mirrored(&mut pass);
-        pass.set_pipeline(&self.pipelines.screen_mirrored);
+        pass.set_pipeline(solid);
+        frame
+            .draw
+            .buffers
+            .draw_solid_objects(&mut pass, reflection.solids.iter().cloned());
+        pass.set_pipeline(screen);
         frame.draw.buffers.draw_screen(&mut pass);
+    }
+}
+
+impl TextureReflection {
+    /// The frame on a rough floor: the reflection pass with distances into the chain's first
+    /// level, the other levels from it, then the floor sampling the lobe in them.
+    fn encode_glossy(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
+        let glossy = Rc::clone(&self.pipelines.glossy);
+        let pipelines = glossy.get_or_init(|| {
+            GlossyPipelines::new(frame, &self.pipelines.reflection_layout, self.target_format)
+        });
+        // The target keeps the mirror's texel density over the widened view, within what the
+        // device can hold.
+        let guard = guard_band(frame.scene.floor.roughness);
+        let widening = 1.0 + 2.0 * guard;
+        let mirror_pixels = self.size.pixels(frame.size);
+        let largest = frame.device.limits().max_texture_dimension_2d as f32;
+        let fit = (largest / (mirror_pixels.0.max(mirror_pixels.1) as f32 * widening)).min(1.0);
+        let side = |pixels: u32| ((pixels as f32 * widening * fit).round() as u32).max(1);
+        let pixels = (side(mirror_pixels.0), side(mirror_pixels.1));
+        if self.glossy.as_ref().is_some_and(|g| g.size != pixels) {
+            self.glossy = None;
+        }
+        let layout = &self.pipelines.reflection_layout;
+        let glossy_target = self
+            .glossy
+            .get_or_insert_with(|| GlossyTarget::new(frame, pipelines, layout, pixels));
+        let (width, height) = (frame.size.0 as f32, frame.size.1 as f32);
+        let half_fov = (frame.scene.camera.fov_y_deg * 0.5).to_radians();
+        let clip_from_world = frame.scene.camera.clip_from_world(width / height);
+        let shrink = glam::Mat4::from_scale(glam::Vec3::new(1.0 / widening, 1.0 / widening, 1.0));
+        let mirrored = shrink * clip_from_world * frame.floor.plane().mirror_from_world();
+        glossy_target.view.write(
+            frame.queue,
+            &ViewUniforms::new(frame.scene, frame.floor, mirrored),
+        );
+        cull(
+            frame.draw.objects,
+            frame.draw.culling,
+            &Frustum::from_clip(mirrored).in_front_of(frame.floor.plane()),
+            &mut glossy_target.solids,
+        );
+        let texels_per_pixel = ((pixels.0 * pixels.1) as f32 / (width * height)).sqrt() / widening;
+        let uniforms = GlossyReflectionUniforms {
+            placement: [
+                1.0 / width,
+                1.0 / height,
+                texels_per_pixel,
+                0.5 * height / half_fov.tan(),
+            ],
+            material: material_uniform(&frame.scene.floor),
+            chain: [
+                glossy_target.chain.level_count() as f32,
+                1.0 / widening,
+                0.0,
+                0.0,
+            ],
+        };
+        frame
+            .queue
+            .write_buffer(&glossy_target.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        Self::draw_reflection(
+            frame,
+            encoder,
+            Reflection {
+                colour: glossy_target.chain.level(0),
+                depth: glossy_target.depth.view(),
+                view: &glossy_target.view.bind_group,
+                solids: &glossy_target.solids,
+            },
+            [&pipelines.solid_mirrored, &pipelines.screen_mirrored],
+        );
+        glossy_target
+            .chain
+            .encode_next_levels(encoder, &pipelines.next_level);
+        let mut pass = frame.begin_main_pass(encoder, "texture, glossy");
+        pass.set_pipeline(&pipelines.floor);
+        pass.set_bind_group(2, &glossy_target.bind_group, &[]);
+        frame.draw.buffers.draw_floor(&mut pass);
+        frame.draw.draw_objects(&mut pass);
+    }
+}
+
+impl GlossyTarget {
+    fn new(
+        frame: &Frame<'_>,
+        pipelines: &GlossyPipelines,
+        layout: &wgpu::BindGroupLayout,
+        pixels: (u32, u32),
+    ) -> Self {
+        let device = frame.device;
+        let chain = MipChain::new(
+            device,
+            "texture: reflection levels",
+            pixels,
+            REFLECTION_FORMAT,
+            &pipelines.source_layout,
+            &pipelines.level_sampler,
+        );
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("texture: glossy uniforms"),
+            size: std::mem::size_of::<GlossyReflectionUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = uniform_texture_sampler_group(
+            device,
+            "texture: glossy floor",
+            layout,
+            &uniforms,
+            chain.all_levels(),
+            &pipelines.chain_sampler,
+        );
+        Self {
+            chain,
+            depth: OwnedTarget::new(
+                device,
+                "texture: glossy reflection depth",
+                pixels,
+                DEPTH_FORMAT,
+                wgpu::TextureUsages::empty(),
+            ),
+            view: ViewBinding::new(
+                device,
+                frame.draw.pipelines.view_layout(),
+                "view: mirrored, widened",
+            ),
+            uniforms,
+            bind_group,
+            size: pixels,
+            solids: Vec::new(),
+        }
     }
 }
 
@@ -209,6 +490,7 @@ impl ReflectionMethod for TextureReflection {
             DEPTH_FORMAT,
             wgpu::TextureUsages::empty(),
         );
+        self.glossy = None;
         let bind_group = uniform_texture_sampler_group(
             device,
             "texture: reflection",
@@ -226,11 +508,16 @@ impl ReflectionMethod for TextureReflection {
 
     fn release(&mut self) {
         self.target = None;
+        self.glossy = None;
     }
 
     fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         // From on or below the floor there is no reflection to see.
         let reflects = frame.floor.plane().signed_distance(frame.scene.camera.eye) > 0.0;
+        if reflects && !frame.scene.floor.is_mirror() {
+            self.encode_glossy(frame, encoder);
+            return;
+        }
         if reflects {
             let uniforms = ReflectionUniforms {
                 target_from_pixel: [1.0 / frame.size.0 as f32, 1.0 / frame.size.1 as f32],
@@ -239,7 +526,19 @@ impl ReflectionMethod for TextureReflection {
             frame
                 .queue
                 .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-            self.draw_reflection(frame, encoder);
+            let target = self.target.as_ref().expect("resize comes before encode");
+            let pipelines = &self.pipelines;
+            Self::draw_reflection(
+                frame,
+                encoder,
+                Reflection {
+                    colour: target.colour.view(),
+                    depth: target.depth.view(),
+                    view: frame.draw.mirrored_view,
+                    solids: frame.draw.mirrored_solids,
+                },
+                [&pipelines.solid_mirrored, &pipelines.screen_mirrored],
+            );
         }
         let mut pass = frame.begin_main_pass(encoder, "texture");
         match (reflects, &self.target) {

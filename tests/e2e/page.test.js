@@ -350,6 +350,9 @@ describeEachBackend('page', (backend, browser) => {
     await page.click('#method-stencil');
     assert.equal(await page.getAttribute('#roughness-hint', 'data-inactive'), 'true');
     assert.match(await page.textContent('#roughness-hint'), /only .*rough/i);
+    // The texture method draws it rough too (the registry's roughFloor).
+    await page.click('#method-texture');
+    assert.equal(await page.getAttribute('#roughness-hint', 'data-inactive'), 'false');
     await page.click('#method-geometric');
     assert.equal(await page.getAttribute('#roughness-hint', 'data-inactive'), 'false');
     await waitFrames(page, 2);

@@ -1,10 +1,11 @@
 //! `bench --glossy`: what a rough floor costs and how right it is. Per cell (views x
-//! resolutions x complexities) `geometric` is timed on the mirror floor and at each roughness,
-//! beside `none`, in the same shuffled rounds, and compared round by round (`bench::paired`);
-//! per view and roughness every method's picture is scored against the GGX ground truth, in
-//! the full room and the bare one (screen, floor, walls), and `geometric` also against the
-//! truth of its own model (the floor reflecting the screen alone). The mirror-only methods are
-//! scored as they draw, mirrors: their error grows with roughness, and the table says so.
+//! resolutions x complexities) `geometric` and `texture@1` are timed on the mirror floor and
+//! at each roughness, beside `none`, in the same shuffled rounds, and compared round by round
+//! (`bench::paired`); per view and roughness every method's picture is scored against the GGX
+//! ground truth, in the full room and the bare one (screen, floor, walls), and `geometric`
+//! also against the truth of its own model (the floor reflecting the screen alone). The
+//! mirror-only methods are scored as they draw, mirrors: their error grows with roughness, and
+//! the table says so.
 
 use std::path::Path;
 
@@ -29,7 +30,8 @@ use crate::{bench_target, FrameLoop, View};
 pub const ROUGHNESSES: [f32; 3] = [0.15, 0.3, 0.5];
 
 /// The issue's targets: glossy `geometric` within 0.05 mean FLIP of its model's truth over
-/// the reflection, in the bare room, and within 1.15 times the mirror `geometric`'s frame time.
+/// the reflection, in the bare room, and within 1.15 times the mirror `geometric`'s frame time;
+/// glossy `texture` at the same accuracy against the full truth, its cost reported beside it.
 const FLIP_TARGET: f64 = 0.05;
 const COST_TARGET: f64 = 1.15;
 
@@ -40,9 +42,13 @@ const TRUTH_SAMPLING: GlossySampling = GlossySampling {
     seed: 1,
 };
 
-/// One cell's timing at one roughness.
+/// The methods timed on the rough floor: those that draw it rough.
+const TIMED: [Method; 2] = [Method::GEOMETRIC, Method::TEXTURE];
+
+/// One cell's timing of one method at one roughness.
 #[derive(Debug, Serialize)]
 struct GlossyCell {
+    method: String,
     view: String,
     width: u32,
     height: u32,
@@ -50,7 +56,7 @@ struct GlossyCell {
     vertices: usize,
     roughness: f32,
     frame_ms_median: f64,
-    /// `geometric` at this roughness over `geometric` on the mirror floor, paired by round.
+    /// The method at this roughness over the same method on the mirror floor, paired by round.
     over_mirror: Option<Ratio>,
     /// The same over `none`.
     over_none: Option<Ratio>,
@@ -85,6 +91,13 @@ struct GlossySummary {
     geometric_over_mirror_max: f64,
     geometric_over_mirror_max_ci95: [f64; 2],
     geometric_over_mirror_at_most_1_15: Verdict,
+    /// The largest `flip_reflection_bare` (the full truth) of `texture@1`, and its verdict
+    /// against 0.05.
+    texture_flip_max: f64,
+    texture_flip_at_most_0_05: bool,
+    /// The largest `over_mirror` of `texture@1`, and its interval's largest ends.
+    texture_over_mirror_max: f64,
+    texture_over_mirror_max_ci95: [f64; 2],
 }
 
 /// Runs the glossy matrix and writes `results.json` and `glossy.md` into `out_dir`.
@@ -210,11 +223,14 @@ fn accuracy(
         .collect()
 }
 
-/// What is timed in each cell: `none`, then `geometric` on the mirror floor and at each
+/// What is timed in each cell: `none`, then each of [`TIMED`] on the mirror floor and at each
 /// roughness.
 fn entries() -> Vec<(Method, f32)> {
-    let mut entries = vec![(Method::NONE, 0.0), (Method::GEOMETRIC, 0.0)];
-    entries.extend(ROUGHNESSES.map(|r| (Method::GEOMETRIC, r)));
+    let mut entries = vec![(Method::NONE, 0.0)];
+    for method in TIMED {
+        entries.push((method, 0.0));
+        entries.extend(ROUGHNESSES.map(|r| (method, r)));
+    }
     entries
 }
 
@@ -279,11 +295,20 @@ fn timing(
                         prefilters[i] += renderer.prefilters() - before;
                     }
                 }
-                let (none, mirror) = (&timings[0], &timings[1]);
-                for (i, &(_, roughness)) in entries.iter().enumerate().skip(2) {
+                let none = &timings[0];
+                for (i, &(method, roughness)) in entries.iter().enumerate() {
+                    if roughness == 0.0 {
+                        continue;
+                    }
+                    let mirror = entries
+                        .iter()
+                        .position(|&e| e == (method, 0.0))
+                        .map(|m| &timings[m])
+                        .expect("each timed method has its mirror entry");
                     let timing = &timings[i];
                     let mut sorted = timing.frame_ms.clone();
                     cells.push(GlossyCell {
+                        method: method.name().into(),
                         view: view.0.into(),
                         width: size.0,
                         height: size.1,
@@ -303,26 +328,41 @@ fn timing(
 }
 
 fn summarise(cells: &[GlossyCell], scores: &[GlossyScore]) -> GlossySummary {
-    let geometric_flip_max = scores
-        .iter()
-        .filter(|s| s.method == Method::GEOMETRIC.name())
-        .map(|s| s.flip_reflection_bare_screen_only)
-        .fold(0.0, f64::max);
-    let ratios: Vec<Ratio> = cells.iter().filter_map(|c| c.over_mirror).collect();
-    let worst = ratios
-        .iter()
-        .max_by(|a, b| a.median.total_cmp(&b.median))
-        .copied();
-    let largest = |end: usize| ratios.iter().map(|r| r.ci95[end]).fold(0.0, f64::max);
+    let flip_max = |method: Method, score: fn(&GlossyScore) -> f64| {
+        scores
+            .iter()
+            .filter(|s| s.method == method.name())
+            .map(score)
+            .fold(0.0, f64::max)
+    };
+    let geometric_flip_max = flip_max(Method::GEOMETRIC, |s| s.flip_reflection_bare_screen_only);
+    let texture_flip_max = flip_max(Method::TEXTURE, |s| s.flip_reflection_bare);
+    let ratios = |method: Method| -> Vec<Ratio> {
+        cells
+            .iter()
+            .filter(|c| c.method == method.name())
+            .filter_map(|c| c.over_mirror)
+            .collect()
+    };
+    let worst = |ratios: &[Ratio]| ratios.iter().map(|r| r.median).fold(f64::NAN, f64::max);
+    let largest = |ratios: &[Ratio]| {
+        let end = |e: usize| ratios.iter().map(|r| r.ci95[e]).fold(0.0, f64::max);
+        [end(0), end(1)]
+    };
+    let (geometric, texture) = (ratios(Method::GEOMETRIC), ratios(Method::TEXTURE));
     GlossySummary {
         geometric_flip_max,
         geometric_flip_at_most_0_05: geometric_flip_max <= FLIP_TARGET,
-        geometric_over_mirror_max: worst.map_or(f64::NAN, |r| r.median),
-        geometric_over_mirror_max_ci95: [largest(0), largest(1)],
+        geometric_over_mirror_max: worst(&geometric),
+        geometric_over_mirror_max_ci95: largest(&geometric),
         geometric_over_mirror_at_most_1_15: Verdict::all(
-            ratios.iter().map(|r| Verdict::at_most(r, COST_TARGET)),
+            geometric.iter().map(|r| Verdict::at_most(r, COST_TARGET)),
         )
         .unwrap_or(Verdict::Undecided),
+        texture_flip_max,
+        texture_flip_at_most_0_05: texture_flip_max <= FLIP_TARGET,
+        texture_over_mirror_max: worst(&texture),
+        texture_over_mirror_max_ci95: largest(&texture),
     }
 }
 
@@ -337,7 +377,8 @@ fn table(
         "Generated by `make bench` (`bench --glossy`) on {}: mean FLIP over the reflection \
          against the GGX ground truth ({} lobe samples per pixel), per view and roughness; \
          `geometric` also against the truth of the screen reflected alone, its model. Only \
-         `geometric` draws the floor rough; the others draw a mirror at every roughness.\n\n",
+         `geometric` and the `texture@…` methods draw the floor rough; the others draw a \
+         mirror at every roughness.\n\n",
         gpu.adapter_info.name, TRUTH_SAMPLING.samples
     );
     out += "| method | view | roughness | full room | bare room | bare, screen alone |\n";
@@ -362,11 +403,21 @@ fn table(
             "missed"
         }
     );
-    out += "Frame time of `geometric` on the rough floor over the mirror floor's (and over \
-            `none`'s), median over rounds with its 95% bootstrap interval; each frame uploads \
-            and prefilters a new video frame.\n\n";
-    out += "| view | size | vertices | roughness | over mirror | over none | prefilters/frame |\n";
-    out += "|---|---|---|---|---|---|---|\n";
+    out += &format!(
+        "`texture@1`'s largest FLIP against the full truth, bare room: {:.3} (target 0.05: \
+         {}).\n\n",
+        summary.texture_flip_max,
+        if summary.texture_flip_at_most_0_05 {
+            "met"
+        } else {
+            "missed"
+        }
+    );
+    out += "Frame time of each method on the rough floor over its own on the mirror floor \
+            (and over `none`'s), median over rounds with its 95% bootstrap interval; each \
+            frame uploads a new video frame, which `geometric` prefilters.\n\n";
+    out += "| method | view | size | vertices | roughness | over mirror | over none | prefilters/frame |\n";
+    out += "|---|---|---|---|---|---|---|---|\n";
     let ratio = |r: &Option<Ratio>| {
         r.map_or("-".into(), |r| {
             format!("{:.2} ({:.2}-{:.2})", r.median, r.ci95[0], r.ci95[1])
@@ -374,7 +425,8 @@ fn table(
     };
     for c in cells {
         out += &format!(
-            "| ({}) | {}x{} | {} | {} | {} | {} | {:.2} |\n",
+            "| {} | ({}) | {}x{} | {} | {} | {} | {} | {:.2} |\n",
+            c.method,
             c.view,
             c.width,
             c.height,
@@ -386,11 +438,15 @@ fn table(
         );
     }
     out += &format!(
-        "\nWorst cell over the mirror: {:.2}, interval ends up to {:.2}-{:.2} (target 1.15: {:?}).\n",
+        "\n`geometric`'s worst cell over the mirror: {:.2}, interval ends up to {:.2}-{:.2} \
+         (target 1.15: {:?}). `texture@1`'s: {:.2}, up to {:.2}-{:.2}.\n",
         summary.geometric_over_mirror_max,
         summary.geometric_over_mirror_max_ci95[0],
         summary.geometric_over_mirror_max_ci95[1],
-        summary.geometric_over_mirror_at_most_1_15
+        summary.geometric_over_mirror_at_most_1_15,
+        summary.texture_over_mirror_max,
+        summary.texture_over_mirror_max_ci95[0],
+        summary.texture_over_mirror_max_ci95[1],
     );
     out
 }

@@ -1,0 +1,215 @@
+//! A texture blurred at every scale for a rough floor: one texture, a mip level per halving,
+//! each level drawn from the one before by a full-screen pass of `shaders/prefilter.wgsl`.
+//! Glossy `geometric` keeps one of the video frame (its level 0 drawn from the video, in a
+//! bordered square), glossy `texture` one of its reflection target (level 0 is the reflection
+//! pass itself).
+
+/// The fixed-point kernel of `fs_next_level`: level k + 1 from level k.
+pub(crate) const NEXT_LEVEL_ENTRY: &str = "fs_next_level";
+
+/// A full-screen pass of `shaders/prefilter.wgsl` into a target of `format`, reading what
+/// `layout` binds.
+pub(crate) fn level_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    fragment_entry: &str,
+    format: wgpu::TextureFormat,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_fullscreen"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fragment_entry),
+            compilation_options: Default::default(),
+            targets: &[Some(format.into())],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+/// The prefilter module and a pipeline layout that binds one texture and its sampler (the
+/// video's layout), for the passes that make a chain's levels.
+pub(crate) fn prefilter_module_and_layout(
+    device: &wgpu::Device,
+    label: &str,
+    source_layout: &wgpu::BindGroupLayout,
+) -> (wgpu::ShaderModule, wgpu::PipelineLayout) {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(crate::shaders::PREFILTER.into()),
+    });
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[Some(source_layout)],
+        immediate_size: 0,
+    });
+    (module, layout)
+}
+
+/// The sampler each level pass reads the level before with: bilinear within the level.
+pub(crate) fn level_sampler(device: &wgpu::Device, label: &str) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some(label),
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        mipmap_filter: wgpu::MipmapFilterMode::Nearest,
+        ..Default::default()
+    })
+}
+
+/// The sampler a rough floor reads a chain with: bilinear within a level, linear between.
+pub(crate) fn chain_sampler(device: &wgpu::Device, label: &str) -> wgpu::Sampler {
+    device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some(label),
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        mipmap_filter: wgpu::MipmapFilterMode::Linear,
+        ..Default::default()
+    })
+}
+
+pub(crate) struct MipChain {
+    texture: wgpu::Texture,
+    /// Every level, for the floor's sampling.
+    all_levels: wgpu::TextureView,
+    /// One view per level, each the target of one pass.
+    levels: Vec<wgpu::TextureView>,
+    /// `sources[k]` reads level k for the pass that writes level k + 1.
+    sources: Vec<wgpu::BindGroup>,
+}
+
+impl MipChain {
+    /// Levels down to one texel, each readable by `sampler` through `source_layout` (a
+    /// texture and a sampler).
+    pub fn new(
+        device: &wgpu::Device,
+        label: &str,
+        size: (u32, u32),
+        format: wgpu::TextureFormat,
+        source_layout: &wgpu::BindGroupLayout,
+        sampler: &wgpu::Sampler,
+    ) -> Self {
+        let level_count = 32 - size.0.max(size.1).leading_zeros();
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some(label),
+            size: wgpu::Extent3d {
+                width: size.0,
+                height: size.1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: level_count,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let levels: Vec<wgpu::TextureView> = (0..level_count)
+            .map(|level| {
+                texture.create_view(&wgpu::TextureViewDescriptor {
+                    label: Some(label),
+                    base_mip_level: level,
+                    mip_level_count: Some(1),
+                    ..Default::default()
+                })
+            })
+            .collect();
+        let sources = levels[..levels.len() - 1]
+            .iter()
+            .map(|view| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(label),
+                    layout: source_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: wgpu::BindingResource::TextureView(view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::Sampler(sampler),
+                        },
+                    ],
+                })
+            })
+            .collect();
+        Self {
+            all_levels: texture.create_view(&wgpu::TextureViewDescriptor::default()),
+            texture,
+            levels,
+            sources,
+        }
+    }
+
+    pub fn all_levels(&self) -> &wgpu::TextureView {
+        &self.all_levels
+    }
+
+    pub fn level(&self, level: usize) -> &wgpu::TextureView {
+        &self.levels[level]
+    }
+
+    pub fn level_count(&self) -> usize {
+        self.levels.len()
+    }
+
+    /// A pass into `level`, cleared to nothing.
+    pub fn begin_level_pass<'e>(
+        &self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        level: usize,
+    ) -> wgpu::RenderPass<'e> {
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("mip chain level"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.levels[level],
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+
+    /// Every level after the first, each drawn from the one before by `next_level` (a
+    /// [`level_pipeline`] of [`NEXT_LEVEL_ENTRY`]).
+    pub fn encode_next_levels(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        next_level: &wgpu::RenderPipeline,
+    ) {
+        for level in 1..self.levels.len() {
+            let mut pass = self.begin_level_pass(encoder, level);
+            pass.set_pipeline(next_level);
+            pass.set_bind_group(0, &self.sources[level - 1], &[]);
+            pass.draw(0..3, 0..1);
+        }
+    }
+}
+
+/// On WebGPU a dropped texture keeps its memory until JavaScript collects it (see
+/// `OwnedTarget`): destroyed at once instead.
+impl Drop for MipChain {
+    fn drop(&mut self) {
+        self.texture.destroy();
+    }
+}
