@@ -4,7 +4,7 @@
 // a screen that fades to nothing past its edges, as a bright rectangle's reflection does,
 // instead of the edge texels repeated. Level k is about a Gaussian of sigma 2^k video
 // texels: each texel of level 0 spans two video texels and each level halves the last.
-// Standalone (not after common.wgsl): these passes bind nothing of the scene's.
+// After fullscreen.wgsl, not common.wgsl: these passes bind nothing of the scene's.
 
 // The border's width each side, in screen widths and heights. Mirrors `BORDER` in
 // src/render/glossy.rs.
@@ -12,22 +12,6 @@ const BORDER: f32 = 0.5;
 
 @group(0) @binding(0) var source_texture: texture_2d<f32>;
 @group(0) @binding(1) var source_sampler: sampler;
-
-struct FullscreenOut {
-    @builtin(position) clip: vec4<f32>,
-    // (0, 0) at the target's top-left corner, (1, 1) at its bottom-right.
-    @location(0) uv: vec2<f32>,
-}
-
-// One triangle over the whole target.
-@vertex
-fn vs_fullscreen(@builtin(vertex_index) index: u32) -> FullscreenOut {
-    let corner = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
-    var out: FullscreenOut;
-    out.clip = vec4<f32>(corner * 2.0 - 1.0, 0.0, 1.0);
-    out.uv = vec2<f32>(corner.x, 1.0 - corner.y);
-    return out;
-}
 
 // Level 0 from the video: four bilinear taps a video texel away diagonally (a 4x4 box where
 // the taps fall between texels), each counted only if it lies on the screen.

@@ -36,6 +36,8 @@ impl Method {
     /// The engines' render-to-texture reflection, its target the drawing's size; the other
     /// sizes are the other `texture@…` entries of [`Method::all`].
     pub const TEXTURE: Method = Method("texture@1");
+    /// `texture@256` with drei's blur on a rough floor (Kawase passes, mixed in by roughness).
+    pub const TEXTURE_KAWASE: Method = Method("texture@256-kawase");
 
     /// Every method, in the registry's order (the order the panel lists them).
     pub fn all() -> impl Iterator<Item = Method> {

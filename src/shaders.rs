@@ -40,11 +40,25 @@ pub const TEXTURE_GLOSSY: &str = wgsl_module!(
     "texture_glossy.wgsl"
 );
 
-/// The prefiltered video chain's passes; standalone, since they bind nothing of the scene's.
-pub const PREFILTER: &str = include_str!("../shaders/prefilter.wgsl");
+/// A full-screen pass's vertex stage, then one file of passes that bind nothing of the scene's.
+macro_rules! fullscreen_module {
+    ($file:literal) => {
+        concat!(
+            include_str!("../shaders/fullscreen.wgsl"),
+            "\n",
+            include_str!(concat!("../shaders/", $file))
+        )
+    };
+}
+
+/// The prefiltered video chain's passes, and the mip chains' next levels.
+pub const PREFILTER: &str = fullscreen_module!("prefilter.wgsl");
+
+/// The Kawase blur passes of `texture@256-kawase` (drei's blur).
+pub const KAWASE: &str = fullscreen_module!("kawase.wgsl");
 
 /// Every module by name, for validation.
-pub const ALL: [(&str, &str); 9] = [
+pub const ALL: [(&str, &str); 10] = [
     ("scene", SCENE),
     ("mirrored", MIRRORED),
     ("geometric", GEOMETRIC),
@@ -54,4 +68,5 @@ pub const ALL: [(&str, &str); 9] = [
     ("geometric_glossy", GEOMETRIC_GLOSSY),
     ("texture_glossy", TEXTURE_GLOSSY),
     ("prefilter", PREFILTER),
+    ("kawase", KAWASE),
 ];

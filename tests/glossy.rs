@@ -179,7 +179,8 @@ fn rough_texture_matches_the_truth_of_the_room() {
 /// (its top, 4.8 m up), each as the 20%-80% width of the brightness down a thin vertical slice
 /// through the screen's centre; `geometric`'s and `texture`'s widths within 20% of the
 /// truth's. Not vacuous: the truth's far edge is wider than its near one by half again, and
-/// the mirror's are sharp.
+/// the mirror's are sharp. drei's blur (`texture@256-kawase`) is one size near and far: its
+/// failure, measured (its far edge over its near one well under the truth's ratio).
 #[test]
 fn rough_floors_blur_far_edges_more_than_near_ones_as_the_truth_does() {
     const SLICE: (u32, u32) = (24, 256);
@@ -207,6 +208,18 @@ fn rough_floors_blur_far_edges_more_than_near_ones_as_the_truth_does() {
         assert!(
             truth_far >= 1.5 * truth_near,
             "the truth's contact hardening: {truth_near:.2} and {truth_far:.2}"
+        );
+        // drei's blur is one size near and far: no contact hardening.
+        let kawase = draw(Method::TEXTURE_KAWASE, &scene, SLICE, &white, (640, 360));
+        let (kawase_near, kawase_far) =
+            metrics::edge_widths(&metrics::row_profile(&kawase, SLICE, &floor));
+        println!(
+            "{}, roughness {roughness}: edge widths near {kawase_near:.2}, far {kawase_far:.2}",
+            Method::TEXTURE_KAWASE
+        );
+        assert!(
+            kawase_far / kawase_near < 0.75 * truth_far / truth_near,
+            "drei's blur grows with distance: {kawase_near:.2} and {kawase_far:.2} rows"
         );
         // The room is black: the full truth is the screen's alone, whichever method draws.
         for method in [Method::GEOMETRIC, Method::TEXTURE] {
@@ -296,5 +309,48 @@ fn roughness_is_a_uniform_and_zero_is_the_mirror_exactly() {
         renderer.prefilters(),
         prefilters,
         "a mirror prefilters nothing"
+    );
+}
+
+/// drei's blur is a variant of `texture@256` for rough floors only: on a mirror it draws
+/// `texture@256`'s pixels exactly, and on a rough floor it blurs the reflection (the picture
+/// moves towards the blurred one by `mixBlur * roughness`) and leaves all but the floor as it
+/// is.
+#[test]
+fn kawase_variant_is_texture_256_on_a_mirror_and_blurs_a_rough_floor() {
+    let rgba = pattern();
+    let mirror = bare_scene([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
+    let texture_256 = Method::all()
+        .find(|m| m.name() == "texture@256")
+        .expect("in the registry");
+    assert_eq!(
+        draw(Method::TEXTURE_KAWASE, &mirror, SIZE, &rgba, PATTERN),
+        draw(texture_256, &mirror, SIZE, &rgba, PATTERN),
+        "a mirror floor"
+    );
+    let mut rough = mirror.clone();
+    rough.floor.roughness = 0.5;
+    let sharp = draw(texture_256, &rough, SIZE, &rgba, PATTERN);
+    let blurred = draw(Method::TEXTURE_KAWASE, &rough, SIZE, &rgba, PATTERN);
+    let reference = ReferenceScene::new(&rough).unwrap();
+    let regions = reference.regions(SIZE);
+    let differing = |mask: &[bool]| {
+        mask.iter()
+            .enumerate()
+            .filter(|&(i, &m)| m && sharp[4 * i..4 * i + 3] != blurred[4 * i..4 * i + 3])
+            .count() as f64
+            / mask.iter().filter(|&&m| m).count().max(1) as f64
+    };
+    let in_reflection = differing(&regions.reflection);
+    assert!(
+        in_reflection > 0.5,
+        "only {:.0}% of the reflection's pixels changed",
+        100.0 * in_reflection
+    );
+    let off_floor: Vec<bool> = regions.floor.iter().map(|&f| !f).collect();
+    assert_eq!(
+        differing(&off_floor),
+        0.0,
+        "something besides the floor changed"
     );
 }

@@ -39,6 +39,7 @@ export type MethodName =
   | 'texture@0.25'
   | 'texture@512'
   | 'texture@256'
+  | 'texture@256-kawase'
   | (string & {});
 
 /** A method of the build's registry, as the panel shows it. */

@@ -10,6 +10,7 @@
 mod floor_mapped;
 mod geometric;
 mod glossy;
+mod kawase;
 mod mip_chain;
 mod none;
 mod occluders;

@@ -9,7 +9,7 @@
 use super::scene_draw::ScenePipelines;
 use super::{floor_mapped, geometric, none, occluders, stencil, texture, ReflectionMethod};
 use geometric::{CornerSolver, GeometricReflection, TextureMapping};
-use texture::{TargetSize, TexturePipelines, TextureReflection};
+use texture::{RoughBlur, TargetSize, TexturePipelines, TextureReflection};
 
 /// How a method places the screen's reflected corners (what `render --report` gives).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -73,7 +73,7 @@ fn geometric(
 }
 
 fn texture(build: &MethodBuild, size: TargetSize) -> Box<dyn ReflectionMethod> {
-    Box::new(TextureReflection::new(build, size))
+    Box::new(TextureReflection::new(build, size, RoughBlur::Lobe))
 }
 
 const TEXTURE: &str = "texture";
@@ -237,5 +237,28 @@ pub static METHODS: &[MethodSpec] = &[
             label: "256×256",
         }),
         build: |b| texture(b, TargetSize::Square(256)),
+    },
+    // Not benchmarked on the mirror floor, where it is `texture@256`; `bench --glossy`
+    // measures it on the rough one.
+    MethodSpec {
+        name: "texture@256-kawase",
+        label: "Texture, 256×256, Kawase blur",
+        description: "Render to texture into a 256x256 target; a rough floor blurs it by Kawase passes mixed in by roughness, the same blur near and far (drei MeshReflectorMaterial)",
+        chart_colour: [196, 156, 148],
+        benchmarked: false,
+        corners: PlacedCorners::Exact,
+        rough_floor: true,
+        variant: Some(Variant {
+            family: TEXTURE,
+            family_label: TEXTURE_LABEL,
+            label: "256×256, Kawase blur (drei)",
+        }),
+        build: |b| {
+            Box::new(TextureReflection::new(
+                b,
+                TargetSize::Square(256),
+                RoughBlur::Kawase,
+            ))
+        },
     },
 ];

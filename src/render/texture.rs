@@ -29,6 +29,7 @@ use std::rc::Rc;
 use bytemuck::{Pod, Zeroable};
 
 use super::glossy::material_uniform;
+use super::kawase::{blur_mix, KawaseBlur, KawasePipelines};
 use super::mip_chain::{
     chain_sampler, level_pipeline, level_sampler, prefilter_module_and_layout, MipChain,
     NEXT_LEVEL_ENTRY,
@@ -48,6 +49,16 @@ use crate::geometry::Frustum;
 /// stencil method draws the mirrored scene into the target itself), so the two methods
 /// round alike.
 const REFLECTION_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// How a rough floor blurs the reflection.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum RoughBlur {
+    /// The GGX lobe sampled in the target's mip chain, blurred by each point's distance from
+    /// the floor (`shaders/texture_glossy.wgsl`).
+    Lobe,
+    /// The web's usual blur, drei's: Kawase passes mixed in by roughness ([`super::kawase`]).
+    Kawase,
+}
 
 /// How large the reflection target is.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -115,6 +126,7 @@ pub(crate) struct TexturePipelines {
     sampler: wgpu::Sampler,
     /// Built by the first rough frame of any size, shared by all.
     glossy: Rc<OnceCell<GlossyPipelines>>,
+    kawase: Rc<OnceCell<KawasePipelines>>,
 }
 
 /// What the texture method draws a rough floor with.
@@ -272,28 +284,32 @@ impl TexturePipelines {
                 ..Default::default()
             }),
             glossy: Rc::new(OnceCell::new()),
+            kawase: Rc::new(OnceCell::new()),
         }
     }
 }
 
 pub(crate) struct TextureReflection {
     size: TargetSize,
+    rough_blur: RoughBlur,
     pipelines: TexturePipelines,
     uniforms: wgpu::Buffer,
     target: Option<ReflectionTarget>,
     /// Made by the first rough frame at the target's size.
     glossy: Option<GlossyTarget>,
+    kawase: Option<KawaseBlur>,
     target_format: wgpu::TextureFormat,
 }
 
 impl TextureReflection {
-    pub fn new(build: &MethodBuild, size: TargetSize) -> Self {
+    pub fn new(build: &MethodBuild, size: TargetSize, rough_blur: RoughBlur) -> Self {
         let pipelines = build
             .texture_pipelines
             .get_or_init(|| TexturePipelines::new(build))
             .clone();
         Self {
             size,
+            rough_blur,
             pipelines,
             uniforms: build.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("texture: reflection uniforms"),
@@ -303,6 +319,7 @@ impl TextureReflection {
             }),
             target: None,
             glossy: None,
+            kawase: None,
             target_format: build.target_format,
         }
     }
@@ -413,6 +430,27 @@ impl TextureReflection {
     }
 }
 
+impl TextureReflection {
+    /// drei's rough floor: the reflection target blurred in place, by roughness.
+    fn blur_by_kawase(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
+        let kawase = Rc::clone(&self.pipelines.kawase);
+        let pipelines =
+            kawase.get_or_init(|| KawasePipelines::new(frame.device, REFLECTION_FORMAT));
+        let target = self.target.as_ref().expect("resize comes before encode");
+        let blur = self.kawase.get_or_insert_with(|| {
+            KawaseBlur::new(
+                frame.device,
+                pipelines,
+                target.colour.view(),
+                target.colour.size(),
+                REFLECTION_FORMAT,
+            )
+        });
+        let mix = blur_mix(frame.scene.floor.roughness);
+        blur.encode(encoder, pipelines, target.colour.view(), mix);
+    }
+}
+
 impl GlossyTarget {
     fn new(
         frame: &Frame<'_>,
@@ -491,6 +529,7 @@ impl ReflectionMethod for TextureReflection {
             wgpu::TextureUsages::empty(),
         );
         self.glossy = None;
+        self.kawase = None;
         let bind_group = uniform_texture_sampler_group(
             device,
             "texture: reflection",
@@ -509,12 +548,14 @@ impl ReflectionMethod for TextureReflection {
     fn release(&mut self) {
         self.target = None;
         self.glossy = None;
+        self.kawase = None;
     }
 
     fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         // From on or below the floor there is no reflection to see.
         let reflects = frame.floor.plane().signed_distance(frame.scene.camera.eye) > 0.0;
-        if reflects && !frame.scene.floor.is_mirror() {
+        let rough = !frame.scene.floor.is_mirror();
+        if reflects && rough && self.rough_blur == RoughBlur::Lobe {
             self.encode_glossy(frame, encoder);
             return;
         }
@@ -539,6 +580,9 @@ impl ReflectionMethod for TextureReflection {
                 },
                 [&pipelines.solid_mirrored, &pipelines.screen_mirrored],
             );
+            if rough {
+                self.blur_by_kawase(frame, encoder);
+            }
         }
         let mut pass = frame.begin_main_pass(encoder, "texture");
         match (reflects, &self.target) {

@@ -1,6 +1,6 @@
 //! `bench --glossy`: what a rough floor costs and how right it is. Per cell (views x
-//! resolutions x complexities) `geometric` and `texture@1` are timed on the mirror floor and
-//! at each roughness, beside `none`, in the same shuffled rounds, and compared round by round
+//! resolutions x complexities) `geometric`, `texture@1` and `texture@256-kawase` (drei's blur)
+//! are timed on the mirror floor and at each roughness, beside `none`, in the same shuffled rounds, and compared round by round
 //! (`bench::paired`); per view and roughness every method's picture is scored against the GGX
 //! ground truth, in the full room and the bare one (screen, floor, walls), and `geometric`
 //! also against the truth of its own model (the floor reflecting the screen alone). The
@@ -42,8 +42,8 @@ const TRUTH_SAMPLING: GlossySampling = GlossySampling {
     seed: 1,
 };
 
-/// The methods timed on the rough floor: those that draw it rough.
-const TIMED: [Method; 2] = [Method::GEOMETRIC, Method::TEXTURE];
+/// The methods timed on the rough floor: `geometric`, `texture` at full size, and drei's blur.
+const TIMED: [Method; 3] = [Method::GEOMETRIC, Method::TEXTURE, Method::TEXTURE_KAWASE];
 
 /// One cell's timing of one method at one roughness.
 #[derive(Debug, Serialize)]
@@ -158,7 +158,7 @@ pub fn run(gpu: &Gpu, quick: bool, frames: u32, warmup: u32, out_dir: &Path) -> 
     Ok(())
 }
 
-/// Every benchmarked method's picture at `view` and `roughness`, scored.
+/// Every benchmarked method's picture at `view` and `roughness`, and drei's blur's, scored.
 fn accuracy(
     gpu: &Gpu,
     view: &View,
@@ -195,8 +195,11 @@ fn accuracy(
         renderer.set_method(method);
         render_to_rgba(&mut renderer, size).expect("readback")
     };
+    // The benchmarked methods, and those left out of the mirror's matrix that draw a rough
+    // floor their own way (drei's blur).
     methods()
         .into_iter()
+        .chain(Method::all().filter(|m| m.draws_rough_floor() && !m.benchmarked()))
         .map(|method| {
             let (image, image_bare) = (draw(&full, method), draw(&bare, method));
             let region = |truth: &[u8], image: &[u8], mask: &[bool]| {
