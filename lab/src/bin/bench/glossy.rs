@@ -9,6 +9,9 @@
 
 use std::path::Path;
 
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
 use rand::rngs::SmallRng;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
@@ -21,13 +24,16 @@ use video_reflection_lab::bench::{
     ROUND_FRAMES, VIDEO_FRAMES, VIEWS,
 };
 use video_reflection_lab::metrics;
-use video_reflection_lab::reference::{GlossySampling, ReferenceScene, VideoFrame};
+use video_reflection_lab::reference::{GlossyImages, GlossySampling, ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
 
 use crate::{bench_target, FrameLoop, View};
 
-/// The roughnesses measured besides the mirror.
+/// The roughnesses timed besides the mirror.
 pub const ROUGHNESSES: [f32; 3] = [0.15, 0.3, 0.5];
+
+/// The roughnesses every method's picture is scored at: the mirror too.
+const SCORED_ROUGHNESSES: [f32; 4] = [0.0, 0.15, 0.3, 0.5];
 
 /// The targets: glossy `geometric` within 0.05 mean FLIP of its model's truth over
 /// the reflection, in the bare room, and within 1.15 times the mirror `geometric`'s frame time;
@@ -56,7 +62,8 @@ struct GlossyCell {
     vertices: usize,
     roughness: f32,
     frame_ms_median: f64,
-    /// The method at this roughness over the same method on the mirror floor, paired by round.
+    /// The method at this roughness over the same method on the mirror floor, paired by round
+    /// (none for the mirror itself).
     over_mirror: Option<Ratio>,
     /// The same over `none`.
     over_none: Option<Ratio>,
@@ -119,7 +126,7 @@ pub fn run(gpu: &Gpu, quick: bool, frames: u32, warmup: u32, out_dir: &Path) -> 
         .collect();
     let mut scores = Vec::new();
     for view in &VIEWS {
-        for roughness in ROUGHNESSES {
+        for roughness in SCORED_ROUGHNESSES {
             eprintln!(
                 "bench --glossy: accuracy, view ({}), roughness {roughness}, {}x{}",
                 view.0, accuracy_size.0, accuracy_size.1
@@ -151,6 +158,14 @@ pub fn run(gpu: &Gpu, quick: bool, frames: u32, warmup: u32, out_dir: &Path) -> 
         table(&cells, &scores, &summary, gpu),
     )
     .map_err(|e| fail(&e))?;
+    let chart_path = out_dir.join("chart.svg");
+    let svg = plotters_svg::SVGBackend::new(&chart_path, (1400, 520)).into_drawing_area();
+    let title = format!(
+        "A rough floor: cost against error, per roughness ({}, {} cores)",
+        gpu.adapter_info.name,
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
+    chart(&svg, &cells, &scores, &title).map_err(|e| fail(&e))?;
     println!(
         "{}",
         serde_json::to_string(&summary).map_err(|e| e.to_string())?
@@ -174,10 +189,19 @@ fn accuracy(
     let (mut full, mut bare) = scenes(&room(false), view);
     full.floor.roughness = roughness;
     bare.floor.roughness = roughness;
-    // The two truths, one per core.
+    // The two truths, one per core. A mirror's is exact; in the reflection region it is the
+    // screen's reflection alone too.
     let truth = |scene: &Scene| {
         let reference = ReferenceScene::new(scene).expect("a valid scene");
-        let images = reference.render_glossy(size, &video, &scene.floor.material(), TRUTH_SAMPLING);
+        let images = if scene.floor.is_mirror() {
+            let mirror = reference.render(size, &video);
+            GlossyImages {
+                full: mirror.clone(),
+                screen_only: mirror,
+            }
+        } else {
+            reference.render_glossy(size, &video, &scene.floor.material(), TRUTH_SAMPLING)
+        };
         (images, reference.regions(size))
     };
     let ((full_truth, full_regions), (bare_truth, bare_regions)) = std::thread::scope(|s| {
@@ -226,10 +250,10 @@ fn accuracy(
         .collect()
 }
 
-/// What is timed in each cell: `none`, then each of [`TIMED`] on the mirror floor and at each
-/// roughness.
+/// What is timed in each cell: `none`, `stencil` (a mirror at every roughness), then each of
+/// [`TIMED`] on the mirror floor and at each roughness.
 fn entries() -> Vec<(Method, f32)> {
-    let mut entries = vec![(Method::NONE, 0.0)];
+    let mut entries = vec![(Method::NONE, 0.0), (Method::STENCIL, 0.0)];
     for method in TIMED {
         entries.push((method, 0.0));
         entries.extend(ROUGHNESSES.map(|r| (method, r)));
@@ -299,15 +323,12 @@ fn timing(
                     }
                 }
                 let none = &timings[0];
-                for (i, &(method, roughness)) in entries.iter().enumerate() {
-                    if roughness == 0.0 {
-                        continue;
-                    }
+                for (i, &(method, roughness)) in entries.iter().enumerate().skip(1) {
                     let mirror = entries
                         .iter()
                         .position(|&e| e == (method, 0.0))
-                        .map(|m| &timings[m])
-                        .expect("each timed method has its mirror entry");
+                        .filter(|_| roughness > 0.0)
+                        .map(|m| &timings[m]);
                     let timing = &timings[i];
                     let mut sorted = timing.frame_ms.clone();
                     cells.push(GlossyCell {
@@ -319,7 +340,8 @@ fn timing(
                         vertices: renderer.vertex_count(),
                         roughness,
                         frame_ms_median: video_reflection_lab::bench::median(&mut sorted),
-                        over_mirror: Ratio::paired(&timing.round_ms, &mirror.round_ms),
+                        over_mirror: mirror
+                            .and_then(|m| Ratio::paired(&timing.round_ms, &m.round_ms)),
                         over_none: Ratio::paired(&timing.round_ms, &none.round_ms),
                         prefilters_per_frame: prefilters[i] as f64 / timing.frames.max(1) as f64,
                     });
@@ -452,4 +474,119 @@ fn table(
         summary.texture_over_mirror_max_ci95[1],
     );
     out
+}
+
+/// One panel per scored roughness: for each method, its frame time over `none`'s in the same
+/// cell (the median over the cells, with a bar over their range) against its mean FLIP over
+/// the reflection in the bare room, against the full truth (the walls' blurred reflection
+/// too); one point per view, the large marker their median. A mirror method costs what it
+/// costs on the mirror floor (`stencil`, and every method at roughness 0).
+fn chart<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    cells: &[GlossyCell],
+    scores: &[GlossyScore],
+    title: &str,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let (heading, body) = root.split_vertically(40);
+    heading.titled(title, ("sans-serif", 16))?;
+    let methods: Vec<Method> = std::iter::once(Method::STENCIL).chain(TIMED).collect();
+    // The cells' cost of `method` drawn at `roughness`: its own entry, or its mirror's.
+    let costs = |method: Method, roughness: f32, view: &str| -> Vec<f64> {
+        let drawn = if method == Method::STENCIL {
+            0.0
+        } else {
+            roughness
+        };
+        cells
+            .iter()
+            .filter(|c| c.method == method.name() && c.roughness == drawn && c.view == view)
+            .filter_map(|c| c.over_none.map(|r| r.median))
+            .collect()
+    };
+    let error = |method: Method, roughness: f32, view: &str| {
+        scores
+            .iter()
+            .find(|s| s.method == method.name() && s.roughness == roughness && s.view == view)
+            .map(|s| s.flip_reflection_bare)
+    };
+    let all_costs: Vec<f64> = cells
+        .iter()
+        .filter_map(|c| c.over_none.map(|r| r.median))
+        .collect();
+    let max_cost = all_costs.iter().copied().fold(2.0, f64::max) * 1.3;
+    let max_error = scores
+        .iter()
+        .map(|s| s.flip_reflection_bare)
+        .fold(0.1, f64::max)
+        * 1.1;
+    let (panels_area, legend_area) = body.split_horizontally(body.dim_in_pixel().0 as i32 - 200);
+    let panels = panels_area.split_evenly((1, SCORED_ROUGHNESSES.len()));
+    for (panel, &roughness) in panels.iter().zip(&SCORED_ROUGHNESSES) {
+        let mut chart = ChartBuilder::on(panel)
+            .caption(format!("roughness {roughness}"), ("sans-serif", 14))
+            .margin(10)
+            .x_label_area_size(34)
+            .y_label_area_size(48)
+            .build_cartesian_2d((0.8..max_cost).log_scale(), 0.0..max_error)?;
+        chart
+            .configure_mesh()
+            .x_desc("frame time / none's (log)")
+            .y_desc("mean FLIP, reflection, bare room")
+            .x_label_formatter(&|x| format!("{x:.1}"))
+            .draw()?;
+        for &method in &methods {
+            let [r, g, b] = method.chart_colour();
+            let colour = RGBColor(r, g, b);
+            let mut points = Vec::new();
+            for view in &VIEWS {
+                let mut view_costs = costs(method, roughness, view.0);
+                let (Some(err), false) = (error(method, roughness, view.0), view_costs.is_empty())
+                else {
+                    continue;
+                };
+                let lowest = view_costs.iter().copied().fold(f64::INFINITY, f64::min);
+                let highest = view_costs.iter().copied().fold(0.0, f64::max);
+                let cost = video_reflection_lab::bench::median(&mut view_costs);
+                chart.draw_series([PathElement::new(
+                    [(lowest, err), (highest, err)],
+                    colour.mix(0.5).stroke_width(2),
+                )])?;
+                chart.draw_series([Circle::new((cost, err), 3, colour.mix(0.7).filled())])?;
+                points.push((cost, err));
+            }
+            if !points.is_empty() {
+                let mut xs: Vec<f64> = points.iter().map(|p| p.0).collect();
+                let mut ys: Vec<f64> = points.iter().map(|p| p.1).collect();
+                let centre = (
+                    video_reflection_lab::bench::median(&mut xs),
+                    video_reflection_lab::bench::median(&mut ys),
+                );
+                chart.draw_series([Circle::new(centre, 6, colour.filled())])?;
+            }
+        }
+    }
+    let mut y = 20;
+    for &method in &methods {
+        let [r, g, b] = method.chart_colour();
+        legend_area.draw(&Circle::new((14, y), 6, RGBColor(r, g, b).filled()))?;
+        legend_area.draw(&Text::new(
+            method.name(),
+            (26, y - 7),
+            ("sans-serif", 13).into_font(),
+        ))?;
+        y += 20;
+    }
+    y += 10;
+    for line in [
+        "large marker: median over",
+        "the two views; small: one",
+        "view, its bar the range over",
+        "the view's cells; stencil is",
+        "a mirror at every roughness",
+    ] {
+        legend_area.draw(&Text::new(line, (8, y), ("sans-serif", 12).into_font()))?;
+        y += 16;
+    }
+    root.present()
 }
