@@ -90,11 +90,12 @@ export async function methods() {
   return methodInfo((current ?? (await loadModule())).App).map((m) => m.name);
 }
 
-/** Every method of the build's registry: { name, label, description, variant }, in panel
- * order; variant is { family, familyLabel, label } for one of a family's variants, or null. */
+/** Every method of the build's registry: { name, label, description, variant, roughFloor },
+ * in panel order; variant is { family, familyLabel, label } for one of a family's variants,
+ * or null; roughFloor whether it draws a rough floor as such. */
 function methodInfo(App) {
   const variantInfo = (v) => v && { family: String(v.family), familyLabel: String(v.familyLabel), label: String(v.label) };
-  return Array.from(App.methods(), (m) => ({ name: String(m.name), label: String(m.label), description: String(m.description), variant: variantInfo(m.variant) }));
+  return Array.from(App.methods(), (m) => ({ name: String(m.name), label: String(m.label), description: String(m.description), variant: variantInfo(m.variant), roughFloor: Boolean(m.roughFloor) }));
 }
 
 /** The paper's two views, as the benchmark measures them: [{ key, eye, lookAt }]. */

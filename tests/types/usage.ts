@@ -63,6 +63,9 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   }
   const titles: string[] = info.map(({ label, description }) => `${label}: ${description}`);
   console.log(titles);
+  // Which methods draw a rough floor, as the panel's hint names them.
+  const rough: string[] = info.filter((m) => m.roughFloor).map((m) => m.label);
+  console.log(rough);
   a.setMethod('none');
   a.setMethod(names[names.length - 1]);
   a.setMethod('a-method-a-later-build-adds');
