@@ -12,7 +12,7 @@ use glam::Vec3;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Renderer, Scene};
 use video_reflection_lab::metrics;
-use video_reflection_lab::reference::{GlossySampling, ReferenceScene, VideoFrame};
+use video_reflection_lab::reference::{GlossyImages, GlossySampling, ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
 
 const SIZE: (u32, u32) = (240, 144);
@@ -37,6 +37,36 @@ const ROUGH_CASES: [([f32; 3], [f32; 3], f32, Option<f32>); 5] = [
     ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0], 0.3, Some(0.04)),
     ([0.0, 3.0, 5.0], [0.0, 0.0, -1.0], 0.3, None),
 ];
+
+/// One of [`ROUGH_CASES`] set up: the rough scene and its mirror, the reflection region, and
+/// the truth of the rough one at `size`.
+struct RoughCase {
+    scene: Scene,
+    mirror_scene: Scene,
+    region: Vec<bool>,
+    truth: GlossyImages,
+}
+
+fn rough_case(
+    eye: [f32; 3],
+    look_at: [f32; 3],
+    roughness: f32,
+    fresnel_f0: Option<f32>,
+    size: (u32, u32),
+    video: &VideoFrame,
+) -> RoughCase {
+    let mirror_scene = bare_scene(eye, look_at);
+    let mut scene = mirror_scene.clone();
+    scene.floor.roughness = roughness;
+    scene.floor.fresnel_f0 = fresnel_f0;
+    let reference = ReferenceScene::new(&scene).unwrap();
+    RoughCase {
+        region: reference.regions(size).reflection,
+        truth: reference.render_glossy(size, video, &scene.floor.material(), SAMPLING),
+        scene,
+        mirror_scene,
+    }
+}
 
 /// The target for glossy `geometric` against its model's truth, over the reflection.
 const GLOSSY_FLIP_TARGET: f64 = 0.05;
@@ -84,13 +114,12 @@ fn rough_geometric_matches_the_truth_of_the_screen_reflected_alone() {
     };
     let mut failures = Vec::new();
     for (eye, look_at, roughness, fresnel_f0) in ROUGH_CASES {
-        let mirror_scene = bare_scene(eye, look_at);
-        let mut scene = mirror_scene.clone();
-        scene.floor.roughness = roughness;
-        scene.floor.fresnel_f0 = fresnel_f0;
-        let reference = ReferenceScene::new(&scene).unwrap();
-        let region = reference.regions(SIZE).reflection;
-        let truth = reference.render_glossy(SIZE, &video, &scene.floor.material(), SAMPLING);
+        let RoughCase {
+            scene,
+            mirror_scene,
+            region,
+            truth,
+        } = rough_case(eye, look_at, roughness, fresnel_f0, SIZE, &video);
         let glossy = draw(Method::GEOMETRIC, &scene, SIZE, &rgba, PATTERN);
         let score = metrics::flip_of_region(&truth.screen_only, &glossy, SIZE, &region);
         let against_full = metrics::flip_of_region(&truth.full, &glossy, SIZE, &region);
@@ -138,14 +167,12 @@ fn rough_texture_matches_the_truth_of_the_room() {
     };
     let mut failures = Vec::new();
     for (eye, look_at, roughness, fresnel_f0) in ROUGH_CASES {
-        let mirror_scene = bare_scene(eye, look_at);
-        let mut scene = mirror_scene.clone();
-        scene.floor.roughness = roughness;
-        scene.floor.fresnel_f0 = fresnel_f0;
-        let reference = ReferenceScene::new(&scene).unwrap();
-        let region = reference.regions(TEXTURE_SIZE).reflection;
-        let truth =
-            reference.render_glossy(TEXTURE_SIZE, &video, &scene.floor.material(), SAMPLING);
+        let RoughCase {
+            scene,
+            mirror_scene,
+            region,
+            truth,
+        } = rough_case(eye, look_at, roughness, fresnel_f0, TEXTURE_SIZE, &video);
         let glossy = draw(Method::TEXTURE, &scene, TEXTURE_SIZE, &rgba, PATTERN);
         let score = metrics::flip_of_region(&truth.full, &glossy, TEXTURE_SIZE, &region);
         let mirror = draw(Method::TEXTURE, &mirror_scene, TEXTURE_SIZE, &rgba, PATTERN);

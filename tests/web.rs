@@ -630,7 +630,7 @@ fn mean_difference(a: &[u8], b: &[u8]) -> f64 {
 /// Roughness 0.3 on `geometric` blurs the reflection of a video with sharp edges: the floor's
 /// pixels change, the screen's do not, the meshes are the same, and the video is prefiltered
 /// once for the one uploaded frame; back at 0 the mirror's pixels come back. The same for
-/// `texture@1` but the prefiltering, which it has none of.
+/// `texture@1` and drei's blur but the prefiltering, which they have none of.
 async fn rough_floor_pixels(backend: &str) {
     let (_context, video, gpu, scene) = painted_video_in_a_mirror(backend).await;
     let mut renderer = srgb_renderer(&gpu, scene.clone());
@@ -699,30 +699,32 @@ async fn rough_floor_pixels(backend: &str) {
             .into(),
     );
 
-    // The texture method too: its floor blurs, its screen stays, and a mirror again is the
-    // mirror's picture exactly.
-    let mirror = render_offscreen(&gpu, &mut renderer, Method::TEXTURE, SIZE).await;
-    let mut rough_scene = scene.clone();
-    rough_scene.floor.roughness = 0.3;
-    renderer.set_scene(rough_scene).unwrap();
-    let rough = render_offscreen(&gpu, &mut renderer, Method::TEXTURE, SIZE).await;
-    assert_eq!(
-        pixel(&rough, screen_centre),
-        pixel(&mirror, screen_centre),
-        "{backend}: texture@1's screen changed with the floor's roughness"
-    );
-    let changed = mean_difference(&mirror, &rough);
-    assert!(
-        changed > 1.0,
-        "{backend}: roughness 0.3 changed texture@1's picture by {changed:.3} of 255 on average"
-    );
-    renderer.set_scene(scene).unwrap();
-    let back = render_offscreen(&gpu, &mut renderer, Method::TEXTURE, SIZE).await;
-    let restored = mean_difference(&mirror, &back);
-    assert!(
-        restored == 0.0,
-        "{backend}: texture@1 back at roughness 0 differs from the mirror by {restored:.3}"
-    );
+    // The texture method too, and drei's blur: the floor blurs, the screen stays, and a
+    // mirror again is the mirror's picture exactly.
+    for method in [Method::TEXTURE, Method::TEXTURE_KAWASE] {
+        let mirror = render_offscreen(&gpu, &mut renderer, method, SIZE).await;
+        let mut rough_scene = scene.clone();
+        rough_scene.floor.roughness = 0.3;
+        renderer.set_scene(rough_scene).unwrap();
+        let rough = render_offscreen(&gpu, &mut renderer, method, SIZE).await;
+        assert_eq!(
+            pixel(&rough, screen_centre),
+            pixel(&mirror, screen_centre),
+            "{backend}: {method}'s screen changed with the floor's roughness"
+        );
+        let changed = mean_difference(&mirror, &rough);
+        assert!(
+            changed > 1.0,
+            "{backend}: roughness 0.3 changed {method}'s picture by {changed:.3} of 255"
+        );
+        renderer.set_scene(scene.clone()).unwrap();
+        let back = render_offscreen(&gpu, &mut renderer, method, SIZE).await;
+        let restored = mean_difference(&mirror, &back);
+        assert!(
+            restored == 0.0,
+            "{backend}: {method} back at roughness 0 differs from the mirror by {restored:.3}"
+        );
+    }
 }
 
 #[wasm_bindgen_test]

@@ -7,15 +7,15 @@
 /// The fixed-point kernel of `fs_next_level`: level k + 1 from level k.
 pub(crate) const NEXT_LEVEL_ENTRY: &str = "fs_next_level";
 
-/// A full-screen pass of `shaders/prefilter.wgsl` into a target of `format`, reading what
-/// `layout` binds.
+/// A full-screen pass (`shaders/fullscreen.wgsl`'s vertex stage, then `fragment_entry` of
+/// `module`) into `target` (a format, or a format with blending), reading what `layout` binds.
 pub(crate) fn level_pipeline(
     device: &wgpu::Device,
     label: &str,
     layout: &wgpu::PipelineLayout,
     module: &wgpu::ShaderModule,
     fragment_entry: &str,
-    format: wgpu::TextureFormat,
+    target: impl Into<wgpu::ColorTargetState>,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
@@ -33,7 +33,7 @@ pub(crate) fn level_pipeline(
             module,
             entry_point: Some(fragment_entry),
             compilation_options: Default::default(),
-            targets: &[Some(format.into())],
+            targets: &[Some(target.into())],
         }),
         multiview_mask: None,
         cache: None,
