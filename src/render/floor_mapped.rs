@@ -9,7 +9,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 
-use super::pipeline::{PipelineSpec, UNIFORM_BLOCK};
+use super::pipeline::{uniform_buffer, PipelineSpec, UNIFORM_BLOCK};
 use super::registry::MethodBuild;
 use super::scene_draw::FLOOR_LAYOUT;
 use super::{Frame, ReflectionMethod};
@@ -57,12 +57,7 @@ impl FloorMappedReflection {
             FLOOR_LAYOUT,
         )
         .build(device, &layout, build.target_format);
-        let mapping = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("geometric-floor: mapping"),
-            size: std::mem::size_of::<FloorMapping>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let mapping = uniform_buffer::<FloorMapping>(device, "geometric-floor: mapping");
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("geometric-floor: mapping"),
             layout: &mapping_layout,

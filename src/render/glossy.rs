@@ -13,7 +13,7 @@ use super::mip_chain::{
     NEXT_LEVEL_ENTRY,
 };
 use super::pipeline::{
-    uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
+    uniform_buffer, uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
 };
 use super::scene_draw::ScenePipelines;
 use super::Frame;
@@ -128,12 +128,7 @@ impl GlossyPolygon {
             source_layout: video_layout.clone(),
             level_sampler: level_sampler(device, "geometric: chain level"),
             chain_sampler: chain_sampler(device, "geometric: chain"),
-            uniforms: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("geometric: glossy"),
-                size: std::mem::size_of::<GlossyUniforms>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            uniforms: uniform_buffer::<GlossyUniforms>(device, "geometric: glossy"),
             chain: None,
             chain_upload: None,
             table: None,

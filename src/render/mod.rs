@@ -38,6 +38,7 @@ pub use readback::{read_buffer, read_texture_rgba};
 pub use timing::PassTimestamps;
 pub use video::{VideoError, VideoTexture, VIDEO_FORMAT};
 
+use pipeline::uniform_buffer;
 use registry::MethodBuild;
 use scene_draw::{SceneBuffers, SceneDraw, ScenePipelines};
 
@@ -375,12 +376,7 @@ pub(crate) struct ViewBinding {
 
 impl ViewBinding {
     pub(crate) fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, label: &str) -> Self {
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some(label),
-            size: std::mem::size_of::<ViewUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let buffer = uniform_buffer::<ViewUniforms>(device, label);
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some(label),
             layout,

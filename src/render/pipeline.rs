@@ -188,3 +188,13 @@ pub(crate) fn stencil_test(
         write_mask: 0xff,
     }
 }
+
+/// A uniform buffer the size of `T`, written by `queue.write_buffer` each frame it changes.
+pub(crate) fn uniform_buffer<T: bytemuck::Pod>(device: &wgpu::Device, label: &str) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: std::mem::size_of::<T>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}

@@ -35,9 +35,10 @@ use super::mip_chain::{
     NEXT_LEVEL_ENTRY,
 };
 use super::pipeline::{
-    uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
+    uniform_buffer, uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
 };
 use super::registry::MethodBuild;
+use super::scene_draw::ScenePipelines;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{
     begin_cleared_pass, cull, Frame, OwnedTarget, ReflectionMethod, StencilUse, ViewBinding,
@@ -115,6 +116,39 @@ struct Reflection<'a> {
     solids: &'a [std::ops::Range<u32>],
 }
 
+/// The reflection pass's two pipelines, the solids' and the screen's, from `module`'s
+/// `fragment_entries` (mirrored.wgsl's stages), writing `writes` into the reflection target.
+fn mirrored_pipelines(
+    device: &wgpu::Device,
+    shared: &ScenePipelines,
+    module: &wgpu::ShaderModule,
+    [solid_entry, screen_entry]: [&str; 2],
+    writes: wgpu::ColorWrites,
+) -> [wgpu::RenderPipeline; 2] {
+    let build = |label: String, vertex_entry, fragment_entry, vertex_layout| {
+        let mut spec =
+            PipelineSpec::opaque(&label, module, vertex_entry, fragment_entry, vertex_layout);
+        // The mirror has determinant -1: front faces turn clockwise.
+        spec.front_face = wgpu::FrontFace::Cw;
+        spec.color_writes = writes;
+        spec.build(device, shared.layout(), REFLECTION_FORMAT)
+    };
+    [
+        build(
+            format!("texture: solids mirrored, {solid_entry}"),
+            "vs_solid",
+            solid_entry,
+            SOLID_LAYOUT,
+        ),
+        build(
+            format!("texture: screen mirrored, {screen_entry}"),
+            "vs_screen",
+            screen_entry,
+            SCREEN_LAYOUT,
+        ),
+    ]
+}
+
 /// What every size of the method draws with, built once for all of them (a browser compiles
 /// each pipeline: five copies would slow the start-up for nothing).
 #[derive(Clone)]
@@ -153,30 +187,20 @@ impl GlossyPipelines {
             source: wgpu::ShaderSource::Wgsl(crate::shaders::TEXTURE_GLOSSY.into()),
         });
         // As the mirror's reflection pass, alpha written too: it holds the distance.
-        let mirrored = |label, vertex_entry, fragment_entry, vertex_layout| {
-            let mut spec =
-                PipelineSpec::opaque(label, &module, vertex_entry, fragment_entry, vertex_layout);
-            spec.front_face = wgpu::FrontFace::Cw;
-            spec.color_writes = wgpu::ColorWrites::ALL;
-            spec.build(device, shared.layout(), REFLECTION_FORMAT)
-        };
+        let [solid_mirrored, screen_mirrored] = mirrored_pipelines(
+            device,
+            shared,
+            &module,
+            ["fs_solid_mirrored_distance", "fs_screen_mirrored_distance"],
+            wgpu::ColorWrites::ALL,
+        );
         let floor_layout = shared.layout_with(device, "texture: glossy floor", reflection_layout);
         let source_layout = frame.video.bind_group_layout().clone();
         let (prefilter_module, prefilter_layout) =
             prefilter_module_and_layout(device, "texture: reflection levels", &source_layout);
         Self {
-            solid_mirrored: mirrored(
-                "texture: solids mirrored, with distance",
-                "vs_solid",
-                "fs_solid_mirrored_distance",
-                SOLID_LAYOUT,
-            ),
-            screen_mirrored: mirrored(
-                "texture: screen mirrored, with distance",
-                "vs_screen",
-                "fs_screen_mirrored_distance",
-                SCREEN_LAYOUT,
-            ),
+            solid_mirrored,
+            screen_mirrored,
             floor: PipelineSpec::opaque(
                 "texture: glossy floor",
                 &module,
@@ -240,18 +264,13 @@ impl TexturePipelines {
         };
         let mirrored_module = module("texture: mirrored.wgsl", crate::shaders::MIRRORED);
         let floor_module = module("texture: texture.wgsl", crate::shaders::TEXTURE);
-        // The mirror has determinant -1: front faces turn clockwise.
-        let mirrored = |label, vertex_entry, fragment_entry, vertex_layout| {
-            let mut spec = PipelineSpec::opaque(
-                label,
-                &mirrored_module,
-                vertex_entry,
-                fragment_entry,
-                vertex_layout,
-            );
-            spec.front_face = wgpu::FrontFace::Cw;
-            spec.build(device, shared.layout(), REFLECTION_FORMAT)
-        };
+        let [solid_mirrored, screen_mirrored] = mirrored_pipelines(
+            device,
+            shared,
+            &mirrored_module,
+            ["fs_solid_mirrored", "fs_screen_mirrored"],
+            wgpu::ColorWrites::COLOR,
+        );
         let reflection_layout = uniform_texture_sampler_layout(device, "texture: reflection");
         let floor_layout = shared.layout_with(device, "texture: floor", &reflection_layout);
         let floor_reflected = PipelineSpec::opaque(
@@ -263,18 +282,8 @@ impl TexturePipelines {
         )
         .build(device, &floor_layout, build.target_format);
         Self {
-            solid_mirrored: mirrored(
-                "texture: solids mirrored",
-                "vs_solid",
-                "fs_solid_mirrored",
-                SOLID_LAYOUT,
-            ),
-            screen_mirrored: mirrored(
-                "texture: screen mirrored",
-                "vs_screen",
-                "fs_screen_mirrored",
-                SCREEN_LAYOUT,
-            ),
+            solid_mirrored,
+            screen_mirrored,
             floor_reflected,
             reflection_layout,
             sampler: device.create_sampler(&wgpu::SamplerDescriptor {
@@ -311,12 +320,10 @@ impl TextureReflection {
             size,
             rough_blur,
             pipelines,
-            uniforms: build.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("texture: reflection uniforms"),
-                size: std::mem::size_of::<ReflectionUniforms>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
+            uniforms: uniform_buffer::<ReflectionUniforms>(
+                build.device,
+                "texture: reflection uniforms",
+            ),
             target: None,
             glossy: None,
             kawase: None,
@@ -467,12 +474,8 @@ impl GlossyTarget {
             &pipelines.source_layout,
             &pipelines.level_sampler,
         );
-        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("texture: glossy uniforms"),
-            size: std::mem::size_of::<GlossyReflectionUniforms>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let uniforms =
+            uniform_buffer::<GlossyReflectionUniforms>(device, "texture: glossy uniforms");
         let bind_group = uniform_texture_sampler_group(
             device,
             "texture: glossy floor",
