@@ -5,6 +5,11 @@
 // screen touches the floor, soft far from it, with no depth pass and no second scene. The
 // screen is a textured area light and this is its filtered importance sampling. See
 // ../shared/GLOSSY.md.
+//
+// Where the blur is wide the estimate changes slowly across the image, so it is computed
+// first at a pixel per 4x4 block (`fs_glossy`, the coarse pass) and read back there; only
+// where the blur is narrow, near where the screen meets the floor, does a pixel compute it
+// itself (`fs_glossy_upsampled`).
 
 // Group 2. Mirrors `GlossyUniforms` in src/render/glossy.rs.
 struct Glossy {
@@ -20,11 +25,17 @@ struct Glossy {
     // x: GGX alpha; y: Schlick's F0, or negative for the constant reflectivity z; w: the
     // lobe's samples per fragment.
     material: vec4<f32>,
+    // The coarse estimate's placement (ggx.wgsl's `full_share`).
+    coarse: vec4<f32>,
 }
 
 @group(2) @binding(0) var<uniform> glossy: Glossy;
 @group(2) @binding(1) var chain_texture: texture_2d<f32>;
 @group(2) @binding(2) var chain_sampler: sampler;
+// Group 3 of the full-resolution polygon: the coarse pass's estimate, the drawing's size over
+// 4 each way.
+@group(3) @binding(0) var coarse_texture: texture_2d<f32>;
+@group(3) @binding(1) var coarse_sampler: sampler;
 
 struct GlossyOut {
     @builtin(position) clip: vec4<f32>,
@@ -89,12 +100,10 @@ fn screen_blurred(uv: vec2<f32>, sigma: f32) -> vec4<f32> {
 // F G2 / G1 as the truth weights them: the lobe's skew at grazing angles, its heavy tails,
 // Fresnel per facet and the distance each ray travels are all exact but for the count.
 // Premultiplied, blended `src + dst (1 - src.a)`: floor (1 - W c) + W video_blurred.
-@fragment
-fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
-    let frame = floor_frame(in.world);
+fn glossy_estimate(world: vec3<f32>, frame: FloorFrame) -> vec4<f32> {
     let count = u32(glossy.material.w);
     let screen_normal = view.screen_plane.xyz;
-    let to_screen = -dot(view.screen_plane, vec4<f32>(in.world, 1.0));
+    let to_screen = -dot(view.screen_plane, vec4<f32>(world, 1.0));
     let texel_area = 1.0 / (glossy.u_from_world.w * glossy.v_from_world.w
         * sqrt(dot(glossy.u_from_world.xyz, glossy.u_from_world.xyz)
         * dot(glossy.v_from_world.xyz, glossy.v_from_world.xyz)));
@@ -106,7 +115,7 @@ fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
         if sample.weight <= 0.0 || facing >= 0.0 || travel <= 0.0 {
             continue;
         }
-        let hit = in.world + travel * sample.direction;
+        let hit = world + travel * sample.direction;
         let uv = vec2<f32>(dot(hit - glossy.screen_origin.xyz, glossy.u_from_world.xyz),
             dot(hit - glossy.screen_origin.xyz, glossy.v_from_world.xyz));
         // The sample's solid angle as an area on the screen's plane, in video texels.
@@ -115,4 +124,47 @@ fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
         sum += sample.weight * screen_blurred(uv, sigma);
     }
     return sum / f32(count);
+}
+
+// The coarse pass: the estimate at a pixel per 4x4 block, into a texture of its own.
+@fragment
+fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
+    return glossy_estimate(in.world, floor_frame(in.world));
+}
+
+// The full-resolution polygon. The blur's width in pixels here is the lobe's spread across
+// the plane of incidence (its narrow side) carried as far as the mirror ray travels to the
+// screen's plane, in video texels, over the video texels one pixel spans there (from the
+// derivatives of where the mirror ray lands, taken before any branch).
+@fragment
+fn fs_glossy_upsampled(in: GlossyOut) -> @location(0) vec4<f32> {
+    let n = view.floor_plane.xyz;
+    let to_eye = normalize(view.eye.xyz - in.world);
+    let mirror = 2.0 * dot(n, to_eye) * n - to_eye;
+    let facing = dot(view.screen_plane.xyz, mirror);
+    let to_screen = -dot(view.screen_plane, vec4<f32>(in.world, 1.0));
+    let meets_screen = facing < 0.0 && to_screen < 0.0;
+    // 0 where it does not, so that nothing infinite reaches the derivatives.
+    let travel = select(0.0, to_screen / facing, meets_screen);
+    let u = dot(in.world + travel * mirror - glossy.screen_origin.xyz, glossy.u_from_world.xyz);
+    let pixel_texels = length(vec2<f32>(dpdx(u), dpdy(u))) * glossy.u_from_world.w;
+    let frame = floor_frame(in.world);
+    // A mirror ray that never meets the screen leaves only the lobe's far tails to reach
+    // it: a smooth glow, which the coarse pass holds.
+    var blur = COARSE_ABOVE;
+    if meets_screen {
+        let texels_per_metre = glossy.u_from_world.w * length(glossy.u_from_world.xyz);
+        blur = lobe_spread_across(glossy.material.x, frame.to_eye.z) * travel * texels_per_metre
+            / max(pixel_texels, 1e-6);
+    }
+    let coarse = textureSampleLevel(coarse_texture, coarse_sampler, in.clip.xy * glossy.coarse.xy,
+        0.0);
+    let to_full = full_share(blur, glossy.coarse);
+    if to_full <= 0.0 {
+        return coarse;
+    }
+    if to_full >= 1.0 {
+        return glossy_estimate(in.world, frame);
+    }
+    return mix(coarse, glossy_estimate(in.world, frame), to_full);
 }

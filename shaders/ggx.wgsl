@@ -116,3 +116,33 @@ fn lobe_sample(frame: FloorFrame, i: u32, count: u32, material: vec4<f32>) -> Lo
     }
     return sample;
 }
+
+// The coarse estimate (src/render/coarse.rs): a rough floor's reflection computed first at a
+// pixel per 4x4 block, read back where the lobe blurs it over many pixels. Under FULL_BELOW
+// pixels of blur (the lobe's sigma across the plane of incidence, its narrow side, in pixels
+// of the drawing) a fragment computes the whole estimate itself; over COARSE_ABOVE it reads
+// the coarse one; between the two it mixes them. The coarse texels are 4 pixels apart:
+// bilinear reconstruction widens a blur by a tent of variance 16/6 pixels^2, 1% of the width
+// at 12 pixels. Chosen against the truth in tests/glossy.rs, which bounds the whole: at 3 and
+// 8 the texture method's far edge (its contact-hardening test) widened by 2% and failed.
+const FULL_BELOW: f32 = 4.0;
+const COARSE_ABOVE: f32 = 12.0;
+
+// How much of its estimate a fragment computes itself, from the blur there in pixels.
+// `coarse` as src/render/coarse.rs's `coarse_uniform` writes it: z 0 turns the coarse
+// estimate off, and every pixel computes its own.
+fn full_share(blur_pixels: f32, coarse: vec4<f32>) -> f32 {
+    if coarse.z == 0.0 {
+        return 1.0;
+    }
+    return 1.0 - smoothstep(FULL_BELOW, COARSE_ABOVE, blur_pixels);
+}
+
+// The lobe's spread across the plane of incidence (radians, its interquartile sigma) at the
+// viewing cosine `mu`: src/render/coarse.rs's `SPREAD_ACROSS`, checked there against the
+// lobe table.
+const SPREAD_ACROSS: f32 = 1.75;
+
+fn lobe_spread_across(alpha: f32, mu: f32) -> f32 {
+    return SPREAD_ACROSS * alpha * mu;
+}

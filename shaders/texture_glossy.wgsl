@@ -7,6 +7,10 @@
 // floor, soft far from it. What the mirror ray meets stands in for what every ray of the lobe
 // meets, so the blur leaks across jumps in distance (a pillar's edge over a far wall), the
 // method's artefact.
+//
+// Where the blur is wide, the reflection is read from the coarse estimate (ggx.wgsl's
+// `full_share`, src/render/coarse.rs), drawn first at a pixel per 4x4 block by
+// `fs_floor_glossy_coarse`.
 
 // Group 2. Mirrors `GlossyReflectionUniforms` in src/render/texture.rs.
 struct GlossyReflection {
@@ -19,11 +23,16 @@ struct GlossyReflection {
     // x: the target's levels; y: the camera's view as a share of the target's (the target is
     // wider by a guard band each side).
     chain: vec4<f32>,
+    // The coarse estimate's placement (ggx.wgsl's `full_share`).
+    coarse: vec4<f32>,
 }
 
 @group(2) @binding(0) var<uniform> reflection: GlossyReflection;
 @group(2) @binding(1) var reflection_texture: texture_2d<f32>;
 @group(2) @binding(2) var reflection_sampler: sampler;
+// Group 3 of the floor in the frame: the coarse pass's estimate.
+@group(3) @binding(0) var coarse_texture: texture_2d<f32>;
+@group(3) @binding(1) var coarse_sampler: sampler;
 
 // The blur level k of the target holds, in level-0 texels: the fixed point of prefilter.wgsl's
 // kernel and bilinear reconstruction, sqrt(5/12) of its own texel (see geometric_glossy.wgsl).
@@ -42,18 +51,32 @@ fn reflection_blurred(uv: vec2<f32>, sigma: f32) -> vec3<f32> {
         vec2<f32>(reach.x, 0.0), vec2<f32>(0.0, reach.y)).rgb;
 }
 
-// Filtered importance sampling of the reflection target: floor (1 - W) + sum w reflection / N,
-// as the truth shades a floor pixel.
-@fragment
-fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
-    let n = view.floor_plane.xyz;
-    let floor_colour = lit(floor_albedo(in.world), n);
+// Where a floor fragment's mirror ray went, and how far past the floor.
+struct MirrorRay {
+    // The fragment's place on the target.
+    own_uv: vec2<f32>,
+    travel: f32,
+    // `travel` as the target's alpha holds it.
+    encoded: f32,
+}
+
+fn mirror_ray(clip_xy: vec2<f32>) -> MirrorRay {
+    var ray: MirrorRay;
     // The target holds a view wider than the camera's by the guard band, `chain.y` of it.
-    let own_uv = 0.5 + (in.clip.xy * reflection.placement.xy - 0.5) * reflection.chain.y;
-    let travel = decode_reflected_distance(
-        textureSampleLevel(reflection_texture, reflection_sampler, own_uv, 0.0).a);
-    let from_eye = length(view.eye.xyz - in.world);
-    let frame = floor_frame(in.world);
+    ray.own_uv = 0.5 + (clip_xy * reflection.placement.xy - 0.5) * reflection.chain.y;
+    ray.encoded = textureSampleLevel(reflection_texture, reflection_sampler, ray.own_uv, 0.0).a;
+    ray.travel = decode_reflected_distance(ray.encoded);
+    return ray;
+}
+
+// Filtered importance sampling of the reflection target: (sum w reflection / N, W), the
+// reflection premultiplied and the share of the floor it takes, as the truth shades a floor
+// pixel: floor (1 - W) + sum w reflection / N.
+fn reflection_estimate(world: vec3<f32>, ray: MirrorRay) -> vec4<f32> {
+    let n = view.floor_plane.xyz;
+    let travel = ray.travel;
+    let from_eye = length(view.eye.xyz - world);
+    let frame = floor_frame(world);
     let count = u32(reflection.material.w);
     // A length across the ray at `travel` past the floor, as target texels.
     let texels_per_length = reflection.placement.w * reflection.placement.z / (from_eye + travel);
@@ -67,8 +90,8 @@ fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
         // The point the sample's ray reaches at the mirror ray's distance, seen in the
         // mirror: its image below the floor, where the reflection pass drew it.
         let mirrored = sample.direction - 2.0 * dot(sample.direction, n) * n;
-        let clip = view.clip_from_world * vec4<f32>(in.world + travel * mirrored, 1.0);
-        var uv = own_uv;
+        let clip = view.clip_from_world * vec4<f32>(world + travel * mirrored, 1.0);
+        var uv = ray.own_uv;
         if clip.w > 0.0 {
             uv = vec2<f32>(0.5, -0.5) * clip.xy / clip.w * reflection.chain.y + 0.5;
         }
@@ -76,6 +99,49 @@ fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
         sum += sample.weight * reflection_blurred(uv, sigma);
         weights += sample.weight;
     }
-    let inverse_count = 1.0 / f32(count);
-    return vec4<f32>(floor_colour * (1.0 - weights * inverse_count) + sum * inverse_count, 1.0);
+    return vec4<f32>(sum, weights) / f32(count);
+}
+
+// Jumps in the encoded distance (mirrored.wgsl's encoding: 0.023 is 10% of 1 + distance) under
+// which the coarse estimate is used, and over which every pixel computes its own.
+const JUMP_BELOW: f32 = 0.01;
+const JUMP_ABOVE: f32 = 0.03;
+
+// The coarse pass: the estimate at a pixel per 4x4 block, into a texture of its own.
+@fragment
+fn fs_floor_glossy_coarse(in: FloorOut) -> @location(0) vec4<f32> {
+    // The fragment's place in the drawing's pixels, which the target's placement is in.
+    return reflection_estimate(in.world, mirror_ray(in.clip.xy * reflection.coarse.zw));
+}
+
+// The floor in the frame. The blur's width in pixels here is the lobe's spread across the
+// plane of incidence (its narrow side) carried as far as the mirror ray travelled, seen from
+// the eye that far away.
+@fragment
+fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
+    let floor_colour = lit(floor_albedo(in.world), view.floor_plane.xyz);
+    let ray = mirror_ray(in.clip.xy);
+    let from_eye = length(view.eye.xyz - in.world);
+    let mu = max(dot(normalize(view.eye.xyz - in.world), view.floor_plane.xyz), 1e-4);
+    let blur = lobe_spread_across(reflection.material.x, mu) * ray.travel
+        * reflection.placement.w / (from_eye + ray.travel);
+    // Where what the floor reflects jumps in distance (an object's edge over what stands
+    // behind it) the estimate jumps too, which the coarse one, interpolated between blocks,
+    // cannot hold: there the fragment computes its own. A jump shows as the distance here far
+    // from its average over two coarse blocks around, from the chain's level of that size.
+    let around = textureSampleLevel(reflection_texture, reflection_sampler, ray.own_uv,
+        log2(max(2.0 * reflection.coarse.z * reflection.placement.z, 1.0))).a;
+    let to_full = max(full_share(blur, reflection.coarse),
+        smoothstep(JUMP_BELOW, JUMP_ABOVE, abs(around - ray.encoded)));
+    var estimate: vec4<f32>;
+    if to_full <= 0.0 {
+        estimate = textureSampleLevel(coarse_texture, coarse_sampler,
+            in.clip.xy * reflection.coarse.xy, 0.0);
+    } else if to_full >= 1.0 {
+        estimate = reflection_estimate(in.world, ray);
+    } else {
+        estimate = mix(textureSampleLevel(coarse_texture, coarse_sampler,
+            in.clip.xy * reflection.coarse.xy, 0.0), reflection_estimate(in.world, ray), to_full);
+    }
+    return vec4<f32>(floor_colour * (1.0 - estimate.a) + estimate.rgb, 1.0);
 }

@@ -381,3 +381,57 @@ fn kawase_variant_is_texture_256_on_a_mirror_and_blurs_a_rough_floor() {
         "something besides the floor changed"
     );
 }
+
+/// Both glossy methods read a rough floor's wide blur from the coarse estimate
+/// (`src/render/coarse.rs`), and it changes the picture by little against every pixel computing
+/// its own (`Renderer::set_coarse_glossy(false)`): FLIP between the two over the reflection
+/// under a third of the 0.05 budget the accuracy tests above hold the whole to. Not vacuous:
+/// over 5% of the reflection's pixels differ between the two (where the estimate is smooth
+/// the two often round to the same bytes), so the coarse estimate is what is drawn there.
+#[test]
+fn rough_floors_read_the_coarse_estimate_where_the_blur_is_wide() {
+    const COARSE_SIZE: (u32, u32) = (480, 288);
+    let rgba = pattern();
+    let mut scene = bare_scene([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
+    scene.floor.roughness = 0.3;
+    let region = ReferenceScene::new(&scene)
+        .unwrap()
+        .regions(COARSE_SIZE)
+        .reflection;
+    let region_pixels = region.iter().filter(|&&r| r).count() as f64;
+    for method in [Method::GEOMETRIC, Method::TEXTURE] {
+        let mut renderer = renderer_showing(scene.clone(), PATTERN, &rgba);
+        renderer.set_method(method);
+        let coarse = render_to_rgba(&mut renderer, COARSE_SIZE).unwrap();
+        renderer.set_coarse_glossy(false);
+        let every_pixel = render_to_rgba(&mut renderer, COARSE_SIZE).unwrap();
+        let differing = region
+            .iter()
+            .enumerate()
+            .filter(|&(i, &r)| r && coarse[4 * i..4 * i + 3] != every_pixel[4 * i..4 * i + 3])
+            .count() as f64
+            / region_pixels;
+        let score = metrics::flip_of_region(&every_pixel, &coarse, COARSE_SIZE, &region);
+        println!(
+            "{method}, roughness 0.3: {:.0}% of the reflection differs with the coarse estimate, \
+             FLIP {score:.4} against every pixel's own",
+            100.0 * differing
+        );
+        assert!(
+            differing > 0.05,
+            "{method}: only {:.0}% of the reflection's pixels differ with the coarse estimate",
+            100.0 * differing
+        );
+        assert!(
+            score <= GLOSSY_FLIP_TARGET / 3.0,
+            "{method}: the coarse estimate scores {score:.4} against every pixel's own (images \
+             in {})",
+            save_failure(
+                &format!("glossy-coarse-{method}"),
+                COARSE_SIZE,
+                &[("every-pixel", &every_pixel), ("coarse", &coarse)],
+            )
+            .display()
+        );
+    }
+}

@@ -48,7 +48,7 @@ impl FloorMappedReflection {
                 count: None,
             }],
         });
-        let layout = shared.layout_with(device, "geometric-floor", &mapping_layout);
+        let layout = shared.layout_with(device, "geometric-floor", &[&mapping_layout]);
         let floor = PipelineSpec::opaque(
             "geometric-floor: floor",
             &module,

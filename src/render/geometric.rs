@@ -171,7 +171,8 @@ impl GeometricReflection {
     }
 
     /// The frame on a rough floor: the chain and uniforms brought up to date, the screen grown
-    /// by the blur's reach reflected into the polygon, drawn with the glossy pipeline.
+    /// by the blur's reach reflected into the polygon, drawn by the coarse pass, then in the
+    /// frame with the glossy pipeline.
     fn encode_glossy(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let glossy = self.glossy.get_or_insert_with(|| {
             GlossyPolygon::new(
@@ -186,6 +187,10 @@ impl GeometricReflection {
         let polygon = reflection_polygon(frame.floor, frame.scene.camera.eye, &grown);
         self.upload(frame.queue, polygon.as_ref());
         let glossy = self.glossy.as_ref().expect("made above");
+        if frame.coarse_glossy {
+            let (mut pass, coarse) = glossy.begin_coarse_pass(frame, encoder);
+            self.draw_polygon(&mut pass, coarse);
+        }
         let mut pass = frame.begin_main_pass(encoder, "geometric, glossy");
         frame.draw.draw_floor_opaque(&mut pass);
         let pipeline = glossy.bind(&mut pass);

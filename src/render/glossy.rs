@@ -1,13 +1,17 @@
 //! The rough floor's GPU side, for `geometric`: the prefiltered video chain (built once per new
 //! video frame, `shaders/prefilter.wgsl`), the material and the screen in a uniform block, and
-//! the glossy polygon's pipeline (`shaders/geometric_glossy.wgsl`, which samples the lobe and
-//! looks each sample up in the chain). The polygon itself is the reflection of the screen
-//! grown by the blur's reach ([`blur_margin`], from the lobe table), drawn by the geometric
-//! method as it draws its mirror polygon. See `../shared/GLOSSY.md`.
+//! the glossy polygon's two pipelines (`shaders/geometric_glossy.wgsl`, which samples the lobe
+//! and looks each sample up in the chain): the coarse pass ([`super::coarse`]) and the polygon
+//! in the frame, which reads the coarse estimate where the blur is wide and computes its own
+//! where it is narrow. The polygon itself
+//! is the reflection of the screen grown by the blur's reach ([`blur_margin`], from the lobe
+//! table), drawn by the geometric method as it draws its mirror polygon. See
+//! `../shared/GLOSSY.md`.
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
+use super::coarse::{coarse_uniform, CoarseEstimate, COARSE_FORMAT};
 use super::mip_chain::{
     chain_sampler, level_pipeline, level_sampler, prefilter_module_and_layout, MipChain,
     NEXT_LEVEL_ENTRY,
@@ -46,6 +50,7 @@ struct GlossyUniforms {
     v_from_world: [f32; 4],
     chain: [f32; 4],
     material: [f32; 4],
+    coarse: [f32; 4],
 }
 
 /// The video frame blurred at every scale, in a bordered square.
@@ -58,7 +63,12 @@ struct VideoChain {
 /// What the glossy `geometric` draws with; built by the first rough frame, so that a mirror
 /// floor's start-up pays nothing for it.
 pub(crate) struct GlossyPolygon {
+    /// The polygon in the frame (`fs_glossy_upsampled`).
     pipeline: wgpu::RenderPipeline,
+    /// The polygon into the coarse target (`fs_glossy`).
+    coarse_pipeline: wgpu::RenderPipeline,
+    /// Made for the drawing's size; group 3 of `pipeline` reads it.
+    coarse: Option<CoarseEstimate>,
     first_level: wgpu::RenderPipeline,
     next_level: wgpu::RenderPipeline,
     /// Group 2 of the glossy polygon: the uniforms and the chain.
@@ -98,15 +108,26 @@ impl GlossyPolygon {
             "geometric: glossy reflection",
             &polygon_module,
             "vs_glossy",
-            "fs_glossy",
+            "fs_glossy_upsampled",
             super::geometric::LAYOUT,
         );
         spec.blend = Some(PREMULTIPLIED_BLEND);
         // As the mirror polygon: on the floor, right after it, no depth test (see geometric.rs).
         spec.depth_write = false;
         spec.depth_compare = wgpu::CompareFunction::Always;
-        let polygon_layout = shared.layout_with(device, "geometric: glossy", &layout);
+        // Group 3, the coarse estimate: a texture and a sampler, as the video's group.
+        let polygon_layout =
+            shared.layout_with(device, "geometric: glossy", &[&layout, video_layout]);
         let pipeline = spec.build(device, &polygon_layout, target_format);
+        // The coarse pass writes its estimate as it is, alpha (the floor's share) too, into a
+        // target with no depth.
+        spec.label = "geometric: glossy reflection, coarse";
+        spec.fragment_entry = "fs_glossy";
+        spec.blend = None;
+        spec.color_writes = wgpu::ColorWrites::ALL;
+        spec.depth_attachment = false;
+        let coarse_layout = shared.layout_with(device, "geometric: glossy, coarse", &[&layout]);
+        let coarse_pipeline = spec.build(device, &coarse_layout, COARSE_FORMAT);
 
         let (prefilter_module, prefilter_layout) =
             prefilter_module_and_layout(device, "geometric: prefilter", video_layout);
@@ -122,6 +143,8 @@ impl GlossyPolygon {
         };
         Self {
             pipeline,
+            coarse_pipeline,
+            coarse: None,
             first_level: pass("geometric: prefilter, level 0", "fs_first_level"),
             next_level: pass("geometric: prefilter, next level", NEXT_LEVEL_ENTRY),
             layout,
@@ -141,8 +164,9 @@ impl GlossyPolygon {
         self.prefilters
     }
 
-    /// Frees the chain (the method is no longer drawn).
+    /// Frees the chain and the coarse target (the method is no longer drawn).
     pub fn release(&mut self) {
+        self.coarse = None;
         self.chain = None;
         self.chain_upload = None;
     }
@@ -170,6 +194,13 @@ impl GlossyPolygon {
             self.chain = Some((chain, bind_group));
             self.chain_upload = None;
         }
+        CoarseEstimate::fit(
+            &mut self.coarse,
+            frame.device,
+            frame.size,
+            &self.source_layout,
+            &self.level_sampler,
+        );
         if self.chain_upload != Some(frame.video.uploads()) {
             self.prefilter(frame, encoder);
             self.chain_upload = Some(frame.video.uploads());
@@ -201,6 +232,7 @@ impl GlossyPolygon {
                 .to_array(),
             chain: [BORDER, levels as f32, 0.0, 0.0],
             material: material_uniform(floor),
+            coarse: coarse_uniform(frame.size, frame.coarse_glossy),
         };
         frame
             .queue
@@ -208,10 +240,29 @@ impl GlossyPolygon {
         margin
     }
 
-    /// Binds group 2 into `pass`; the pipeline to draw the grown polygon with.
+    /// The coarse pass, its target cleared to nothing and groups 0 to 2 bound; the pipeline to
+    /// draw the grown polygon with in it.
+    pub fn begin_coarse_pass<'e>(
+        &self,
+        frame: &Frame<'_>,
+        encoder: &'e mut wgpu::CommandEncoder,
+    ) -> (wgpu::RenderPass<'e>, &wgpu::RenderPipeline) {
+        let coarse = self.coarse.as_ref().expect("prepare made the target");
+        let mut pass = coarse.begin_pass(encoder, "geometric: glossy, coarse");
+        pass.set_bind_group(0, frame.draw.real_view, &[]);
+        pass.set_bind_group(1, frame.video.bind_group(), &[]);
+        let (_, chain) = self.chain.as_ref().expect("prepare made the chain");
+        pass.set_bind_group(2, chain, &[]);
+        (pass, &self.coarse_pipeline)
+    }
+
+    /// Binds groups 2 and 3 into `pass`, after the coarse pass; the pipeline to draw the grown
+    /// polygon with.
     pub fn bind(&self, pass: &mut wgpu::RenderPass<'_>) -> &wgpu::RenderPipeline {
-        let (_, bind_group) = self.chain.as_ref().expect("prepare made the chain");
-        pass.set_bind_group(2, bind_group, &[]);
+        let (_, chain) = self.chain.as_ref().expect("prepare made the chain");
+        let coarse = self.coarse.as_ref().expect("prepare made the target");
+        pass.set_bind_group(2, chain, &[]);
+        pass.set_bind_group(3, coarse.bind_group(), &[]);
         &self.pipeline
     }
 

@@ -11,7 +11,7 @@ use wgpu::util::DeviceExt;
 
 use super::mip_chain::level_pipeline;
 use super::pipeline::{uniform_texture_sampler_group, uniform_texture_sampler_layout};
-use super::OwnedTarget;
+use super::{begin_colour_pass, OwnedTarget};
 
 /// Each pass's tap offset, in texels of the pass's source.
 const PASS_OFFSETS: [f32; 5] = [0.5, 1.5, 2.5, 2.5, 3.5];
@@ -183,22 +183,7 @@ impl KawaseBlur {
                 k if k % 2 == 0 => (self.ping.view(), wgpu::LoadOp::Clear(wgpu::Color::BLACK)),
                 _ => (self.pong.view(), wgpu::LoadOp::Clear(wgpu::Color::BLACK)),
             };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("texture: kawase pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: target,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = begin_colour_pass(encoder, "texture: kawase pass", target, load);
             if k == last {
                 pass.set_pipeline(&pipelines.last_pass);
                 let mix = f64::from(mix);

@@ -172,22 +172,12 @@ impl MipChain {
         encoder: &'e mut wgpu::CommandEncoder,
         level: usize,
     ) -> wgpu::RenderPass<'e> {
-        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("mip chain level"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &self.levels[level],
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: None,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        })
+        super::begin_colour_pass(
+            encoder,
+            "mip chain level",
+            &self.levels[level],
+            wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+        )
     }
 
     /// Every level after the first, each drawn from the one before by `next_level` (a

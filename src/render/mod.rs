@@ -7,6 +7,7 @@
 //! changes. Bind groups: group 0 is the view (the real one, or the mirrored one for the
 //! stencil method's second pass); group 1 is the current video frame.
 
+mod coarse;
 mod floor_mapped;
 mod geometric;
 mod glossy;
@@ -153,6 +154,9 @@ pub(crate) struct Frame<'a> {
     pub video: &'a VideoTexture,
     /// Whether a new video frame arrived since the last frame drawn.
     pub video_changed: bool,
+    /// Whether a rough floor's wide blur is read from the coarse estimate
+    /// ([`coarse`]) instead of computed at every pixel.
+    pub coarse_glossy: bool,
 }
 
 /// What a pass does with the stencil of its depth-stencil target.
@@ -175,15 +179,7 @@ pub(crate) fn begin_cleared_pass<'e>(
 ) -> wgpu::RenderPass<'e> {
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some(label),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: colour,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Clear(CLEAR_COLOR),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
+        color_attachments: &[colour_attachment(colour, wgpu::LoadOp::Clear(CLEAR_COLOR))],
         depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
             view: depth,
             depth_ops: Some(wgpu::Operations {
@@ -198,6 +194,40 @@ pub(crate) fn begin_cleared_pass<'e>(
         timestamp_writes: None,
         occlusion_query_set: None,
         multiview_mask: None,
+    })
+}
+
+/// A pass into `colour` alone, no depth: the passes that make a texture for the frame's main
+/// pass to read (a chain's levels, a blur's, a coarse estimate).
+pub(crate) fn begin_colour_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    label: &str,
+    colour: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[colour_attachment(colour, load)],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
+/// `view` as a pass's colour target, loaded as `load` says and kept.
+fn colour_attachment(
+    view: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> Option<wgpu::RenderPassColorAttachment<'_>> {
+    Some(wgpu::RenderPassColorAttachment {
+        view,
+        depth_slice: None,
+        resolve_target: None,
+        ops: wgpu::Operations {
+            load,
+            store: wgpu::StoreOp::Store,
+        },
     })
 }
 
@@ -350,6 +380,8 @@ pub struct Renderer {
     objects: Vec<crate::scene::SceneObject>,
     /// Whether objects outside a view's frustum are skipped (on unless a test turns it off).
     culling: bool,
+    /// See [`Renderer::set_coarse_glossy`].
+    coarse_glossy: bool,
     /// This frame's solids (index ranges) for the real view and the mirrored one.
     real_solids: Vec<std::ops::Range<u32>>,
     mirrored_solids: Vec<std::ops::Range<u32>>,
@@ -420,6 +452,7 @@ impl Renderer {
             vertex_count: meshes.vertex_count(),
             objects: meshes.objects,
             culling: true,
+            coarse_glossy: true,
             real_solids: Vec::new(),
             mirrored_solids: Vec::new(),
             scene,
@@ -488,6 +521,14 @@ impl Renderer {
     /// either way, which the tests check.
     pub fn set_culling(&mut self, culling: bool) {
         self.culling = culling;
+    }
+
+    /// Turns the coarse estimate of a rough floor's reflection off or on (on by default; see
+    /// `coarse.rs`): off, every pixel of the reflection computes its own, at several times the
+    /// cost. The pictures differ by little, which `tests/glossy.rs` bounds, and the benchmark
+    /// times both.
+    pub fn set_coarse_glossy(&mut self, coarse: bool) {
+        self.coarse_glossy = coarse;
     }
 
     /// The objects (walls, benches, pillars) the last frame drew in the real view and in the
@@ -607,6 +648,7 @@ impl Renderer {
             },
             video: &self.video,
             video_changed: self.video.uploads() != self.uploads_drawn,
+            coarse_glossy: self.coarse_glossy,
         };
         let mut encoder = self
             .device

@@ -15,6 +15,9 @@ pub(crate) struct PipelineSpec<'a> {
     pub blend: Option<wgpu::BlendState>,
     /// The mirrored pass flips winding: the mirror has determinant -1.
     pub front_face: wgpu::FrontFace,
+    /// False for a pass with no depth-stencil target, which the depth and stencil fields
+    /// then do not apply to.
+    pub depth_attachment: bool,
     pub depth_write: bool,
     pub depth_compare: wgpu::CompareFunction,
     pub stencil: wgpu::StencilState,
@@ -38,6 +41,7 @@ impl<'a> PipelineSpec<'a> {
             vertex_layout,
             blend: None,
             front_face: wgpu::FrontFace::Ccw,
+            depth_attachment: true,
             depth_write: true,
             depth_compare: wgpu::CompareFunction::Less,
             stencil: wgpu::StencilState::default(),
@@ -71,7 +75,7 @@ impl<'a> PipelineSpec<'a> {
                 cull_mode: Some(wgpu::Face::Back),
                 ..Default::default()
             },
-            depth_stencil: Some(wgpu::DepthStencilState {
+            depth_stencil: self.depth_attachment.then(|| wgpu::DepthStencilState {
                 format: super::DEPTH_FORMAT,
                 depth_write_enabled: Some(self.depth_write),
                 depth_compare: Some(self.depth_compare),

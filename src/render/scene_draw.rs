@@ -108,21 +108,22 @@ impl ScenePipelines {
         &self.layout
     }
 
-    /// The shared layout with a method's own bind group 2 (for a stage that reads more than
-    /// the view and the video).
+    /// The shared layout with a method's own bind groups, 2 onwards (for a stage that reads
+    /// more than the view and the video).
     pub fn layout_with(
         &self,
         device: &wgpu::Device,
         label: &str,
-        group_2: &wgpu::BindGroupLayout,
+        own_groups: &[&wgpu::BindGroupLayout],
     ) -> wgpu::PipelineLayout {
+        let groups: Vec<Option<&wgpu::BindGroupLayout>> = [&self.view_layout, &self.video_layout]
+            .into_iter()
+            .chain(own_groups.iter().copied())
+            .map(Some)
+            .collect();
         device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some(label),
-            bind_group_layouts: &[
-                Some(&self.view_layout),
-                Some(&self.video_layout),
-                Some(group_2),
-            ],
+            bind_group_layouts: &groups,
             immediate_size: 0,
         })
     }

@@ -16,7 +16,8 @@
 //! On a rough floor the reflection pass also leaves each point's distance from the floor in the
 //! target's alpha, the target gets a mip chain, and the floor samples the GGX lobe in it
 //! (`shaders/texture_glossy.wgsl`): the blur from the reflection pass's own distances, as
-//! `geometric` takes it from the screen's plane.
+//! `geometric` takes it from the screen's plane. Where that blur is wide the floor reads the
+//! estimate from a coarse pass ([`super::coarse`]), as `geometric` does.
 //!
 //! The target's size ([`TargetSize`]) is the method's parameter: a scale of the drawing size
 //! (`ReflectorNode`'s `resolution`), or a fixed square (`Reflector`'s 512, drei's 256). A
@@ -28,6 +29,7 @@ use std::rc::Rc;
 
 use bytemuck::{Pod, Zeroable};
 
+use super::coarse::{coarse_uniform, CoarseEstimate, COARSE_FORMAT};
 use super::glossy::material_uniform;
 use super::kawase::{blur_mix, KawaseBlur, KawasePipelines};
 use super::mip_chain::{
@@ -98,6 +100,7 @@ struct GlossyReflectionUniforms {
     placement: [f32; 4],
     material: [f32; 4],
     chain: [f32; 4],
+    coarse: [f32; 4],
 }
 
 /// The reflection target of one size: its colour, its depth, and the floor's bind group
@@ -168,6 +171,8 @@ struct GlossyPipelines {
     solid_mirrored: wgpu::RenderPipeline,
     screen_mirrored: wgpu::RenderPipeline,
     floor: wgpu::RenderPipeline,
+    /// The floor into the coarse estimate.
+    coarse_floor: wgpu::RenderPipeline,
     next_level: wgpu::RenderPipeline,
     /// The video's layout (a texture and a sampler), which the level passes read through.
     source_layout: wgpu::BindGroupLayout,
@@ -194,8 +199,29 @@ impl GlossyPipelines {
             ["fs_solid_mirrored_distance", "fs_screen_mirrored_distance"],
             wgpu::ColorWrites::ALL,
         );
-        let floor_layout = shared.layout_with(device, "texture: glossy floor", reflection_layout);
         let source_layout = frame.video.bind_group_layout().clone();
+        // Group 3, the coarse estimate: a texture and a sampler, as the video's group.
+        let floor_layout = shared.layout_with(
+            device,
+            "texture: glossy floor",
+            &[reflection_layout, &source_layout],
+        );
+        let coarse_layout = shared.layout_with(
+            device,
+            "texture: glossy floor, coarse",
+            &[reflection_layout],
+        );
+        // The coarse pass writes its estimate as it is, alpha (the floor's share) too, into a
+        // target with no depth.
+        let mut coarse_floor = PipelineSpec::opaque(
+            "texture: glossy floor, coarse",
+            &module,
+            "vs_floor",
+            "fs_floor_glossy_coarse",
+            FLOOR_LAYOUT,
+        );
+        coarse_floor.color_writes = wgpu::ColorWrites::ALL;
+        coarse_floor.depth_attachment = false;
         let (prefilter_module, prefilter_layout) =
             prefilter_module_and_layout(device, "texture: reflection levels", &source_layout);
         Self {
@@ -209,6 +235,7 @@ impl GlossyPipelines {
                 FLOOR_LAYOUT,
             )
             .build(device, &floor_layout, target_format),
+            coarse_floor: coarse_floor.build(device, &coarse_layout, COARSE_FORMAT),
             // The kernel's taps stay inside each level (a level's outer texel centre lies a
             // whole texel of the level before inside it), so nothing past the picture's
             // edge is ever read.
@@ -272,7 +299,7 @@ impl TexturePipelines {
             wgpu::ColorWrites::COLOR,
         );
         let reflection_layout = uniform_texture_sampler_layout(device, "texture: reflection");
-        let floor_layout = shared.layout_with(device, "texture: floor", &reflection_layout);
+        let floor_layout = shared.layout_with(device, "texture: floor", &[&reflection_layout]);
         let floor_reflected = PipelineSpec::opaque(
             "texture: floor reflected",
             &floor_module,
@@ -306,6 +333,8 @@ pub(crate) struct TextureReflection {
     target: Option<ReflectionTarget>,
     /// Made by the first rough frame at the target's size.
     glossy: Option<GlossyTarget>,
+    /// Made by the first rough frame at the drawing's size.
+    coarse: Option<CoarseEstimate>,
     kawase: Option<KawaseBlur>,
     target_format: wgpu::TextureFormat,
 }
@@ -326,6 +355,7 @@ impl TextureReflection {
             ),
             target: None,
             glossy: None,
+            coarse: None,
             kawase: None,
             target_format: build.target_format,
         }
@@ -397,6 +427,13 @@ impl TextureReflection {
             &mut glossy_target.solids,
         );
         let texels_per_pixel = ((pixels.0 * pixels.1) as f32 / (width * height)).sqrt() / widening;
+        let coarse = CoarseEstimate::fit(
+            &mut self.coarse,
+            frame.device,
+            frame.size,
+            &pipelines.source_layout,
+            &pipelines.level_sampler,
+        );
         let uniforms = GlossyReflectionUniforms {
             placement: [
                 1.0 / width,
@@ -411,6 +448,7 @@ impl TextureReflection {
                 0.0,
                 0.0,
             ],
+            coarse: coarse_uniform(frame.size, frame.coarse_glossy),
         };
         frame
             .queue
@@ -429,9 +467,18 @@ impl TextureReflection {
         glossy_target
             .chain
             .encode_next_levels(encoder, &pipelines.next_level);
+        if frame.coarse_glossy {
+            let mut pass = coarse.begin_pass(encoder, "texture: glossy floor, coarse");
+            pass.set_pipeline(&pipelines.coarse_floor);
+            pass.set_bind_group(0, frame.draw.real_view, &[]);
+            pass.set_bind_group(1, frame.video.bind_group(), &[]);
+            pass.set_bind_group(2, &glossy_target.bind_group, &[]);
+            frame.draw.buffers.draw_floor(&mut pass);
+        }
         let mut pass = frame.begin_main_pass(encoder, "texture, glossy");
         pass.set_pipeline(&pipelines.floor);
         pass.set_bind_group(2, &glossy_target.bind_group, &[]);
+        pass.set_bind_group(3, coarse.bind_group(), &[]);
         frame.draw.buffers.draw_floor(&mut pass);
         frame.draw.draw_objects(&mut pass);
     }
@@ -551,6 +598,7 @@ impl ReflectionMethod for TextureReflection {
     fn release(&mut self) {
         self.target = None;
         self.glossy = None;
+        self.coarse = None;
         self.kawase = None;
     }
 

@@ -1,7 +1,8 @@
 //! `bench --glossy`: what a rough floor costs and how right it is. Per cell (views x
 //! resolutions x complexities) `geometric`, `texture@1` and `texture@256-kawase` (drei's blur)
 //! are timed on the mirror floor and at each roughness, beside `none`, in the same shuffled rounds, and compared round by round
-//! (`bench::paired`); per view and roughness every method's picture is scored against the GGX
+//! (`bench::paired`), `geometric` and `texture@1` also with every pixel computing its own
+//! estimate (the coarse estimate off, `Renderer::set_coarse_glossy`); per view and roughness every method's picture is scored against the GGX
 //! ground truth, in the full room and the bare one (screen, floor, walls), and `geometric`
 //! also against the truth of its own model (the floor reflecting the screen alone). The
 //! mirror-only methods are scored as they draw, mirrors: their error grows with roughness, and
@@ -55,6 +56,9 @@ const TIMED: [Method; 3] = [Method::GEOMETRIC, Method::TEXTURE, Method::TEXTURE_
 #[derive(Debug, Serialize)]
 struct GlossyCell {
     method: String,
+    /// Whether the rough floor's wide blur was read from the coarse estimate (the default);
+    /// false: every pixel computed its own.
+    coarse_estimate: bool,
     view: String,
     width: u32,
     height: u32,
@@ -252,21 +256,46 @@ fn accuracy(
 
 /// What is timed in each cell: `none`, `stencil` (a mirror at every roughness), then each of
 /// [`TIMED`] on the mirror floor and at each roughness.
-fn entries() -> Vec<(Method, f32)> {
-    let mut entries = vec![(Method::NONE, 0.0), (Method::STENCIL, 0.0)];
+/// What one timed entry draws.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Entry {
+    method: Method,
+    roughness: f32,
+    /// See [`GlossyCell::coarse_estimate`].
+    coarse: bool,
+}
+
+/// The methods whose rough floors are timed with the coarse estimate off too.
+const TIMED_EVERY_PIXEL: [Method; 2] = [Method::GEOMETRIC, Method::TEXTURE];
+
+fn entries() -> Vec<Entry> {
+    let entry = |method, roughness, coarse| Entry {
+        method,
+        roughness,
+        coarse,
+    };
+    let mut entries = vec![
+        entry(Method::NONE, 0.0, true),
+        entry(Method::STENCIL, 0.0, true),
+    ];
     for method in TIMED {
-        entries.push((method, 0.0));
-        entries.extend(ROUGHNESSES.map(|r| (method, r)));
+        entries.push(entry(method, 0.0, true));
+        entries.extend(ROUGHNESSES.map(|r| entry(method, r, true)));
+        if TIMED_EVERY_PIXEL.contains(&method) {
+            entries.extend(ROUGHNESSES.map(|r| entry(method, r, false)));
+        }
     }
     entries
 }
 
-/// Switches to an entry: the method and the floor's roughness (uniforms only).
-fn switch_to(renderer: &mut Renderer, (method, roughness): (Method, f32)) {
+/// Switches to an entry: the method, the floor's roughness (uniforms only) and the coarse
+/// estimate.
+fn switch_to(renderer: &mut Renderer, entry: Entry) {
     let mut scene = renderer.scene().clone();
-    scene.floor.roughness = roughness;
+    scene.floor.roughness = entry.roughness;
     renderer.set_scene(scene).expect("a valid roughness");
-    renderer.set_method(method);
+    renderer.set_method(entry.method);
+    renderer.set_coarse_glossy(entry.coarse);
 }
 
 fn timing(
@@ -323,16 +352,22 @@ fn timing(
                     }
                 }
                 let none = &timings[0];
-                for (i, &(method, roughness)) in entries.iter().enumerate().skip(1) {
+                for (i, &entry) in entries.iter().enumerate().skip(1) {
+                    let Entry {
+                        method,
+                        roughness,
+                        coarse,
+                    } = entry;
                     let mirror = entries
                         .iter()
-                        .position(|&e| e == (method, 0.0))
+                        .position(|e| e.method == method && e.roughness == 0.0)
                         .filter(|_| roughness > 0.0)
                         .map(|m| &timings[m]);
                     let timing = &timings[i];
                     let mut sorted = timing.frame_ms.clone();
                     cells.push(GlossyCell {
                         method: method.name().into(),
+                        coarse_estimate: coarse,
                         view: view.0.into(),
                         width: size.0,
                         height: size.1,
@@ -365,7 +400,7 @@ fn summarise(cells: &[GlossyCell], scores: &[GlossyScore]) -> GlossySummary {
     let ratios = |method: Method| -> Vec<Ratio> {
         cells
             .iter()
-            .filter(|c| c.method == method.name())
+            .filter(|c| c.method == method.name() && c.coarse_estimate)
             .filter_map(|c| c.over_mirror)
             .collect()
     };
@@ -440,7 +475,8 @@ fn table(
     );
     out += "Frame time of each method on the rough floor over its own on the mirror floor \
             (and over `none`'s), median over rounds with its 95% bootstrap interval; each \
-            frame uploads a new video frame, which `geometric` prefilters.\n\n";
+            frame uploads a new video frame, which `geometric` prefilters. \"every pixel\": \
+            the coarse estimate off, each pixel computing its own.\n\n";
     out += "| method | view | size | vertices | roughness | over mirror | over none | prefilters/frame |\n";
     out += "|---|---|---|---|---|---|---|---|\n";
     let ratio = |r: &Option<Ratio>| {
@@ -450,8 +486,13 @@ fn table(
     };
     for c in cells {
         out += &format!(
-            "| {} | ({}) | {}x{} | {} | {} | {} | {} | {:.2} |\n",
+            "| {}{} | ({}) | {}x{} | {} | {} | {} | {} | {:.2} |\n",
             c.method,
+            if c.coarse_estimate {
+                ""
+            } else {
+                ", every pixel"
+            },
             c.view,
             c.width,
             c.height,
@@ -500,7 +541,12 @@ fn chart<DB: DrawingBackend>(
         };
         cells
             .iter()
-            .filter(|c| c.method == method.name() && c.roughness == drawn && c.view == view)
+            .filter(|c| {
+                c.method == method.name()
+                    && c.coarse_estimate
+                    && c.roughness == drawn
+                    && c.view == view
+            })
             .filter_map(|c| c.over_none.map(|r| r.median))
             .collect()
     };
