@@ -7,9 +7,9 @@
 // ../shared/GLOSSY.md.
 //
 // Where the blur is wide the estimate changes slowly across the image, so it is computed
-// first at a pixel per 4x4 block (`fs_glossy`, the coarse pass) and read back there; only
-// where the blur is narrow, near where the screen meets the floor, does a pixel compute it
-// itself (`fs_glossy_upsampled`).
+// first at a pixel per 4x4 block (`fs_glossy_coarse`, the coarse pass) and read back there
+// (`fs_glossy`); only where the blur is narrow, near where the screen meets the floor, does a
+// pixel compute it itself.
 
 // Group 2. Mirrors `GlossyUniforms` in src/render/glossy.rs.
 struct Glossy {
@@ -128,7 +128,7 @@ fn glossy_estimate(world: vec3<f32>, frame: FloorFrame) -> vec4<f32> {
 
 // The coarse pass: the estimate at a pixel per 4x4 block, into a texture of its own.
 @fragment
-fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
+fn fs_glossy_coarse(in: GlossyOut) -> @location(0) vec4<f32> {
     return glossy_estimate(in.world, floor_frame(in.world));
 }
 
@@ -137,7 +137,7 @@ fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
 // screen's plane, in video texels, over the video texels one pixel spans there (from the
 // derivatives of where the mirror ray lands, taken before any branch).
 @fragment
-fn fs_glossy_upsampled(in: GlossyOut) -> @location(0) vec4<f32> {
+fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
     let n = view.floor_plane.xyz;
     let to_eye = normalize(view.eye.xyz - in.world);
     let mirror = 2.0 * dot(n, to_eye) * n - to_eye;

@@ -4,7 +4,7 @@
 //! rasteriser that pays per pixel. So both glossy methods first draw their estimate into a
 //! target of their own at this scale (a pass with no depth, cleared to nothing), and the
 //! frame's floor reads it back where the blur is wide and computes its own only where the blur
-//! is narrow, near where things meet the floor. The shaders' side is `coarse_share` in
+//! is narrow, near where things meet the floor. The shaders' side is `full_share` in
 //! `shaders/ggx.wgsl`.
 
 use super::{begin_colour_pass, OwnedTarget};

@@ -31,7 +31,7 @@ use crate::scene::Floor;
 /// height above the floor; the tails beyond it are cut.
 pub(crate) const BORDER: f32 = 0.5;
 
-/// The lobe's directions per fragment, each a lookup in the chain (see `fs_glossy`). Measured
+/// The lobe's directions per fragment, each a lookup in the chain (`glossy_estimate`). Measured
 /// against the truth (`tests/glossy.rs`, bare room, 240x144): 16 samples reach mean FLIP 0.04-0.06
 /// over the reflection at roughness 0.15-0.5, 32 reach 0.02-0.04; the truth's own noise there
 /// is about 0.013.
@@ -63,9 +63,9 @@ struct VideoChain {
 /// What the glossy `geometric` draws with; built by the first rough frame, so that a mirror
 /// floor's start-up pays nothing for it.
 pub(crate) struct GlossyPolygon {
-    /// The polygon in the frame (`fs_glossy_upsampled`).
+    /// The polygon in the frame (`fs_glossy`).
     pipeline: wgpu::RenderPipeline,
-    /// The polygon into the coarse target (`fs_glossy`).
+    /// The polygon into the coarse target (`fs_glossy_coarse`).
     coarse_pipeline: wgpu::RenderPipeline,
     /// Made for the drawing's size; group 3 of `pipeline` reads it.
     coarse: Option<CoarseEstimate>,
@@ -108,7 +108,7 @@ impl GlossyPolygon {
             "geometric: glossy reflection",
             &polygon_module,
             "vs_glossy",
-            "fs_glossy_upsampled",
+            "fs_glossy",
             super::geometric::LAYOUT,
         );
         spec.blend = Some(PREMULTIPLIED_BLEND);
@@ -122,7 +122,7 @@ impl GlossyPolygon {
         // The coarse pass writes its estimate as it is, alpha (the floor's share) too, into a
         // target with no depth.
         spec.label = "geometric: glossy reflection, coarse";
-        spec.fragment_entry = "fs_glossy";
+        spec.fragment_entry = "fs_glossy_coarse";
         spec.blend = None;
         spec.color_writes = wgpu::ColorWrites::ALL;
         spec.depth_attachment = false;
