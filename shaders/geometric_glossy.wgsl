@@ -157,14 +157,14 @@ fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {
         blur = lobe_spread_across(glossy.material.x, frame.to_eye.z) * travel * texels_per_metre
             / max(pixel_texels, 1e-6);
     }
-    let coarse = textureSampleLevel(coarse_texture, coarse_sampler, in.clip.xy * glossy.coarse.xy,
-        0.0);
     let to_full = full_share(blur, glossy.coarse);
-    if to_full <= 0.0 {
-        return coarse;
-    }
     if to_full >= 1.0 {
         return glossy_estimate(in.world, frame);
+    }
+    let coarse = textureSampleLevel(coarse_texture, coarse_sampler, in.clip.xy * glossy.coarse.xy,
+        0.0);
+    if to_full <= 0.0 {
+        return coarse;
     }
     return mix(coarse, glossy_estimate(in.world, frame), to_full);
 }

@@ -72,11 +72,10 @@ fn mirror_ray(clip_xy: vec2<f32>) -> MirrorRay {
 // Filtered importance sampling of the reflection target: (sum w reflection / N, W), the
 // reflection premultiplied and the share of the floor it takes, as the truth shades a floor
 // pixel: floor (1 - W) + sum w reflection / N.
-fn reflection_estimate(world: vec3<f32>, ray: MirrorRay) -> vec4<f32> {
+fn reflection_estimate(world: vec3<f32>, frame: FloorFrame, ray: MirrorRay) -> vec4<f32> {
     let n = view.floor_plane.xyz;
     let travel = ray.travel;
     let from_eye = length(view.eye.xyz - world);
-    let frame = floor_frame(world);
     let count = u32(reflection.material.w);
     // A length across the ray at `travel` past the floor, as target texels.
     let texels_per_length = reflection.placement.w * reflection.placement.z / (from_eye + travel);
@@ -111,7 +110,8 @@ const JUMP_ABOVE: f32 = 0.03;
 @fragment
 fn fs_floor_glossy_coarse(in: FloorOut) -> @location(0) vec4<f32> {
     // The fragment's place in the drawing's pixels, which the target's placement is in.
-    return reflection_estimate(in.world, mirror_ray(in.clip.xy * reflection.coarse.zw));
+    return reflection_estimate(in.world, floor_frame(in.world),
+        mirror_ray(in.clip.xy * reflection.coarse.zw));
 }
 
 // The floor in the frame. The blur's width in pixels here is the lobe's spread across the
@@ -122,6 +122,7 @@ fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
     let floor_colour = lit(floor_albedo(in.world), view.floor_plane.xyz);
     let ray = mirror_ray(in.clip.xy);
     let from_eye = length(view.eye.xyz - in.world);
+    // As floor_frame's `to_eye.z`, without the frame, which most fragments never need.
     let mu = max(dot(normalize(view.eye.xyz - in.world), view.floor_plane.xyz), 1e-4);
     let blur = lobe_spread_across(reflection.material.x, mu) * ray.travel
         * reflection.placement.w / (from_eye + ray.travel);
@@ -134,14 +135,15 @@ fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
     let to_full = max(full_share(blur, reflection.coarse),
         smoothstep(JUMP_BELOW, JUMP_ABOVE, abs(around - ray.encoded)));
     var estimate: vec4<f32>;
-    if to_full <= 0.0 {
+    if to_full >= 1.0 {
+        estimate = reflection_estimate(in.world, floor_frame(in.world), ray);
+    } else {
         estimate = textureSampleLevel(coarse_texture, coarse_sampler,
             in.clip.xy * reflection.coarse.xy, 0.0);
-    } else if to_full >= 1.0 {
-        estimate = reflection_estimate(in.world, ray);
-    } else {
-        estimate = mix(textureSampleLevel(coarse_texture, coarse_sampler,
-            in.clip.xy * reflection.coarse.xy, 0.0), reflection_estimate(in.world, ray), to_full);
+        if to_full > 0.0 {
+            estimate = mix(estimate, reflection_estimate(in.world, floor_frame(in.world), ray),
+                to_full);
+        }
     }
     return vec4<f32>(floor_colour * (1.0 - estimate.a) + estimate.rgb, 1.0);
 }

@@ -7,7 +7,8 @@
 //! is narrow, near where things meet the floor. The shaders' side is `full_share` in
 //! `shaders/ggx.wgsl`.
 
-use super::{begin_colour_pass, OwnedTarget};
+use super::pipeline::{texture_sampler_group, PipelineSpec};
+use super::{begin_colour_pass, Frame, OwnedTarget};
 
 /// The coarse pass draws a pixel per this many each way: a 16th of the lookups where it is
 /// used.
@@ -49,41 +50,53 @@ impl CoarseEstimate {
             COARSE_FORMAT,
             wgpu::TextureUsages::TEXTURE_BINDING,
         );
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("coarse rough reflection"),
+        let bind_group = texture_sampler_group(
+            device,
+            "coarse rough reflection",
             layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(target.view()),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::Sampler(sampler),
-                },
-            ],
-        });
+            target.view(),
+            sampler,
+        );
         current.insert(Self { target, bind_group })
     }
 
-    /// The coarse pass, its target cleared to nothing.
+    /// The coarse pass, its target cleared to nothing, the real view and the video bound as
+    /// in the frame's main pass (groups 0 and 1).
     pub fn begin_pass<'e>(
         &self,
+        frame: &Frame<'_>,
         encoder: &'e mut wgpu::CommandEncoder,
         label: &str,
     ) -> wgpu::RenderPass<'e> {
-        begin_colour_pass(
+        let mut pass = begin_colour_pass(
             encoder,
             label,
             self.target.view(),
             wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-        )
+        );
+        pass.set_bind_group(0, frame.draw.real_view, &[]);
+        pass.set_bind_group(1, frame.video.bind_group(), &[]);
+        pass
     }
 
     /// Reads the estimate in the frame's pass (each glossy method's group 3).
     pub fn bind_group(&self) -> &wgpu::BindGroup {
         &self.bind_group
     }
+}
+
+/// `spec` (a method's glossy stage, its fragment entry the coarse one) as the coarse pass draws
+/// it: the estimate written as it is, alpha (the floor's share) too, with no blending and no
+/// depth, into [`COARSE_FORMAT`].
+pub(crate) fn coarse_pipeline(
+    device: &wgpu::Device,
+    mut spec: PipelineSpec<'_>,
+    layout: &wgpu::PipelineLayout,
+) -> wgpu::RenderPipeline {
+    spec.blend = None;
+    spec.color_writes = wgpu::ColorWrites::ALL;
+    spec.depth_attachment = false;
+    spec.build(device, layout, COARSE_FORMAT)
 }
 
 /// What the shaders' `full_share` needs, as a uniform: xy, one over the drawing's size in

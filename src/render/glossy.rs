@@ -11,7 +11,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-use super::coarse::{coarse_uniform, CoarseEstimate, COARSE_FORMAT};
+use super::coarse::{coarse_pipeline, coarse_uniform, CoarseEstimate};
 use super::mip_chain::{
     chain_sampler, level_pipeline, level_sampler, prefilter_module_and_layout, MipChain,
     NEXT_LEVEL_ENTRY,
@@ -119,15 +119,10 @@ impl GlossyPolygon {
         let polygon_layout =
             shared.layout_with(device, "geometric: glossy", &[&layout, video_layout]);
         let pipeline = spec.build(device, &polygon_layout, target_format);
-        // The coarse pass writes its estimate as it is, alpha (the floor's share) too, into a
-        // target with no depth.
         spec.label = "geometric: glossy reflection, coarse";
         spec.fragment_entry = "fs_glossy_coarse";
-        spec.blend = None;
-        spec.color_writes = wgpu::ColorWrites::ALL;
-        spec.depth_attachment = false;
         let coarse_layout = shared.layout_with(device, "geometric: glossy, coarse", &[&layout]);
-        let coarse_pipeline = spec.build(device, &coarse_layout, COARSE_FORMAT);
+        let coarse_pipeline = coarse_pipeline(device, spec, &coarse_layout);
 
         let (prefilter_module, prefilter_layout) =
             prefilter_module_and_layout(device, "geometric: prefilter", video_layout);
@@ -248,9 +243,7 @@ impl GlossyPolygon {
         encoder: &'e mut wgpu::CommandEncoder,
     ) -> (wgpu::RenderPass<'e>, &wgpu::RenderPipeline) {
         let coarse = self.coarse.as_ref().expect("prepare made the target");
-        let mut pass = coarse.begin_pass(encoder, "geometric: glossy, coarse");
-        pass.set_bind_group(0, frame.draw.real_view, &[]);
-        pass.set_bind_group(1, frame.video.bind_group(), &[]);
+        let mut pass = coarse.begin_pass(frame, encoder, "geometric: glossy, coarse");
         let (_, chain) = self.chain.as_ref().expect("prepare made the chain");
         pass.set_bind_group(2, chain, &[]);
         (pass, &self.coarse_pipeline)

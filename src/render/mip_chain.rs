@@ -4,6 +4,8 @@
 //! bordered square), glossy `texture` one of its reflection target (level 0 is the reflection
 //! pass itself).
 
+use super::pipeline::texture_sampler_group;
+
 /// The fixed-point kernel of `fs_next_level`: level k + 1 from level k.
 pub(crate) const NEXT_LEVEL_ENTRY: &str = "fs_next_level";
 
@@ -129,22 +131,7 @@ impl MipChain {
             .collect();
         let sources = levels[..levels.len() - 1]
             .iter()
-            .map(|view| {
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some(label),
-                    layout: source_layout,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 0,
-                            resource: wgpu::BindingResource::TextureView(view),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: wgpu::BindingResource::Sampler(sampler),
-                        },
-                    ],
-                })
-            })
+            .map(|view| texture_sampler_group(device, label, source_layout, view, sampler))
             .collect();
         Self {
             all_levels: texture.create_view(&wgpu::TextureViewDescriptor::default()),

@@ -156,6 +156,31 @@ pub(crate) fn uniform_texture_sampler_group(
     })
 }
 
+/// A group of a texture (binding 0) and its sampler (1), the video's layout: the video frame,
+/// a chain level read by the next, the coarse estimate.
+pub(crate) fn texture_sampler_group(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    view: &wgpu::TextureView,
+    sampler: &wgpu::Sampler,
+) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(view),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::Sampler(sampler),
+            },
+        ],
+    })
+}
+
 /// A uniform block, bound whole: what every method's uniform binding is.
 pub(crate) const UNIFORM_BLOCK: wgpu::BindingType = wgpu::BindingType::Buffer {
     ty: wgpu::BufferBindingType::Uniform,

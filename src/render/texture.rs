@@ -29,7 +29,7 @@ use std::rc::Rc;
 
 use bytemuck::{Pod, Zeroable};
 
-use super::coarse::{coarse_uniform, CoarseEstimate, COARSE_FORMAT};
+use super::coarse::{coarse_pipeline, coarse_uniform, CoarseEstimate};
 use super::glossy::material_uniform;
 use super::kawase::{blur_mix, KawaseBlur, KawasePipelines};
 use super::mip_chain::{
@@ -211,17 +211,6 @@ impl GlossyPipelines {
             "texture: glossy floor, coarse",
             &[reflection_layout],
         );
-        // The coarse pass writes its estimate as it is, alpha (the floor's share) too, into a
-        // target with no depth.
-        let mut coarse_floor = PipelineSpec::opaque(
-            "texture: glossy floor, coarse",
-            &module,
-            "vs_floor",
-            "fs_floor_glossy_coarse",
-            FLOOR_LAYOUT,
-        );
-        coarse_floor.color_writes = wgpu::ColorWrites::ALL;
-        coarse_floor.depth_attachment = false;
         let (prefilter_module, prefilter_layout) =
             prefilter_module_and_layout(device, "texture: reflection levels", &source_layout);
         Self {
@@ -235,7 +224,17 @@ impl GlossyPipelines {
                 FLOOR_LAYOUT,
             )
             .build(device, &floor_layout, target_format),
-            coarse_floor: coarse_floor.build(device, &coarse_layout, COARSE_FORMAT),
+            coarse_floor: coarse_pipeline(
+                device,
+                PipelineSpec::opaque(
+                    "texture: glossy floor, coarse",
+                    &module,
+                    "vs_floor",
+                    "fs_floor_glossy_coarse",
+                    FLOOR_LAYOUT,
+                ),
+                &coarse_layout,
+            ),
             // The kernel's taps stay inside each level (a level's outer texel centre lies a
             // whole texel of the level before inside it), so nothing past the picture's
             // edge is ever read.
@@ -468,10 +467,8 @@ impl TextureReflection {
             .chain
             .encode_next_levels(encoder, &pipelines.next_level);
         if frame.coarse_glossy {
-            let mut pass = coarse.begin_pass(encoder, "texture: glossy floor, coarse");
+            let mut pass = coarse.begin_pass(frame, encoder, "texture: glossy floor, coarse");
             pass.set_pipeline(&pipelines.coarse_floor);
-            pass.set_bind_group(0, frame.draw.real_view, &[]);
-            pass.set_bind_group(1, frame.video.bind_group(), &[]);
             pass.set_bind_group(2, &glossy_target.bind_group, &[]);
             frame.draw.buffers.draw_floor(&mut pass);
         }

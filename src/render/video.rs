@@ -117,20 +117,7 @@ impl VideoTexture {
         texture: &wgpu::Texture,
     ) -> wgpu::BindGroup {
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("video"),
-            layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&view),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: wgpu::BindingResource::Sampler(sampler),
-                },
-            ],
-        })
+        super::pipeline::texture_sampler_group(device, "video", layout, &view, sampler)
     }
 
     pub(crate) fn bind_group_layout(&self) -> &wgpu::BindGroupLayout {
