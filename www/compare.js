@@ -184,11 +184,15 @@ class ThreeEngine {
       const Target = this.backend === 'webgpu' ? THREE.RenderTarget : THREE.WebGLRenderTarget;
       this.target = new Target(width, height, { colorSpace: THREE.SRGBColorSpace, type: THREE.UnsignedByteType, depthBuffer: true, samples: 0 });
       this.size = [width, height];
-      this.camera.aspect = width / height;
-      this.camera.updateProjectionMatrix();
       // Reflector's target: the drawing size (devicePixelRatio 1); ReflectorNode follows the
       // drawing buffer by itself (resolutionScale 1).
       this.reflectorFull?.getRenderTarget().setSize(width, height);
+    }
+    // After either change: a rebuilt scene has a new camera (built square), and a cell of
+    // another scene at the same size would otherwise be drawn through it, stretched.
+    if (this.camera.aspect !== width / height) {
+      this.camera.aspect = width / height;
+      this.camera.updateProjectionMatrix();
     }
   }
 

@@ -1,5 +1,5 @@
-// The three.js comparison page (www/compare.html, issue 13) on both backends, on one small
-// cell with few frames: both engines draw the same scene (their frames read back agree on the
+// The three.js comparison page (www/compare.html, issue 13) on both backends, on two small
+// cells of one size with few frames: both engines draw the same scene (their frames read back agree on the
 // screen and on its reflection, and the reflection variants really reflect), every variant
 // times positive, finite frames, and bad options are refused with a message, not an
 // uncaught exception. Run by `make test-e2e`.
@@ -11,6 +11,10 @@ import { closePagesAfterEach, describeEachBackend, serveRepository } from './sui
 import { PNG } from 'pngjs';
 
 const CELL = { width: 320, height: 240, vertexBudget: 10494, view: 'b' };
+// Drawn first, at the same size: the pictures come from a scene built again without a resize,
+// as most cells of `make bench`'s run are (three.js's camera, made anew, once kept a square
+// aspect there and drew the room stretched).
+const BEFORE = { ...CELL, view: 'a' };
 const T = { timeout: 90_000 };
 // Mean absolute RGB difference (0-255) between three.js's frame and ours, 3 px inside the
 // screen's outline and inside its reflection's. Measured: 0.000 (screen) and 0.05-0.2
@@ -55,7 +59,7 @@ describeEachBackend('three.js comparison', (backend, browser) => {
     const { page, errors } = await openPage(browser());
     const result = await page.evaluate(
       (options) => window.runComparisonPage(options).catch((e) => ({ error: String(e?.message || e) })),
-      { backend, cells: [CELL], frames: 10, rounds: 2, images: 0 },
+      { backend, cells: [BEFORE, CELL], frames: 10, rounds: 2, images: 1 },
     );
     assert.equal(result.error, undefined, `the comparison failed: ${result.error}`);
     assert.deepEqual(errors, []);
@@ -65,7 +69,7 @@ describeEachBackend('three.js comparison', (backend, browser) => {
     assert.equal(result.machine.three.renderer, backend === 'webgpu' ? 'WebGPURenderer' : 'WebGLRenderer');
     assert.equal(result.machine.three.backend, backend === 'webgpu' ? 'WebGPU' : 'WebGL2');
 
-    const [cell] = result.cells;
+    const [, cell] = result.cells;
     const names = Object.keys(cell.variants);
     for (const required of ['three none', 'three reflector', 'none', 'stencil', 'geometric']) {
       assert.ok(names.includes(required), `variant ${required} is timed (got ${names.join(', ')})`);
