@@ -1,8 +1,8 @@
 // The three.js comparison page (www/compare.html, issue 13) on both backends, on two small
-// cells of one size with few frames: both engines draw the same scene (their frames read back agree on the
-// screen and on its reflection, and the reflection variants really reflect), every variant
-// times positive, finite frames, and bad options are refused with a message, not an
-// uncaught exception. Run by `make test-e2e`.
+// cells of one size with few frames: both engines draw the same scene (their frames read back
+// agree on the screen and on its reflection, and the reflection variants really reflect),
+// every variant times positive, finite frames, and bad options are refused with a message,
+// not an uncaught exception. Run by `make test-e2e`.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
