@@ -8,7 +8,7 @@ use std::sync::{Arc, Mutex};
 use glam::{Vec2, Vec3};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::{HtmlCanvasElement, HtmlVideoElement};
+use web_sys::{HtmlCanvasElement, HtmlVideoElement, WebGl2RenderingContext};
 
 use crate::render::{Platform, VideoError, VideoTexture};
 use crate::{Method, Renderer, Scene};
@@ -62,6 +62,19 @@ pub struct BrowserGpu {
     pub surface: wgpu::Surface<'static>,
     pub adapter: wgpu::Adapter,
     pub backend: Backend,
+    /// The canvas's WebGL2 context, on that backend: asked whether it is lost.
+    webgl: Option<WebGl2RenderingContext>,
+}
+
+impl BrowserGpu {
+    /// Whether the browser has lost the WebGL2 context. It says so at once, and fires
+    /// `webglcontextlost` only later, from a task of its own: in between, shaders built on
+    /// the lost context fail to compile, and wgpu reports each as a validation error, which
+    /// `frame()` would throw as a drawing failure instead of waiting for the restore.
+    /// (A lost WebGPU device says so through its lost callback.)
+    pub fn context_lost(&self) -> bool {
+        self.webgl.as_ref().is_some_and(|gl| gl.is_context_lost())
+    }
 }
 
 /// Gets a device for `canvas`: WebGPU where the browser gives an adapter, else WebGL2
@@ -88,7 +101,7 @@ async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<Br
         Backend::WebGl2 => wgpu::Backends::GL,
     };
     let instance = wgpu::Instance::new(descriptor);
-    let (adapter, surface) = match backend {
+    let (adapter, surface, webgl) = match backend {
         Backend::WebGpu => {
             let adapter = instance
                 .request_adapter(&wgpu::RequestAdapterOptions::default())
@@ -97,7 +110,7 @@ async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<Br
             let surface = instance
                 .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
                 .map_err(|e| e.to_string())?;
-            (adapter, surface)
+            (adapter, surface, None)
         }
         Backend::WebGl2 => {
             // wgpu asks for the context with only `antialias: false`, so the canvas keeps an
@@ -108,9 +121,12 @@ async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<Br
             let options = js_sys::Object::new();
             set_field(&options, "antialias", false);
             set_field(&options, "alpha", false);
-            canvas
+            let context = canvas
                 .get_context_with_context_options("webgl2", &options)
-                .map_err(|e| format!("canvas.getContext(\"webgl2\") threw {e:?}"))?;
+                .map_err(|e| format!("canvas.getContext(\"webgl2\") threw {e:?}"))?
+                .ok_or("canvas.getContext(\"webgl2\") gave nothing: the canvas has another kind of context, or WebGL2 is off")?
+                .dyn_into::<WebGl2RenderingContext>()
+                .map_err(|_| "canvas.getContext(\"webgl2\") gave something other than a WebGL2 context")?;
             // wgpu's WebGL2 backend finds an adapter only through a canvas surface.
             let surface = instance
                 .create_surface(wgpu::SurfaceTarget::Canvas(canvas.clone()))
@@ -122,7 +138,7 @@ async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<Br
                 })
                 .await
                 .map_err(|e| format!("no adapter ({e})"))?;
-            (adapter, surface)
+            (adapter, surface, Some(context))
         }
     };
     let (device, queue) = adapter
@@ -142,6 +158,7 @@ async fn connect_with(canvas: &HtmlCanvasElement, backend: Backend) -> Result<Br
         surface,
         adapter,
         backend,
+        webgl,
     })
 }
 
@@ -574,10 +591,14 @@ impl App {
     }
 
     /// Builds one method not built yet (each is built by its first frame otherwise, which a
-    /// switch to it would wait for); false when all were. The component calls it between
-    /// frames until it returns false.
+    /// switch to it would wait for); false when all were (true, building nothing, while the
+    /// WebGL2 context is lost). The component calls it between frames until it returns false.
     #[wasm_bindgen(js_name = buildNextMethod)]
     pub fn build_next_method(&mut self) -> bool {
+        // A lost WebGL2 context compiles nothing; the restored renderer builds them.
+        if self.gpu.context_lost() {
+            return true;
+        }
         self.renderer.build_next_method()
     }
 
@@ -888,6 +909,11 @@ impl App {
     /// Uploads the video's new frame if it has one, draws, presents. Call once per
     /// animation frame. Throws when the GPU reported an error or the device was lost.
     pub fn frame(&mut self) -> Result<(), JsValue> {
+        // Until the browser's `webglcontextlost` event stops the loop, draw nothing: what the
+        // lost context reports is the loss, not a fault (`BrowserGpu::context_lost`).
+        if self.gpu.context_lost() {
+            return Ok(());
+        }
         if let Some(reason) = self.device_lost.lock().ok().and_then(|l| l.clone()) {
             return Err(failure(
                 ErrorKind::Context,

@@ -624,7 +624,7 @@ export class VideoReflection extends EventTarget {
     this.#buildScheduled = true;
     setTimeout(() => {
       this.#buildScheduled = false;
-      if (this.#destroyed || this.#fatal || this.#app !== app) return;
+      if (this.#destroyed || this.#fatal || this.#lost || this.#app !== app) return;
       try {
         if (!app.buildNextMethod()) this.#allBuiltFor = app;
       } catch (err) {
@@ -639,7 +639,9 @@ export class VideoReflection extends EventTarget {
     const old = this.#app;
     let state = null;
     try {
-      state = { method: old.method(), scene: old.sceneJson() };
+      // The same backend again: a canvas keeps its kind of context for life, so a restored
+      // WebGL2 canvas need not ask for a WebGPU adapter first.
+      state = { method: old.method(), scene: old.sceneJson(), backend: old.backend().toLowerCase() };
     } catch {
       // keep the defaults
     }
@@ -650,7 +652,7 @@ export class VideoReflection extends EventTarget {
     } catch {
       // its GPU objects belonged to the lost context anyway
     }
-    this.#rebuilding = this.#App.create(this.#canvas, this.#video, this.#options.backend || undefined)
+    this.#rebuilding = this.#App.create(this.#canvas, this.#video, this.#options.backend || state?.backend || undefined)
       .then((app) => {
         if (this.#destroyed) {
           app.destroy();

@@ -755,15 +755,28 @@ describe('failures of the GPU', () => {
    * drawn again, and the state after it.
    */
   async function restoreAndTime(page, restore) {
-    const ms = await page.evaluate(async (source) => {
-      const view = window.videoReflection.view;
-      const restored = new Promise((resolve) => view.addEventListener('restored', resolve, { once: true }));
-      const start = performance.now();
-      await new Function(`return (${source})()`)();
-      await restored;
-      while (!(view.app && view.stats().framesDrawn > 0)) await new Promise((r) => requestAnimationFrame(r));
-      return performance.now() - start;
-    }, restore.toString());
+    const { ms, stuck } = await page.evaluate(
+      async ({ source, bound }) => {
+        const view = window.videoReflection.view;
+        const restored = new Promise((resolve) => view.addEventListener('restored', resolve, { once: true }));
+        const start = performance.now();
+        // A hang says where it stopped and what the page showed, rather than running out
+        // the test's time.
+        const stuck = (step) => ({
+          stuck: `${step} ${bound} ms after the restore; the page says: ${document.getElementById('messages').textContent.trim() || 'nothing'}`,
+        });
+        await new Function(`return (${source})()`)();
+        const late = new Promise((resolve) => setTimeout(resolve, bound, 'late'));
+        if ((await Promise.race([restored, late])) === 'late') return stuck('no "restored" event');
+        while (!(view.app && view.stats().framesDrawn > 0)) {
+          if (performance.now() - start > bound) return stuck('no frame drawn');
+          await new Promise((r) => requestAnimationFrame(r));
+        }
+        return { ms: performance.now() - start };
+      },
+      { source: restore.toString(), bound: RESTORE_BOUND_MS },
+    );
+    assert.equal(stuck, undefined);
     const uploads = (await stats(page)).uploads;
     await page.waitForFunction((n) => window.videoReflection.view.stats().uploads > n + 1, uploads, { timeout: 30_000 });
     return { ms, stats: await stats(page), camera: await page.evaluate(() => window.videoReflection.view.camera) };
@@ -815,6 +828,29 @@ describe('failures of the GPU', () => {
     const browser = await launch('webgl2');
     try {
       const page = await openPage(browser, '?method=texture@0.5&refl=0.8&rough=0.3');
+      // The browser marks a context lost at once and fires 'webglcontextlost' later, from a
+      // task of its own. Methods built and a frame drawn in between (as the page's loop
+      // may) must take the loss for what it is: no drawing failure, drawn again once
+      // restored. Right after the first frame, when most methods are not built yet.
+      const gap = await page.evaluate(() => {
+        const view = window.videoReflection.view;
+        const before = view.app.methodsBuilt();
+        window.loseContext = document.getElementById('scene').getContext('webgl2').getExtension('WEBGL_lose_context');
+        window.loseContext.loseContext();
+        // As the page would between frames, once for each method (it returns true while
+        // the context is lost: nothing built).
+        for (const _ of view.methods) view.app.buildNextMethod();
+        try {
+          view.renderFrame();
+        } catch (err) {
+          return { before, threw: String(err?.message ?? err) };
+        }
+        return { before, total: view.methods.length };
+      });
+      assert.equal(gap.threw, undefined, 'a frame drawn before the loss event');
+      assert.ok(gap.before < gap.total, `methods left to build in the gap: ${gap.before} of ${gap.total} built`);
+      await page.waitForFunction(() => /WebGL context was lost/.test(document.getElementById('messages').textContent));
+      await restoreAndTime(page, () => window.loseContext.restoreContext());
       await prepare(page);
       const rounds = [];
       for (let i = 0; i < LOSSES; i += 1) {
