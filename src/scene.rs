@@ -624,6 +624,14 @@ impl Scene {
         Ok(())
     }
 
+    /// The same room without its pillars and benches: the screen, the floor and the walls,
+    /// the bare scene in which accuracy is judged without objects in the way.
+    pub fn bare(mut self) -> Self {
+        self.pillars.clear();
+        self.benches.clear();
+        self
+    }
+
     /// Whether [`Scene::meshes`] gives the same for both: only the camera, the light and the
     /// floor's colour, reflectivity and material differ, which the renderer keeps in uniforms.
     pub fn has_meshes_of(&self, other: &Scene) -> bool {

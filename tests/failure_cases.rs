@@ -712,21 +712,10 @@ fn case(name: &'static str, scene: Scene, corners: [Kind; 2], pixels: &[(Method,
     }
 }
 
-/// The default room without its pillars and bench, so that only the case's own geometry
-/// is judged; the occluder cases put objects back.
-fn bare(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
-    let mut scene = Scene::default();
-    scene.pillars.clear();
-    scene.benches.clear();
-    scene.camera.eye = Vec3::from(eye);
-    scene.camera.look_at = Vec3::from(look_at);
-    scene
-}
-
 /// The paper's view (b) of the screen and its reflection, pitched `degrees` (down when
 /// negative) and rolled `roll` degrees.
 fn view(pitch: f32, roll: f32) -> Scene {
-    let mut scene = bare(
+    let mut scene = common::bare_room(
         [0.0, 2.0, 6.0],
         [0.0, 2.0 + 10.0 * pitch.to_radians().tan(), -4.0],
     );
@@ -735,7 +724,7 @@ fn view(pitch: f32, roll: f32) -> Scene {
 }
 
 fn shifted_screen(dy: f32) -> Scene {
-    let mut scene = bare([0.0, 2.0, 6.0], [0.0, 0.5, -4.0]);
+    let mut scene = common::bare_room([0.0, 2.0, 6.0], [0.0, 0.5, -4.0]);
     scene.screen.corners.iter_mut().for_each(|c| c.y += dy);
     scene
 }
@@ -770,12 +759,14 @@ fn cases() -> Vec<Case> {
     const PAPER: Method = Method::GEOMETRIC_PAPER;
     let room = Scene::default().room.depth;
     // Level, so that grazing is not confused with pitch.
-    let grazing = |fraction: f32| bare([0.0, fraction * room, 6.0], [0.0, fraction * room, -6.0]);
+    let grazing = |fraction: f32| {
+        common::bare_room([0.0, fraction * room, 6.0], [0.0, fraction * room, -6.0])
+    };
     // Falling towards the screen, so that the eye and the screen both stay on its front; it
     // mirrors the screen steeply downwards, so the camera looks down at it.
-    let mut ramp = bare([0.0, 4.0, 3.0], [0.0, 1.2, 2.0]);
+    let mut ramp = common::bare_room([0.0, 4.0, 3.0], [0.0, 1.2, 2.0]);
     ramp.floor.normal = Vec3::new(0.0, FRAC_PI_6.cos(), -FRAC_PI_6.sin());
-    let mut wall_mirror = bare([0.0, 1.6, 4.0], [6.0, 2.0, -3.0]);
+    let mut wall_mirror = common::bare_room([0.0, 1.6, 4.0], [6.0, 2.0, -3.0]);
     wall_mirror.floor.point = Vec3::new(5.99, 3.0, 0.0);
     wall_mirror.floor.normal = Vec3::NEG_X;
     wall_mirror.floor.size = Vec2::new(14.0, 6.0);
@@ -789,14 +780,14 @@ fn cases() -> Vec<Case> {
     all_off.floor.size.y = 4.5;
     // Looking away from the screen; looking down steeply near the wall, so that the screen
     // is behind the eye's plane but its mirror image below the floor is in front.
-    let behind = bare([0.0, 2.0, 0.0], [0.0, 1.0, 6.0]);
-    let screen_behind = bare([0.0, 2.0, -5.0], [0.0, 0.0, -5.5]);
+    let behind = common::bare_room([0.0, 2.0, 0.0], [0.0, 1.0, 6.0]);
+    let screen_behind = common::bare_room([0.0, 2.0, -5.0], [0.0, 0.0, -5.5]);
     // Low and level with a deep near plane: the nearer part of the reflection is cut.
-    let mut near_cut = bare([0.0, 0.1, 6.0], [0.0, 0.1, -6.0]);
+    let mut near_cut = common::bare_room([0.0, 0.1, 6.0], [0.0, 0.1, -6.0]);
     near_cut.camera.near = 0.6;
     // Close to the screen, looking down at its reflection, with a deep near plane: the top of
     // the screen is behind the eye, and the near plane cuts through the screen.
-    let mut screen_cut = bare([0.0, 3.0, -5.0], [0.0, 0.0, -6.5]);
+    let mut screen_cut = common::bare_room([0.0, 3.0, -5.0], [0.0, 0.0, -6.5]);
     screen_cut.camera.near = 0.9;
     // A bench between the screen and the floor: its mirror image hides part of the screen's.
     let mut occluder_above = view(-10.0, 0.0);

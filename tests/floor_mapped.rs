@@ -12,7 +12,7 @@
 
 mod common;
 
-use common::{pattern_renderer, pose, save_failure};
+use common::{bare_room, pattern_renderer, pose, save_failure};
 use glam::Vec3;
 use video_reflection::geometry::reflection_polygon;
 use video_reflection::headless::render_to_rgba;
@@ -129,10 +129,7 @@ fn with_no_reflection_the_floor_is_plain() {
 /// either; before it checked which side the mirror sees, it drew the pattern there.
 #[test]
 fn a_screen_seen_from_behind_in_the_mirror_is_not_reflected() {
-    let mut scene = Scene::default();
-    scene.pillars.clear();
-    scene.benches.clear();
-    scene.camera = pose([0.0, 2.0, 6.0], [0.0, -0.68, -4.0]);
+    let mut scene = bare_room([0.0, 2.0, 6.0], [0.0, -0.68, -4.0]);
     scene.screen.corners = [
         Vec3::new(-3.2, 3.0, -4.8),
         Vec3::new(3.2, 3.0, -4.8),

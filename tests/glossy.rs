@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{gpu, renderer_showing, save_failure};
+use common::{bare_room, gpu, renderer_showing, save_failure};
 use glam::Vec3;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Renderer, Scene};
@@ -55,7 +55,7 @@ fn rough_case(
     size: (u32, u32),
     video: &VideoFrame,
 ) -> RoughCase {
-    let mirror_scene = bare_scene(eye, look_at);
+    let mirror_scene = bare_room(eye, look_at);
     let mut scene = mirror_scene.clone();
     scene.floor.roughness = roughness;
     scene.floor.fresnel_f0 = fresnel_f0;
@@ -70,18 +70,6 @@ fn rough_case(
 
 /// The issue's target for glossy `geometric` against its model's truth, over the reflection.
 const GLOSSY_FLIP_TARGET: f64 = 0.05;
-
-/// The room and the screen only: the scene the glossy targets are set in.
-fn bare_scene(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
-    let mut scene = Scene {
-        pillars: vec![],
-        benches: vec![],
-        ..Scene::default()
-    };
-    scene.camera.eye = Vec3::from(eye);
-    scene.camera.look_at = Vec3::from(look_at);
-    scene
-}
 
 fn pattern() -> Vec<u8> {
     test_pattern::frame_rgba(5, PATTERN.0, PATTERN.1)
@@ -99,19 +87,31 @@ fn draw(
     render_to_rgba(&mut renderer, size).unwrap()
 }
 
-/// In the bare room, the paper's view (b) and a view from higher up, at three roughnesses and
-/// with Schlick's Fresnel: mean FLIP over the reflection region against the screen-only truth
-/// within the target. Against the full truth (the walls' reflection too, which `geometric`
-/// never draws) it is printed, not bounded. Not vacuous: the mirror drawing scores well over
-/// the target against the rough truth.
-#[test]
-fn rough_geometric_matches_the_truth_of_the_screen_reflected_alone() {
+/// One of [`ROUGH_CASES`] drawn by a method on its mirror floor, scored (mean FLIP over the
+/// reflection region) against the rough truth the test judges by: whether the judge can tell
+/// roughness at all.
+struct MirrorScore {
+    case: String,
+    roughness: f32,
+    mirror_score: f64,
+}
+
+/// Draws every one of [`ROUGH_CASES`] with `method` at `size`, rough and as a mirror, and
+/// scores both against the truth that `judged_by` picks (named `truth_name` in the output).
+/// Returns the mirrors' scores and the rough drawings over the target, whose images are saved.
+fn score_rough_cases(
+    method: Method,
+    size: (u32, u32),
+    truth_name: &str,
+    judged_by: fn(&GlossyImages) -> &[u8],
+) -> (Vec<MirrorScore>, Vec<String>) {
     let rgba = pattern();
     let video = VideoFrame {
         width: PATTERN.0,
         height: PATTERN.1,
         rgba: &rgba,
     };
+    let mut mirrors = Vec::new();
     let mut failures = Vec::new();
     for (eye, look_at, roughness, fresnel_f0) in ROUGH_CASES {
         let RoughCase {
@@ -119,31 +119,49 @@ fn rough_geometric_matches_the_truth_of_the_screen_reflected_alone() {
             mirror_scene,
             region,
             truth,
-        } = rough_case(eye, look_at, roughness, fresnel_f0, SIZE, &video);
-        let glossy = draw(Method::GEOMETRIC, &scene, SIZE, &rgba, PATTERN);
-        let score = metrics::flip_of_region(&truth.screen_only, &glossy, SIZE, &region);
-        let against_full = metrics::flip_of_region(&truth.full, &glossy, SIZE, &region);
-        let mirror = draw(Method::GEOMETRIC, &mirror_scene, SIZE, &rgba, PATTERN);
-        let mirror_score = metrics::flip_of_region(&truth.screen_only, &mirror, SIZE, &region);
-        let case = format!("eye {eye:?}, roughness {roughness}, F0 {fresnel_f0:?}");
+        } = rough_case(eye, look_at, roughness, fresnel_f0, size, &video);
+        let truth = judged_by(&truth);
+        let glossy = draw(method, &scene, size, &rgba, PATTERN);
+        let score = metrics::flip_of_region(truth, &glossy, size, &region);
+        let mirror = draw(method, &mirror_scene, size, &rgba, PATTERN);
+        let mirror_score = metrics::flip_of_region(truth, &mirror, size, &region);
+        let case = format!("{method}, eye {eye:?}, roughness {roughness}, F0 {fresnel_f0:?}");
         println!(
-            "{case}: FLIP {score:.4} against the screen-only truth, {against_full:.4} against \
-             the full one; the mirror drawing {mirror_score:.4}"
+            "{case}: FLIP {score:.4} against the {truth_name} truth; the mirror drawing \
+             {mirror_score:.4}"
         );
         if score > GLOSSY_FLIP_TARGET {
             let dir = save_failure(
-                &format!("glossy-geometric-{roughness}"),
-                SIZE,
-                &[("truth", &truth.screen_only), ("geometric", &glossy)],
+                &format!("glossy-{method}-{roughness}"),
+                size,
+                &[("truth", truth), (&method.to_string(), &glossy)],
             );
             failures.push(format!("{case}: {score:.4} (images in {})", dir.display()));
         }
-        if roughness >= 0.3 {
-            assert!(
-                mirror_score > 1.5 * GLOSSY_FLIP_TARGET,
-                "{case}: the mirror scores {mirror_score:.4}: the judge cannot tell roughness"
-            );
-        }
+        mirrors.push(MirrorScore {
+            case,
+            roughness,
+            mirror_score,
+        });
+    }
+    (mirrors, failures)
+}
+
+/// In the bare room, the paper's view (b) and a view from higher up, at three roughnesses and
+/// with Schlick's Fresnel: mean FLIP over the reflection region against the screen-only truth
+/// (`geometric` never draws the walls' reflection) within the target. Not vacuous: the mirror
+/// drawing scores well over the target against the rough truth.
+#[test]
+fn rough_geometric_matches_the_truth_of_the_screen_reflected_alone() {
+    let (mirrors, failures) =
+        score_rough_cases(Method::GEOMETRIC, SIZE, "screen-only", |t| &t.screen_only);
+    for s in mirrors.iter().filter(|s| s.roughness >= 0.3) {
+        assert!(
+            s.mirror_score > 1.5 * GLOSSY_FLIP_TARGET,
+            "{}: the mirror scores {:.4}: the judge cannot tell roughness",
+            s.case,
+            s.mirror_score
+        );
     }
     assert!(
         failures.is_empty(),
@@ -158,42 +176,14 @@ fn rough_geometric_matches_the_truth_of_the_screen_reflected_alone() {
 /// 480x288). Not vacuous: the mirror drawing scores over 0.25 against every rough truth.
 #[test]
 fn rough_texture_matches_the_truth_of_the_room() {
-    const TEXTURE_SIZE: (u32, u32) = (480, 288);
-    let rgba = pattern();
-    let video = VideoFrame {
-        width: PATTERN.0,
-        height: PATTERN.1,
-        rgba: &rgba,
-    };
-    let mut failures = Vec::new();
-    for (eye, look_at, roughness, fresnel_f0) in ROUGH_CASES {
-        let RoughCase {
-            scene,
-            mirror_scene,
-            region,
-            truth,
-        } = rough_case(eye, look_at, roughness, fresnel_f0, TEXTURE_SIZE, &video);
-        let glossy = draw(Method::TEXTURE, &scene, TEXTURE_SIZE, &rgba, PATTERN);
-        let score = metrics::flip_of_region(&truth.full, &glossy, TEXTURE_SIZE, &region);
-        let mirror = draw(Method::TEXTURE, &mirror_scene, TEXTURE_SIZE, &rgba, PATTERN);
-        let mirror_score = metrics::flip_of_region(&truth.full, &mirror, TEXTURE_SIZE, &region);
-        let case = format!("eye {eye:?}, roughness {roughness}, F0 {fresnel_f0:?}");
-        println!(
-            "texture@1, {case}: FLIP {score:.4} against the full truth; the mirror \
-             {mirror_score:.4}"
-        );
+    let (mirrors, failures) = score_rough_cases(Method::TEXTURE, (480, 288), "full", |t| &t.full);
+    for s in &mirrors {
         assert!(
-            mirror_score > 0.25,
-            "{case}: the mirror scores {mirror_score:.4}: the judge cannot tell roughness"
+            s.mirror_score > 0.25,
+            "{}: the mirror scores {:.4}: the judge cannot tell roughness",
+            s.case,
+            s.mirror_score
         );
-        if score > GLOSSY_FLIP_TARGET {
-            let dir = save_failure(
-                &format!("glossy-texture-{roughness}"),
-                TEXTURE_SIZE,
-                &[("truth", &truth.full), ("texture", &glossy)],
-            );
-            failures.push(format!("{case}: {score:.4} (images in {})", dir.display()));
-        }
     }
     assert!(
         failures.is_empty(),
@@ -218,7 +208,7 @@ fn rough_floors_blur_far_edges_more_than_near_ones_as_the_truth_does() {
         rgba: &white,
     };
     for roughness in [0.15, 0.25] {
-        let mut scene = bare_scene([0.0, 2.0, 6.0], [0.0, 0.5, -4.0]);
+        let mut scene = bare_room([0.0, 2.0, 6.0], [0.0, 0.5, -4.0]);
         scene.room.wall_color = Vec3::ZERO;
         scene.floor.color = Vec3::ZERO;
         scene.floor.reflectivity = 1.0;
@@ -284,7 +274,7 @@ fn rendered(renderer: &mut Renderer) -> Vec<u8> {
 #[test]
 fn roughness_is_a_uniform_and_zero_is_the_mirror_exactly() {
     let rgba = pattern();
-    let mirror = bare_scene([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
+    let mirror = bare_room([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
     let mut renderer = renderer_showing(mirror.clone(), PATTERN, &rgba);
     renderer.set_method(Method::GEOMETRIC);
     let before = rendered(&mut renderer);
@@ -346,7 +336,7 @@ fn roughness_is_a_uniform_and_zero_is_the_mirror_exactly() {
 #[test]
 fn kawase_variant_is_texture_256_on_a_mirror_and_blurs_a_rough_floor() {
     let rgba = pattern();
-    let mirror = bare_scene([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
+    let mirror = bare_room([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
     let texture_256 = Method::all()
         .find(|m| m.name() == "texture@256")
         .expect("in the registry");
@@ -392,7 +382,7 @@ fn kawase_variant_is_texture_256_on_a_mirror_and_blurs_a_rough_floor() {
 fn rough_floors_read_the_coarse_estimate_where_the_blur_is_wide() {
     const COARSE_SIZE: (u32, u32) = (480, 288);
     let rgba = pattern();
-    let mut scene = bare_scene([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
+    let mut scene = bare_room([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
     scene.floor.roughness = 0.3;
     let region = ReferenceScene::new(&scene)
         .unwrap()

@@ -18,7 +18,7 @@
 
 mod common;
 
-use common::{pattern_renderer, pose, save_failure};
+use common::{bare_room, pattern_renderer, pose, save_failure};
 use glam::Vec3;
 use proptest::prelude::*;
 use video_reflection::geometry::OccluderVolume;
@@ -155,16 +155,11 @@ fn hidden_reflections() -> Vec<(&'static str, Scene)> {
         size: Vec3::from(size),
         color: Vec3::new(0.9, 0.6, 0.2),
     };
-    let bare = |eye, look_at| Scene {
-        pillars: vec![],
-        benches: vec![],
-        ..scene_at(eye, look_at)
-    };
-    let mut standing = bare([0.0, 2.0, 6.0], [0.0, 0.24, -4.0]);
+    let mut standing = bare_room([0.0, 2.0, 6.0], [0.0, 0.24, -4.0]);
     standing.benches = vec![bench([0.0, 0.0, -2.5], [2.4, 0.6, 0.4])];
-    let mut shelf = bare([0.0, 2.0, 6.0], [0.0, 0.24, -4.0]);
+    let mut shelf = bare_room([0.0, 2.0, 6.0], [0.0, 0.24, -4.0]);
     shelf.benches = vec![bench([0.0, 0.0, -6.9], [2.0, 1.6, 0.4])];
-    let mut pillar = bare([-1.0, 1.0, 3.0], [0.0, 0.5, -6.0]);
+    let mut pillar = bare_room([-1.0, 1.0, 3.0], [0.0, 0.5, -6.0]);
     pillar.pillars = vec![Pillar {
         base: Vec3::new(-0.3, 0.0, -3.0),
         radius: 0.3,
@@ -175,7 +170,7 @@ fn hidden_reflections() -> Vec<(&'static str, Scene)> {
     behind_a_box
         .benches
         .push(bench([0.6, 0.0, 1.0], [1.0, 0.9, 0.3]));
-    let mut buried = bare([0.0, 2.0, 6.0], [0.0, 0.24, -4.0]);
+    let mut buried = bare_room([0.0, 2.0, 6.0], [0.0, 0.24, -4.0]);
     buried.benches = vec![bench([1.0, -0.4, -3.0], [2.0, 1.0, 1.0])];
     vec![
         ("view (a)", scene_at([0.0, 0.8, 2.0], [0.0, 0.0, 0.6])),
@@ -238,11 +233,6 @@ fn it_draws_what_stencil_draws_over_the_reflection() {
 /// reflection, from view (b)), the frame is the geometric method's.
 #[test]
 fn with_nothing_to_mirror_it_draws_what_geometric_draws() {
-    let bare = |eye, look_at| Scene {
-        pillars: vec![],
-        benches: vec![],
-        ..scene_at(eye, look_at)
-    };
     for (name, scene) in [
         (
             "pillars, view (b)",
@@ -253,9 +243,12 @@ fn with_nothing_to_mirror_it_draws_what_geometric_draws() {
         ),
         (
             "bare, from the side",
-            bare([-3.5, 1.2, 5.0], [0.5, 1.0, -5.0]),
+            bare_room([-3.5, 1.2, 5.0], [0.5, 1.0, -5.0]),
         ),
-        ("bare, from above", bare([-1.0, 5.0, 6.5], [0.0, 0.0, -4.0])),
+        (
+            "bare, from above",
+            bare_room([-1.0, 5.0, 6.5], [0.0, 0.0, -4.0]),
+        ),
     ] {
         assert_eq!(selected(&scene), Vec::<usize>::new(), "{name}");
         let mut renderer = pattern_renderer(scene);

@@ -11,22 +11,13 @@
 
 mod common;
 
-use common::{pattern_renderer, pose, renderer_showing, save_failure};
+use common::{bare_room, pattern_renderer, pose, renderer_showing, save_failure};
 use glam::{Vec2, Vec3};
 use video_reflection::geometry::reflection_polygon;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Renderer, Scene};
 
 const SIZE: (u32, u32) = (480, 270);
-
-/// The room and the screen only: what both methods reflect alike.
-fn bare_scene() -> Scene {
-    Scene {
-        pillars: vec![],
-        benches: vec![],
-        ..Scene::default()
-    }
-}
 
 fn draw(renderer: &mut Renderer, method: Method) -> Vec<u8> {
     renderer.set_method(method);
@@ -103,8 +94,7 @@ const MATCH_THRESHOLD: f64 = 1.0;
 #[test]
 fn geometric_matches_stencil_inside_the_reflected_screen() {
     for (i, (eye, look_at)) in POSES.into_iter().enumerate() {
-        let mut scene = bare_scene();
-        scene.camera = pose(eye, look_at);
+        let scene = bare_room(eye, look_at);
         let mask = reflection_mask(&scene, 3.0);
         let inside = mask.iter().filter(|&&m| m).count();
         assert!(
@@ -132,7 +122,7 @@ fn geometric_matches_stencil_inside_the_reflected_screen() {
 
 #[test]
 fn none_shows_no_reflection() {
-    let scene = bare_scene();
+    let scene = Scene::default().bare();
     let mask = reflection_mask(&scene, 3.0);
     let mut renderer = pattern_renderer(scene.clone());
     let none = draw(&mut renderer, Method::NONE);
@@ -164,7 +154,7 @@ fn none_shows_no_reflection() {
 
 #[test]
 fn eye_below_the_floor_shows_no_reflection() {
-    let mut scene = bare_scene();
+    let mut scene = Scene::default().bare();
     scene.camera = pose([0.0, -1.0, 5.0], [0.0, 1.0, -5.0]);
     let mut renderer = pattern_renderer(scene);
     let none = draw(&mut renderer, Method::NONE);
@@ -219,7 +209,7 @@ fn occluders_on_the_floor_hide_the_geometric_reflection() {
 fn the_unlit_screen_shows_the_videos_srgb_values() {
     let colour = [200u8, 100, 50, 255];
     let frame: Vec<u8> = colour.iter().copied().cycle().take(4 * 64 * 36).collect();
-    let mut renderer = renderer_showing(bare_scene(), (64, 36), &frame);
+    let mut renderer = renderer_showing(Scene::default().bare(), (64, 36), &frame);
     let scene = renderer.scene().clone();
     let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);
     let centre = scene.screen.corners.iter().sum::<Vec3>() / 4.0;

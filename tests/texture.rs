@@ -12,7 +12,7 @@
 
 mod common;
 
-use common::{pattern_renderer, pose, save_failure};
+use common::{bare_room, pattern_renderer, pose, save_failure};
 use glam::Vec3;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
@@ -105,10 +105,7 @@ fn block(y: f32) -> Bench {
 fn nothing_below_the_floor_leaks_into_the_reflection() {
     // Looking down at the floor: the mirror image of a block buried a metre deep would
     // stand a metre above the floor, in front of floor pixels that sample the reflection.
-    let mut scene = Scene::default();
-    scene.pillars.clear();
-    scene.benches.clear();
-    scene.camera = pose([0.0, 3.0, 4.5], [0.0, 0.0, -1.5]);
+    let scene = bare_room([0.0, 3.0, 4.5], [0.0, 0.0, -1.5]);
     let mut buried = scene.clone();
     buried.benches.push(block(-1.0));
     let mut floating = scene.clone();
@@ -145,10 +142,7 @@ fn nothing_below_the_floor_leaks_into_the_reflection() {
 fn nothing_standing_on_the_floor_is_lost_at_the_contact_line() {
     // A block resting on the floor, seen low and close: its reflection meets it along the
     // contact line, where the cut at the floor plane runs.
-    let mut empty = Scene::default();
-    empty.pillars.clear();
-    empty.benches.clear();
-    empty.camera = pose([0.0, 0.8, 3.0], [0.0, 0.0, 0.0]);
+    let empty = bare_room([0.0, 0.8, 3.0], [0.0, 0.0, 0.0]);
     let mut scene = empty.clone();
     scene.benches = vec![block(0.3)];
     let floor_alone = draw(&mut pattern_renderer(empty), Method::NONE);

@@ -111,14 +111,6 @@ async fn video_of_canvas(source: &HtmlCanvasElement, repaint: impl Fn()) -> Html
     );
 }
 
-fn bare_scene() -> Scene {
-    Scene {
-        pillars: vec![],
-        benches: vec![],
-        ..Scene::default()
-    }
-}
-
 /// A renderer of `scene` for sRGB targets, the kind `render_offscreen` makes.
 fn srgb_renderer(gpu: &BrowserGpu, scene: Scene) -> Renderer {
     Renderer::new(&gpu.device, &gpu.queue, TARGET_FORMAT, scene).unwrap()
@@ -178,7 +170,7 @@ async fn check_backend(backend: &str) {
         .await
         .unwrap();
     assert_eq!(gpu.backend.name().to_lowercase(), backend);
-    let scene = bare_scene();
+    let scene = Scene::default().bare();
     let mut renderer = srgb_renderer(&gpu, scene.clone());
     renderer
         .video_mut()
@@ -390,7 +382,7 @@ async fn painted_video_in_a_mirror(
     paint_pattern(&context, 1, SOURCE);
     let video = video_of_canvas(&source, || paint_pattern(&context, 1, SOURCE)).await;
     let gpu = connect(&canvas(8, 8), Some(backend)).await.unwrap();
-    let mut scene = bare_scene();
+    let mut scene = Scene::default().bare();
     scene.floor.reflectivity = 1.0;
     (context, video, gpu, scene)
 }

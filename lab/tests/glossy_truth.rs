@@ -23,15 +23,6 @@ fn with_pattern<T>(f: impl FnOnce(&VideoFrame) -> T) -> T {
     })
 }
 
-/// The room and the screen only, the scene the glossy targets are set in.
-fn bare_scene() -> Scene {
-    Scene {
-        pillars: vec![],
-        benches: vec![],
-        ..Scene::default()
-    }
-}
-
 const SAMPLING: GlossySampling = GlossySampling {
     samples: 256,
     seed: 1,
@@ -79,7 +70,7 @@ fn a_mirror_floor_is_todays_truth_to_the_bit() {
 #[test]
 fn the_glossy_truth_is_deterministic_and_its_noise_is_small() {
     with_pattern(|video| {
-        let scene = bare_scene();
+        let scene = Scene::default().bare();
         let reference = ReferenceScene::new(&scene).unwrap();
         let regions = reference.regions(SIZE);
         let mirror = reference.render(SIZE, video);
@@ -128,7 +119,7 @@ fn the_glossy_truth_blurs_far_edges_more_than_near_ones() {
         height: 9,
         rgba: &white,
     };
-    let mut scene = bare_scene();
+    let mut scene = Scene::default().bare();
     scene.room.wall_color = Vec3::ZERO;
     scene.floor.color = Vec3::ZERO;
     scene.floor.reflectivity = 1.0;
@@ -169,7 +160,7 @@ fn the_glossy_truth_blurs_far_edges_more_than_near_ones() {
 #[test]
 fn the_screen_only_truth_reflects_the_screen_and_nothing_else() {
     with_pattern(|video| {
-        let scene = bare_scene();
+        let scene = Scene::default().bare();
         let reference = ReferenceScene::new(&scene).unwrap();
         let regions = reference.regions(SIZE);
         let mirror = reference.render_glossy(SIZE, video, &GlossyMaterial::MIRROR, SAMPLING);

@@ -71,6 +71,19 @@ pub fn pose(eye: [f32; 3], look_at: [f32; 3]) -> Camera {
     }
 }
 
+/// The bare room ([`Scene::bare`]) seen from `eye`, looking at `look_at`.
+#[allow(
+    dead_code,
+    reason = "each test binary compiles this module; not all use it"
+)]
+pub fn bare_room(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
+    Scene {
+        camera: pose(eye, look_at),
+        ..Scene::default()
+    }
+    .bare()
+}
+
 /// Writes `images` (RGBA, `size` pixels) to `target/test-output/NAME-SUFFIX.png` for people
 /// to look at, and the largest channel difference of the first two, times 8, as
 /// `NAME-difference.png`; returns the folder.

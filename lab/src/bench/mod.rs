@@ -333,11 +333,7 @@ pub fn scenes(room: &Scene, view: &(&str, [f32; 3], [f32; 3])) -> (Scene, Scene)
         camera: camera(view),
         ..room.clone()
     };
-    let bare = Scene {
-        pillars: vec![],
-        benches: vec![],
-        ..full.clone()
-    };
+    let bare = full.clone().bare();
     (full, bare)
 }
 
