@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{pattern_renderer, pose};
+use common::{pattern_renderer, scene_at};
 use proptest::prelude::*;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Scene};
@@ -31,10 +31,7 @@ fn same_with_and_without_culling(scene: Scene) -> Result<(), String> {
 
 #[test]
 fn culling_skips_objects_in_view_a_and_changes_nothing() {
-    let scene = Scene {
-        camera: pose([0.0, 0.8, 2.0], [0.0, 0.0, 0.6]),
-        ..Scene::default()
-    };
+    let scene = scene_at([0.0, 0.8, 2.0], [0.0, 0.0, 0.6]);
     let mut renderer = pattern_renderer(scene.clone());
     renderer.set_method(Method::STENCIL);
     render_to_rgba(&mut renderer, SIZE).unwrap();
@@ -53,10 +50,7 @@ proptest! {
         eye in (-7.0f32..7.0, 0.05f32..7.0, -8.0f32..8.0),
         look_at in (-6.0f32..6.0, -1.0f32..5.0, -7.0f32..7.0),
     ) {
-        let scene = Scene {
-            camera: pose([eye.0, eye.1, eye.2], [look_at.0, look_at.1, look_at.2]),
-            ..Scene::default()
-        };
+        let scene = scene_at([eye.0, eye.1, eye.2], [look_at.0, look_at.1, look_at.2]);
         prop_assume!(scene.validate().is_ok());
         prop_assert_eq!(same_with_and_without_culling(scene), Ok(()));
     }

@@ -12,7 +12,7 @@
 
 mod common;
 
-use common::{bare_room, pattern_renderer, pose, save_failure};
+use common::{bare_room, pattern_renderer, pose, save_failure, scene_at};
 use glam::Vec3;
 use video_reflection::geometry::reflection_polygon;
 use video_reflection::headless::render_to_rgba;
@@ -44,10 +44,7 @@ fn scenes() -> Vec<(String, Scene)> {
         .iter()
         .enumerate()
         .map(|(i, &(eye, look_at))| {
-            let scene = Scene {
-                camera: pose(eye, look_at),
-                ..Scene::default()
-            };
+            let scene = scene_at(eye, look_at);
             (format!("pose {i}"), scene)
         })
         .collect();
@@ -112,10 +109,7 @@ fn in_the_floors_shader_it_draws_what_the_polygon_draws() {
 /// With no reflection (the eye below the floor), the floor is the plain floor.
 #[test]
 fn with_no_reflection_the_floor_is_plain() {
-    let scene = Scene {
-        camera: pose([0.0, -0.5, 6.0], [0.0, 1.0, -4.0]),
-        ..Scene::default()
-    };
+    let scene = scene_at([0.0, -0.5, 6.0], [0.0, 1.0, -4.0]);
     let mut renderer = pattern_renderer(scene);
     renderer.set_method(Method::NONE);
     let none = render_to_rgba(&mut renderer, SIZE).unwrap();

@@ -18,7 +18,7 @@
 
 mod common;
 
-use common::{bare_room, pattern_renderer, pose, save_failure};
+use common::{bare_room, pattern_renderer, pose, save_failure, scene_at};
 use glam::Vec3;
 use proptest::prelude::*;
 use video_reflection::geometry::OccluderVolume;
@@ -53,13 +53,6 @@ fn hiding(scene: &Scene, size: (u32, u32)) -> Vec<usize> {
         .objects_hiding_the_reflection(size)
         .into_iter()
         .collect()
-}
-
-fn scene_at(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
-    Scene {
-        camera: pose(eye, look_at),
-        ..Scene::default()
-    }
 }
 
 /// The paper's views in the default room select the bench alone (objects 0-2 are the walls,

@@ -11,7 +11,7 @@
 
 mod common;
 
-use common::{bare_room, pattern_renderer, pose, renderer_showing, save_failure};
+use common::{bare_room, pattern_renderer, renderer_showing, save_failure};
 use glam::{Vec2, Vec3};
 use video_reflection::geometry::reflection_polygon;
 use video_reflection::headless::render_to_rgba;
@@ -154,8 +154,7 @@ fn none_shows_no_reflection() {
 
 #[test]
 fn eye_below_the_floor_shows_no_reflection() {
-    let mut scene = Scene::default().bare();
-    scene.camera = pose([0.0, -1.0, 5.0], [0.0, 1.0, -5.0]);
+    let scene = bare_room([0.0, -1.0, 5.0], [0.0, 1.0, -5.0]);
     let mut renderer = pattern_renderer(scene);
     let none = draw(&mut renderer, Method::NONE);
     for method in [Method::GEOMETRIC, Method::STENCIL] {

@@ -12,7 +12,7 @@
 
 mod common;
 
-use common::{bare_room, pattern_renderer, pose, save_failure};
+use common::{bare_room, pattern_renderer, save_failure, scene_at};
 use glam::Vec3;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
@@ -61,10 +61,7 @@ const POSES: [([f32; 3], [f32; 3]); 6] = [
 #[test]
 fn texture_at_full_size_draws_what_stencil_draws() {
     for (i, (eye, look_at)) in POSES.into_iter().enumerate() {
-        let scene = Scene {
-            camera: pose(eye, look_at),
-            ..Scene::default()
-        };
+        let scene = scene_at(eye, look_at);
         let mut renderer = pattern_renderer(scene);
         let none = draw(&mut renderer, Method::NONE);
         let stencil = draw(&mut renderer, Method::STENCIL);

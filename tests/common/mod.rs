@@ -71,17 +71,25 @@ pub fn pose(eye: [f32; 3], look_at: [f32; 3]) -> Camera {
     }
 }
 
+/// The default scene seen from `eye`, looking at `look_at`.
+#[allow(
+    dead_code,
+    reason = "each test binary compiles this module; not all use it"
+)]
+pub fn scene_at(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
+    Scene {
+        camera: pose(eye, look_at),
+        ..Scene::default()
+    }
+}
+
 /// The bare room ([`Scene::bare`]) seen from `eye`, looking at `look_at`.
 #[allow(
     dead_code,
     reason = "each test binary compiles this module; not all use it"
 )]
 pub fn bare_room(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
-    Scene {
-        camera: pose(eye, look_at),
-        ..Scene::default()
-    }
-    .bare()
+    scene_at(eye, look_at).bare()
 }
 
 /// Writes `images` (RGBA, `size` pixels) to `target/test-output/NAME-SUFFIX.png` for people
