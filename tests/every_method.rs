@@ -1,0 +1,516 @@
+//! Every method of the registry, held in pixels to what it claims. The claims are listed here,
+//! by name, and `every_method_in_the_registry_has_a_claim` fails for a method added to the
+//! registry without one, so that no method ships untested.
+//!
+//! The judge is the lab's ray tracer (`ReferenceScene`), not the code under test: its image is
+//! the truth, and its `regions` say which pixels show the screen's reflection (the mask every
+//! bound is taken over, shrunk by [`EDGE`] pixels, where a ray through a pixel centre and a
+//! rasterised edge may disagree). The floor is a perfect mirror (reflectivity 1) unless a claim
+//! says otherwise, so that an error in the reflection reaches the pixels undiluted.
+//!
+//! Metric: the mean absolute difference of the sRGB channels (0-255) over the mask. Every
+//! figure is printed (`cargo test --test every_method -- --nocapture`); docs/tests.md gives
+//! them for both rasterisers and says why each bound has room for the other CPU's.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use common::{bare_room, pattern_renderer, save_failure, scene_at, PATTERN};
+use glam::{Vec2, Vec3};
+use video_reflection::headless::render_to_rgba;
+use video_reflection::{Method, Scene};
+use video_reflection_lab::reference::{linear_to_srgb, ReferenceScene, VideoFrame};
+use video_reflection_lab::test_pattern;
+
+/// What a method claims to draw, and so what it is tested against.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Claim {
+    /// The floor alone: the matte floor's truth, wherever the mirror would show the screen.
+    NoReflection,
+    /// The exact mirror image of the screen, in the bare room; with `full_room`, also in the
+    /// full room, where pillars and the bench are reflected too (or hide the screen's image).
+    Exact { full_room: bool },
+    /// Exact only for a level camera, where the paper's equations hold; from a pitched camera,
+    /// wrong by far more than the exact methods' bound.
+    ExactOnlyWhenLevel,
+    /// The paper's texture mapping: (u, v) given at the reflected corners and interpolated
+    /// affinely over the floor, a fan of triangles from the first corner. It is what
+    /// [`affine_model`] computes, and that is wrong everywhere: the map from the floor to the
+    /// mirrored screen is a central projection between planes that are not parallel.
+    AffineOnTheFloor,
+    /// The mirror drawn at `scale` times the drawing's width and height (in the square test
+    /// view), sampled bilinearly: nearer the stencil image drawn at that scale than at any
+    /// other of [`SCALES`].
+    Resolution { scale: f32 },
+    /// As `Resolution` on a mirror; on a rough floor a blur of that, the same picture softer.
+    BlursOnRoughFloor { scale: f32 },
+}
+
+/// The claim of each method of the registry, by name.
+fn claim(method: Method) -> Option<Claim> {
+    use Claim::*;
+    Some(match method.name() {
+        "none" => NoReflection,
+        "stencil" | "texture@1" | "geometric-occluders" => Exact { full_room: true },
+        "geometric" | "geometric-floor" => Exact { full_room: false },
+        "geometric-paper" => ExactOnlyWhenLevel,
+        "geometric-affine" => AffineOnTheFloor,
+        "texture@0.5" => Resolution { scale: 0.5 },
+        "texture@0.25" => Resolution { scale: 0.25 },
+        // In the 512x512 test view these squares are scales 1 and 1/2 of the drawing.
+        "texture@512" => Resolution { scale: 1.0 },
+        "texture@256" => Resolution { scale: 0.5 },
+        "texture@256-kawase" => BlursOnRoughFloor { scale: 0.5 },
+        _ => return None,
+    })
+}
+
+/// The methods of the registry that make `claim`, which must be some.
+fn methods_claiming(matches: impl Fn(Claim) -> bool) -> Vec<(Method, Claim)> {
+    let methods: Vec<(Method, Claim)> = Method::all()
+        .filter_map(|m| claim(m).map(|c| (m, c)))
+        .filter(|&(_, c)| matches(c))
+        .collect();
+    assert!(!methods.is_empty(), "no method makes this claim");
+    methods
+}
+
+const SIZE: (u32, u32) = (480, 270);
+/// Pixels this close to the reflection's edge are left out of every mask.
+const EDGE: usize = 3;
+
+/// Mean absolute sRGB difference allowed over the reflection for an exact method (and for the
+/// affine method against its model). Measured 0.11-0.21 on lavapipe and 0.15-0.96 on
+/// SwiftShader (the tracer's bilinear video against the GPU's; `geometric-floor`'s per-pixel
+/// map is the worst on SwiftShader), so the bound leaves more room above the worst than the
+/// two rasterisers differ by. Faults are far above it: a mapping one texel off or a corner
+/// moved 2 cm give several levels, swapped corners or an affine map tens.
+const EXACT_BOUND: f64 = 2.0;
+/// The least error a method that is meant to be wrong must show there. Measured 47-72 (the
+/// affine map, the printed equations from a pitched camera) on both rasterisers.
+const WRONG_AT_LEAST: f64 = 4.0 * EXACT_BOUND;
+
+/// Level: the reflected screen is parallel to the image plane. Pitched: from high up.
+const LEVEL: ([f32; 3], [f32; 3]) = ([0.0, 1.0, 6.0], [0.0, 1.0, -4.0]);
+const PITCHED: [([f32; 3], [f32; 3]); 2] = [
+    ([-1.0, 5.0, 6.5], [0.0, 0.0, -4.0]),
+    ([0.0, 3.5, 5.0], [0.0, 0.5, -4.0]),
+];
+/// Poses for the exact claims: the paper's view (b), from the side, low and close, high.
+const POSES: [([f32; 3], [f32; 3]); 4] = [
+    ([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]),
+    ([-3.5, 1.2, 5.0], [0.5, 1.0, -5.0]),
+    ([0.5, 0.6, 2.0], [0.0, 1.0, -6.0]),
+    ([-1.0, 5.0, 6.5], [0.0, 0.0, -4.0]),
+];
+
+fn mirror(mut scene: Scene) -> Scene {
+    scene.floor.reflectivity = 1.0;
+    scene
+}
+
+fn pattern() -> Vec<u8> {
+    test_pattern::frame_rgba(37, PATTERN.0, PATTERN.1)
+}
+
+/// The ray tracer's image of `scene` showing [`pattern`].
+fn truth(scene: &Scene, size: (u32, u32)) -> Vec<u8> {
+    let rgba = pattern();
+    let video = VideoFrame {
+        width: PATTERN.0,
+        height: PATTERN.1,
+        rgba: &rgba,
+    };
+    ReferenceScene::new(scene).unwrap().render(size, &video)
+}
+
+/// The ray tracer's pixels showing the screen's reflection, [`EDGE`] pixels in from its edge.
+fn reflection_mask(scene: &Scene, size: (u32, u32)) -> Vec<bool> {
+    let region = ReferenceScene::new(scene).unwrap().regions(size).reflection;
+    let (w, h) = (size.0 as usize, size.1 as usize);
+    let inside = |x: usize, y: usize| region[y * w + x];
+    (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            x >= EDGE
+                && y >= EDGE
+                && x + EDGE < w
+                && y + EDGE < h
+                && (y - EDGE..=y + EDGE).all(|yy| (x - EDGE..=x + EDGE).all(|xx| inside(xx, yy)))
+        })
+        .collect()
+}
+
+fn pixels_in(mask: &[bool]) -> usize {
+    mask.iter().filter(|&&m| m).count()
+}
+
+fn mean_abs_difference(a: &[u8], b: &[u8], mask: &[bool]) -> f64 {
+    let (mut sum, mut count) = (0u64, 0u64);
+    for ((pa, pb), _) in a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .zip(mask)
+        .filter(|(_, &m)| m)
+    {
+        sum += (0..3)
+            .map(|c| u64::from(pa[c].abs_diff(pb[c])))
+            .sum::<u64>();
+        count += 3;
+    }
+    assert!(count > 0, "the mask is empty");
+    sum as f64 / count as f64
+}
+
+fn draw(scene: &Scene, method: Method, size: (u32, u32)) -> Vec<u8> {
+    let mut renderer = pattern_renderer(scene.clone());
+    renderer.set_method(method);
+    render_to_rgba(&mut renderer, size).unwrap()
+}
+
+/// `method`'s mean error against the truth over the screen's reflection in `scene`, with the
+/// mask's size; saves the images when `bound` says it failed.
+fn error_against_truth(scene: &Scene, method: Method, name: &str) -> (f64, usize) {
+    let mask = reflection_mask(scene, SIZE);
+    let inside = pixels_in(&mask);
+    assert!(
+        inside > 2000,
+        "{name}: only {inside} px of reflection in view"
+    );
+    let expected = truth(scene, SIZE);
+    let drawn = draw(scene, method, SIZE);
+    let error = mean_abs_difference(&expected, &drawn, &mask);
+    println!("{method} {name}: mean |truth - drawn| = {error:.3} over {inside} px");
+    if error > EXACT_BOUND {
+        save_failure(
+            &format!("every-method-{}-{name}", method.name().replace('@', "")),
+            SIZE,
+            &[("truth", &expected), ("drawn", &drawn)],
+        );
+    }
+    (error, inside)
+}
+
+#[test]
+fn every_method_in_the_registry_has_a_claim() {
+    let missing: Vec<&str> = Method::all()
+        .filter(|&m| claim(m).is_none())
+        .map(Method::name)
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "no pixel test says what these methods draw: {missing:?} (add a claim in tests/every_method.rs)"
+    );
+}
+
+#[test]
+fn methods_that_reflect_nothing_draw_the_matte_floor() {
+    let scene = Scene::default().bare();
+    let mut matte = scene.clone();
+    matte.floor.reflectivity = 0.0;
+    let mask = reflection_mask(&scene, SIZE);
+    let matte_truth = truth(&matte, SIZE);
+    // Not vacuous: the mirror changes these pixels.
+    let reflecting = mean_abs_difference(&matte_truth, &truth(&scene, SIZE), &mask);
+    assert!(
+        reflecting > 10.0,
+        "the reflection changes only {reflecting:.2}"
+    );
+    for (method, _) in methods_claiming(|c| c == Claim::NoReflection) {
+        let drawn = draw(&scene, method, SIZE);
+        let error = mean_abs_difference(&matte_truth, &drawn, &mask);
+        println!("{method}: mean |matte truth - drawn| = {error:.3} (the mirror: {reflecting:.1})");
+        assert!(
+            error <= EXACT_BOUND,
+            "{method} is not the matte floor: {error:.3} > {EXACT_BOUND}"
+        );
+    }
+}
+
+#[test]
+fn exact_methods_draw_the_ray_traced_mirror() {
+    let mut failures = Vec::new();
+    for (method, claim) in methods_claiming(|c| matches!(c, Claim::Exact { .. })) {
+        let full_room = claim == Claim::Exact { full_room: true };
+        for (i, &(eye, look_at)) in POSES.iter().enumerate() {
+            let mut rooms = vec![("bare", mirror(bare_room(eye, look_at)))];
+            if full_room {
+                rooms.push(("full", mirror(scene_at(eye, look_at))));
+            }
+            for (room, scene) in rooms {
+                let (error, _) = error_against_truth(&scene, method, &format!("{room}-pose{i}"));
+                if error > EXACT_BOUND {
+                    failures.push(format!("{method}, {room} room, pose {i}: {error:.3}"));
+                }
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "over {EXACT_BOUND} from the truth (images in target/test-output/): {failures:#?}"
+    );
+}
+
+#[test]
+fn level_only_methods_are_exact_when_level_and_wrong_when_pitched() {
+    for (method, _) in methods_claiming(|c| c == Claim::ExactOnlyWhenLevel) {
+        let (level, _) = error_against_truth(&mirror(bare_room(LEVEL.0, LEVEL.1)), method, "level");
+        assert!(
+            level <= EXACT_BOUND,
+            "{method} from a level camera: {level:.3} > {EXACT_BOUND}"
+        );
+        for (i, &(eye, look_at)) in PITCHED.iter().enumerate() {
+            let scene = mirror(bare_room(eye, look_at));
+            let (pitched, _) = error_against_truth(&scene, method, &format!("pitched{i}"));
+            assert!(
+                pitched >= WRONG_AT_LEAST,
+                "{method} from pitched camera {i}: {pitched:.3}, where it is meant to be wrong by at least {WRONG_AT_LEAST}"
+            );
+        }
+    }
+}
+
+/// The scales the resolution claims choose among.
+const SCALES: [f32; 3] = [1.0, 0.5, 0.25];
+/// The square view of the resolution claims, where a square target is a plain scale.
+const SQUARE: (u32, u32) = (512, 512);
+
+/// `image` (`size`) resampled to [`SQUARE`] as a texture is sampled: bilinearly, on linear
+/// values, with clamp-to-edge, at each output pixel's centre.
+fn upsampled(image: &[u8], size: (u32, u32)) -> Vec<u8> {
+    let frame = VideoFrame {
+        width: size.0,
+        height: size.1,
+        rgba: image,
+    };
+    let (w, h) = SQUARE;
+    (0..w * h)
+        .flat_map(|i| {
+            let uv = Vec2::new(
+                ((i % w) as f32 + 0.5) / w as f32,
+                ((i / w) as f32 + 0.5) / h as f32,
+            );
+            let colour = frame.sample(uv);
+            [
+                linear_to_srgb(colour.x),
+                linear_to_srgb(colour.y),
+                linear_to_srgb(colour.z),
+                255,
+            ]
+        })
+        .collect()
+}
+
+/// The stencil method's mirror drawn at each of [`SCALES`] and resampled to [`SQUARE`]: what
+/// a reflection drawn at that scale looks like.
+fn stencil_at_scales(scene: &Scene) -> Vec<(f32, Vec<u8>)> {
+    SCALES
+        .iter()
+        .map(|&scale| {
+            let side = (SQUARE.0 as f32 * scale).round() as u32;
+            let small = draw(scene, Method::STENCIL, (side, side));
+            (scale, upsampled(&small, (side, side)))
+        })
+        .collect()
+}
+
+/// The scale whose stencil image is nearest `drawn` over `mask`, checked against `scale`:
+/// its error within `bound` and every other scale's at least 1.5 times it.
+fn check_resolution(
+    method: Method,
+    scale: f32,
+    drawn: &[u8],
+    references: &[(f32, Vec<u8>)],
+    mask: &[bool],
+) {
+    let errors: Vec<(f32, f64)> = references
+        .iter()
+        .map(|(s, image)| (*s, mean_abs_difference(image, drawn, mask)))
+        .collect();
+    println!("{method}: mean difference from the stencil image at each scale {errors:?}");
+    let own = errors.iter().find(|(s, _)| *s == scale).unwrap().1;
+    for &(other, error) in errors.iter().filter(|(s, _)| *s != scale) {
+        assert!(
+            error >= 1.5 * own,
+            "{method} claims scale {scale} ({own:.3} from it), but is {error:.3} from scale {other}"
+        );
+    }
+}
+
+#[test]
+fn texture_sizes_draw_the_mirror_at_their_resolution() {
+    let scene = mirror(bare_room([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]));
+    let mask = reflection_mask(&scene, SQUARE);
+    assert!(pixels_in(&mask) > 10_000);
+    let references = stencil_at_scales(&scene);
+    for (method, claim) in methods_claiming(|c| {
+        matches!(
+            c,
+            Claim::Resolution { .. } | Claim::BlursOnRoughFloor { .. }
+        )
+    }) {
+        let (Claim::Resolution { scale } | Claim::BlursOnRoughFloor { scale }) = claim else {
+            unreachable!()
+        };
+        let drawn = draw(&scene, method, SQUARE);
+        check_resolution(method, scale, &drawn, &references, &mask);
+    }
+}
+
+/// Mean absolute difference between horizontally neighbouring pixels, both in `mask`: how much
+/// detail the picture holds there.
+fn sharpness(image: &[u8], width: usize, mask: &[bool]) -> f64 {
+    let (mut sum, mut count) = (0u64, 0u64);
+    for i in 0..mask.len() - 1 {
+        if mask[i] && mask[i + 1] && (i + 1) % width != 0 {
+            sum += (0..3)
+                .map(|c| u64::from(image[4 * i + c].abs_diff(image[4 * i + 4 + c])))
+                .sum::<u64>();
+            count += 3;
+        }
+    }
+    sum as f64 / count as f64
+}
+
+/// The picture's mean sRGB colour over `mask`.
+fn mean_colour(image: &[u8], mask: &[bool]) -> [f64; 3] {
+    let mut sum = [0.0; 3];
+    for (p, _) in image.chunks_exact(4).zip(mask).filter(|(_, &m)| m) {
+        for c in 0..3 {
+            sum[c] += f64::from(p[c]);
+        }
+    }
+    let n = pixels_in(mask) as f64;
+    sum.map(|s| s / n)
+}
+
+#[test]
+fn blurring_methods_soften_a_rough_floor_and_keep_its_picture() {
+    // drei's blur mixes in `roughness` of the blurred target: at 0.6 the detail left is at most
+    // 0.4 + 0.6 * (the blurred target's), bounded here by 1 - 0.6 / 2.
+    const ROUGHNESS: f32 = 0.6;
+    let mirror_scene = bare_room([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]);
+    let mut rough_scene = mirror_scene.clone();
+    rough_scene.floor.roughness = ROUGHNESS;
+    let mask = reflection_mask(&mirror_scene, SIZE);
+    for (method, _) in methods_claiming(|c| matches!(c, Claim::BlursOnRoughFloor { .. })) {
+        let sharp = draw(&mirror_scene, method, SIZE);
+        let rough = draw(&rough_scene, method, SIZE);
+        let (before, after) = (
+            sharpness(&sharp, SIZE.0 as usize, &mask),
+            sharpness(&rough, SIZE.0 as usize, &mask),
+        );
+        let (sharp_mean, rough_mean) = (mean_colour(&sharp, &mask), mean_colour(&rough, &mask));
+        let shift = (0..3)
+            .map(|c| (sharp_mean[c] - rough_mean[c]).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "{method}: detail {before:.2} on the mirror, {after:.2} at roughness {ROUGHNESS}; mean colour moved {shift:.2}"
+        );
+        assert!(
+            after <= (1.0 - f64::from(ROUGHNESS) / 2.0) * before,
+            "{method} does not blur a rough floor: detail {after:.2} against {before:.2} on the mirror"
+        );
+        // A blur moves light about, it does not add or remove it: the mean stays, up to the
+        // floor's light blurred in across the region's edge.
+        assert!(
+            shift <= 6.0,
+            "{method}'s rough reflection is another picture: mean colour moved {shift:.2}"
+        );
+    }
+}
+
+/// The image the paper's affine mapping gives over `mask`, computed here from the scene alone:
+/// each screen corner's reflection point (where the line from the eye's mirror image to the
+/// corner meets the floor), the (u, v) of the corners interpolated over the fan of triangles
+/// from the first, in the floor's plane, as the GPU interpolates a vertex attribute; the video
+/// sampled there, on a perfect mirror. Pixels outside `mask` are black.
+fn affine_model(scene: &Scene, size: (u32, u32), mask: &[bool]) -> Vec<u8> {
+    let rgba = pattern();
+    let video = VideoFrame {
+        width: PATTERN.0,
+        height: PATTERN.1,
+        rgba: &rgba,
+    };
+    let (point, normal) = (scene.floor.point, scene.floor.normal.normalize());
+    let above = |p: Vec3| (p - point).dot(normal);
+    let mirrored_eye = scene.camera.eye - 2.0 * above(scene.camera.eye) * normal;
+    let corners = scene.screen.corners.map(|corner| {
+        let t = above(mirrored_eye) / (above(mirrored_eye) - above(corner));
+        mirrored_eye + t * (corner - mirrored_eye)
+    });
+    // Top left, top right, bottom right, bottom left: rows of the video top first.
+    let uvs = [Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y];
+    let camera = &scene.camera;
+    let world_from_clip = camera
+        .clip_from_world(size.0 as f32 / size.1 as f32)
+        .inverse();
+    let mut image = vec![0u8; 4 * mask.len()];
+    for (i, _) in mask.iter().enumerate().filter(|(_, &m)| m) {
+        let (x, y) = ((i as u32 % size.0) as f32, (i as u32 / size.0) as f32);
+        let ndc = Vec2::new(
+            (x + 0.5) / size.0 as f32 * 2.0 - 1.0,
+            1.0 - (y + 0.5) / size.1 as f32 * 2.0,
+        );
+        let direction = world_from_clip.project_point3(ndc.extend(0.5)) - camera.eye;
+        let on_floor = camera.eye - direction * above(camera.eye) / direction.dot(normal);
+        let uv = [[0, 1, 2], [0, 2, 3]].iter().find_map(|&[a, b, c]| {
+            // Barycentric weights of the floor point in triangle a, b, c.
+            let (e1, e2, p) = (
+                corners[b] - corners[a],
+                corners[c] - corners[a],
+                on_floor - corners[a],
+            );
+            let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+            let (dp1, dp2) = (p.dot(e1), p.dot(e2));
+            let det = d11 * d22 - d12 * d12;
+            let wb = (d22 * dp1 - d12 * dp2) / det;
+            let wc = (d11 * dp2 - d12 * dp1) / det;
+            let wa = 1.0 - wb - wc;
+            (wa >= -1e-4 && wb >= -1e-4 && wc >= -1e-4)
+                .then(|| wa * uvs[a] + wb * uvs[b] + wc * uvs[c])
+        });
+        if let Some(uv) = uv {
+            let colour = video.sample(uv);
+            image[4 * i..4 * i + 4].copy_from_slice(&[
+                linear_to_srgb(colour.x),
+                linear_to_srgb(colour.y),
+                linear_to_srgb(colour.z),
+                255,
+            ]);
+        }
+    }
+    image
+}
+
+#[test]
+fn affine_methods_draw_the_papers_mapping_and_miss_the_truth_by_its_error() {
+    for (method, _) in methods_claiming(|c| c == Claim::AffineOnTheFloor) {
+        for (i, &(eye, look_at)) in POSES.iter().chain([&LEVEL]).enumerate() {
+            let scene = mirror(bare_room(eye, look_at));
+            let mask = reflection_mask(&scene, SIZE);
+            let drawn = draw(&scene, method, SIZE);
+            let model = affine_model(&scene, SIZE, &mask);
+            let from_model = mean_abs_difference(&model, &drawn, &mask);
+            let from_truth = mean_abs_difference(&truth(&scene, SIZE), &drawn, &mask);
+            println!(
+                "{method} pose {i}: mean |affine model - drawn| = {from_model:.3}, |truth - drawn| = {from_truth:.3}"
+            );
+            if from_model > EXACT_BOUND {
+                save_failure(
+                    &format!("every-method-affine-pose{i}"),
+                    SIZE,
+                    &[("model", &model), ("drawn", &drawn)],
+                );
+            }
+            assert!(
+                from_model <= EXACT_BOUND,
+                "{method}, pose {i}: {from_model:.3} from the paper's affine mapping"
+            );
+            assert!(
+                from_truth >= WRONG_AT_LEAST,
+                "{method}, pose {i}: only {from_truth:.3} from the truth, where the affine map is meant to be wrong"
+            );
+        }
+    }
+}
