@@ -3,11 +3,18 @@
 //! adapter. Both map the same exact corners projectively; one tests each floor pixel's centre
 //! against the screen, the other rasterises the polygon at pixel centres, so they agree but
 //! for rounding (the polygon blends over the floor stored in 8-bit sRGB, the floor stage mixes
-//! before storing) and a few edge pixels. Metric: the share of pixels whose largest sRGB
-//! channel difference exceeds 8 (of 255); measured at most 0.001% on lavapipe and 0.16% on
-//! SwiftShader (whose coordinates, interpolated across the floor's large triangles, drift by
-//! a fraction of a texel: see `tests/failure_cases.rs`), against a bound of 0.5%. The reflection is checked to be there (geometric differs
-//! from none in thousands of pixels), so that agreement is not vacuous.
+//! before storing) and a few edge pixels. Two metrics, so that a fault anywhere shows:
+//! - over the screen's reflection (the ray tracer's region), the mean absolute sRGB
+//!   difference, at most [`MEAN_BOUND`]: a share of pixels would count SwiftShader's drift
+//!   (its coordinates, interpolated across the floor's large triangles, move by a fraction of
+//!   a texel, see `tests/failure_cases.rs`), which shifts the test pattern's one-pixel lines
+//!   by a pixel in up to 4% of the reflection while its mean stays small;
+//! - outside it, the share of the frame's pixels whose largest channel difference exceeds 8
+//!   (of 255), at most 0.5%.
+//!
+//! `cargo test --test floor_mapped -- --nocapture` prints both for each scene. The reflection
+//! is checked to be there (geometric differs from none in thousands of pixels), so that
+//! agreement is not vacuous.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
@@ -17,15 +24,36 @@ use glam::Vec3;
 use video_reflection::geometry::reflection_polygon;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Scene};
+use video_reflection_lab::reference::ReferenceScene;
 
 const SIZE: (u32, u32) = (480, 270);
 const LEVEL: u8 = 8;
 const SHARE_BOUND: f64 = 0.005;
+/// Over the reflection: the bound `tests/every_method.rs` holds the exact methods to.
+const MEAN_BOUND: f64 = 2.0;
 
-fn differing(a: &[u8], b: &[u8]) -> usize {
+/// Mean absolute sRGB difference over `mask`.
+fn mean_abs_difference(a: &[u8], b: &[u8], mask: &[bool]) -> f64 {
+    let (mut sum, mut count) = (0u64, 0u64);
+    for i in (0..a.len() / 4).filter(|&i| mask[i]) {
+        sum += (0..3)
+            .map(|c| u64::from(a[4 * i + c].abs_diff(b[4 * i + c])))
+            .sum::<u64>();
+        count += 3;
+    }
+    sum as f64 / count as f64
+}
+
+/// Pixels of `mask` whose largest channel difference exceeds [`LEVEL`].
+fn differing_in(a: &[u8], b: &[u8], mask: &[bool]) -> usize {
     (0..a.len() / 4)
-        .filter(|&i| (0..3).any(|c| a[4 * i + c].abs_diff(b[4 * i + c]) > LEVEL))
+        .filter(|&i| mask[i] && (0..3).any(|c| a[4 * i + c].abs_diff(b[4 * i + c]) > LEVEL))
         .count()
+}
+
+/// Pixels whose largest channel difference exceeds [`LEVEL`].
+fn differing(a: &[u8], b: &[u8]) -> usize {
+    differing_in(a, b, &vec![true; a.len() / 4])
 }
 
 /// The poses of `tests/texture.rs`, and three of the failure table's scenes: the screen
@@ -71,7 +99,7 @@ fn in_the_floors_shader_it_draws_what_the_polygon_draws() {
         let floor = scene.floor_rect().unwrap();
         let has_reflection =
             reflection_polygon(&floor, scene.camera.eye, &scene.screen.corners).is_some();
-        let mut renderer = pattern_renderer(scene);
+        let mut renderer = pattern_renderer(scene.clone());
         let mut draw = |method| {
             renderer.set_method(method);
             render_to_rgba(&mut renderer, SIZE).unwrap()
@@ -82,24 +110,32 @@ fn in_the_floors_shader_it_draws_what_the_polygon_draws() {
             draw(Method::GEOMETRIC_FLOOR),
         );
         let reflected = differing(&none, &geometric);
-        let share = differing(&geometric, &floor_mapped) as f64 / (SIZE.0 * SIZE.1) as f64;
+        let region = ReferenceScene::new(&scene)
+            .unwrap()
+            .regions(SIZE)
+            .reflection;
+        let outside: Vec<bool> = region.iter().map(|&r| !r).collect();
+        let area = region.iter().filter(|&&r| r).count();
+        let error = mean_abs_difference(&geometric, &floor_mapped, &region);
+        let share_outside =
+            differing_in(&geometric, &floor_mapped, &outside) as f64 / (SIZE.0 * SIZE.1) as f64;
         println!(
-            "{name}: {:.3}% of pixels differ ({reflected} px reflect the screen)",
-            100.0 * share
+            "{name}: mean difference {error:.3} over the reflection's {area} px, {:.3}% of the frame outside it differs ({reflected} px reflect the screen)",
+            100.0 * share_outside
         );
         assert!(
             has_reflection && reflected > 1000,
             "{name}: too little reflection to judge"
         );
-        if share > SHARE_BOUND {
+        if error > MEAN_BOUND || share_outside > SHARE_BOUND {
             let dir = save_failure(
                 &format!("floor-mapped-{}", name.replace(' ', "-")),
                 SIZE,
                 &[("geometric", &geometric), ("floor", &floor_mapped)],
             );
             panic!(
-                "{name}: {:.3}% of pixels differ; images in {}",
-                100.0 * share,
+                "{name}: mean difference {error:.3} over the reflection (bound {MEAN_BOUND}), {:.3}% of the frame outside it differs; images in {}",
+                100.0 * share_outside,
                 dir.display()
             );
         }

@@ -12,8 +12,10 @@
 //! the floor's tile edges (its floor coordinates, interpolated across the floor's large
 //! triangles, drift by a fraction of a pixel, and this method blends in the floor at the point
 //! it computes): measured 0.000% of the region on lavapipe and up to 2.0% on SwiftShader,
-//! against a bound of 3%. `geometric`, which misses the occluders, differs there in 5% to 47%
-//! of it (over 4% is checked in each scene, so that the comparison is not vacuous). Where nothing is selected the method is `geometric`, to the bit.
+//! against a bound of 3%, or half of what `geometric` misses where that is less.
+//! `geometric`, which misses the occluders, differs there in 5% to 47% of it (over 4% is
+//! checked in each scene, so that the comparison is not vacuous), so a fault that loses half
+//! of the occluders' images fails in every scene. Where nothing is selected the method is `geometric`, to the bit.
 #![cfg(not(target_arch = "wasm32"))]
 
 mod common;
@@ -206,16 +208,20 @@ fn it_draws_what_stencil_draws_over_the_reflection() {
             "{name}: geometric differs from stencil in only {:.2}% of the reflection: nothing hides it",
             100.0 * missed
         );
-        if left > SHARE_BOUND {
+        // Half of what `geometric` misses, where that is less than the bound: then a fault
+        // that loses even half of the occluders' images fails in every scene, the scene where
+        // `geometric` misses least (about 5%, the shelf) included.
+        let bound = SHARE_BOUND.min(missed / 2.0);
+        if left > bound {
             let dir = save_failure(
                 &format!("occluders-{}", name.replace(' ', "-")),
                 SIZE,
                 &[("stencil", &stencil), ("occluders", &occluders)],
             );
             panic!(
-                "{name}: {:.3}% of the reflection differs from stencil > {}%; images in {}",
+                "{name}: {:.3}% of the reflection differs from stencil > {:.2}%; images in {}",
                 100.0 * left,
-                100.0 * SHARE_BOUND,
+                100.0 * bound,
                 dir.display()
             );
         }

@@ -2,10 +2,11 @@
 //! draws what the stencil method draws, it lets nothing below the floor into the reflection,
 //! and loses nothing standing on the floor near the contact line.
 //!
-//! Metric: the share of pixels whose largest sRGB channel difference exceeds [`LEVEL`]. Both
+//! Metric: the pixels whose largest sRGB channel difference exceeds [`LEVEL`], anywhere in the
+//! frame, as a share of the floor's pixels (the ray tracer's: where a reflection shows). Both
 //! methods rasterise the same mirrored triangles with the same cut at the floor, one into the
 //! target, the other into a texture sampled at texel centres, so they differ by sRGB rounding
-//! and at a few edge pixels: measured on lavapipe and SwiftShader, under 0.01% of the pixels,
+//! and at a few edge pixels: measured on lavapipe and SwiftShader, under 0.02% of the floor,
 //! against a bound of 0.5%. Images of the same rasteriser that must be equal to the bit say
 //! so. On failure the images go to `target/test-output/`.
 #![cfg(not(target_arch = "wasm32"))]
@@ -17,6 +18,7 @@ use glam::Vec3;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
 use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::reference::ReferenceScene;
 
 const SIZE: (u32, u32) = (480, 270);
 /// A largest-channel difference (of 255) above rounding and bilinear filtering at texel
@@ -67,10 +69,17 @@ fn texture_at_full_size_draws_what_stencil_draws() {
         let stencil = draw(&mut renderer, Method::STENCIL);
         let texture = draw(&mut renderer, Method::TEXTURE);
         let reflected = count(&differing(&stencil, &none));
-        let share = count(&differing(&stencil, &texture)) as f64 / (SIZE.0 * SIZE.1) as f64;
+        // Over the floor's pixels (the ray tracer's), where the reflection is: a fault
+        // anywhere in the frame counts against them.
+        let floor = ReferenceScene::new(&scene_at(eye, look_at))
+            .unwrap()
+            .regions(SIZE)
+            .floor;
+        let share = count(&differing(&stencil, &texture)) as f64 / count(&floor) as f64;
         println!(
-            "pose {i}: {:.3}% of pixels differ between stencil and texture@1 ({reflected} px reflect something)",
-            100.0 * share
+            "pose {i}: differing pixels between stencil and texture@1: {:.3}% of the floor's {} ({reflected} px reflect something)",
+            100.0 * share,
+            count(&floor)
         );
         assert!(reflected > 1000, "pose {i}: too little reflection to judge");
         if share > SHARE_BOUND {
@@ -80,7 +89,7 @@ fn texture_at_full_size_draws_what_stencil_draws() {
                 &[("stencil", &stencil), ("texture", &texture)],
             );
             panic!(
-                "pose {i}: {:.3}% of pixels differ > {}%; images in {}",
+                "pose {i}: {:.3}% of the floor's pixels differ > {}%; images in {}",
                 100.0 * share,
                 100.0 * SHARE_BOUND,
                 dir.display()
