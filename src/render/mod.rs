@@ -135,10 +135,6 @@ fn screen_plane(corners: &[Vec3; 4]) -> glam::Vec4 {
 
 /// Everything a method may use to encode one frame. The scene and the floor are relative to
 /// the render origin, like everything the GPU sees.
-#[allow(
-    dead_code,
-    reason = "`device` and `video_changed` are for methods with passes and targets of their own"
-)]
 pub(crate) struct Frame<'a> {
     pub device: &'a wgpu::Device,
     pub queue: &'a wgpu::Queue,
@@ -152,8 +148,6 @@ pub(crate) struct Frame<'a> {
     /// The scene's pipelines, buffers and view bind groups.
     pub draw: SceneDraw<'a>,
     pub video: &'a VideoTexture,
-    /// Whether a new video frame arrived since the last frame drawn.
-    pub video_changed: bool,
     /// Whether a rough floor's wide blur is read from the coarse estimate
     /// ([`coarse`]) instead of computed at every pixel.
     pub coarse_glossy: bool,
@@ -388,8 +382,6 @@ pub struct Renderer {
     real_view: ViewBinding,
     mirrored_view: ViewBinding,
     video: VideoTexture,
-    /// The video's upload count when the last frame was drawn.
-    uploads_drawn: u64,
     target_format: wgpu::TextureFormat,
     /// The texture method's pipelines, built by its first size and shared by the others.
     texture_pipelines: std::cell::OnceCell<texture::TexturePipelines>,
@@ -461,7 +453,6 @@ impl Renderer {
             pipelines,
             buffers,
             video,
-            uploads_drawn: 0,
             target_format,
             texture_pipelines: std::cell::OnceCell::new(),
             methods: registry::METHODS.iter().map(|_| None).collect(),
@@ -647,7 +638,6 @@ impl Renderer {
                 mirrored_view: &self.mirrored_view.bind_group,
             },
             video: &self.video,
-            video_changed: self.video.uploads() != self.uploads_drawn,
             coarse_glossy: self.coarse_glossy,
         };
         let mut encoder = self
@@ -663,7 +653,6 @@ impl Renderer {
             timestamps.mark(&mut encoder, target, timestamps.end_writes(index));
         }
         self.queue.submit([encoder.finish()]);
-        self.uploads_drawn = self.video.uploads();
     }
 
     /// Builds one method not built yet, in the registry's order; false when all were built.
