@@ -26,7 +26,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table mutants
+.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table mutants docs
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web web-lab
@@ -136,6 +136,12 @@ soak: setup-e2e web
 # The one-minute soak of `make test` (30 s a backend).
 test-soak: setup-e2e web
 	SOAK_SECONDS=60 node tests/e2e/soak.mjs
+
+## docs: rewrites the docs' generated parts (between `<!-- generated: NAME -->` markers in
+## README.md and docs/tests.md) from the registry and the committed results files
+## (docs/mutants.json); a native test checks that the committed docs are what this writes
+docs:
+	cargo run --quiet -p video-reflection-lab --bin docs
 
 ## mutants: the deliberate faults of lab/mutants/mutants.json (corners swapped, an affine map,
 ## the wrong resolution scale, drei's blur off, the clip plane dropped, occluders not mirrored,

@@ -44,6 +44,11 @@ pub enum SceneError {
     /// The camera looks straight up or down, where its up vector (world +y) is undefined.
     #[error("scene field `camera.look_at` is straight above or below `camera.eye`: the camera's up is world +y, so the view cannot be vertical")]
     VerticalView,
+    /// The screen's bottom-right corner is not where the other three put it: every method
+    /// maps the video onto a parallelogram (the fourth corner is top right + bottom left -
+    /// top left), so any other quadrilateral would be drawn as another shape by each.
+    #[error("scene field `screen.corners[2]` (bottom right) is {off} from where the other three corners put a parallelogram's fourth ({expected:?})")]
+    ScreenNotParallelogram { off: f32, expected: [f32; 3] },
     /// A plane or rectangle has no direction or no area.
     #[error("scene field `{field}`: {source}")]
     Degenerate {
@@ -613,7 +618,7 @@ impl Scene {
             "[0, 4000000]",
         )?;
         self.floor_rect()?;
-        let [tl, tr, _, bl] = self.screen.corners;
+        let [tl, tr, br, bl] = self.screen.corners;
         let area = (tr - tl).cross(bl - tl).length();
         in_range(
             "screen.corners",
@@ -621,6 +626,17 @@ impl Scene {
             area > 1e-8,
             "a rectangle of positive area",
         )?;
+        // A thousandth of the screen's size (a millimetre on a metre-wide screen): room for
+        // corners written with a few decimals, far below what would show as another shape.
+        let expected = tr + bl - tl;
+        let off = br.distance(expected);
+        let size = (tr - tl).length().max((bl - tl).length());
+        if off > 1e-3 * size {
+            return Err(SceneError::ScreenNotParallelogram {
+                off,
+                expected: expected.to_array(),
+            });
+        }
         Ok(())
     }
 

@@ -16,6 +16,9 @@ use crate::{Method, Renderer, Scene};
 #[wasm_bindgen(start)]
 fn start() {
     console_error_panic_hook::set_once();
+    // wgpu says what it works around or refuses through `log`; without a logger it is lost.
+    // An error here means a logger is already installed, which then hears it.
+    let _ = console_log::init_with_level(log::Level::Warn);
 }
 
 /// Which browser API draws.
@@ -560,7 +563,7 @@ impl App {
         }
         gpu.surface.configure(&gpu.device, &config);
         let renderer = Renderer::new(&gpu.device, &gpu.queue, view_format, Scene::default())
-            .map_err(js_error)?;
+            .map_err(|e| failure(ErrorKind::Gpu, e))?;
         let startup = [("connected", connected), ("rendererBuilt", now_ms())];
         Ok(App {
             startup,

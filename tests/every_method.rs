@@ -18,6 +18,7 @@ mod common;
 use common::{bare_room, pattern_renderer, save_failure, scene_at, PATTERN};
 use glam::{Vec2, Vec3};
 use video_reflection::headless::render_to_rgba;
+use video_reflection::scene::Bench;
 use video_reflection::{Method, Scene};
 use video_reflection_lab::reference::{linear_to_srgb, ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
@@ -28,7 +29,8 @@ enum Claim {
     /// The floor alone: the matte floor's truth, wherever the mirror would show the screen.
     NoReflection,
     /// The exact mirror image of the screen, in the bare room; with `full_room`, also in the
-    /// full room, where pillars and the bench are reflected too (or hide the screen's image).
+    /// full room, where pillars and the bench are reflected too (or hide the screen's image),
+    /// and beside a block sunk into the floor, of which only what stands above is reflected.
     Exact { full_room: bool },
     /// Exact only for a level camera, where the paper's equations hold; from a pitched camera,
     /// wrong by far more than the exact methods' bound.
@@ -227,6 +229,19 @@ fn methods_that_reflect_nothing_draw_the_matte_floor() {
     }
 }
 
+/// `scene` with a block sunk into the floor in front of the screen, 0.1 m of it above: the
+/// mirrored passes must cut away the 0.9 m below, whose mirror image would otherwise stand on
+/// the floor and hide much of the screen's reflection (culling cannot drop a block that
+/// crosses the floor).
+fn with_buried_block(mut scene: Scene) -> Scene {
+    scene.benches.push(Bench {
+        center: Vec3::new(0.0, -0.4, -1.5),
+        size: Vec3::new(2.0, 1.0, 1.0),
+        color: Vec3::new(1.0, 0.9, 0.1),
+    });
+    scene
+}
+
 #[test]
 fn exact_methods_draw_the_ray_traced_mirror() {
     let mut failures = Vec::new();
@@ -236,6 +251,7 @@ fn exact_methods_draw_the_ray_traced_mirror() {
             let mut rooms = vec![("bare", mirror(bare_room(eye, look_at)))];
             if full_room {
                 rooms.push(("full", mirror(scene_at(eye, look_at))));
+                rooms.push(("buried", mirror(with_buried_block(bare_room(eye, look_at)))));
             }
             for (room, scene) in rooms {
                 let (error, _) = error_against_truth(&scene, method, &format!("{room}-pose{i}"));

@@ -244,6 +244,23 @@ fn scene_json_round_trips_and_bad_fields_are_named() {
     assert!(error.contains("room"), "{error}");
 }
 
+/// Every method maps the video onto a parallelogram: a screen whose fourth corner is elsewhere
+/// is refused by name (it was accepted, and each method drew another shape); within a
+/// thousandth of its size, as corners written with a few decimals are, it is taken.
+#[test]
+fn a_screen_that_is_no_parallelogram_is_refused() {
+    let mut scene = Scene::default();
+    scene.screen.corners[2].y -= 0.3;
+    let error = scene.validate().unwrap_err().to_string();
+    assert!(
+        error.contains("screen.corners[2]") && error.contains("parallelogram"),
+        "{error}"
+    );
+    let mut rounded = Scene::default();
+    rounded.screen.corners[2] += Vec3::new(2e-3, -1e-3, 1e-3);
+    rounded.validate().unwrap();
+}
+
 /// The floor's material is optional in the JSON: a scene written before it existed reads as a
 /// mirror and is written back unchanged; a glossy one round-trips; out-of-range values are
 /// refused by their field's name.

@@ -32,12 +32,13 @@ if (only && mutants.length !== only.size) {
 function runTests() {
   const testArgs = spec.tests.flatMap((t) => ['--test', t]);
   const started = Date.now();
-  const run = spawnSync('cargo', ['test', '--no-fail-fast', ...testArgs], {
+  // One stream, in order: cargo names each test binary on stderr before its output on stdout.
+  const run = spawnSync('sh', ['-c', `cargo test --no-fail-fast ${testArgs.join(' ')} 2>&1`], {
     encoding: 'utf8',
     env: { ...process.env, EXPECT_ADAPTER: process.env.EXPECT_ADAPTER ?? 'llvmpipe' },
     maxBuffer: 256 * 1024 * 1024,
   });
-  const output = `${run.stdout}\n${run.stderr}`;
+  const output = run.stdout;
   const failed = [];
   let binary = '?';
   for (const line of output.split('\n')) {
@@ -46,7 +47,7 @@ function runTests() {
     const failure = line.match(/^---- (\S+) stdout ----$/);
     if (failure) failed.push(`${binary}::${failure[1]}`);
   }
-  const built = !/error(\[E\d+\])?: /.test(run.stderr) || /test result:/.test(output);
+  const built = /test result:/.test(output);
   return { failed, built, seconds: Math.round((Date.now() - started) / 1000), output };
 }
 

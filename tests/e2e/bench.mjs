@@ -7,16 +7,16 @@
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { launch } from './browser.js';
+import { commandLine } from './cli.js';
 import { serve } from './server.js';
 
-const args = process.argv.slice(2);
-const option = (name, fallback) => {
-  const i = args.indexOf(name);
-  return i >= 0 ? args[i + 1] : fallback;
-};
-const full = args.includes('--full');
-const frames = Number(option('--frames', '100'));
-const outDir = path.resolve(option('--out', 'target/bench'));
+const args = commandLine('usage: node tests/e2e/bench.mjs [--full] [--frames N] [--out DIR]', {
+  full: { type: 'boolean', default: false },
+  frames: { type: 'string', default: '100', integer: true, min: 1 },
+  out: { type: 'string', default: 'target/bench' },
+});
+const { full, frames } = args;
+const outDir = path.resolve(args.out);
 
 const server = await serve('.');
 const report = { machine: { note: 'headless Chromium, software rendering (SwiftShader)' }, backends: {} };

@@ -354,6 +354,13 @@ export async function waitFrames(page, n = 2, expr = 'window.videoReflection.vie
   await page.waitForFunction(`${expr}.stats().framesDrawn >= ${start + n}`, null, { timeout });
 }
 
+/** The median, the mean of the two middle values for an even count (as the lab's). */
+export function median(values) {
+  const sorted = [...values].sort((a, b) => a - b);
+  const mid = Math.floor(sorted.length / 2);
+  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+}
+
 /**
  * `gpuFigures` `n` times, `frames` frames apart, and the median of each figure: a single
  * reading of a small heap moves by a few percent with JIT code and GC timing.
@@ -364,7 +371,6 @@ export async function medianFigures(page, cdp, n = 3, frames = 5, expr = 'window
     if (i) await waitFrames(page, frames, expr);
     samples.push(await gpuFigures(page, cdp, expr));
   }
-  const median = (values) => [...values].sort((a, b) => a - b)[Math.floor(values.length / 2)];
   const kinds = new Set(samples.flatMap((s) => Object.keys(s.gpu)));
   return {
     jsHeap: median(samples.map((s) => s.jsHeap)),

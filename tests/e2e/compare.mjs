@@ -14,36 +14,24 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { PNG } from 'pngjs';
 import { launch } from './browser.js';
+import { commandLine } from './cli.js';
 import { serve } from './server.js';
 
 const USAGE = 'usage: node tests/e2e/compare.mjs [--quick] [--frames N] [--rounds N] [--backends webgpu,webgl2] [--out DIR]';
-const args = process.argv.slice(2);
-function fail(message) {
-  console.error(`compare: ${message}\n${USAGE}`);
+const args = commandLine(USAGE, {
+  quick: { type: 'boolean', default: false },
+  frames: { type: 'string', default: '50', integer: true, min: 10 },
+  rounds: { type: 'string', default: '5', integer: true, min: 1 },
+  backends: { type: 'string', default: 'webgpu,webgl2' },
+  out: { type: 'string', default: 'target/bench' },
+});
+const { quick, frames, rounds } = args;
+const backends = args.backends.split(',');
+if (backends.some((b) => !['webgpu', 'webgl2'].includes(b))) {
+  console.error(`--backends takes webgpu and/or webgl2\n${USAGE}`);
   process.exit(2);
 }
-const VALUED = ['--frames', '--rounds', '--backends', '--out'];
-for (let i = 0; i < args.length; i += 1) {
-  if (VALUED.includes(args[i])) {
-    if (args[i + 1] === undefined || args[i + 1].startsWith('--')) fail(`${args[i]} needs a value`);
-    i += 1;
-  } else if (args[i] !== '--quick') fail(`unknown argument ${args[i]}`);
-}
-const option = (name, fallback) => {
-  const i = args.indexOf(name);
-  return i >= 0 ? args[i + 1] : fallback;
-};
-const positive = (name, fallback, low) => {
-  const value = Number(option(name, String(fallback)));
-  if (!Number.isInteger(value) || value < low) fail(`${name} must be an integer of at least ${low}`);
-  return value;
-};
-const quick = args.includes('--quick');
-const frames = positive('--frames', 50, 10);
-const rounds = positive('--rounds', 5, 1);
-const backends = option('--backends', 'webgpu,webgl2').split(',');
-if (backends.some((b) => !['webgpu', 'webgl2'].includes(b))) fail('--backends takes webgpu and/or webgl2');
-const outDir = path.resolve(option('--out', 'target/bench'));
+const outDir = path.resolve(args.out);
 
 // The cell the pictures come from: view (b) shows the screen and its reflection.
 const PICTURE_CELL = { width: 800, height: 600, vertexBudget: 10494, view: 'b' };

@@ -10,16 +10,16 @@
 
 import { mkdirSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
-import { launch } from './browser.js';
+import { launch, median } from './browser.js';
+import { commandLine } from './cli.js';
 import { serve } from './server.js';
 
-const args = process.argv.slice(2);
-const option = (name, fallback) => {
-  const i = args.indexOf(name);
-  return i >= 0 ? args[i + 1] : fallback;
-};
-const starts = Number(option('--starts', '5'));
-const outDir = path.resolve(option('--out', 'target/bench'));
+const args = commandLine('usage: node tests/e2e/startup.mjs [--starts N] [--out DIR]', {
+  starts: { type: 'string', default: '5', integer: true, min: 1 },
+  out: { type: 'string', default: 'target/bench' },
+});
+const { starts } = args;
+const outDir = path.resolve(args.out);
 
 // The profile's marks in the order they happen, and what the step ending at each one does.
 const STEPS = [
@@ -33,11 +33,6 @@ const STEPS = [
   ['firstFrameShown', 'the first frame drawn by the GPU and shown'],
 ];
 
-const median = (values) => {
-  const sorted = [...values].sort((a, b) => a - b);
-  const mid = Math.floor(sorted.length / 2);
-  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
-};
 
 async function profileOnce(browser, url) {
   const context = await browser.newContext({ viewport: { width: 1280, height: 720 } });

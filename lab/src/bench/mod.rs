@@ -203,10 +203,16 @@ pub fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[index]
 }
 
-/// The median; sorts `values`.
+/// The median, the mean of the two middle values for an even count (the one median of the
+/// lab: the results' medians and the bootstrap's resamples alike); sorts `values`.
 pub fn median(values: &mut [f64]) -> f64 {
     values.sort_by(f64::total_cmp);
-    percentile(values, 0.5)
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
 }
 
 /// What one method measured in one cell: frame times (per frame, or per frame of a batch),

@@ -3,6 +3,7 @@
 //! other loads hit both alike. The figure is the median over rounds of the per-round ratio;
 //! its 95% interval comes from a percentile bootstrap over the rounds.
 
+use super::median;
 use rand::rngs::SmallRng;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
@@ -68,17 +69,6 @@ impl Ratio {
             ci95: [1.0 / self.ci95[1], 1.0 / self.ci95[0]],
             rounds: self.rounds,
         }
-    }
-}
-
-/// The median of an even count is the mean of the two middle values; sorts `values`.
-fn median(values: &mut [f64]) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
     }
 }
 
