@@ -229,14 +229,15 @@ fn methods_that_reflect_nothing_draw_the_matte_floor() {
     }
 }
 
-/// `scene` with a block sunk into the floor in front of the screen, 0.1 m of it above: the
-/// mirrored passes must cut away the 0.9 m below, whose mirror image would otherwise stand on
-/// the floor and hide much of the screen's reflection (culling cannot drop a block that
-/// crosses the floor).
+/// `scene` with a block sunk into the floor between the eye and the screen's reflection, 0.1 m
+/// of it above: the mirrored passes must cut away the 0.9 m below, whose mirror image would
+/// otherwise stand on the floor and hide much of the reflection behind it (culling cannot
+/// drop a block that crosses the floor).
 fn with_buried_block(mut scene: Scene) -> Scene {
     scene.benches.push(Bench {
-        center: Vec3::new(0.0, -0.4, -1.5),
-        size: Vec3::new(2.0, 1.0, 1.0),
+        // `center` is the middle of its base: the block spans heights -0.9 to 0.1.
+        center: Vec3::new(0.0, -0.9, 3.5),
+        size: Vec3::new(2.0, 1.0, 0.6),
         color: Vec3::new(1.0, 0.9, 0.1),
     });
     scene

@@ -55,7 +55,27 @@ const PARTS: &[Part] = &[
         name: "mutants",
         write: mutants_table,
     },
+    Part {
+        file: "README.md",
+        name: "glossy-cost",
+        write: |root| glossy_cost_table(&glossy_results(root, QUICK_GLOSSY)?),
+    },
+    Part {
+        file: "README.md",
+        name: "glossy-coarse-saving",
+        write: |root| {
+            Ok(format!(
+                "in `make bench-glossy`'s run ({QUICK_GLOSSY}) {}; in `make bench`'s ({FULL_GLOSSY}) {}",
+                coarse_saving(&glossy_results(root, QUICK_GLOSSY)?),
+                coarse_saving(&glossy_results(root, FULL_GLOSSY)?)
+            ))
+        },
+    },
 ];
+
+/// The glossy benchmark's results: `make bench-glossy`'s quick run and `make bench`'s full one.
+const QUICK_GLOSSY: &str = "docs/bench/glossy-quick/results.json";
+const FULL_GLOSSY: &str = "docs/bench/glossy/results.json";
 
 /// Every file with generated parts, as `make docs` would write it: `(path, text)`.
 pub fn regenerate(root: &Path) -> Result<Vec<(PathBuf, String)>, DocsError> {
@@ -212,4 +232,156 @@ fn mutants_table(root: &Path) -> Result<String, DocsError> {
         );
     }
     Ok(out.trim_end().to_string())
+}
+
+#[derive(Deserialize)]
+struct GlossyResults {
+    cells: Vec<GlossyCell>,
+}
+
+#[derive(Deserialize)]
+struct GlossyCell {
+    method: String,
+    roughness: f64,
+    view: String,
+    coarse_estimate: bool,
+    width: u32,
+    height: u32,
+    vertex_budget: u32,
+    over_mirror: Option<Ratio>,
+}
+
+#[derive(Deserialize)]
+struct Ratio {
+    median: f64,
+}
+
+fn glossy_results(root: &Path, file: &str) -> Result<GlossyResults, DocsError> {
+    let path = root.join(file);
+    let text = std::fs::read_to_string(&path).map_err(|error| DocsError::Read {
+        path: path.clone(),
+        error,
+    })?;
+    serde_json::from_str(&text).map_err(|e| DocsError::Results {
+        path,
+        error: e.to_string(),
+    })
+}
+
+/// The rough floors measured, in the order the results' roughness rises.
+fn roughnesses(results: &GlossyResults) -> Vec<f64> {
+    let mut r: Vec<f64> = results
+        .cells
+        .iter()
+        .filter(|c| c.over_mirror.is_some())
+        .map(|c| c.roughness)
+        .collect();
+    r.sort_by(f64::total_cmp);
+    r.dedup();
+    r
+}
+
+/// Three significant figures, as the README writes ratios.
+fn three_figures(x: f64) -> String {
+    let decimals = if x >= 100.0 {
+        0
+    } else if x >= 10.0 {
+        1
+    } else {
+        2
+    };
+    format!("{x:.decimals$}")
+}
+
+/// Frame time over the same method on the mirror, per view and roughness: the glossy methods
+/// with the coarse estimate and with every pixel its own, and drei's blur.
+fn glossy_cost_table(results: &GlossyResults) -> Result<String, DocsError> {
+    let rows = [
+        ("`geometric`", "geometric", true),
+        ("`geometric`, every pixel its own", "geometric", false),
+        ("`texture@1`", "texture@1", true),
+        ("`texture@1`, every pixel its own", "texture@1", false),
+        ("drei's blur", "texture@256-kawase", true),
+    ];
+    let roughness = roughnesses(results);
+    let mut sizes: Vec<(u32, u32, u32)> = results
+        .cells
+        .iter()
+        .map(|c| (c.width, c.height, c.vertex_budget))
+        .collect();
+    sizes.sort();
+    sizes.dedup();
+    let Some(&(width, height, budget)) = sizes.first() else {
+        return Ok(String::new());
+    };
+    let cell = |method: &str, coarse: bool, view: &str, r: f64| {
+        results
+            .cells
+            .iter()
+            .find(|c| {
+                c.method == method
+                    && c.coarse_estimate == coarse
+                    && c.view == view
+                    && c.roughness == r
+                    && (c.width, c.height, c.vertex_budget) == (width, height, budget)
+            })
+            .and_then(|c| c.over_mirror.as_ref())
+            .map_or("-".to_string(), |ratio| three_figures(ratio.median))
+    };
+    let mut out = format!(
+        "At {width}x{height}, {budget} vertices, roughness {}:\n\n| method | view (a) | view (b) |\n|---|---|---|\n",
+        roughness
+            .iter()
+            .map(|r| format!("{r:.2}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    for (label, method, coarse) in rows {
+        let per_view = |view: &str| {
+            roughness
+                .iter()
+                .map(|&r| cell(method, coarse, view, r))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        out += &format!("| {label} | {} | {} |\n", per_view("a"), per_view("b"));
+    }
+    Ok(out.trim_end().to_string())
+}
+
+/// How many times cheaper the coarse estimate makes each glossy method than every pixel its
+/// own, the range over the cells of each roughness (below 1: dearer).
+fn coarse_saving(results: &GlossyResults) -> String {
+    let ranges: Vec<String> = roughnesses(results)
+        .iter()
+        .map(|&r| {
+            let savings: Vec<f64> = results
+                .cells
+                .iter()
+                .filter(|c| c.coarse_estimate && c.roughness == r)
+                .filter_map(|c| {
+                    let own = results.cells.iter().find(|o| {
+                        !o.coarse_estimate
+                            && o.method == c.method
+                            && o.view == c.view
+                            && o.roughness == r
+                            && (o.width, o.height, o.vertex_budget)
+                                == (c.width, c.height, c.vertex_budget)
+                    })?;
+                    Some(own.over_mirror.as_ref()?.median / c.over_mirror.as_ref()?.median)
+                })
+                .collect();
+            let low = savings.iter().copied().fold(f64::INFINITY, f64::min);
+            let high = savings.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            format!(
+                "{} to {} at roughness {r:.2}",
+                three_figures(low),
+                three_figures(high)
+            )
+        })
+        .collect();
+    format!(
+        "every pixel its own over the coarse estimate is {}",
+        ranges.join(", ")
+    )
 }
