@@ -1224,7 +1224,7 @@ fn pixels_intro(adapter: &str) -> String {
     format!(
         "## Pixels\n\n\
 Each method drawn on the native software adapter ({adapter} made these figures) at\n\
-320x180 against the ground-truth ray tracer (`src/reference.rs`), over the pixels where the\n\
+320x180 against the ground-truth ray tracer (`lab/src/reference.rs`), over the pixels where the\n\
 floor shows the screen's reflection (occluders ignored in choosing them, so a mirrored\n\
 occluder counts against a method that cannot draw it). FLIP is taken over those pixels\n\
 alone: outside them the image is given the truth's pixels first, so that FLIP's spatial\n\

@@ -62,6 +62,45 @@ const PARTS: &[Part] = &[
     },
     Part {
         file: "README.md",
+        name: "glossy-geometric-flip",
+        write: |root| flip_range(root, "geometric", |s| s.flip_reflection_bare_screen_only),
+    },
+    Part {
+        file: "README.md",
+        name: "glossy-texture-flip-bare",
+        write: |root| flip_range(root, "texture@1", |s| s.flip_reflection_bare),
+    },
+    Part {
+        file: "README.md",
+        name: "glossy-texture-flip-full",
+        write: |root| flip_range(root, "texture@1", |s| s.flip_reflection),
+    },
+    Part {
+        file: "README.md",
+        name: "glossy-target",
+        write: |root| {
+            let path = root.join(QUICK_GLOSSY);
+            let text = std::fs::read_to_string(&path).map_err(|error| DocsError::Read {
+                path: path.clone(),
+                error,
+            })?;
+            let summary: GlossySummary = serde_json::from_str::<GlossyFile>(&text)
+                .map_err(|e| DocsError::Results {
+                    path,
+                    error: e.to_string(),
+                })?
+                .summary;
+            let [low, high] = summary.geometric_over_mirror_max_ci95;
+            Ok(format!(
+                "worst cell {}, interval {}-{}",
+                three_figures(summary.geometric_over_mirror_max),
+                three_figures(low),
+                three_figures(high)
+            ))
+        },
+    },
+    Part {
+        file: "README.md",
         name: "glossy-coarse-saving",
         write: |root| {
             Ok(format!(
@@ -105,12 +144,26 @@ fn replace_part(text: &str, name: &str, generated: &str) -> Option<String> {
         format!("<!-- generated: {name} -->"),
         format!("<!-- end generated: {name} -->"),
     );
-    let from = text.find(&start)? + start.len();
+    let at = text.find(&start)?;
+    let from = at + start.len();
     let to = from + text[from..].find(&end)?;
-    // Over whole lines when the marker ends its line, inline otherwise.
+    // Over whole lines when the marker ends its line, indented as the marker is (inside a
+    // list item, say); inline otherwise.
     let block = text[from..].starts_with('\n');
     let body = if block {
-        format!("\n{generated}\n")
+        let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+        let indent = &text[line_start..at];
+        let lines: Vec<String> = generated
+            .lines()
+            .map(|line| {
+                if line.is_empty() {
+                    String::new()
+                } else {
+                    format!("{indent}{line}")
+                }
+            })
+            .collect();
+        format!("\n{}\n{indent}", lines.join("\n"))
     } else {
         generated.to_string()
     };
@@ -232,6 +285,55 @@ fn mutants_table(root: &Path) -> Result<String, DocsError> {
         );
     }
     Ok(out.trim_end().to_string())
+}
+
+#[derive(Deserialize)]
+struct GlossyFile {
+    summary: GlossySummary,
+    scores: Vec<GlossyScore>,
+}
+
+/// Mean FLIP over the reflection of one method, view and roughness, against the full truth
+/// (`flip_reflection`, the full room; `_bare`, the bare room) or the screen reflected alone.
+#[derive(Deserialize)]
+struct GlossyScore {
+    method: String,
+    roughness: f64,
+    flip_reflection: f64,
+    flip_reflection_bare: f64,
+    flip_reflection_bare_screen_only: f64,
+}
+
+/// "LOW to HIGH": `score` of `method` over the views and rough floors of the quick run.
+fn flip_range(
+    root: &Path,
+    method: &str,
+    score: fn(&GlossyScore) -> f64,
+) -> Result<String, DocsError> {
+    let path = root.join(QUICK_GLOSSY);
+    let text = std::fs::read_to_string(&path).map_err(|error| DocsError::Read {
+        path: path.clone(),
+        error,
+    })?;
+    let file: GlossyFile = serde_json::from_str(&text).map_err(|e| DocsError::Results {
+        path,
+        error: e.to_string(),
+    })?;
+    let values: Vec<f64> = file
+        .scores
+        .iter()
+        .filter(|s| s.method == method && s.roughness > 0.0)
+        .map(score)
+        .collect();
+    let low = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let high = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Ok(format!("{low:.3} to {high:.3}"))
+}
+
+#[derive(Deserialize)]
+struct GlossySummary {
+    geometric_over_mirror_max: f64,
+    geometric_over_mirror_max_ci95: [f64; 2],
 }
 
 #[derive(Deserialize)]
