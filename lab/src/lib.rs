@@ -6,7 +6,6 @@
 pub mod bench;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
-#[cfg(not(target_arch = "wasm32"))]
 pub mod docs;
 /// The floor's microfacet model, shared with the renderer that draws it.
 pub use video_reflection::glossy;
