@@ -315,34 +315,43 @@ impl<'a> ReferenceScene<'a> {
 
     /// Calls `f(origin, direction, near, far)` for each pixel centre's ray, rows top first.
     fn for_each_ray(&self, size: (u32, u32), mut f: impl FnMut(Vec3, Vec3, f32, f32)) {
-        let camera = &self.scene.camera;
-        let world_from_clip = camera
-            .clip_from_world(size.0 as f32 / size.1 as f32)
-            .inverse();
-        let forward = (camera.look_at - camera.eye).normalize();
-        for y in 0..size.1 {
-            for x in 0..size.0 {
-                let ndc = Vec2::new(
-                    (x as f32 + 0.5) / size.0 as f32 * 2.0 - 1.0,
-                    1.0 - (y as f32 + 0.5) / size.1 as f32 * 2.0,
-                );
-                let direction =
-                    (world_from_clip.project_point3(ndc.extend(0.5)) - camera.eye).normalize();
-                // The clip planes bound view depth, not ray distance.
-                let cos = direction.dot(forward);
-                f(camera.eye, direction, camera.near / cos, camera.far / cos);
-            }
+        let rays = PixelRays::new(&self.scene.camera, size);
+        for pixel in 0..size.0 * size.1 {
+            let (origin, direction, near, far) = rays.at(pixel);
+            f(origin, direction, near, far);
+        }
+    }
+
+    /// `f(pixel, origin, direction, near, far)` for each pixel centre's ray, in rows top
+    /// first: natively on every core (rayon), each pixel computed alone, so the image is the
+    /// same bits on any number of threads; in wasm on the one thread.
+    fn map_rays<T: Send>(
+        &self,
+        size: (u32, u32),
+        f: impl Fn(u32, Vec3, Vec3, f32, f32) -> T + Sync + Send,
+    ) -> Vec<T> {
+        let rays = PixelRays::new(&self.scene.camera, size);
+        let one = |pixel: u32| {
+            let (origin, direction, near, far) = rays.at(pixel);
+            f(pixel, origin, direction, near, far)
+        };
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            use rayon::prelude::*;
+            (0..size.0 * size.1).into_par_iter().map(one).collect()
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            (0..size.0 * size.1).map(one).collect()
         }
     }
 
     /// The whole image as sRGB RGBA8, top row first.
     pub fn render(&self, size: (u32, u32), video: &VideoFrame) -> Vec<u8> {
-        let mut pixels = Vec::with_capacity(4 * (size.0 * size.1) as usize);
-        self.for_each_ray(size, |origin, direction, near, far| {
-            let colour = self.trace(origin, direction, near, far, video);
-            pixels.extend(opaque_srgb(colour));
-        });
-        pixels
+        self.map_rays(size, |_, origin, direction, near, far| {
+            opaque_srgb(self.trace(origin, direction, near, far, video))
+        })
+        .concat()
     }
 }
 
@@ -368,14 +377,8 @@ impl ReferenceScene<'_> {
         material: &GlossyMaterial,
         sampling: GlossySampling,
     ) -> GlossyImages {
-        let capacity = 4 * (size.0 * size.1) as usize;
-        let mut images = GlossyImages {
-            full: Vec::with_capacity(capacity),
-            screen_only: Vec::with_capacity(capacity),
-        };
-        let mut pixel = 0u32;
         let seed = crate::glossy::hash(sampling.seed);
-        self.for_each_ray(size, |origin, direction, near, far| {
+        let pixels = self.map_rays(size, |pixel, origin, direction, near, far| {
             let (full, screen_only) = match self.first_seen(origin, direction, (near, far)) {
                 Ok(point) => {
                     let shift = crate::glossy::shift_for(pixel ^ seed);
@@ -386,11 +389,12 @@ impl ReferenceScene<'_> {
                     (seen, seen)
                 }
             };
-            pixel += 1;
-            images.full.extend(opaque_srgb(full));
-            images.screen_only.extend(opaque_srgb(screen_only));
+            (opaque_srgb(full), opaque_srgb(screen_only))
         });
-        images
+        GlossyImages {
+            full: pixels.iter().flat_map(|(full, _)| *full).collect(),
+            screen_only: pixels.iter().flat_map(|(_, screen)| *screen).collect(),
+        }
     }
 
     /// The linear colour of the floor at `point`, seen along `direction`: in the scene, and
@@ -479,6 +483,46 @@ fn opaque_srgb(colour: Vec3) -> [u8; 4] {
         linear_to_srgb(colour.z),
         255,
     ]
+}
+
+/// The ray through each pixel centre of a `size` image from `camera`.
+struct PixelRays {
+    eye: Vec3,
+    forward: Vec3,
+    world_from_clip: glam::Mat4,
+    size: (u32, u32),
+    near: f32,
+    far: f32,
+}
+
+impl PixelRays {
+    fn new(camera: &video_reflection::geometry::Camera, size: (u32, u32)) -> Self {
+        PixelRays {
+            eye: camera.eye,
+            forward: (camera.look_at - camera.eye).normalize(),
+            world_from_clip: camera
+                .clip_from_world(size.0 as f32 / size.1 as f32)
+                .inverse(),
+            size,
+            near: camera.near,
+            far: camera.far,
+        }
+    }
+
+    /// Pixel `pixel` (rows top first): origin, direction, and the ray distances of the near
+    /// and far planes.
+    fn at(&self, pixel: u32) -> (Vec3, Vec3, f32, f32) {
+        let (x, y) = (pixel % self.size.0, pixel / self.size.0);
+        let ndc = Vec2::new(
+            (x as f32 + 0.5) / self.size.0 as f32 * 2.0 - 1.0,
+            1.0 - (y as f32 + 0.5) / self.size.1 as f32 * 2.0,
+        );
+        let direction =
+            (self.world_from_clip.project_point3(ndc.extend(0.5)) - self.eye).normalize();
+        // The clip planes bound view depth, not ray distance.
+        let cos = direction.dot(self.forward);
+        (self.eye, direction, self.near / cos, self.far / cos)
+    }
 }
 
 /// Pixel masks, rows top first.
