@@ -13,8 +13,11 @@
 // starts. The element is sized by CSS (300x150 by default, like a <video>); its drawing buffer
 // follows. It starts the renderer when connected and destroys it when removed, and a move
 // within the page keeps it. Failures never throw: they are 'error' events on the element and
-// a message shown inside it. The component's events ('ready', 'frame', 'error',
-// 'videoready', 'videoerror', 'restored') are dispatched again on the element.
+// a message shown inside it. A refused property (a wrong type, NaN, out of range) leaves its
+// attribute and the renderer as they were (kind 'input', `attribute` naming it); a refused
+// attribute keeps the renderer's value; a bad backend attribute keeps the running renderer.
+// The component's events ('ready', 'frame', 'error', 'videoready', 'videoerror', 'restored')
+// are dispatched again on the element.
 //
 // It is a thin layer over createVideoReflection (video-reflection.js): the renderer checks
 // every value, and the method names are the build's registry's (`methods()`).
@@ -27,6 +30,47 @@ export const TAG_NAME = 'video-reflection';
 
 const FORWARDED_EVENTS = ['ready', 'frame', 'error', 'videoready', 'videoerror', 'restored'];
 const BACKENDS = ['webgpu', 'webgl2'];
+
+/** `error` (the platform's) with kind 'input', as the component's own refusals have. */
+function withInputKind(error) {
+  if (error !== null && typeof error === 'object' && error.kind === undefined) {
+    try {
+      error.kind = 'input';
+      if (error.kind === 'input') return error;
+    } catch {
+      // frozen: wrapped below
+    }
+  }
+  if (error !== null && typeof error === 'object' && typeof error.kind === 'string') return error;
+  const wrapped = new Error(errorText(error));
+  wrapped.kind = 'input';
+  wrapped.cause = error;
+  return wrapped;
+}
+
+/** `value` as an error message shows it. */
+function shown(value) {
+  if (typeof value === 'string') return JSON.stringify(value);
+  if (value === null || typeof value !== 'object') return typeof value === 'function' ? 'a function' : String(value);
+  try {
+    return JSON.stringify(value) ?? Object.prototype.toString.call(value);
+  } catch {
+    return Object.prototype.toString.call(value);
+  }
+}
+
+/** A property's value as its attribute's text, for a setting whose value is a number. */
+function formatNumber(property) {
+  return (value) => {
+    if (typeof value !== 'number') throw new Error(`${property} must be a number, got ${shown(value)}`);
+    return String(value);
+  };
+}
+
+function formatMethod(value) {
+  if (typeof value !== 'string') throw new Error(`method must be a method name (a string), got ${shown(value)}`);
+  return value;
+}
 
 function parseNumber(attribute) {
   return (text) => {
@@ -56,12 +100,18 @@ function parseCamera(text) {
 }
 
 function formatCamera(camera) {
+  if (camera === null || typeof camera !== 'object' || Array.isArray(camera)) {
+    throw new Error(`camera must be { eye, lookAt, fovYDeg? }, got ${shown(camera)}`);
+  }
   const vec3 = (v, what) => {
-    const values = v ? Array.from(v) : [];
+    const values = v && typeof v === 'object' ? Array.from(v) : [];
     if (values.length !== 3) throw new Error(`camera.${what} must be [x, y, z], got ${JSON.stringify(v)}`);
     return values.join(',');
   };
-  const fov = camera?.fovYDeg === undefined ? '' : ` ${camera.fovYDeg}`;
+  if (camera.fovYDeg !== undefined && typeof camera.fovYDeg !== 'number') {
+    throw new Error(`camera.fovYDeg must be a number of degrees, got ${shown(camera.fovYDeg)}`);
+  }
+  const fov = camera.fovYDeg === undefined ? '' : ` ${camera.fovYDeg}`;
   return `${vec3(camera?.eye, 'eye')} ${vec3(camera?.lookAt, 'lookAt')}${fov}`;
 }
 
@@ -75,26 +125,26 @@ function parseSize(text) {
 
 function formatSize(size) {
   if (size === 'fit') return 'fit';
-  if (Array.isArray(size) && size.length === 2) return `${size[0]}x${size[1]}`;
-  throw new Error(`size must be "fit" or [width, height], got ${JSON.stringify(size)}`);
+  if (Array.isArray(size) && size.length === 2 && size.every((n) => typeof n === 'number')) return `${size[0]}x${size[1]}`;
+  throw new Error(`size must be "fit" or [width, height], got ${shown(size)}`);
 }
 
 /**
  * The settings an attribute and a property keep in sync. `parse`: the attribute's text to the
  * value the VideoReflection takes (throws naming the problem); `format`: a property's value to
- * the attribute's text; `apply` and `read`: set and get it on the live VideoReflection, which
- * checks the value itself. A new setting is one more entry here and one line in
- * video-reflection-element.d.ts.
+ * the attribute's text (throws for a value of the wrong type); `apply` and `read`: set and get
+ * it on the live VideoReflection, which checks the value itself. A new setting is one more
+ * entry here and one line in video-reflection-element.d.ts.
  */
 const SETTINGS = [
-  { attribute: 'method', property: 'method', parse: (text) => text.trim(), format: String, apply: (view, name) => view.setMethod(name), read: (view) => view.method },
-  { attribute: 'reflectivity', property: 'reflectivity', parse: parseNumber('reflectivity'), format: String, apply: (view, r) => view.setReflectivity(r), read: (view) => view.reflectivity },
-  { attribute: 'roughness', property: 'roughness', parse: parseNumber('roughness'), format: String, apply: (view, r) => view.setRoughness(r), read: (view) => view.roughness },
+  { attribute: 'method', property: 'method', parse: (text) => text.trim(), format: formatMethod, apply: (view, name) => view.setMethod(name), read: (view) => view.method },
+  { attribute: 'reflectivity', property: 'reflectivity', parse: parseNumber('reflectivity'), format: formatNumber('reflectivity'), apply: (view, r) => view.setReflectivity(r), read: (view) => view.reflectivity },
+  { attribute: 'roughness', property: 'roughness', parse: parseNumber('roughness'), format: formatNumber('roughness'), apply: (view, r) => view.setRoughness(r), read: (view) => view.roughness },
   // Removing the attribute (or setting the property to null) turns Fresnel off: its default.
-  { attribute: 'fresnel-f0', property: 'fresnelF0', parse: parseNumber('fresnel-f0'), format: String, apply: (view, f0) => view.setFresnelF0(f0), read: (view) => view.fresnelF0 },
+  { attribute: 'fresnel-f0', property: 'fresnelF0', parse: parseNumber('fresnel-f0'), format: formatNumber('fresnelF0'), apply: (view, f0) => view.setFresnelF0(f0), read: (view) => view.fresnelF0 },
   { attribute: 'camera', property: 'camera', parse: parseCamera, format: formatCamera, apply: (view, camera) => view.setCamera(camera), read: (view) => view.camera },
   { attribute: 'size', property: 'size', parse: parseSize, format: formatSize, apply: (view, size) => view.setSize(size), read: (view) => view.size },
-  { attribute: 'vertex-budget', property: 'vertexBudget', parse: parseNumber('vertex-budget'), format: String, apply: (view, n) => view.setVertexBudget(n), read: (view) => view.vertexBudget },
+  { attribute: 'vertex-budget', property: 'vertexBudget', parse: parseNumber('vertex-budget'), format: formatNumber('vertexBudget'), apply: (view, n) => view.setVertexBudget(n), read: (view) => view.vertexBudget },
 ];
 
 const STYLE = `
@@ -132,7 +182,7 @@ export class VideoReflectionElement extends ElementBase {
           }
         },
         set(value) {
-          this.#reflect(setting.attribute, value, setting.format);
+          this.#setProperty(setting, value);
         },
       });
     }
@@ -146,6 +196,7 @@ export class VideoReflectionElement extends ElementBase {
   #starting = false;
   #generation = 0; // a start in flight gives up when this moves on
   #defaults = {}; // property -> the value a removed attribute goes back to
+  #appliedFromProperty = null; // the attribute a property set is writing, applied already
   #messages = new Map(); // what went wrong, by cause; shown inside the element
 
   constructor() {
@@ -176,6 +227,11 @@ export class VideoReflectionElement extends ElementBase {
   }
 
   set src(value) {
+    if (value !== null && value !== undefined && typeof value !== 'string' && !(value instanceof URL)) {
+      this.#inputError('src', `src must be a video's address (a string or URL), got ${shown(value)}; kept ${shown(this.src)}`);
+      return;
+    }
+    if (this.#messages.delete('attribute:src')) this.#showMessages();
     this.#reflect('src', value, String);
   }
 
@@ -185,7 +241,29 @@ export class VideoReflectionElement extends ElementBase {
   }
 
   set backend(value) {
+    if (value !== null && value !== undefined && !BACKENDS.includes(value)) {
+      this.#inputError('backend', `backend must be "webgpu" or "webgl2" (or null: the best available), got ${shown(value)}; kept ${shown(this.getAttribute('backend'))}`);
+      return;
+    }
+    if (this.#messages.delete('attribute:backend')) this.#showMessages();
     this.#reflect('backend', value, String);
+  }
+
+  // EventTarget's; a listener it refuses is refused with a kind, as the renderer's errors are.
+  addEventListener(type, listener, options) {
+    try {
+      super.addEventListener(type, listener, options);
+    } catch (err) {
+      throw withInputKind(err);
+    }
+  }
+
+  removeEventListener(type, listener, options) {
+    try {
+      super.removeEventListener(type, listener, options);
+    } catch (err) {
+      throw withInputKind(err);
+    }
   }
 
   connectedCallback() {
@@ -209,8 +287,15 @@ export class VideoReflectionElement extends ElementBase {
 
   attributeChangedCallback(name, previous, value) {
     if (previous === value || !this.#view) return; // a starting renderer reads every attribute
+    if (name === this.#appliedFromProperty) return; // #setProperty applied it already
     if (name === 'src') this.#sourceChanged();
     else if (name === 'backend') {
+      if (value !== null && !BACKENDS.includes(value)) {
+        this.#inputError('backend', `backend="${value}" is not "webgpu" or "webgl2"; the renderer keeps drawing as it was`);
+        return;
+      }
+      if (this.#messages.delete('attribute:backend')) this.#showMessages();
+      if ((this.backend ?? undefined) === this.#canvasBackend) return; // the same backend still
       this.#stop();
       if (this.isConnected) this.#start();
     } else this.#apply(SETTINGS.find((s) => s.attribute === name));
@@ -288,6 +373,46 @@ export class VideoReflectionElement extends ElementBase {
     view.setVideo(source).catch(() => {}); // a failure is reported as an 'error' event
   }
 
+  /**
+   * A setting's property set to `value`: checked (its type, then the renderer's own check where
+   * it runs) before its attribute is written, so that a refused value changes neither; null
+   * or undefined removes the attribute (the default again).
+   */
+  #setProperty(setting, value) {
+    if (value === null || value === undefined) {
+      this.removeAttribute(setting.attribute);
+      return;
+    }
+    const name = setting.attribute;
+    let text;
+    let parsed;
+    try {
+      text = setting.format(value);
+      parsed = setting.parse(text);
+    } catch (err) {
+      this.#inputError(name, `${errorText(err)}; kept ${this.#kept(setting)}`);
+      return;
+    }
+    const view = this.#view;
+    if (!view) {
+      this.setAttribute(name, text); // checked by the renderer when it starts
+      return;
+    }
+    try {
+      setting.apply(view, parsed);
+    } catch (err) {
+      this.#inputError(name, `${name}="${text}": ${errorText(err)}; kept ${this.#kept(setting)}`, err?.kind);
+      return;
+    }
+    if (this.#messages.delete(`attribute:${name}`)) this.#showMessages();
+    this.#appliedFromProperty = name;
+    try {
+      this.setAttribute(name, text);
+    } finally {
+      this.#appliedFromProperty = null;
+    }
+  }
+
   /** Sets the attribute `name` from a property's value (null or undefined removes it). */
   #reflect(name, value, format) {
     if (value === null || value === undefined) {
@@ -311,7 +436,7 @@ export class VideoReflectionElement extends ElementBase {
     try {
       setting.apply(view, text === null ? this.#defaults[setting.property] : setting.parse(text));
     } catch (err) {
-      this.#inputError(setting.attribute, `${setting.attribute}="${text}": ${errorText(err)}; kept ${JSON.stringify(setting.read(view))}`);
+      this.#inputError(setting.attribute, `${setting.attribute}="${text}": ${errorText(err)}; kept ${this.#kept(setting)}`, err?.kind);
       return;
     }
     if (this.#messages.delete(`attribute:${setting.attribute}`)) this.#showMessages();
@@ -327,8 +452,20 @@ export class VideoReflectionElement extends ElementBase {
     this.dispatchEvent(new CustomEvent(event.type, { detail: event.detail }));
   }
 
-  #inputError(attribute, message) {
-    this.#fail(`attribute:${attribute}`, { message, error: null, fatal: false, kind: 'input', attribute });
+  /** The value a refused setting keeps, as a message shows it (never throws: the renderer
+   * may be restarting). */
+  #kept(setting) {
+    try {
+      return JSON.stringify(this[setting.property]) ?? 'null';
+    } catch {
+      return 'the value before';
+    }
+  }
+
+  /** A refused attribute or property: kind 'input', or the renderer's (say 'context' while it
+   * restarts after a lost context). */
+  #inputError(attribute, message, kind = 'input') {
+    this.#fail(`attribute:${attribute}`, { message, error: null, fatal: false, kind: typeof kind === 'string' ? kind : 'input', attribute });
   }
 
   #fail(cause, detail) {

@@ -21,7 +21,9 @@ export interface CameraState {
   far: number;
 }
 
-/** 'fit': the canvas's CSS size times devicePixelRatio, followed as it changes. */
+/** 'fit': the canvas's CSS size times devicePixelRatio, followed as it changes; or whole
+ * pixels, at least 1 (over the adapter's limit: clamped to it; a number that is not a safe
+ * integer, NaN or 0 is refused, kind 'input'). */
 export type Size = 'fit' | [width: number, height: number];
 
 /** The methods of the registry (src/render/registry.rs; `tests/registry.rs` checks that this
@@ -55,13 +57,16 @@ export interface MethodInfo {
   roughFloor: boolean;
 }
 
-/** The kind every error the renderer throws carries as its `kind` property (src/web.rs,
- * `ErrorKind`): 'input' (a bad argument or scene; nothing changed), 'video', 'context' (the GPU
- * device or context was lost), 'gpu' (it could not start, or failed while drawing),
- * 'internal' (a bug). */
+/** The kind every error the component and the renderer throw (or reject with) carries as its
+ * `kind` property (src/web.rs, `ErrorKind`): 'input' (a bad argument or scene, or a call on a
+ * destroyed instance; nothing changed), 'video' (the video failed), 'context' (the GPU device
+ * or context was lost, or the renderer is restarting after it), 'gpu' (it could not start:
+ * neither WebGPU nor WebGL2, or its WebAssembly module did not load; or it failed while
+ * drawing), 'internal' (a bug). */
 export type ErrorKind = 'input' | 'video' | 'context' | 'gpu' | 'internal';
 
-/** What the setters and `createVideoReflection` throw. */
+/** What every call of this module throws or rejects with: the setters, the getters of a
+ * destroyed instance, `setVideo`, `createVideoReflection`, `loadModule` and the helpers. */
 export interface RendererError extends Error {
   kind: ErrorKind;
 }
@@ -77,8 +82,9 @@ export interface ErrorDetail {
 }
 
 export interface Options {
-  /** A <video> element (yours), a URL (played muted and looping in the component's own
-   * hidden element), or a MediaStream such as a webcam's. Default: none (a grey screen). */
+  /** A <video> element (yours, of this page: the component never pauses, empties or removes
+   * it), a URL (played muted and looping in the component's own hidden element), or a
+   * MediaStream such as a webcam's. Default: none (a grey screen). */
   video?: HTMLVideoElement | string | MediaStream;
   /** Default: WebGPU when the browser gives an adapter, else WebGL2. */
   backend?: 'webgpu' | 'webgl2';
@@ -93,7 +99,8 @@ export interface Options {
   /** Schlick's Fresnel reflectance at normal incidence, in [0, 1] (0.04: polished stone), or
    * null (default): Fresnel off, the reflectivity at every angle. */
   fresnelF0?: number | null;
-  /** About how many vertices the scene has: 10,494 (the paper's, default) to 4,000,000. */
+  /** About how many vertices the scene has: a whole number in [1, 4,000,000]; default 10,494
+   * (the paper's). */
   vertexBudget?: number;
   /** A whole scene: JSON text or an object of its shape (see sceneJson()). */
   scene?: string | object;
@@ -193,6 +200,10 @@ export declare class VideoReflection extends EventTarget {
   /** The underlying wasm App (advanced use; do not destroy it yourself). */
   readonly app: App | null;
 
+  // Every call below checks its arguments: a bad one (a wrong type, NaN, out of range) or a
+  // destroyed instance throws a RendererError (kind 'input'; setVideo rejects with it) and
+  // changes nothing: the frame drawn, the settings, the page's <video>.
+
   /** Effective on the next frame; an unknown name throws and changes nothing. */
   setMethod(name: MethodName): void;
   setCamera(camera: Camera): void;
@@ -204,14 +215,16 @@ export declare class VideoReflection extends EventTarget {
   /** In [0, 1] turns Fresnel on, null (or undefined) turns it off; a bad value throws
    * ("fresnelF0 is 2, outside [0, 1]") and changes nothing. */
   setFresnelF0(value: number | null | undefined): void;
+  /** A whole number in [1, 4,000,000]; anything else throws and changes nothing. */
   setVertexBudget(vertices: number): void;
   /** The whole scene as JSON text. */
   sceneJson(): string;
   /** Errors name the field at fault, e.g. "floor.reflectivity is 3, outside [0, 1]". */
   setScene(scene: string | object): void;
-  /** Resolves once the new video has a frame; rejects with an explanation. */
-  /** `name`: how failure messages name the video (a dropped file's name: its element only
-   * knows a blob: address). */
+  /** Resolves once the new video has a frame; rejects with an explanation (kind 'video'). A
+   * bad `source` or `name` or a destroyed instance rejects (kind 'input'; never throws) before
+   * anything changes. `name`: how failure messages name the video (a dropped file's name: its
+   * element only knows a blob: address). */
   setVideo(source: HTMLVideoElement | string | MediaStream, name?: string): Promise<HTMLVideoElement>;
   setSize(size: Size): void;
   /** setSize([width, height]) */
@@ -239,13 +252,16 @@ export declare class VideoReflection extends EventTarget {
   addEventListener(type: string, listener: EventListenerOrEventListenerObject | null, options?: AddEventListenerOptions | boolean): void;
 }
 
-/** Starts the renderer on `canvas` (an element or a CSS selector). Rejects with a specific
- * message when neither WebGPU nor WebGL2 can start. */
+/** Starts the renderer on `canvas` (an element or a CSS selector). Rejects with a
+ * RendererError: kind 'input' for a bad argument or option (named; the page's <video> and
+ * canvas are left as they were), 'gpu' with a specific message when neither WebGPU nor WebGL2
+ * can start. */
 export declare function createVideoReflection(canvas: HTMLCanvasElement | string, options?: Options): Promise<VideoReflection>;
 
 /** Loads the wasm module for `backend` once (the WebGPU-only build where WebGPU is asked for or
  * the browser gives an adapter, the one with WebGL2 otherwise, or `wasmUrl`'s);
- * createVideoReflection calls it. */
+ * createVideoReflection calls it. Rejects with a RendererError: kind 'input' for a bad
+ * argument, 'gpu' when the module does not load. */
 export declare function loadModule(wasmUrl?: string | URL, backend?: 'webgpu' | 'webgl2'): Promise<unknown>;
 
 /** The method names this build offers, in panel order. */
@@ -255,10 +271,12 @@ export declare function methods(): Promise<MethodName[]>;
 export declare function paperViews(): Promise<{ key: 'a' | 'b'; eye: [number, number, number]; lookAt: [number, number, number] }[]>;
 
 /** Why `video` failed to load `src`, in words a user can act on (probes the address); `name`
- * names a blob: or data: source (a dropped file's name). */
+ * names a blob: or data: source (a dropped file's name). Bad arguments reject (kind 'input'). */
 export declare function explainVideoFailure(video: HTMLVideoElement, src: string, name?: string): Promise<string>;
 
-/** Points `video` at `src`, asking for CORS where the address is on another origin. */
+/** Points `video` at `src`, asking for CORS where the address is on another origin. Throws
+ * (kind 'input'), changing nothing, unless `video` is a <video> and `src` a non-empty string. */
 export declare function setVideoSource(video: HTMLVideoElement, src: string): void;
 
+/** An error's message (with its name unless plain `Error`), or any value's text; never throws. */
 export declare function errorText(error: unknown): string;

@@ -7,10 +7,13 @@
 //   view.setReflectivity(0.6);
 //   view.destroy();
 //
-// Types: video-reflection.d.ts beside this file. Every setter checks its input and throws an
-// Error naming the argument or scene field at fault; on error nothing changes. Failures while
-// running (a video that does not load, a lost GPU context) are reported as 'error' /
-// 'videoerror' events and through options.onError; the scene keeps drawing where it can.
+// Types: video-reflection.d.ts beside this file. Every call checks its arguments: a bad one
+// is refused with an Error naming the argument or scene field at fault, thrown (or, where the
+// call returns a Promise, rejected), and nothing changes, the page's own <video> included.
+// Every error thrown or rejected with has a `kind` (ErrorKind in the .d.ts, src/web.rs's
+// ErrorKind): 'input' for a bad argument or a destroyed instance. Failures while running (a
+// video that does not load, a lost GPU context) are reported as 'error' / 'videoerror' events
+// and through options.onError; the scene keeps drawing where it can.
 
 // The renderer comes in two builds (make web): WebGPU only, several times smaller, and one
 // with the WebGL2 backend too. A page loads the one its browser can use. The imports and the
@@ -26,11 +29,139 @@ const BUILDS = {
     wasm: () => new URL('./pkg/video_reflection_bg.wasm', import.meta.url),
   },
 };
+const BACKENDS = ['webgpu', 'webgl2'];
+const MAX_VERTEX_BUDGET = 4_000_000; // src/scene.rs, MAX_VERTEX_BUDGET
 const glues = {}; // name -> Promise of the build's JavaScript glue (imported, not initialised)
 const builds = {}; // name -> Promise of the initialised module
 const loadTimes = {}; // name -> { requested, chosen, ready }: performance.now() of its first load
 let current = null; // the module loaded last, for methods() and paperViews()
 let autoBuild = null; // the build for the best backend, decided once
+
+// --- errors and argument checks ------------------------------------------------------------
+
+/** An Error with a `kind` (ErrorKind in video-reflection.d.ts), as the renderer's own are. */
+function failure(kind, message) {
+  const error = new Error(message);
+  error.kind = kind;
+  return error;
+}
+
+/** A bad argument: nothing changed. */
+function inputError(message) {
+  return failure('input', message);
+}
+
+/** `error` with a `kind`: its own where it has one, else `kind` (a thrown non-object becomes
+ * an Error). */
+function withKind(error, kind) {
+  if (error !== null && (typeof error === 'object' || typeof error === 'function')) {
+    if (typeof error.kind === 'string') return error;
+    try {
+      error.kind = kind;
+      if (error.kind === kind) return error;
+    } catch {
+      // frozen: wrapped below
+    }
+  }
+  const wrapped = failure(kind, errorText(error));
+  wrapped.cause = error;
+  return wrapped;
+}
+
+/** A Promise rejected with `error`, already handled so that a caller ignoring it (as for
+ * setVideo's other failures) gets no unhandled-rejection report; awaiting it still throws. */
+function rejected(error) {
+  const promise = Promise.reject(error);
+  promise.catch(() => {});
+  return promise;
+}
+
+/** `value` as an error message shows it. */
+function shown(value) {
+  if (typeof value === 'string') return JSON.stringify(value.length > 60 ? `${value.slice(0, 57)}...` : value);
+  if (value === null || typeof value !== 'object') return typeof value === 'function' ? 'a function' : String(value);
+  if (typeof Node !== 'undefined' && value instanceof Node) return value.nodeType === 1 ? `<${value.localName}>` : value.nodeName;
+  if (value?.nodeType === 1 && typeof value.localName === 'string') return `<${value.localName}> of another document`;
+  try {
+    const json = JSON.stringify(value);
+    if (json !== undefined) return json.length > 60 ? `${json.slice(0, 57)}...` : json;
+  } catch {
+    // cyclic, or a BigInt inside
+  }
+  return Object.prototype.toString.call(value);
+}
+
+/** An element of another document (a frame's, or one made by DOMImplementation). */
+function foreignElement(value) {
+  return value !== null && typeof value === 'object' && value.nodeType === 1 && (!(value instanceof Element) || value.ownerDocument !== document);
+}
+
+/** `value`, which must be a number (NaN and numbers out of range are the renderer's to refuse,
+ * by name); anything else is refused here rather than converted (null would read as 0). */
+function numberArg(name, value) {
+  if (typeof value !== 'number') throw inputError(`${name} must be a number, got ${shown(value)}`);
+  return value;
+}
+
+/** The vertex budget: a whole number in [1, MAX_VERTEX_BUDGET]. */
+function vertexBudgetArg(value) {
+  if (typeof value !== 'number' || !Number.isInteger(value) || value < 1 || value > MAX_VERTEX_BUDGET) {
+    throw inputError(`vertexBudget is ${shown(value)}, not a whole number of vertices in [1, ${MAX_VERTEX_BUDGET}]`);
+  }
+  return value;
+}
+
+/** What `source` (named `what` in messages) is as a video: 'element' (a <video> of this
+ * page), 'stream' (a MediaStream) or 'url' (a non-empty string); anything else is refused. */
+function videoSourceKind(what, source) {
+  if (foreignElement(source)) throw inputError(`${what} is an element of another document (${shown(source)}); give one of this page`);
+  if (source instanceof HTMLVideoElement) return 'element';
+  if (typeof MediaStream !== 'undefined' && source instanceof MediaStream) return 'stream';
+  if (typeof source === 'string' && source.trim()) return 'url';
+  throw inputError(`${what} must be a <video> element, a URL string or a MediaStream, got ${shown(source)}`);
+}
+
+/** loadModule's arguments, checked. */
+function checkModuleArgs(wasmUrl, backend) {
+  if (backend !== undefined && backend !== null && !BACKENDS.includes(backend)) {
+    throw inputError(`backend must be "webgpu" or "webgl2" (or left out: the best available), got ${shown(backend)}`);
+  }
+  if (wasmUrl === undefined || wasmUrl === null) return;
+  if (!(wasmUrl instanceof URL) && !(typeof wasmUrl === 'string' && wasmUrl.trim())) {
+    throw inputError(`wasmUrl must be the .wasm file's address (a string or URL), got ${shown(wasmUrl)}`);
+  }
+  try {
+    new URL(wasmUrl, document.baseURI); // eslint-disable-line no-new
+  } catch {
+    throw inputError(`wasmUrl ${shown(String(wasmUrl))} is not a valid address`);
+  }
+}
+
+/** createVideoReflection's options, checked for their types before anything starts (the
+ * renderer checks the values' ranges, naming them); returns them ({} for none). */
+function checkOptions(options) {
+  if (options === undefined || options === null) return {};
+  if (typeof options !== 'object' || Array.isArray(options)) {
+    throw inputError(`createVideoReflection's options must be an object, got ${shown(options)}`);
+  }
+  const check = (name, ok, what) => {
+    const value = options[name];
+    if (value !== undefined && !ok(value)) throw inputError(`options.${name} must be ${what}, got ${shown(value)}`);
+  };
+  if (options.video !== undefined && options.video !== null) videoSourceKind('options.video', options.video);
+  checkModuleArgs(options.wasmUrl, options.backend);
+  check('method', (m) => typeof m === 'string', 'a method name (a string)');
+  check('camera', (c) => c !== null && typeof c === 'object' && !Array.isArray(c), 'a camera { eye, lookAt, fovYDeg? }');
+  for (const name of ['reflectivity', 'roughness']) if (options[name] !== undefined) numberArg(`options.${name}`, options[name]);
+  if (options.fresnelF0 !== undefined && options.fresnelF0 !== null) numberArg('options.fresnelF0', options.fresnelF0);
+  if (options.vertexBudget !== undefined) vertexBudgetArg(options.vertexBudget);
+  check('scene', (s) => typeof s === 'string' || (s !== null && typeof s === 'object' && !Array.isArray(s)), 'JSON text or an object of the scene\'s shape');
+  toSize(options.size);
+  check('autoplay', (b) => typeof b === 'boolean', 'true or false');
+  check('autostart', (b) => typeof b === 'boolean', 'true or false');
+  check('onError', (f) => typeof f === 'function' || f === null, 'a function');
+  return options;
+}
 
 function glue(build) {
   glues[build] ??= BUILDS[build].glue().catch((err) => {
@@ -65,12 +196,13 @@ async function buildFor(backend, wasmUrl) {
 /** Loads and initialises the wasm module for `backend` ('webgpu', 'webgl2' or the best one)
  * once (later calls for the same build share the first load); resolves to the module. */
 export async function loadModule(wasmUrl, backend) {
+  checkModuleArgs(wasmUrl, backend);
   const requested = performance.now();
-  const build = await buildFor(backend, wasmUrl);
+  const build = await buildFor(backend ?? undefined, wasmUrl ?? undefined);
   loadTimes[build] ??= { requested, chosen: performance.now(), ready: null };
   builds[build] ??= (async () => {
     // The .wasm downloads (and compiles, streaming) beside the glue script, not after it.
-    const wasm = fetch(wasmUrl ?? BUILDS[build].wasm());
+    const wasm = fetch(wasmUrl || BUILDS[build].wasm());
     wasm.catch(() => {}); // a failure is reported by the init that awaits it
     const module = await glue(build);
     await module.default({ module_or_path: wasm });
@@ -79,7 +211,8 @@ export async function loadModule(wasmUrl, backend) {
   })().catch((err) => {
     delete builds[build];
     delete loadTimes[build];
-    throw new Error(`could not load the WebAssembly module: ${errorText(err)}`);
+    // The renderer cannot start ('gpu': see ErrorKind).
+    throw failure('gpu', `could not load the WebAssembly module: ${errorText(err)}`);
   });
   current = await builds[build];
   return current;
@@ -105,11 +238,16 @@ export async function paperViews() {
 }
 
 export function errorText(err) {
-  if (err instanceof Error) {
-    const message = err.message || String(err);
-    return err.name && err.name !== 'Error' ? `${err.name}: ${message}` : message;
+  try {
+    if (err instanceof Error) {
+      const message = err.message || String(err);
+      return err.name && err.name !== 'Error' ? `${err.name}: ${message}` : message;
+    }
+    return String(err);
+  } catch {
+    // no string form (Object.create(null)), or a getter that throws
+    return Object.prototype.toString.call(err);
   }
-  return String(err);
 }
 
 const MEDIA_ERRORS = {
@@ -131,6 +269,10 @@ function isCrossOrigin(url) {
  * file's name), whose address means nothing to a user.
  */
 export async function explainVideoFailure(video, src, name = '') {
+  if (!(video instanceof HTMLVideoElement)) throw inputError(`explainVideoFailure needs the <video> element that failed, got ${shown(video)}`);
+  if (typeof src !== 'string') throw inputError(`explainVideoFailure's src must be the address (a string), got ${shown(src)}`);
+  if (name !== null && typeof name !== 'string') throw inputError(`explainVideoFailure's name must be a string, got ${shown(name)}`);
+  name ??= '';
   const code = video?.error?.code;
   // The browser's own words, where it gives any (Chromium: "DEMUXER_ERROR_NO_SUPPORTED_STREAMS:
   // FFmpegDemuxer: no supported streams"), name the codec or container at fault.
@@ -213,6 +355,8 @@ function hiddenVideo() {
 
 /** Points `video` at `src`, asking for CORS where the address is on another origin. */
 export function setVideoSource(video, src) {
+  if (!(video instanceof HTMLVideoElement)) throw inputError(`setVideoSource needs a <video> element, got ${shown(video)}`);
+  if (typeof src !== 'string' || !src.trim()) throw inputError(`setVideoSource's src must be a video's address (a non-empty string), got ${shown(src)}`);
   let url = null;
   try {
     url = new URL(src, window.location.href);
@@ -228,12 +372,14 @@ export function setVideoSource(video, src) {
 
 const HISTORY = 240; // frames kept for the frame-time graph and the rates
 
+/** 'fit' or [width, height]: whole pixels, at least 1 (more than the adapter allows is
+ * clamped to its limit when drawn; past 2^53 a number is no longer whole and is refused). */
 function toSize(size) {
   if (size === undefined || size === null || size === 'fit') return 'fit';
-  if (Array.isArray(size) && size.length === 2 && size.every((n) => Number.isInteger(n) && n > 0)) {
+  if (Array.isArray(size) && size.length === 2 && size.every((n) => Number.isSafeInteger(n) && n > 0)) {
     return [size[0], size[1]];
   }
-  throw new Error(`size must be "fit" or [width, height] in whole pixels, got ${JSON.stringify(size)}`);
+  throw inputError(`size must be "fit" or [width, height] in whole pixels, got ${shown(size)}`);
 }
 
 /** A renderer on one canvas. Create with createVideoReflection(). */
@@ -352,9 +498,26 @@ export class VideoReflection extends EventTarget {
   }
 
   #alive() {
-    if (this.#destroyed) throw new Error('this VideoReflection was destroyed; create a new one');
-    if (!this.#app) throw new Error('the renderer is restarting; try again in a moment');
+    if (this.#destroyed) throw inputError('this VideoReflection was destroyed; create a new one');
+    if (!this.#app) throw failure('context', 'the renderer is restarting; try again in a moment');
     return this.#app;
+  }
+
+  // The listeners are EventTarget's; a refused listener or options says its kind too.
+  addEventListener(type, listener, options) {
+    try {
+      super.addEventListener(type, listener, options);
+    } catch (err) {
+      throw withKind(err, 'input');
+    }
+  }
+
+  removeEventListener(type, listener, options) {
+    try {
+      super.removeEventListener(type, listener, options);
+    } catch (err) {
+      throw withKind(err, 'input');
+    }
   }
 
   // --- video --------------------------------------------------------------
@@ -417,29 +580,41 @@ export class VideoReflection extends EventTarget {
   /**
    * Switches the video: a <video> element (yours: its playback is yours to control), a URL
    * (played in the component's own hidden element), or a MediaStream (e.g. a webcam's).
-   * Resolves once the video has a frame; rejects with a specific explanation otherwise.
+   * Resolves once the video has a frame; rejects with a specific explanation otherwise (kind
+   * 'video'). A bad argument or a destroyed instance rejects (kind 'input') before anything
+   * changes: the video shown, and a page's own <video> is never paused, emptied or removed.
    */
   setVideo(source, name = '') {
-    const app = this.#alive();
-    this.#videoName = String(name || '');
+    let app;
+    let type;
+    try {
+      app = this.#alive();
+      type = videoSourceKind("setVideo's source", source);
+      if (name !== null && typeof name !== 'string') throw inputError(`setVideo's name must be a string, got ${shown(name)}`);
+    } catch (err) {
+      return rejected(err);
+    }
+    // Checked: from here on nothing throws. #ownsVideo is true only while #video is the
+    // component's own hidden element.
+    this.#videoName = name ?? '';
     let element;
-    if (source instanceof HTMLVideoElement) {
+    if (type === 'element') {
       element = source;
-      this.#dropOwnedVideo();
-      this.#ownsVideo = false;
-      this.#videoSrc = '';
+      if (element !== this.#video) {
+        this.#dropOwnedVideo();
+        this.#ownsVideo = false;
+        this.#videoSrc = '';
+      }
     } else {
       element = this.#ownsVideo ? this.#video : hiddenVideo();
       this.#ownsVideo = true;
-      if (typeof MediaStream !== 'undefined' && source instanceof MediaStream) {
+      if (type === 'stream') {
         element.removeAttribute('src');
         element.srcObject = source;
         this.#videoSrc = '';
-      } else if (typeof source === 'string' && source.trim()) {
+      } else {
         this.#videoSrc = source.trim();
         setVideoSource(element, this.#videoSrc);
-      } else {
-        throw new Error('setVideo takes a <video> element, a URL string or a MediaStream');
       }
     }
     this.#video = element;
@@ -452,7 +627,7 @@ export class VideoReflection extends EventTarget {
       }
       const signal = this.#videoListeners.signal;
       this.addEventListener('videoready', () => resolve(element), { once: true, signal });
-      this.addEventListener('videoerror', (e) => reject(new Error(e.detail.message)), { once: true, signal });
+      this.addEventListener('videoerror', (e) => reject(failure('video', e.detail.message)), { once: true, signal });
     });
     ready.catch(() => {}); // also reported as an event; callers may ignore the promise
     this.#play();
@@ -507,7 +682,9 @@ export class VideoReflection extends EventTarget {
         this.#observer.observe(this.#canvas);
       }
     } else if (this.#app && !this.#lost) {
-      this.#app.resize(this.#size[0], this.#size[1]);
+      // Clamped here too: App.resize takes 32-bit sizes, which a larger number would wrap.
+      const max = this.#app.maxSize();
+      this.#app.resize(Math.min(max, this.#size[0]), Math.min(max, this.#size[1]));
     }
   }
 
@@ -539,7 +716,11 @@ export class VideoReflection extends EventTarget {
   renderFrame() {
     const app = this.#alive();
     const t0 = performance.now();
-    app.frame();
+    try {
+      app.frame();
+    } catch (err) {
+      throw withKind(err, 'internal'); // the renderer's say 'context' or 'gpu'; a trap is a bug
+    }
     const ms = performance.now() - t0;
     const s = this.#samples;
     const uploads = app.uploads();
@@ -705,7 +886,9 @@ export class VideoReflection extends EventTarget {
 
   /** 'none', 'stencil', 'geometric', … (see .methods); effective on the next frame. */
   setMethod(name) {
-    this.#alive().setMethod(String(name));
+    const app = this.#alive();
+    if (typeof name !== 'string') throw inputError(`setMethod takes a method name (a string), got ${shown(name)}`);
+    app.setMethod(name);
   }
 
   /** { eye: [x, y, z], lookAt: [x, y, z], fovYDeg, near, far } */
@@ -716,12 +899,17 @@ export class VideoReflection extends EventTarget {
   /** setCamera({ eye, lookAt, fovYDeg? }) or setCamera(eye, lookAt, fovYDeg?). */
   setCamera(eyeOrCamera, lookAt, fovYDeg) {
     const app = this.#alive();
-    if (eyeOrCamera && !Array.isArray(eyeOrCamera) && !ArrayBuffer.isView(eyeOrCamera) && lookAt === undefined) {
-      const c = eyeOrCamera;
-      app.setCamera(c.eye, c.lookAt, c.fovYDeg ?? undefined);
-    } else {
-      app.setCamera(eyeOrCamera, lookAt, fovYDeg ?? undefined);
+    let [eye, at, fov] = [eyeOrCamera, lookAt, fovYDeg];
+    if (eyeOrCamera !== null && typeof eyeOrCamera === 'object' && !Array.isArray(eyeOrCamera) && !ArrayBuffer.isView(eyeOrCamera)) {
+      if (lookAt !== undefined || fovYDeg !== undefined) {
+        throw inputError('setCamera takes a camera { eye, lookAt, fovYDeg? } or eye, lookAt and fovYDeg, not both');
+      }
+      ({ eye, lookAt: at, fovYDeg: fov } = eyeOrCamera);
     }
+    // The renderer checks eye and lookAt (three finite numbers each, apart, not a vertical
+    // view) and the field of view's range, naming them; a number is not made of another type.
+    if (fov !== undefined && fov !== null) numberArg('fovYDeg', fov);
+    app.setCamera(eye, at, fov ?? undefined);
   }
 
   get reflectivity() {
@@ -730,17 +918,21 @@ export class VideoReflection extends EventTarget {
 
   /** The floor's reflectivity, in [0, 1]. */
   setReflectivity(value) {
-    this.#alive().setReflectivity(Number(value));
+    const app = this.#alive();
+    app.setReflectivity(numberArg('reflectivity', value));
   }
 
   get roughness() {
     return this.#alive().roughness();
   }
 
-  /** The floor's GGX roughness, in [0, 1]: 0 is a mirror. Only `geometric` draws it rough;
-   * every other method keeps a mirror floor. Only uniforms change (no meshes are rebuilt). */
+  /** The floor's GGX roughness, in [0, 1]: 0 is a mirror. Only the methods whose
+   * MethodInfo.roughFloor is set (`geometric` and every `texture@…`) draw it rough; the others
+   * keep a mirror floor. Only uniforms change (no meshes are rebuilt). A value that is not a
+   * number, NaN or outside [0, 1] throws (kind 'input') and changes nothing. */
   setRoughness(value) {
-    this.#alive().setRoughness(Number(value));
+    const app = this.#alive();
+    app.setRoughness(numberArg('roughness', value));
   }
 
   /** Schlick's reflectance at normal incidence, or null when Fresnel is off (the floor
@@ -752,16 +944,19 @@ export class VideoReflection extends EventTarget {
   /** Turns Schlick's Fresnel on with this F0 in [0, 1] (0.04: polished stone), or off with
    * null (or undefined). */
   setFresnelF0(value) {
-    this.#alive().setFresnelF0(value === null || value === undefined ? undefined : Number(value));
+    const app = this.#alive();
+    app.setFresnelF0(value === null || value === undefined ? undefined : numberArg('fresnelF0', value));
   }
 
   get vertexBudget() {
     return this.#alive().vertexBudget();
   }
 
-  /** About how many vertices the scene has (the paper's is 10,494; up to 4,000,000). */
+  /** About how many vertices the scene has: a whole number in [1, 4,000,000] (the paper's
+   * is 10,494); anything else throws (kind 'input') and changes nothing. */
   setVertexBudget(n) {
-    this.#alive().setVertexBudget(Number(n));
+    const app = this.#alive();
+    app.setVertexBudget(vertexBudgetArg(n));
   }
 
   /** The scene as JSON text. */
@@ -771,8 +966,17 @@ export class VideoReflection extends EventTarget {
 
   /** Replaces the scene: JSON text or an object of the same shape. */
   setScene(scene) {
-    const text = typeof scene === 'string' ? scene : JSON.stringify(scene);
-    this.#alive().setScene(text);
+    const app = this.#alive();
+    let text = scene;
+    if (scene !== null && typeof scene === 'object' && !Array.isArray(scene)) {
+      try {
+        text = JSON.stringify(scene);
+      } catch (err) {
+        throw inputError(`the scene cannot be written as JSON: ${errorText(err)}`);
+      }
+    }
+    if (typeof text !== 'string') throw inputError(`setScene takes JSON text or an object of the scene's shape, got ${shown(scene)}`);
+    app.setScene(text);
   }
 
   /** The reflection points of the screen's corners in drawing-buffer pixels, or null. */
@@ -854,46 +1058,59 @@ export class VideoReflection extends EventTarget {
  * vertexBudget, scene: initial values;
  * size: 'fit' (default) or [width, height]; autoplay (default true): play the video;
  * autostart (default true): start drawing; onError(message, detail); wasmUrl.
+ * Rejects with an Error with a `kind`: 'input' for a bad argument (nothing is made, the page's
+ * <video> is left alone), 'gpu' when neither backend (or the module) can start.
  */
 export async function createVideoReflection(canvas, options = {}) {
-  const target = typeof canvas === 'string' ? document.querySelector(canvas) : canvas;
-  if (!(target instanceof HTMLCanvasElement)) {
-    throw new Error(`createVideoReflection needs a <canvas> element, got ${canvas}`);
+  // The arguments' types are checked before anything is made; the values the renderer checks
+  // (a camera's, a scene's, the ranges) fail in _start, and what it made is destroyed.
+  let target = canvas;
+  if (typeof canvas === 'string') {
+    try {
+      target = document.querySelector(canvas);
+    } catch {
+      throw inputError(`createVideoReflection's canvas ${shown(canvas)} is not a valid CSS selector`);
+    }
+    if (!target) throw inputError(`createVideoReflection: no element matches ${shown(canvas)}`);
   }
-  const { App } = await loadModule(options.wasmUrl, options.backend);
-  const loadTime = loadTimes[await buildFor(options.backend, options.wasmUrl)];
-  let video = options.video;
+  if (foreignElement(target)) throw inputError(`createVideoReflection needs a <canvas> element of this page, got one of another document (${shown(target)})`);
+  if (!(target instanceof HTMLCanvasElement)) {
+    throw inputError(`createVideoReflection needs a <canvas> element or a selector for one, got ${shown(canvas)}${target !== canvas ? ` (${shown(target)})` : ''}`);
+  }
+  const o = checkOptions(options);
+  const { App } = await loadModule(o.wasmUrl, o.backend);
+  if (o.method !== undefined && !methodInfo(App).some((m) => m.name === o.method)) {
+    throw inputError(`options.method ${shown(o.method)} is not a method of this build: ${methodInfo(App).map((m) => m.name).join(', ')}`);
+  }
+  const loadTime = loadTimes[await buildFor(o.backend ?? undefined, o.wasmUrl ?? undefined)];
+  const given = o.video ?? null;
+  const type = given === null ? null : videoSourceKind('options.video', given);
+  let video = given;
   let owns = false;
   let src = '';
-  if (!(video instanceof HTMLVideoElement)) {
-    const given = video;
+  if (type !== 'element') {
     video = hiddenVideo();
     owns = true;
-    if (typeof MediaStream !== 'undefined' && given instanceof MediaStream) video.srcObject = given;
-    else if (typeof given === 'string' && given.trim()) {
+    if (type === 'stream') video.srcObject = given;
+    else if (type === 'url') {
       src = given.trim();
       setVideoSource(video, src);
-    } else if (given !== undefined && given !== null) {
-      video.remove();
-      throw new Error('options.video must be a <video> element, a URL string or a MediaStream');
     }
   }
   let app;
   try {
-    app = await App.create(target, video, options.backend || undefined);
+    app = await App.create(target, video, o.backend || undefined);
   } catch (err) {
     if (owns) video.remove();
-    const which = options.backend ? ` with ${options.backend}` : '';
-    const failure = new Error(`could not start the renderer${which}: ${errorText(err)}`);
-    failure.kind = err?.kind ?? 'internal';
-    throw failure;
+    const which = o.backend ? ` with ${o.backend}` : '';
+    throw failure(err?.kind ?? 'internal', `could not start the renderer${which}: ${errorText(err)}`);
   }
-  const view = new VideoReflection(target, video, owns, options, src, App, loadTime);
+  const view = new VideoReflection(target, video, owns, o, src, App, loadTime);
   try {
     await view._start(app);
   } catch (err) {
     view.destroy();
-    throw err;
+    throw withKind(err, 'internal');
   }
   return view;
 }

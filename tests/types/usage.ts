@@ -101,6 +101,18 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   if (size !== 'fit') console.log(size[0] * size[1]);
   const video: HTMLVideoElement = await b.setVideo('media/other.webm');
   await b.setVideo(clip).catch((err: unknown) => errorText(err));
+  // Every refusal is a RendererError with its kind ('input': a bad argument, nothing changed);
+  // setVideo rejects rather than throws.
+  await b.setVideo('  ', 'nothing').catch((err: unknown) => {
+    const refusal = err as RendererError;
+    const kind: ErrorKind = refusal.kind;
+    console.log(kind === 'input', refusal.message);
+  });
+  try {
+    a.setVertexBudget(0);
+  } catch (err) {
+    if ((err as RendererError).kind === 'input') console.warn(errorText(err));
+  }
   console.log(video.currentSrc, a.video.paused, a.backend, a.adapter, a.reflectivity, a.vertexBudget, method);
 
   // Events: the error kinds, and the other named events with their details.
@@ -211,6 +223,17 @@ export async function refused(canvas: HTMLCanvasElement, view: VideoReflection):
   console.log(shown === null ? 'not yet' : shown - (startup.moduleRequested ?? 0));
   // @ts-expect-error a step not yet reached is null: not a number to compute with
   console.log(startup.firstVideoFrame.toFixed(0));
+  // @ts-expect-error not an ErrorKind
+  const badKind: ErrorKind = 'network';
+  console.log(badKind);
+  // @ts-expect-error vertexBudget is a number
+  await createVideoReflection(canvas, { vertexBudget: '10000' });
+  // @ts-expect-error setVideo takes an element, a URL or a MediaStream
+  await view.setVideo(42);
+  // @ts-expect-error setVideo's name is a string
+  await view.setVideo('clip.webm', 7);
+  // @ts-expect-error setVideoSource's address is a string
+  setVideoSource(document.createElement('video'), 42);
   // @ts-expect-error setVideo resolves to the element, not a string
   const src: string = await view.setVideo('clip.webm');
   console.log(src);
