@@ -15,7 +15,7 @@
 
 mod common;
 
-use common::{bare_room, pattern_renderer, save_failure, scene_at, PATTERN};
+use common::{bare_room, pattern_renderer, reflection_region, save_failure, scene_at, PATTERN};
 use glam::{Vec2, Vec3};
 use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
@@ -128,19 +128,7 @@ fn truth(scene: &Scene, size: (u32, u32)) -> Vec<u8> {
 
 /// The ray tracer's pixels showing the screen's reflection, [`EDGE`] pixels in from its edge.
 fn reflection_mask(scene: &Scene, size: (u32, u32)) -> Vec<bool> {
-    let region = ReferenceScene::new(scene).unwrap().regions(size).reflection;
-    let (w, h) = (size.0 as usize, size.1 as usize);
-    let inside = |x: usize, y: usize| region[y * w + x];
-    (0..w * h)
-        .map(|i| {
-            let (x, y) = (i % w, i / w);
-            x >= EDGE
-                && y >= EDGE
-                && x + EDGE < w
-                && y + EDGE < h
-                && (y - EDGE..=y + EDGE).all(|yy| (x - EDGE..=x + EDGE).all(|xx| inside(xx, yy)))
-        })
-        .collect()
+    reflection_region(scene, size, EDGE)
 }
 
 fn pixels_in(mask: &[bool]) -> usize {

@@ -1,7 +1,7 @@
 //! Rendering on a native software adapter (lavapipe): the methods' pixels, read back.
 //!
 //! Metric for "matches": per-pixel mean absolute difference of sRGB 8-bit channels, over the
-//! reflected-screen region shrunk by 3 pixels (rasterisation of the region's edges differs
+//! reflected-screen region (the ray tracer's) shrunk by 3 pixels (rasterisation of the region's edges differs
 //! between a mirrored render and a textured polygon). Methods are compared with each other in
 //! one run on one rasteriser, never with figures from another machine; where two images of
 //! the same rasteriser must be equal to the bit (the same draw reached two ways), the test
@@ -11,9 +11,8 @@
 
 mod common;
 
-use common::{bare_room, pattern_renderer, renderer_showing, save_failure};
+use common::{bare_room, pattern_renderer, reflection_region, renderer_showing, save_failure};
 use glam::{Vec2, Vec3};
-use video_reflection::geometry::reflection_polygon;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Renderer, Scene};
 
@@ -24,35 +23,10 @@ fn draw(renderer: &mut Renderer, method: Method) -> Vec<u8> {
     render_to_rgba(renderer, SIZE).unwrap()
 }
 
-/// Pixels at least `margin` inside the projected reflection polygon.
-fn reflection_mask(scene: &Scene, margin: f32) -> Vec<bool> {
-    let size = Vec2::new(SIZE.0 as f32, SIZE.1 as f32);
-    let floor = scene.floor_rect().unwrap();
-    let Some(polygon) = reflection_polygon(&floor, scene.camera.eye, &scene.screen.corners) else {
-        return vec![false; (SIZE.0 * SIZE.1) as usize];
-    };
-    let points: Vec<Vec2> = polygon
-        .vertices
-        .iter()
-        .map(|v| {
-            scene
-                .camera
-                .project_to_pixels(v.position, size)
-                .expect("in front of the eye")
-        })
-        .collect();
-    let orientation = (points[1] - points[0])
-        .perp_dot(points[2] - points[0])
-        .signum();
-    (0..SIZE.1)
-        .flat_map(|y| (0..SIZE.0).map(move |x| Vec2::new(x as f32 + 0.5, y as f32 + 0.5)))
-        .map(|p| {
-            (0..points.len()).all(|i| {
-                let (a, b) = (points[i], points[(i + 1) % points.len()]);
-                orientation * (b - a).perp_dot(p - a) / (b - a).length() >= margin
-            })
-        })
-        .collect()
+/// Pixels at least `margin` inside the screen's reflection, as the ray tracer finds it (not
+/// the geometry under test).
+fn reflection_mask(scene: &Scene, margin: usize) -> Vec<bool> {
+    reflection_region(scene, SIZE, margin)
 }
 
 fn mean_abs_difference(a: &[u8], b: &[u8], mask: &[bool]) -> f64 {
@@ -95,7 +69,7 @@ const MATCH_THRESHOLD: f64 = 1.0;
 fn geometric_matches_stencil_inside_the_reflected_screen() {
     for (i, (eye, look_at)) in POSES.into_iter().enumerate() {
         let scene = bare_room(eye, look_at);
-        let mask = reflection_mask(&scene, 3.0);
+        let mask = reflection_mask(&scene, 3);
         let inside = mask.iter().filter(|&&m| m).count();
         assert!(
             inside > 500,
@@ -123,7 +97,7 @@ fn geometric_matches_stencil_inside_the_reflected_screen() {
 #[test]
 fn none_shows_no_reflection() {
     let scene = Scene::default().bare();
-    let mask = reflection_mask(&scene, 3.0);
+    let mask = reflection_mask(&scene, 3);
     let mut renderer = pattern_renderer(scene.clone());
     let none = draw(&mut renderer, Method::NONE);
     let geometric = draw(&mut renderer, Method::GEOMETRIC);
@@ -172,12 +146,14 @@ fn occluders_on_the_floor_hide_the_geometric_reflection() {
     // The default bench stands on the floor in front of the screen, over part of its
     // reflection: where the bench is drawn, no reflection may show through it.
     let scene = Scene::default();
-    let mask = reflection_mask(&scene, 1.0);
     let mut renderer = pattern_renderer(scene.clone());
     let none = draw(&mut renderer, Method::NONE);
     let geometric = draw(&mut renderer, Method::GEOMETRIC);
     let mut no_bench = scene;
     no_bench.benches.clear();
+    // Where the screen's reflection would be without the bench (the ray tracer's region
+    // leaves out what the bench itself covers).
+    let mask = reflection_mask(&no_bench, 1);
     let mut bare = pattern_renderer(no_bench);
     let bare_none = draw(&mut bare, Method::NONE);
     // Bench pixels: where the bench changes the `none` image.

@@ -441,6 +441,66 @@ async fn frame_sync(backend: &str) {
     );
 }
 
+/// In the browser, with a patterned video in a mirror: the methods that claim the exact
+/// reflection draw `stencil`'s pixels over the screen's reflection (the ray tracer's region,
+/// 3 px in from its edge), within a mean sRGB difference of 2 (as `tests/every_method.rs`
+/// holds them natively), while `geometric-affine`, the paper's affine mapping, is at least 8
+/// away: the check can tell a projective mapping from an affine one.
+async fn exact_methods_draw_stencils_reflection(backend: &str) {
+    let (_context, video, gpu, scene) = painted_video_in_a_mirror(backend).await;
+    let mut renderer = srgb_renderer(&gpu, scene.clone());
+    renderer
+        .video_mut()
+        .upload_video_element(&gpu.device, &gpu.queue, &video)
+        .unwrap();
+    let mask = video_reflection_lab::reference::ReferenceScene::new(&scene)
+        .unwrap()
+        .inner_reflection(SIZE, 3);
+    let inside = mask.iter().filter(|&&m| m).count();
+    assert!(inside > 1000, "{backend}: only {inside} px of reflection");
+    let over_mask = |a: &[u8], b: &[u8]| {
+        let pick = |image: &[u8]| -> Vec<u8> {
+            image
+                .chunks_exact(4)
+                .zip(&mask)
+                .filter(|(_, &m)| m)
+                .flat_map(|(p, _)| p.iter().copied())
+                .collect()
+        };
+        mean_difference(&pick(a), &pick(b))
+    };
+    let stencil = render_offscreen(&gpu, &mut renderer, Method::STENCIL, SIZE).await;
+    for method in [
+        Method::GEOMETRIC,
+        Method::GEOMETRIC_FLOOR,
+        Method::GEOMETRIC_OCCLUDERS,
+        Method::TEXTURE,
+    ] {
+        let image = render_offscreen(&gpu, &mut renderer, method, SIZE).await;
+        let error = over_mask(&stencil, &image);
+        assert!(
+            error <= 2.0,
+            "{backend} {method}: mean difference {error:.3} from stencil over the reflection"
+        );
+    }
+    let affine = render_offscreen(&gpu, &mut renderer, Method::GEOMETRIC_AFFINE, SIZE).await;
+    let error = over_mask(&stencil, &affine);
+    assert!(
+        error >= 8.0,
+        "{backend}: geometric-affine is only {error:.3} from stencil: the check cannot see an affine map"
+    );
+}
+
+#[wasm_bindgen_test]
+async fn webgpu_exact_methods_draw_stencils_reflection() {
+    exact_methods_draw_stencils_reflection("webgpu").await;
+}
+
+#[wasm_bindgen_test]
+async fn webgl2_exact_methods_draw_stencils_reflection() {
+    exact_methods_draw_stencils_reflection("webgl2").await;
+}
+
 #[wasm_bindgen_test]
 async fn webgpu_screen_and_reflection_show_the_same_frame() {
     frame_sync("webgpu").await;

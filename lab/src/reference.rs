@@ -289,6 +289,25 @@ impl<'a> ReferenceScene<'a> {
         regions
     }
 
+    /// The pixels of [`Regions::reflection`] at least `edge` pixels from its edge (a square
+    /// of side `2 edge + 1` around each lies inside it): where a ray through a pixel centre and
+    /// a rasterised edge cannot disagree.
+    pub fn inner_reflection(&self, size: (u32, u32), edge: usize) -> Vec<bool> {
+        let region = self.regions(size).reflection;
+        let (w, h) = (size.0 as usize, size.1 as usize);
+        (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                x >= edge
+                    && y >= edge
+                    && x + edge < w
+                    && y + edge < h
+                    && (y - edge..=y + edge)
+                        .all(|yy| (x - edge..=x + edge).all(|xx| region[yy * w + xx]))
+            })
+            .collect()
+    }
+
     /// The objects (numbered as `SceneMeshes::objects`) whose mirror images hide part of the
     /// screen's reflection in a `size` pixel image: at some pixel of the reflection region
     /// (see [`ReferenceScene::regions`]), the mirrored line of sight meets them before the

@@ -6,6 +6,7 @@ use std::sync::OnceLock;
 use video_reflection::geometry::Camera;
 use video_reflection::headless::{Gpu, TARGET_FORMAT};
 use video_reflection::{Renderer, Scene};
+use video_reflection_lab::reference::ReferenceScene;
 use video_reflection_lab::{png_file, test_pattern};
 
 /// One device on the native (software) adapter for all tests of a binary. `make test` runs
@@ -125,4 +126,17 @@ pub fn save_failure(name: &str, size: (u32, u32), images: &[(&str, &[u8])]) -> P
         write("difference", &difference);
     }
     dir
+}
+
+/// The pixels of a `size` image of `scene` that show the screen's reflection, as the lab's ray
+/// tracer finds them (not the code under test), `edge` pixels in from the region's edge,
+/// where a ray through a pixel centre and a rasterised edge may disagree.
+#[allow(
+    dead_code,
+    reason = "each test binary compiles this module; not all use it"
+)]
+pub fn reflection_region(scene: &Scene, size: (u32, u32), edge: usize) -> Vec<bool> {
+    ReferenceScene::new(scene)
+        .unwrap()
+        .inner_reflection(size, edge)
 }
