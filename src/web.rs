@@ -8,7 +8,9 @@ use std::sync::{Arc, Mutex};
 use glam::{Vec2, Vec3};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::{HtmlCanvasElement, HtmlVideoElement, WebGl2RenderingContext};
+use web_sys::{
+    CanvasRenderingContext2d, HtmlCanvasElement, HtmlVideoElement, WebGl2RenderingContext,
+};
 
 use crate::render::{Platform, VideoError, VideoTexture};
 use crate::{Method, Renderer, Scene};
@@ -198,21 +200,56 @@ impl Platform for Browser {
 /// Uploading an `HTMLVideoElement`'s current frame into the renderer's video texture, with
 /// every condition checked under which the browser would throw (and wgpu would panic on the
 /// exception): a media error, no current frame yet, pixels of another origin.
+///
+/// The checks must come first: the exception cannot be caught. wgpu unwraps the `Result` of
+/// WebGPU's `copyExternalImageToTexture` (wgpu's `backend/webgpu.rs`) and glow that of
+/// WebGL2's `texSubImage2D` (glow's `web_sys.rs`, run by `queue.submit`), so the browser's
+/// `SecurityError` becomes a Rust panic, a wasm trap (`RuntimeError: unreachable`) that
+/// leaves the `App` borrowed: every later call of it throws "recursive use of an object
+/// detected" and the page stops.
 pub trait UploadVideoElement {
+    /// Asks the browser whether the pixels may be read once per loaded source, through a
+    /// [`PixelAccess`] for the element of the last call (held until a call with another
+    /// element; asking is a canvas draw and read of the frame, measured at 1.4 ms for a
+    /// 640x360 frame on SwiftShader). A caller feeding several elements keeps a `PixelAccess`
+    /// for each and calls [`UploadVideoElement::upload_video_element_with`].
     fn upload_video_element(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         video: &HtmlVideoElement,
+    ) -> Result<(), VideoError> {
+        thread_local! {
+            static LAST: RefCell<Option<PixelAccess>> = const { RefCell::new(None) };
+        }
+        LAST.with(|last| {
+            let mut last = last.borrow_mut();
+            let access = match &mut *last {
+                Some(access) if access.video == *video => access,
+                slot => slot.insert(PixelAccess::new(video)),
+            };
+            self.upload_video_element_with(device, queue, video, &mut |v| access.readable(v))
+        })
+    }
+
+    /// As `upload_video_element`, with `readable` telling whether the browser lets the
+    /// element's pixels be read (asked only once it has a current frame).
+    fn upload_video_element_with(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        video: &HtmlVideoElement,
+        readable: &mut dyn FnMut(&HtmlVideoElement) -> bool,
     ) -> Result<(), VideoError>;
 }
 
 impl UploadVideoElement for VideoTexture {
-    fn upload_video_element(
+    fn upload_video_element_with(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         video: &HtmlVideoElement,
+        readable: &mut dyn FnMut(&HtmlVideoElement) -> bool,
     ) -> Result<(), VideoError> {
         if let Some(error) = video.error() {
             return Err(VideoError::Media {
@@ -224,7 +261,7 @@ impl UploadVideoElement for VideoTexture {
         if ready < web_sys::HtmlMediaElement::HAVE_CURRENT_DATA {
             return Err(VideoError::NotReady(ready));
         }
-        if !may_read_pixels(video) {
+        if !readable(video) {
             return Err(VideoError::CrossOrigin(video.current_src()));
         }
         let source = wgpu::ExternalImageSource::HTMLVideoElement(video.clone());
@@ -252,8 +289,12 @@ pub async fn yield_to_event_loop() {
     let _ = wasm_bindgen_futures::JsFuture::from(promise).await;
 }
 
-/// Whether the browser lets a texture read this video's pixels: same origin, a blob, data
-/// or stream source, or a CORS request (a refused CORS request fails the load instead).
+/// Whether the browser lets a texture read this video's pixels, as far as its address tells:
+/// same origin, a blob, data or stream source, or a CORS request (a refused CORS request
+/// fails the load instead). False means another origin's pixels; true is not enough to
+/// upload: `currentSrc` stays the address asked for when the server redirects to another
+/// origin, whose pixels are then unreadable all the same ([`pixels_readable`] asks the
+/// browser).
 pub fn may_read_pixels(video: &HtmlVideoElement) -> bool {
     if video.cross_origin().is_some() {
         return true;
@@ -265,6 +306,129 @@ pub fn may_read_pixels(video: &HtmlVideoElement) -> bool {
     let page = web_sys::window().and_then(|w| w.location().origin().ok());
     let video_origin = web_sys::Url::new(&source).ok().map(|u| u.origin());
     matches!((page, video_origin), (Some(a), Some(b)) if a == b)
+}
+
+/// Whether the browser lets a texture read this video's current frame, by the browser's own
+/// rule: the frame is drawn into a 1x1 2D canvas and read back, which throws (a
+/// `SecurityError`, caught here, unlike the texture upload's) where the element is tainted
+/// by another origin's data, e.g. a same-origin address redirected to another origin
+/// without CORS. Canvas, WebGL and WebGPU uploads ask the element the same question. Where
+/// the address already tells another origin ([`may_read_pixels`]), no canvas is drawn; where
+/// no canvas can be made, the address decides. Meant for an element with a current frame
+/// (`readyState` >= HAVE_CURRENT_DATA); before that there is nothing to draw and the address
+/// decides.
+pub fn pixels_readable(video: &HtmlVideoElement) -> bool {
+    thread_local! {
+        // Kept while clean; a tainted canvas stays tainted, so it is dropped then.
+        static PROBE: RefCell<Option<CanvasRenderingContext2d>> = const { RefCell::new(None) };
+    }
+    if !may_read_pixels(video) {
+        return false;
+    }
+    if video.ready_state() < web_sys::HtmlMediaElement::HAVE_CURRENT_DATA {
+        return true;
+    }
+    PROBE.with(|slot| {
+        let Some(context) = slot.borrow_mut().take().or_else(probe_canvas) else {
+            return true;
+        };
+        // A video element draws without throwing (nothing before its first frame).
+        if context
+            .draw_image_with_html_video_element_and_dw_and_dh(video, 0.0, 0.0, 1.0, 1.0)
+            .is_err()
+        {
+            *slot.borrow_mut() = Some(context);
+            return true;
+        }
+        let clean = context.get_image_data(0.0, 0.0, 1.0, 1.0).is_ok();
+        if clean {
+            *slot.borrow_mut() = Some(context);
+        }
+        clean
+    })
+}
+
+/// A detached 1x1 canvas's 2D context, for [`pixels_readable`].
+fn probe_canvas() -> Option<CanvasRenderingContext2d> {
+    let canvas = web_sys::window()?
+        .document()?
+        .create_element("canvas")
+        .ok()?
+        .dyn_into::<HtmlCanvasElement>()
+        .ok()?;
+    canvas.set_width(1);
+    canvas.set_height(1);
+    let options = js_sys::Object::new();
+    set_field(&options, "willReadFrequently", true);
+    canvas
+        .get_context_with_context_options("2d", &options)
+        .ok()??
+        .dyn_into::<CanvasRenderingContext2d>()
+        .ok()
+}
+
+/// The events with which an element starts loading a source: a new `src`, `load()`, the
+/// same address again (whose server may now answer otherwise).
+const LOAD_EVENTS: [&str; 2] = ["loadstart", "emptied"];
+
+/// [`pixels_readable`] for one element, asked once per loaded source rather than every frame
+/// (it draws and reads a canvas): the verdict holds until the element starts another load
+/// (`loadstart`, `emptied`) or its `currentSrc` changes. Within a load the origin of the
+/// data cannot change unseen: Chromium fails a load whose later range requests are
+/// answered from another origin (a media error, which the upload checks first).
+pub struct PixelAccess {
+    video: HtmlVideoElement,
+    loads: Rc<Cell<u32>>,
+    on_load: Closure<dyn FnMut()>,
+    /// The loads counted and `currentSrc` when it was asked, and the verdict.
+    verdict: Option<(u32, String, bool)>,
+}
+
+impl PixelAccess {
+    pub fn new(video: &HtmlVideoElement) -> Self {
+        let loads = Rc::new(Cell::new(0u32));
+        let counter = Rc::clone(&loads);
+        let on_load =
+            Closure::<dyn FnMut()>::new(move || counter.set(counter.get().wrapping_add(1)));
+        for event in LOAD_EVENTS {
+            let _ = video.add_event_listener_with_callback(event, on_load.as_ref().unchecked_ref());
+        }
+        Self {
+            video: video.clone(),
+            loads,
+            on_load,
+            verdict: None,
+        }
+    }
+
+    /// Whether `video` (this one's element) may be read into a texture now.
+    pub fn readable(&mut self, video: &HtmlVideoElement) -> bool {
+        if video != &self.video {
+            return pixels_readable(video);
+        }
+        let (loads, source) = (self.loads.get(), video.current_src());
+        if let Some((l, s, verdict)) = &self.verdict {
+            if *l == loads && *s == source {
+                return *verdict;
+            }
+        }
+        let verdict = pixels_readable(video);
+        // Only a verdict on a frame holds: before one, there was nothing to draw.
+        if video.ready_state() >= web_sys::HtmlMediaElement::HAVE_CURRENT_DATA {
+            self.verdict = Some((loads, source, verdict));
+        }
+        verdict
+    }
+}
+
+impl Drop for PixelAccess {
+    fn drop(&mut self) {
+        for event in LOAD_EVENTS {
+            let _ = self
+                .video
+                .remove_event_listener_with_callback(event, self.on_load.as_ref().unchecked_ref());
+        }
+    }
 }
 
 /// Calls a method of `target` by name (APIs newer than web-sys's stable bindings).
@@ -377,6 +541,7 @@ pub struct App {
     canvas: HtmlCanvasElement,
     video: HtmlVideoElement,
     frames: FrameWatcher,
+    pixel_access: PixelAccess,
     frames_drawn: u64,
     video_error: Option<String>,
     device_error: Arc<Mutex<Option<String>>>,
@@ -569,6 +734,7 @@ impl App {
             startup,
             renderer,
             frames: FrameWatcher::new(&video),
+            pixel_access: PixelAccess::new(&video),
             gpu,
             config,
             view_format,
@@ -793,6 +959,7 @@ impl App {
     #[wasm_bindgen(js_name = setVideo)]
     pub fn set_video(&mut self, video: HtmlVideoElement) {
         self.frames = FrameWatcher::new(&video);
+        self.pixel_access = PixelAccess::new(&video);
         self.video = video;
         self.video_error = None;
     }
@@ -979,11 +1146,13 @@ impl App {
             return;
         }
         let (device, queue) = (self.gpu.device.clone(), self.gpu.queue.clone());
-        match self
-            .renderer
-            .video_mut()
-            .upload_video_element(&device, &queue, &self.video)
-        {
+        let access = &mut self.pixel_access;
+        match self.renderer.video_mut().upload_video_element_with(
+            &device,
+            &queue,
+            &self.video,
+            &mut |v| access.readable(v),
+        ) {
             Ok(()) => {
                 self.video_error = None;
                 self.frames.uploaded();

@@ -27,7 +27,7 @@ pub enum VideoError {
     #[error("the video failed to load or decode (MediaError code {code}: {message})")]
     Media { code: u16, message: String },
     /// A cross-origin video without CORS approval cannot be read into a texture.
-    #[error("the video at {0} is from another origin and was not loaded with CORS (set crossorigin=\"anonymous\" and serve it with Access-Control-Allow-Origin)")]
+    #[error("the video at {0} is from another origin (or redirects to one) and was not loaded with CORS (set crossorigin=\"anonymous\" and serve it with Access-Control-Allow-Origin)")]
     CrossOrigin(String),
 }
 

@@ -5,6 +5,9 @@
 // `/stall/<n>/<path>` serves <path> as a download that stops: the bytes of the range asked
 // for that lie before offset n, then nothing more, the connection held open (the headers
 // promise the whole range) until the client gives up or the server closes.
+//
+// `/redirect?to=<address>` answers 302 Found to <address> (e.g. another server's video: the
+// element follows it, and its currentSrc stays this server's address).
 
 import { createServer } from 'node:http';
 import { createReadStream, promises as fs } from 'node:fs';
@@ -38,6 +41,12 @@ export function serve(root) {
   const server = createServer(async (req, res) => {
     try {
       const url = new URL(req.url, 'http://localhost');
+      if (url.pathname === '/redirect') {
+        const to = url.searchParams.get('to');
+        if (to) res.writeHead(302, { location: to, 'cache-control': 'no-store' }).end();
+        else res.writeHead(400, { 'content-type': 'text/plain' }).end('redirect: no ?to=');
+        return;
+      }
       const stall = /^\/stall\/(\d+)(\/.*)$/.exec(url.pathname);
       const stallAt = stall ? Number(stall[1]) : Infinity;
       const file = path.join(base, decodeURIComponent(stall ? stall[2] : url.pathname));

@@ -1,8 +1,9 @@
 // Video faults in the demo page, on both backends (WebGPU and WebGL2), in Debian's Chromium:
 // an unsupported codec, a download that stalls, the end of the video, seeks, a resolution
 // change mid-stream, and frame sync (the screen and its reflection show the same video frame
-// in every rendered frame) while a clip plays, pauses, seeks and loops. (A 404 and a
-// cross-origin address without CORS are in page.test.js.)
+// in every rendered frame) while a clip plays, pauses, seeks and loops, and a same-origin
+// address that redirects to another origin without CORS. (A 404 and a plain cross-origin
+// address without CORS are in page.test.js.)
 //
 // The clips are tests/e2e/media/*, made by make-clips.sh there. frame-numbers.webm shows
 // its frame number (10 fps, frames 0..59) as 8 black or white blocks (its top half); a probe
@@ -32,6 +33,7 @@ const T = { timeout: 120_000 };
 const MIN_MARGIN = 40;
 
 const server = serveRepository();
+const other = serveRepository(); // a second origin that sends no CORS headers
 
 // --- the page -------------------------------------------------------------------------
 
@@ -194,14 +196,23 @@ function installProbe() {
       reflection: points.map(([u, v]) => sample(image, reflection(u, v))),
     };
   };
-  // The number in the element's own picture (drawn on a 2D canvas), for comparison.
-  const own = document.createElement('canvas');
-  const ownContext = own.getContext('2d', { willReadFrequently: true });
+  // The number in the element's own picture (drawn on a 2D canvas), for comparison; null
+  // where there is none, or where its pixels are another origin's (the canvas is tainted
+  // then for good: the next read takes a new one).
+  let own = document.createElement('canvas');
+  let ownContext = own.getContext('2d', { willReadFrequently: true });
   const elementNumber = () => {
     if (element.readyState < 2 || !element.videoWidth) return null;
     [own.width, own.height] = [element.videoWidth, element.videoHeight];
     ownContext.drawImage(element, 0, 0);
-    const image = ownContext.getImageData(0, 0, own.width, own.height);
+    let image;
+    try {
+      image = ownContext.getImageData(0, 0, own.width, own.height);
+    } catch {
+      own = document.createElement('canvas');
+      ownContext = own.getContext('2d', { willReadFrequently: true });
+      return null;
+    }
     return decode(BITS.map(([u, v]) => sample(image, [u * own.width, v * own.height]))).n;
   };
   const read = () => {
@@ -437,6 +448,73 @@ describeEachBackend('video faults', (backend, browser) => {
     assert.equal(v.width, 0, 'the element has no picture of its own');
     assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
     assert.deepEqual(await page.problems(), []);
+  });
+
+  test('a same-origin address that redirects to another origin without CORS: the cross-origin message, the last good frame stays, the scene keeps rendering, nothing uncaught', T, async () => {
+    const page = await open(browser());
+    await bareRoom(page);
+    await loadClip(page, { loop: true });
+    await page.evaluate(() => document.getElementById('video').pause());
+    await waitFrames(page, 2);
+    const good = await readNumber(page, 'before');
+    // What the component reports, with its kind.
+    await page.evaluate(() => {
+      window.reported = [];
+      window.videoReflection.view.addEventListener('error', (e) => window.reported.push({ message: e.detail.message, kind: e.detail.kind, fatal: e.detail.fatal }));
+    });
+    // This origin's address, answered by a 302 to the clip on the other origin, which sends
+    // no Access-Control-Allow-Origin: the page asks for no CORS (the address is its own
+    // origin's), the element follows the redirect and its pixels are another origin's.
+    const address = `${server.url}/redirect?to=${encodeURIComponent(`${other.url}${CLIP}`)}`;
+    await loadUrl(page, address);
+    await page.waitForFunction((src) => {
+      const v = document.getElementById('video');
+      return v.currentSrc === src && v.readyState >= 2;
+    }, address, { timeout: 30_000 });
+    // The premise: currentSrc is still this origin's address, and the element is tainted.
+    const element = await page.evaluate(() => {
+      const v = document.getElementById('video');
+      const context = document.createElement('canvas').getContext('2d');
+      context.drawImage(v, 0, 0);
+      let read = 'readable';
+      try {
+        context.getImageData(0, 0, 1, 1);
+      } catch (err) {
+        read = err.name;
+      }
+      return { currentSrc: v.currentSrc, crossOrigin: v.crossOrigin, read };
+    });
+    assert.deepEqual(element, { currentSrc: address, crossOrigin: null, read: 'SecurityError' }, 'the element followed the redirect and is tainted');
+    await page.waitForFunction(() => /another origin/.test(document.getElementById('messages').textContent) || document.body.dataset.error, null, { timeout: 30_000 });
+    assert.equal(await page.evaluate(() => document.body.dataset.error), undefined, 'the page did not stop');
+    const text = (await messages(page)).join(' ');
+    assert.match(text, /frames cannot be used/, text);
+    assert.ok(text.includes(`the video at ${address} is from another origin`), `names the address: ${text}`);
+    assert.match(text, /Access-Control-Allow-Origin/, text);
+    assert.match(text, /crossorigin/, text);
+    assert.equal((await messages(page)).length, 1, `one message for one fault: ${text}`);
+    const reported = await page.evaluate(() => window.reported);
+    assert.deepEqual(reported.map((r) => [r.kind, r.fatal]), [['video', false]], JSON.stringify(reported));
+    const s = await page.evaluate(() => window.videoReflection.view.stats());
+    assert.match(s.videoError, /another origin/);
+    // The screen keeps its last good picture and the scene keeps rendering.
+    const after = await readNumber(page, 'after the redirect');
+    assert.equal(after.screen, good.screen, 'the last good frame stays on the screen');
+    assert.equal(after.element, null, 'the element itself is unreadable');
+    await waitFrames(page, 5); // the scene keeps rendering (or this times out)
+    const later = await readNumber(page, 'five frames later');
+    assert.equal(later.screen, good.screen, 'and stays');
+    assert.equal((await page.evaluate(() => window.videoReflection.view.stats())).uploads, s.uploads, 'no frame of the tainted video was uploaded');
+    // A readable video again (a new load, so a new verdict): its frames are used, the message goes.
+    await loadClip(page, { loop: true });
+    await page.waitForFunction((n) => window.videoReflection.view.stats().uploads > n, s.uploads, { timeout: 10_000 });
+    await page.waitForFunction(() => !document.querySelector('#messages .message'), null, { timeout: 5_000 });
+    await page.evaluate(() => document.getElementById('video').pause());
+    await waitFrames(page, 2);
+    const again = await readNumber(page, 'the clip again');
+    assert.equal(again.screen, again.element, 'the screen shows the clip again');
+    assert.equal(await page.evaluate(() => document.body.dataset.error), undefined);
+    assert.deepEqual(await page.problems(), [], 'no panic, exception or console error');
   });
 
   test('a resolution change mid-stream: the video texture follows the new size, the picture is right, no validation error', T, async () => {
