@@ -20,6 +20,7 @@ use glam::{Vec2, Vec3};
 use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
 use video_reflection::{Method, Scene};
+use video_reflection_lab::metrics::mean_abs_difference;
 use video_reflection_lab::reference::{linear_to_srgb, ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
 
@@ -133,23 +134,6 @@ fn reflection_mask(scene: &Scene, size: (u32, u32)) -> Vec<bool> {
 
 fn pixels_in(mask: &[bool]) -> usize {
     mask.iter().filter(|&&m| m).count()
-}
-
-fn mean_abs_difference(a: &[u8], b: &[u8], mask: &[bool]) -> f64 {
-    let (mut sum, mut count) = (0u64, 0u64);
-    for ((pa, pb), _) in a
-        .chunks_exact(4)
-        .zip(b.chunks_exact(4))
-        .zip(mask)
-        .filter(|(_, &m)| m)
-    {
-        sum += (0..3)
-            .map(|c| u64::from(pa[c].abs_diff(pb[c])))
-            .sum::<u64>();
-        count += 3;
-    }
-    assert!(count > 0, "the mask is empty");
-    sum as f64 / count as f64
 }
 
 fn draw(scene: &Scene, method: Method, size: (u32, u32)) -> Vec<u8> {

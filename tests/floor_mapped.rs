@@ -24,6 +24,7 @@ use glam::Vec3;
 use video_reflection::geometry::reflection_polygon;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Scene};
+use video_reflection_lab::metrics::mean_abs_difference;
 use video_reflection_lab::reference::ReferenceScene;
 
 const SIZE: (u32, u32) = (480, 270);
@@ -31,18 +32,6 @@ const LEVEL: u8 = 8;
 const SHARE_BOUND: f64 = 0.005;
 /// Over the reflection: the bound `tests/every_method.rs` holds the exact methods to.
 const MEAN_BOUND: f64 = 2.0;
-
-/// Mean absolute sRGB difference over `mask`.
-fn mean_abs_difference(a: &[u8], b: &[u8], mask: &[bool]) -> f64 {
-    let (mut sum, mut count) = (0u64, 0u64);
-    for i in (0..a.len() / 4).filter(|&i| mask[i]) {
-        sum += (0..3)
-            .map(|c| u64::from(a[4 * i + c].abs_diff(b[4 * i + c])))
-            .sum::<u64>();
-        count += 3;
-    }
-    sum as f64 / count as f64
-}
 
 /// Pixels of `mask` whose largest channel difference exceeds [`LEVEL`].
 fn differing_in(a: &[u8], b: &[u8], mask: &[bool]) -> usize {

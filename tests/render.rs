@@ -15,6 +15,7 @@ use common::{bare_room, pattern_renderer, reflection_region, renderer_showing, s
 use glam::{Vec2, Vec3};
 use video_reflection::headless::render_to_rgba;
 use video_reflection::{Method, Renderer, Scene};
+use video_reflection_lab::metrics::mean_abs_difference;
 
 const SIZE: (u32, u32) = (480, 270);
 
@@ -27,20 +28,6 @@ fn draw(renderer: &mut Renderer, method: Method) -> Vec<u8> {
 /// the geometry under test).
 fn reflection_mask(scene: &Scene, margin: usize) -> Vec<bool> {
     reflection_region(scene, SIZE, margin)
-}
-
-fn mean_abs_difference(a: &[u8], b: &[u8], mask: &[bool]) -> f64 {
-    let (mut sum, mut count) = (0u64, 0u64);
-    for ((pa, pb), &inside) in a.chunks_exact(4).zip(b.chunks_exact(4)).zip(mask) {
-        if inside {
-            sum += (0..3)
-                .map(|c| u64::from(pa[c].abs_diff(pb[c])))
-                .sum::<u64>();
-            count += 3;
-        }
-    }
-    assert!(count > 0, "the mask is empty");
-    sum as f64 / count as f64
 }
 
 fn max_abs_difference(a: &[u8], b: &[u8]) -> u8 {

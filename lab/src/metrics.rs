@@ -2,6 +2,24 @@
 //! (native: the `nv-flip` crate wraps the reference C++ implementation). Images are sRGB
 //! RGBA8, rows top first; the mask selects the pixels that count.
 
+/// The mean absolute difference of the masked pixels' RGB channels, in sRGB levels (0-255):
+/// the rendering tests' metric over a reflection. Panics on an empty mask, which would make
+/// any bound pass.
+pub fn mean_abs_difference(reference: &[u8], test: &[u8], mask: &[bool]) -> f64 {
+    let (mut sum, mut count) = (0u64, 0u64);
+    for ((a, b), _) in reference
+        .chunks_exact(4)
+        .zip(test.chunks_exact(4))
+        .zip(mask)
+        .filter(|(_, &m)| m)
+    {
+        sum += (0..3).map(|c| u64::from(a[c].abs_diff(b[c]))).sum::<u64>();
+        count += 3;
+    }
+    assert!(count > 0, "the mask is empty");
+    sum as f64 / count as f64
+}
+
 /// Peak signal-to-noise ratio over the masked pixels' RGB channels, in dB (infinite when equal).
 pub fn psnr(reference: &[u8], test: &[u8], mask: &[bool]) -> f64 {
     let (mut sum, mut count) = (0.0f64, 0usize);
