@@ -7,6 +7,8 @@ SHELL := /bin/bash
 # Must equal the `wasm-bindgen` crate version pinned in Cargo.toml.
 WASM_BINDGEN_VERSION := 0.2.130
 WASM_TARGET := wasm32-unknown-unknown
+# What `make test` runs, in order (`make test-times` times each).
+TEST_PARTS := setup-test lint test-native test-native-swiftshader test-web test-types test-e2e test-soak
 PORT ?= 8000
 # binaryen's wasm-opt, for the modules the pages load: npm's `binaryen` (pinned in
 # package-lock.json). Debian's binaryen 108 exports the wrong table from wasm-bindgen's output
@@ -26,7 +28,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table mutants docs
+.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table mutants docs test-times
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web web-lab
@@ -36,7 +38,18 @@ demo: web web-lab
 ## test: set up, then formatting, clippy (native and wasm32), native tests (on lavapipe, then
 ## again on SwiftShader), browser tests, the component's TypeScript declarations, end-to-end
 ## tests of the page and the component, the one-minute soak
-test: setup-test lint test-native test-native-swiftshader test-web test-types test-e2e test-soak
+test: $(TEST_PARTS)
+
+## test-times: the parts of `make test`, in its order, one after another, each timed: writes
+## "PART rc=N SECONDS s" lines and the total to target/test-times.txt (stops at a failure)
+test-times:
+	@mkdir -p target; : > target/test-times.txt; start=$$(date +%s); \
+	for part in $(TEST_PARTS); do \
+		s=$$(date +%s); rc=0; $(MAKE) --no-print-directory $$part || rc=$$?; \
+		echo "$$part rc=$$rc $$(( $$(date +%s) - s )) s" | tee -a target/test-times.txt; \
+		[ $$rc = 0 ] || exit $$rc; \
+	done; \
+	echo "total $$(( $$(date +%s) - start )) s" | tee -a target/test-times.txt
 
 setup:
 	@rustup target list --installed | grep -qx $(WASM_TARGET) || rustup target add $(WASM_TARGET)
