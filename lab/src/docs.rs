@@ -43,7 +43,7 @@ const PARTS: &[Part] = &[
     Part {
         file: "README.md",
         name: "method-count",
-        write: |_| Ok(number_in_words(Method::all().count(), true)),
+        write: |_| Ok(capitalised_number(Method::all().count())),
     },
     Part {
         file: "README.md",
@@ -63,33 +63,41 @@ const PARTS: &[Part] = &[
     Part {
         file: "README.md",
         name: "glossy-geometric-flip",
-        write: |root| flip_range(root, "geometric", |s| s.flip_reflection_bare_screen_only),
+        write: |root| {
+            Ok(flip_range(
+                &glossy_results(root, QUICK_GLOSSY)?,
+                "geometric",
+                |s| s.flip_reflection_bare_screen_only,
+            ))
+        },
     },
     Part {
         file: "README.md",
         name: "glossy-texture-flip-bare",
-        write: |root| flip_range(root, "texture@1", |s| s.flip_reflection_bare),
+        write: |root| {
+            Ok(flip_range(
+                &glossy_results(root, QUICK_GLOSSY)?,
+                "texture@1",
+                |s| s.flip_reflection_bare,
+            ))
+        },
     },
     Part {
         file: "README.md",
         name: "glossy-texture-flip-full",
-        write: |root| flip_range(root, "texture@1", |s| s.flip_reflection),
+        write: |root| {
+            Ok(flip_range(
+                &glossy_results(root, QUICK_GLOSSY)?,
+                "texture@1",
+                |s| s.flip_reflection,
+            ))
+        },
     },
     Part {
         file: "README.md",
         name: "glossy-target",
         write: |root| {
-            let path = root.join(QUICK_GLOSSY);
-            let text = std::fs::read_to_string(&path).map_err(|error| DocsError::Read {
-                path: path.clone(),
-                error,
-            })?;
-            let summary: GlossySummary = serde_json::from_str::<GlossyFile>(&text)
-                .map_err(|e| DocsError::Results {
-                    path,
-                    error: e.to_string(),
-                })?
-                .summary;
+            let summary = glossy_results(root, QUICK_GLOSSY)?.summary;
             let [low, high] = summary.geometric_over_mirror_max_ci95;
             Ok(format!(
                 "worst cell {}, interval {}-{}",
@@ -122,11 +130,7 @@ pub fn regenerate(root: &Path) -> Result<Vec<(PathBuf, String)>, DocsError> {
     for part in PARTS {
         let path = root.join(part.file);
         if !files.iter().any(|(p, _)| *p == path) {
-            let text = std::fs::read_to_string(&path).map_err(|error| DocsError::Read {
-                path: path.clone(),
-                error,
-            })?;
-            files.push((path.clone(), text));
+            files.push((path.clone(), read(&path)?));
         }
         let generated = (part.write)(root)?;
         let (_, text) = files.iter_mut().find(|(p, _)| *p == path).unwrap();
@@ -170,41 +174,34 @@ fn replace_part(text: &str, name: &str, generated: &str) -> Option<String> {
     Some(format!("{}{body}{}", &text[..from], &text[to..]))
 }
 
-fn number_in_words(n: usize, capital: bool) -> String {
+/// `n` in words with a capital, as a sentence starts ("Thirteen"); digits past twenty.
+fn capitalised_number(n: usize) -> String {
     const WORDS: [&str; 21] = [
-        "zero",
-        "one",
-        "two",
-        "three",
-        "four",
-        "five",
-        "six",
-        "seven",
-        "eight",
-        "nine",
-        "ten",
-        "eleven",
-        "twelve",
-        "thirteen",
-        "fourteen",
-        "fifteen",
-        "sixteen",
-        "seventeen",
-        "eighteen",
-        "nineteen",
-        "twenty",
+        "Zero",
+        "One",
+        "Two",
+        "Three",
+        "Four",
+        "Five",
+        "Six",
+        "Seven",
+        "Eight",
+        "Nine",
+        "Ten",
+        "Eleven",
+        "Twelve",
+        "Thirteen",
+        "Fourteen",
+        "Fifteen",
+        "Sixteen",
+        "Seventeen",
+        "Eighteen",
+        "Nineteen",
+        "Twenty",
     ];
-    let word = WORDS
+    WORDS
         .get(n)
-        .map_or_else(|| n.to_string(), |w| w.to_string());
-    if capital {
-        let mut chars = word.chars();
-        chars.next().map_or(word.clone(), |c| {
-            c.to_uppercase().collect::<String>() + chars.as_str()
-        })
-    } else {
-        word
-    }
+        .map_or_else(|| n.to_string(), |w| w.to_string())
 }
 
 /// The panel's radios, in order: each method on its own, each family once.
@@ -249,15 +246,7 @@ struct MutantResult {
 
 /// The table of `docs/mutants.json`: each mutant, and the tests that caught it.
 fn mutants_table(root: &Path) -> Result<String, DocsError> {
-    let path = root.join("docs/mutants.json");
-    let text = std::fs::read_to_string(&path).map_err(|error| DocsError::Read {
-        path: path.clone(),
-        error,
-    })?;
-    let report: MutantsReport = serde_json::from_str(&text).map_err(|e| DocsError::Results {
-        path: path.clone(),
-        error: e.to_string(),
-    })?;
+    let report: MutantsReport = read_json(&root.join("docs/mutants.json"))?;
     let caught = report
         .mutants
         .iter()
@@ -287,12 +276,6 @@ fn mutants_table(root: &Path) -> Result<String, DocsError> {
     Ok(out.trim_end().to_string())
 }
 
-#[derive(Deserialize)]
-struct GlossyFile {
-    summary: GlossySummary,
-    scores: Vec<GlossyScore>,
-}
-
 /// Mean FLIP over the reflection of one method, view and roughness, against the full truth
 /// (`flip_reflection`, the full room; `_bare`, the bare room) or the screen reflected alone.
 #[derive(Deserialize)]
@@ -304,30 +287,23 @@ struct GlossyScore {
     flip_reflection_bare_screen_only: f64,
 }
 
-/// "LOW to HIGH": `score` of `method` over the views and rough floors of the quick run.
-fn flip_range(
-    root: &Path,
-    method: &str,
-    score: fn(&GlossyScore) -> f64,
-) -> Result<String, DocsError> {
-    let path = root.join(QUICK_GLOSSY);
-    let text = std::fs::read_to_string(&path).map_err(|error| DocsError::Read {
-        path: path.clone(),
-        error,
-    })?;
-    let file: GlossyFile = serde_json::from_str(&text).map_err(|e| DocsError::Results {
-        path,
-        error: e.to_string(),
-    })?;
-    let values: Vec<f64> = file
-        .scores
-        .iter()
-        .filter(|s| s.method == method && s.roughness > 0.0)
-        .map(score)
-        .collect();
-    let low = values.iter().copied().fold(f64::INFINITY, f64::min);
-    let high = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    Ok(format!("{low:.3} to {high:.3}"))
+/// "LOW to HIGH": `score` of `method` over the views and rough floors of `results`.
+fn flip_range(results: &GlossyResults, method: &str, score: fn(&GlossyScore) -> f64) -> String {
+    let (low, high) = extent(
+        results
+            .scores
+            .iter()
+            .filter(|s| s.method == method && s.roughness > 0.0)
+            .map(score),
+    );
+    format!("{low:.3} to {high:.3}")
+}
+
+/// The least and the greatest of `values`.
+fn extent(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), x| {
+        (low.min(x), high.max(x))
+    })
 }
 
 #[derive(Deserialize)]
@@ -336,9 +312,12 @@ struct GlossySummary {
     geometric_over_mirror_max_ci95: [f64; 2],
 }
 
+/// What the docs read of a glossy results file.
 #[derive(Deserialize)]
 struct GlossyResults {
     cells: Vec<GlossyCell>,
+    scores: Vec<GlossyScore>,
+    summary: GlossySummary,
 }
 
 #[derive(Deserialize)]
@@ -359,14 +338,22 @@ struct Ratio {
 }
 
 fn glossy_results(root: &Path, file: &str) -> Result<GlossyResults, DocsError> {
-    let path = root.join(file);
-    let text = std::fs::read_to_string(&path).map_err(|error| DocsError::Read {
-        path: path.clone(),
-        error,
-    })?;
+    read_json(&root.join(file))
+}
+
+/// The results file at `path`, parsed.
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, DocsError> {
+    let text = read(path)?;
     serde_json::from_str(&text).map_err(|e| DocsError::Results {
-        path,
+        path: path.to_path_buf(),
         error: e.to_string(),
+    })
+}
+
+fn read(path: &Path) -> Result<String, DocsError> {
+    std::fs::read_to_string(path).map_err(|error| DocsError::Read {
+        path: path.to_path_buf(),
+        error,
     })
 }
 
@@ -473,8 +460,7 @@ fn coarse_saving(results: &GlossyResults) -> String {
                     Some(own.over_mirror.as_ref()?.median / c.over_mirror.as_ref()?.median)
                 })
                 .collect();
-            let low = savings.iter().copied().fold(f64::INFINITY, f64::min);
-            let high = savings.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let (low, high) = extent(savings.iter().copied());
             format!(
                 "{} to {} at roughness {r:.2}",
                 three_figures(low),
