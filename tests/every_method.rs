@@ -21,7 +21,7 @@ use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
 use video_reflection::{Method, Scene};
 use video_reflection_lab::metrics::mean_abs_difference;
-use video_reflection_lab::reference::{linear_to_srgb, ReferenceScene, VideoFrame};
+use video_reflection_lab::reference::{opaque_srgb, ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
 
 /// What a method claims to draw, and so what it is tested against.
@@ -279,13 +279,7 @@ fn upsampled(image: &[u8], size: (u32, u32)) -> Vec<u8> {
                 ((i % w) as f32 + 0.5) / w as f32,
                 ((i / w) as f32 + 0.5) / h as f32,
             );
-            let colour = frame.sample(uv);
-            [
-                linear_to_srgb(colour.x),
-                linear_to_srgb(colour.y),
-                linear_to_srgb(colour.z),
-                255,
-            ]
+            opaque_srgb(frame.sample(uv))
         })
         .collect()
 }
@@ -460,13 +454,7 @@ fn affine_model(scene: &Scene, size: (u32, u32), mask: &[bool]) -> Vec<u8> {
                 .then(|| wa * uvs[a] + wb * uvs[b] + wc * uvs[c])
         });
         if let Some(uv) = uv {
-            let colour = video.sample(uv);
-            image[4 * i..4 * i + 4].copy_from_slice(&[
-                linear_to_srgb(colour.x),
-                linear_to_srgb(colour.y),
-                linear_to_srgb(colour.z),
-                255,
-            ]);
+            image[4 * i..4 * i + 4].copy_from_slice(&opaque_srgb(video.sample(uv)));
         }
     }
     image

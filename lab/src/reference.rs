@@ -495,7 +495,7 @@ fn mirrored(direction: Vec3, n: Vec3) -> Vec3 {
 }
 
 /// A linear colour as an opaque sRGB RGBA8 pixel.
-fn opaque_srgb(colour: Vec3) -> [u8; 4] {
+pub fn opaque_srgb(colour: Vec3) -> [u8; 4] {
     [
         linear_to_srgb(colour.x),
         linear_to_srgb(colour.y),
