@@ -228,18 +228,17 @@ pub trait UploadVideoElement {
                 Some(access) if access.video == *video => access,
                 slot => slot.insert(PixelAccess::new(video)),
             };
-            self.upload_video_element_with(device, queue, video, &mut |v| access.readable(v))
+            self.upload_video_element_with(device, queue, access)
         })
     }
 
-    /// As `upload_video_element`, with `readable` telling whether the browser lets the
-    /// element's pixels be read (asked only once it has a current frame).
+    /// As `upload_video_element`, for the element of `access`, which tells whether the
+    /// browser lets its pixels be read (asked only once it has a current frame).
     fn upload_video_element_with(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        video: &HtmlVideoElement,
-        readable: &mut dyn FnMut(&HtmlVideoElement) -> bool,
+        access: &mut PixelAccess,
     ) -> Result<(), VideoError>;
 }
 
@@ -248,9 +247,9 @@ impl UploadVideoElement for VideoTexture {
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        video: &HtmlVideoElement,
-        readable: &mut dyn FnMut(&HtmlVideoElement) -> bool,
+        access: &mut PixelAccess,
     ) -> Result<(), VideoError> {
+        let video = &access.video.clone();
         if let Some(error) = video.error() {
             return Err(VideoError::Media {
                 code: error.code(),
@@ -261,7 +260,7 @@ impl UploadVideoElement for VideoTexture {
         if ready < web_sys::HtmlMediaElement::HAVE_CURRENT_DATA {
             return Err(VideoError::NotReady(ready));
         }
-        if !readable(video) {
+        if !access.readable() {
             return Err(VideoError::CrossOrigin(video.current_src()));
         }
         let source = wgpu::ExternalImageSource::HTMLVideoElement(video.clone());
@@ -401,11 +400,9 @@ impl PixelAccess {
         }
     }
 
-    /// Whether `video` (this one's element) may be read into a texture now.
-    pub fn readable(&mut self, video: &HtmlVideoElement) -> bool {
-        if video != &self.video {
-            return pixels_readable(video);
-        }
+    /// Whether this one's element may be read into a texture now.
+    pub fn readable(&mut self) -> bool {
+        let video = &self.video;
         let (loads, source) = (self.loads.get(), video.current_src());
         if let Some((l, s, verdict)) = &self.verdict {
             if *l == loads && *s == source {
@@ -1146,12 +1143,10 @@ impl App {
             return;
         }
         let (device, queue) = (self.gpu.device.clone(), self.gpu.queue.clone());
-        let access = &mut self.pixel_access;
         match self.renderer.video_mut().upload_video_element_with(
             &device,
             &queue,
-            &self.video,
-            &mut |v| access.readable(v),
+            &mut self.pixel_access,
         ) {
             Ok(()) => {
                 self.video_error = None;

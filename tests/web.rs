@@ -387,6 +387,17 @@ async fn painted_video_in_a_mirror(
     (context, video, gpu, scene)
 }
 
+/// A renderer of [`painted_video_in_a_mirror`]'s scene with the video's frame uploaded.
+async fn renderer_of_the_mirrored_video(backend: &str) -> (BrowserGpu, Scene, Renderer) {
+    let (_context, video, gpu, scene) = painted_video_in_a_mirror(backend).await;
+    let mut renderer = srgb_renderer(&gpu, scene.clone());
+    renderer
+        .video_mut()
+        .upload_video_element(&gpu.device, &gpu.queue, &video)
+        .unwrap();
+    (gpu, scene, renderer)
+}
+
 /// While a clip that encodes its frame number plays and then pauses, the number read at the
 /// screen and at its reflection is the same in every rendered frame, for both methods.
 async fn frame_sync(backend: &str) {
@@ -447,12 +458,7 @@ async fn frame_sync(backend: &str) {
 /// holds them natively), while `geometric-affine`, the paper's affine mapping, is at least 8
 /// away: the check can tell a projective mapping from an affine one.
 async fn exact_methods_draw_stencils_reflection(backend: &str) {
-    let (_context, video, gpu, scene) = painted_video_in_a_mirror(backend).await;
-    let mut renderer = srgb_renderer(&gpu, scene.clone());
-    renderer
-        .video_mut()
-        .upload_video_element(&gpu.device, &gpu.queue, &video)
-        .unwrap();
+    let (gpu, scene, mut renderer) = renderer_of_the_mirrored_video(backend).await;
     let mask = video_reflection_lab::reference::ReferenceScene::new(&scene)
         .unwrap()
         .inner_reflection(SIZE, 3);
@@ -684,12 +690,7 @@ fn mean_difference(a: &[u8], b: &[u8]) -> f64 {
 /// once for the one uploaded frame; back at 0 the mirror's pixels come back. The same for
 /// `texture@1` and drei's blur but the prefiltering, which they have none of.
 async fn rough_floor_pixels(backend: &str) {
-    let (_context, video, gpu, scene) = painted_video_in_a_mirror(backend).await;
-    let mut renderer = srgb_renderer(&gpu, scene.clone());
-    renderer
-        .video_mut()
-        .upload_video_element(&gpu.device, &gpu.queue, &video)
-        .unwrap();
+    let (gpu, scene, mut renderer) = renderer_of_the_mirrored_video(backend).await;
     let vertices = renderer.vertex_count();
     let mirror = render_offscreen(&gpu, &mut renderer, Method::GEOMETRIC, SIZE).await;
     assert_eq!(
