@@ -282,6 +282,16 @@ const frameAt = (t) => Math.min(LAST_FRAME, Math.floor(t * FPS + 1e-6));
 // --- the tests, once per backend --------------------------------------------------------
 
 describeEachBackend('video faults', (backend, browser) => {
+  /** The demo in the bare room, the clip paused on a frame read at the screen and its reflection. */
+  async function pausedOnAGoodFrame() {
+    const page = await open(browser());
+    await bareRoom(page);
+    await loadClip(page, { loop: true });
+    await page.evaluate(() => document.getElementById('video').pause());
+    await waitFrames(page, 2);
+    return { page, good: await readNumber(page, 'before') };
+  }
+
 
   test('frame sync: the screen and its reflection show the same frame while the clip plays, pauses, seeks and loops', T, async () => {
     const page = await open(browser());
@@ -424,12 +434,7 @@ describeEachBackend('video faults', (backend, browser) => {
   });
 
   test('an unsupported codec (FFV1 in Matroska): a clear message, the last good frame stays, the scene keeps rendering', T, async () => {
-    const page = await open(browser());
-    await bareRoom(page);
-    await loadClip(page, { loop: true });
-    await page.evaluate(() => document.getElementById('video').pause());
-    await waitFrames(page, 2);
-    const good = await readNumber(page, 'before');
+    const { page, good } = await pausedOnAGoodFrame();
     await loadUrl(page, `${server.url}${FFV1}`);
     await page.waitForSelector('#messages .message.error', { timeout: 30_000 });
     const text = (await messages(page)).join(' ');
@@ -451,12 +456,7 @@ describeEachBackend('video faults', (backend, browser) => {
   });
 
   test('a same-origin address that redirects to another origin without CORS: the cross-origin message, the last good frame stays, the scene keeps rendering, nothing uncaught', T, async () => {
-    const page = await open(browser());
-    await bareRoom(page);
-    await loadClip(page, { loop: true });
-    await page.evaluate(() => document.getElementById('video').pause());
-    await waitFrames(page, 2);
-    const good = await readNumber(page, 'before');
+    const { page, good } = await pausedOnAGoodFrame();
     // What the component reports, with its kind.
     await page.evaluate(() => {
       window.reported = [];
