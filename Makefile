@@ -8,7 +8,7 @@ SHELL := /bin/bash
 WASM_BINDGEN_VERSION := 0.2.130
 WASM_TARGET := wasm32-unknown-unknown
 # What `make test` runs, in order (`make test-times` times each).
-TEST_PARTS := setup-test lint test-native test-native-swiftshader test-web test-types test-e2e test-soak
+TEST_PARTS := setup-test lint test-native test-native-swiftshader test-web test-types test-scenes test-e2e test-soak
 PORT ?= 8000
 # binaryen's wasm-opt, for the modules the pages load: npm's `binaryen` (pinned in
 # package-lock.json). Debian's binaryen 108 exports the wrong table from wasm-bindgen's output
@@ -28,7 +28,7 @@ export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 
-.PHONY: demo test setup setup-test setup-npm setup-e2e web web-lab package lint test-native test-native-swiftshader test-web test-types test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table mutants docs test-times
+.PHONY: demo test setup setup-test setup-npm setup-e2e wasm-modules web web-lab package lint test-native test-native-swiftshader test-web test-types test-scenes scenes test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table mutants docs test-times
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web web-lab
@@ -72,13 +72,19 @@ define wasm_optimise
 	cp $$cached $(1)
 endef
 
+# The component's and the lab's wasm, release, in one cargo run: built apart, the lab's
+# dependencies (num-traits' std, two more web-sys types for plotters-canvas) would change the
+# features of the wgpu stack under both, and it would be compiled twice (76 s of a fresh make
+# test). The browser tests (test-web) build on the same release dependencies.
+wasm-modules: setup
+	cargo build --release --target $(WASM_TARGET) -p video-reflection -p video-reflection-lab --lib
+
 ## web: the component's wasm (the root package: renderer and platform glue, no lab), bound
 ## by wasm-bindgen and optimised by wasm-opt, in two builds: www/pkg/ (WebGPU and WebGL2) and
 ## www/pkg-webgpu/ (WebGPU only, several times smaller; video-reflection.js loads it where the
 ## browser gives a WebGPU adapter). The second has its own target folder, so that neither
 ## build undoes the other's.
-web: setup setup-npm
-	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib
+web: setup setup-npm wasm-modules
 	wasm-bindgen --target web --out-dir www/pkg target/$(WASM_TARGET)/release/video_reflection.wasm
 	$(call wasm_optimise,www/pkg/video_reflection_bg.wasm)
 	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib --no-default-features --target-dir target/webgpu-only
@@ -87,8 +93,7 @@ web: setup setup-npm
 
 ## web-lab: the in-page benchmark's own module (the lab crate), in www/lab-pkg/; only
 ## benchmark.js loads it
-web-lab: setup setup-npm
-	cargo build --release --target $(WASM_TARGET) -p video-reflection-lab --lib
+web-lab: setup setup-npm wasm-modules
 	wasm-bindgen --target web --out-dir www/lab-pkg target/$(WASM_TARGET)/release/video_reflection_lab.wasm
 	$(call wasm_optimise,www/lab-pkg/video_reflection_lab_bg.wasm)
 
@@ -113,8 +118,10 @@ test-native-swiftshader: setup-test
 	@test -f $(SWIFTSHADER_ICD) || { echo "$(SWIFTSHADER_ICD) is missing: the chromium package ships it"; exit 1; }
 	VK_ICD_FILENAMES=$(SWIFTSHADER_ICD) EXPECT_ADAPTER=SwiftShader cargo test --workspace --tests
 
+# In release, the build the page ships (and the dependencies make web builds, not a third
+# compile of the wgpu stack for wasm).
 test-web: setup
-	cargo test --target $(WASM_TARGET) -p video-reflection --test web
+	cargo test --release --target $(WASM_TARGET) -p video-reflection --test web
 
 # playwright-core (no browser download: it drives Debian's /usr/bin/chromium), pngjs,
 # typescript and binaryen (wasm-opt), by `npm ci` from package-lock.json, only when
@@ -132,6 +139,14 @@ setup-e2e: setup-test setup-npm
 ## against tests/types/usage.ts, the API used as an embedding page uses it, wrong usage refused
 test-types: setup-e2e web
 	node_modules/.bin/tsc -p tests/types
+
+## test-scenes: the sample scenes (www/scenes/*.glb) through the Khronos glTF validator
+test-scenes: setup-npm
+	node --test tests/scenes/
+
+## scenes: writes the sample scenes into www/scenes/ (lab/src/bin/scenes.rs; CC0)
+scenes:
+	cargo run --quiet -p video-reflection-lab --bin scenes
 
 ## test-e2e: the page, the component and embed.html in headless Chromium, on WebGPU and
 ## WebGL2, and the npm package (make package) installed offline into a fresh project, in a

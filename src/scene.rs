@@ -614,8 +614,8 @@ impl Scene {
         in_range(
             "vertex_budget",
             budget as f32,
-            budget <= MAX_VERTEX_BUDGET,
-            "[0, 4000000]",
+            (1..=MAX_VERTEX_BUDGET).contains(&budget),
+            "[1, 4000000]",
         )?;
         self.floor_rect()?;
         let [tl, tr, br, bl] = self.screen.corners;

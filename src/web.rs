@@ -920,7 +920,7 @@ impl App {
     }
 
     /// Regenerates the meshes for about `budget` vertices (the pillars' tessellation grows);
-    /// a budget that is not a whole number in [0, 4,000,000] throws and changes nothing.
+    /// a budget that is not a whole number in [1, 4,000,000] throws and changes nothing.
     #[wasm_bindgen(js_name = setVertexBudget)]
     pub fn set_vertex_budget(&mut self, budget: f64) -> Result<(), JsValue> {
         // A JavaScript number becomes a count here; the scene's rules decide the rest.

@@ -242,6 +242,19 @@ fn scene_json_round_trips_and_bad_fields_are_named() {
     );
     let error = Scene::from_json(r#"{"room": 3}"#).unwrap_err().to_string();
     assert!(error.contains("room"), "{error}");
+    // A budget of no vertices is refused by the scene itself, as the component's JS refuses
+    // it, not only there; the largest one is taken.
+    value["floor"]["normal"] = serde_json::json!([0.0, 1.0, 0.0]);
+    value["vertex_budget"] = 0.into();
+    let error = Scene::from_json(&value.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("vertex_budget") && error.contains("[1, 4000000]"),
+        "{error}"
+    );
+    value["vertex_budget"] = video_reflection::scene::MAX_VERTEX_BUDGET.into();
+    Scene::from_json(&value.to_string()).unwrap();
 }
 
 /// Every method maps the video onto a parallelogram: a screen whose fourth corner is elsewhere

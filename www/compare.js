@@ -10,7 +10,12 @@
 //     vertexBudget: 10494, view: 'b' }], frames: 50, rounds: 5, images: true }, onProgress);
 //
 // three.js draws on WebGL2 with WebGLRenderer and Reflector (three/addons/objects/Reflector.js)
-// and on WebGPU with WebGPURenderer and ReflectorNode (`reflector()` of three/tsl). Both
+// and on WebGPU with WebGPURenderer and ReflectorNode (`reflector()` of three/tsl). On WebGPU a
+// third three.js variant, NODE_LIGHTING, draws the scene without a reflection through node
+// materials that compute our lighting (albedo * (a + (1 - a) * max(n.l, 0)), one constant
+// light direction) instead of the stock Lambert material's directional light, whose
+// per-fragment view-space transform and normalisation are a third of three.js's frame on a
+// software rasteriser: where three.js's time goes, told apart from what any engine pays. Both
 // engines draw into an offscreen sRGB RGBA8 target of the cell's size (blending on linear
 // values, as ours: an sRGB render target in three.js), and both upload the same video frame
 // (the lab's test pattern) every frame.
@@ -24,6 +29,8 @@ export const CELLS = [[1280, 1024], [1024, 768], [800, 600]].flatMap(([width, he
   [10494, 100000].flatMap((vertexBudget) => ['a', 'b'].map((view) => ({ width, height, vertexBudget, view }))));
 /** Our variants: these names of the registry, those it has. */
 const OUR_METHODS = ['none', 'stencil', 'geometric', 'geometric-occluders'];
+/** three.js without a reflection, in node materials that do our lighting (WebGPU only). */
+export const NODE_LIGHTING = 'three none, our lighting';
 /** The floor above the Reflector, as a three.js user lifts it: just enough not to z-fight. */
 const FLOOR_LIFT = 1e-3;
 const MAX_SIDE = 4096;
@@ -86,7 +93,7 @@ function checkOptions(options) {
     if (!cell || typeof cell !== 'object') throw new Error(`comparison cells[${i}] must be { width, height, vertexBudget, view }`);
     integer(`cells[${i}].width`, cell.width, 1, MAX_SIDE);
     integer(`cells[${i}].height`, cell.height, 1, MAX_SIDE);
-    integer(`cells[${i}].vertexBudget`, cell.vertexBudget, 0, 4000000);
+    integer(`cells[${i}].vertexBudget`, cell.vertexBudget, 1, 4000000);
     if (!['a', 'b'].includes(cell.view)) throw new Error(`comparison cells[${i}].view must be "a" or "b", not ${JSON.stringify(cell.view)}`);
   });
   // images: false, true (the first cell) or the index of the cell to capture.
@@ -158,7 +165,7 @@ class ThreeEngine {
 
   /** The variants this backend has, in the order the tables list them. */
   variants() {
-    return this.backend === 'webgpu' ? ['three none', 'three reflector'] : ['three none', 'three reflector', 'three reflector@512'];
+    return this.backend === 'webgpu' ? ['three none', NODE_LIGHTING, 'three reflector'] : ['three none', 'three reflector', 'three reflector@512'];
   }
 
   info() {
@@ -212,8 +219,10 @@ class ThreeEngine {
       geometry.computeBoundingSphere();
       // One colour per object: the scene gives each object a single albedo.
       const c = 3 * object.firstVertex;
-      const mesh = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ color: linear([colors[c], colors[c + 1], colors[c + 2]]) }));
+      const albedo = [colors[c], colors[c + 1], colors[c + 2]];
+      const mesh = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ color: linear(albedo) }));
       mesh.name = object.kind;
+      if (TSL) mesh.userData.materials = { stock: mesh.material, ours: this.ourLighting(TSL.vec3(...albedo), TSL.normalGeometry, desc.light) };
       scene.add(mesh);
       return mesh;
     });
@@ -258,6 +267,10 @@ class ThreeEngine {
     };
     const r = floor.reflectivity;
     this.floorOpaque = place(new THREE.Mesh(planeGeometry(), new THREE.MeshLambertMaterial({ color: linear(floor.color), map: checker })));
+    if (TSL) {
+      const tiles = TSL.texture(checker).rgb.mul(TSL.vec3(...floor.color));
+      this.floorOpaque.userData.materials = { stock: this.floorOpaque.material, ours: this.ourLighting(tiles, TSL.vec3(...floor.normal), desc.light) };
+    }
     if (this.backend === 'webgpu') {
       // ReflectorNode in the floor's own material: the floor at (1 - r), the mirror at r,
       // added after lighting (emissive): floor * (1 - r) + mirror * r in one pass.
@@ -302,6 +315,20 @@ class ThreeEngine {
     this.variant = null;
   }
 
+  /**
+   * A node material that shades as our renderer does (shaders/common.wgsl, `lit`): the linear
+   * `albedo` node times ambient + (1 - ambient) * max(n.l, 0), `normal` normalised per fragment
+   * (the meshes are in world space: the geometry's normal is the world's), unlit otherwise.
+   */
+  ourLighting(albedo, normal, light) {
+    const { THREE, TSL } = this.lib;
+    const towardsLight = TSL.vec3(...light.direction).normalize();
+    const diffuse = TSL.max(TSL.dot(normal.normalize(), towardsLight), 0);
+    const material = new THREE.MeshBasicNodeMaterial();
+    material.colorNode = albedo.mul(TSL.float(light.ambient).add(TSL.float(1 - light.ambient).mul(diffuse)));
+    return material;
+  }
+
   /** One-metre tiles: shade 0.8 or 1 (texel bytes 204, 255; linear), nearest filtering. */
   checkerTexture(x0, x1, z0, z1) {
     const { THREE } = this.lib;
@@ -328,8 +355,12 @@ class ThreeEngine {
 
   setVariant(name) {
     if (!this.variants().includes(name)) throw new Error(`three.js has no variant ${JSON.stringify(name)} on ${this.backend}: ${this.variants().join(', ')}`);
-    const mirror = name !== 'three none';
+    const mirror = name !== 'three none' && name !== NODE_LIGHTING;
     this.floorOpaque.visible = !mirror;
+    const which = name === NODE_LIGHTING ? 'ours' : 'stock';
+    for (const mesh of [...this.solidMeshes, this.floorOpaque]) {
+      if (mesh.userData.materials) mesh.material = mesh.userData.materials[which];
+    }
     if (this.backend === 'webgpu') {
       this.floorReflect.visible = mirror;
     } else {
@@ -409,6 +440,7 @@ class ThreeEngine {
       if (o.isMesh) {
         o.geometry.dispose();
         o.material.dispose();
+        for (const m of Object.values(o.userData.materials ?? {})) m.dispose();
       }
       o.dispose?.();
     });
@@ -504,8 +536,8 @@ function base64(bytes) {
   return btoa(text);
 }
 
-/** The pairs the side-by-side pictures show: [three.js variant, our variant]. */
-const PAIRS = [['three none', 'none'], ['three reflector', 'stencil']];
+/** The pairs the side-by-side pictures show: [three.js variant, our variant], those of the backend. */
+const PAIRS = [['three none', 'none'], [NODE_LIGHTING, 'none'], ['three reflector', 'stencil']];
 /** Pixels this far inside the screen and reflection polygons count for the masked figures. */
 const MASK_MARGIN = 3;
 
@@ -517,7 +549,7 @@ async function captureImages(three, ours, cell) {
     reflection: corners.reflection && insideConvex(corners.reflection, MASK_MARGIN),
   };
   const pairs = [];
-  for (const [threeVariant, ourVariant] of PAIRS) {
+  for (const [threeVariant, ourVariant] of PAIRS.filter(([t]) => three.variants().includes(t))) {
     three.setVariant(threeVariant);
     ours.setVariant(ourVariant);
     const a = await three.readImage();
@@ -608,6 +640,7 @@ export async function runComparison(rawOptions = {}, onProgress = () => {}) {
         geometric_over_three_none: ratio(variants, 'geometric', 'three none'),
         stencil_over_three_reflector: ratio(variants, 'stencil', 'three reflector'),
         none_over_three_none: ratio(variants, 'none', 'three none'),
+        ...(variants[NODE_LIGHTING] ? { none_over_three_our_lighting: ratio(variants, 'none', NODE_LIGHTING), geometric_over_three_our_lighting: ratio(variants, 'geometric', NODE_LIGHTING) } : {}),
         geometric_over_three_reflector: ratio(variants, 'geometric', 'three reflector'),
         ...(variants['geometric-occluders'] ? { geometric_occluders_over_three_none: ratio(variants, 'geometric-occluders', 'three none') } : {}),
         ...(variants['three reflector@512'] ? { stencil_over_three_reflector_512: ratio(variants, 'stencil', 'three reflector@512') } : {}),
@@ -626,6 +659,7 @@ export async function runComparison(rawOptions = {}, onProgress = () => {}) {
         'three.js runs with its defaults (frustumCulled true on every mesh, no antialiasing)',
         'three reflector: Reflector (WebGL2) with textureWidth/Height = the drawing size at devicePixelRatio 1 and multisample 0, or ReflectorNode (WebGPU) with resolutionScale 1 (its default) and samples 0 (its default)',
         'three reflector@512: Reflector with every default (512 x 512, multisample 4); WebGL2 only (ReflectorNode has a scale, default 1, not a size)',
+        `${NODE_LIGHTING} (WebGPU only): three none with node materials (MeshBasicNodeMaterial) whose colour node computes our lighting, albedo * (ambient + (1 - ambient) * max(n.l, 0)) with one constant light direction, in place of MeshLambertMaterial and its directional light`,
         'WebGL2: the floor is a transparent Lambert plane 1 mm above the Reflector at opacity 1 - reflectivity; WebGPU: the floor\'s Lambert node material has the ReflectorNode times reflectivity as its emissive and its albedo times 1 - reflectivity',
       ],
     },

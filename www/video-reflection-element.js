@@ -22,7 +22,8 @@
 // It is a thin layer over createVideoReflection (video-reflection.js): the renderer checks
 // every value, and the method names are the build's registry's (`methods()`).
 
-import { createVideoReflection, errorText } from './video-reflection.js';
+import { createVideoReflection } from './video-reflection.js';
+import { errorText, shown, withKind } from './errors.js';
 
 export * from './video-reflection.js';
 
@@ -30,34 +31,6 @@ export const TAG_NAME = 'video-reflection';
 
 const FORWARDED_EVENTS = ['ready', 'frame', 'error', 'videoready', 'videoerror', 'restored'];
 const BACKENDS = ['webgpu', 'webgl2'];
-
-/** `error` (the platform's) with kind 'input', as the component's own refusals have. */
-function withInputKind(error) {
-  if (error !== null && typeof error === 'object' && error.kind === undefined) {
-    try {
-      error.kind = 'input';
-      if (error.kind === 'input') return error;
-    } catch {
-      // frozen: wrapped below
-    }
-  }
-  if (error !== null && typeof error === 'object' && typeof error.kind === 'string') return error;
-  const wrapped = new Error(errorText(error));
-  wrapped.kind = 'input';
-  wrapped.cause = error;
-  return wrapped;
-}
-
-/** `value` as an error message shows it. */
-function shown(value) {
-  if (typeof value === 'string') return JSON.stringify(value);
-  if (value === null || typeof value !== 'object') return typeof value === 'function' ? 'a function' : String(value);
-  try {
-    return JSON.stringify(value) ?? Object.prototype.toString.call(value);
-  } catch {
-    return Object.prototype.toString.call(value);
-  }
-}
 
 /** A property's value as its attribute's text, for a setting whose value is a number. */
 function formatNumber(property) {
@@ -254,7 +227,7 @@ export class VideoReflectionElement extends ElementBase {
     try {
       super.addEventListener(type, listener, options);
     } catch (err) {
-      throw withInputKind(err);
+      throw withKind(err, 'input');
     }
   }
 
@@ -262,7 +235,7 @@ export class VideoReflectionElement extends ElementBase {
     try {
       super.removeEventListener(type, listener, options);
     } catch (err) {
-      throw withInputKind(err);
+      throw withKind(err, 'input');
     }
   }
 

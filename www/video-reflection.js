@@ -15,6 +15,10 @@
 // video that does not load, a lost GPU context) are reported as 'error' / 'videoerror' events
 // and through options.onError; the scene keeps drawing where it can.
 
+import { errorText, failure, inputError, rejected, shown, withKind } from './errors.js';
+
+export { errorText };
+
 // The renderer comes in two builds (make web): WebGPU only, several times smaller, and one
 // with the WebGL2 backend too. A page loads the one its browser can use. The imports and the
 // .wasm addresses are literal so that a bundler (Vite, Rollup, webpack) sees both builds,
@@ -38,58 +42,6 @@ let current = null; // the module loaded last, for methods() and paperViews()
 let autoBuild = null; // the build for the best backend, decided once
 
 // --- errors and argument checks ------------------------------------------------------------
-
-/** An Error with a `kind` (ErrorKind in video-reflection.d.ts), as the renderer's own are. */
-function failure(kind, message) {
-  const error = new Error(message);
-  error.kind = kind;
-  return error;
-}
-
-/** A bad argument: nothing changed. */
-function inputError(message) {
-  return failure('input', message);
-}
-
-/** `error` with a `kind`: its own where it has one, else `kind` (a thrown non-object becomes
- * an Error). */
-function withKind(error, kind) {
-  if (error !== null && (typeof error === 'object' || typeof error === 'function')) {
-    if (typeof error.kind === 'string') return error;
-    try {
-      error.kind = kind;
-      if (error.kind === kind) return error;
-    } catch {
-      // frozen: wrapped below
-    }
-  }
-  const wrapped = failure(kind, errorText(error));
-  wrapped.cause = error;
-  return wrapped;
-}
-
-/** A Promise rejected with `error`, already handled so that a caller ignoring it (as for
- * setVideo's other failures) gets no unhandled-rejection report; awaiting it still throws. */
-function rejected(error) {
-  const promise = Promise.reject(error);
-  promise.catch(() => {});
-  return promise;
-}
-
-/** `value` as an error message shows it. */
-function shown(value) {
-  if (typeof value === 'string') return JSON.stringify(value.length > 60 ? `${value.slice(0, 57)}...` : value);
-  if (value === null || typeof value !== 'object') return typeof value === 'function' ? 'a function' : String(value);
-  if (typeof Node !== 'undefined' && value instanceof Node) return value.nodeType === 1 ? `<${value.localName}>` : value.nodeName;
-  if (value?.nodeType === 1 && typeof value.localName === 'string') return `<${value.localName}> of another document`;
-  try {
-    const json = JSON.stringify(value);
-    if (json !== undefined) return json.length > 60 ? `${json.slice(0, 57)}...` : json;
-  } catch {
-    // cyclic, or a BigInt inside
-  }
-  return Object.prototype.toString.call(value);
-}
 
 /** An element of another document (a frame's, or one made by DOMImplementation). */
 function foreignElement(value) {
@@ -138,9 +90,10 @@ function checkModuleArgs(wasmUrl, backend) {
 }
 
 /** createVideoReflection's options, checked for their types before anything starts (the
- * renderer checks the values' ranges, naming them); returns them ({} for none). */
+ * renderer checks the values' ranges, naming them): `{ options, videoKind }`, the options ({}
+ * for none) and what options.video is (videoSourceKind's answer, null for none). */
 function checkOptions(options) {
-  if (options === undefined || options === null) return {};
+  if (options === undefined || options === null) return { options: {}, videoKind: null };
   if (typeof options !== 'object' || Array.isArray(options)) {
     throw inputError(`createVideoReflection's options must be an object, got ${shown(options)}`);
   }
@@ -148,7 +101,7 @@ function checkOptions(options) {
     const value = options[name];
     if (value !== undefined && !ok(value)) throw inputError(`options.${name} must be ${what}, got ${shown(value)}`);
   };
-  if (options.video !== undefined && options.video !== null) videoSourceKind('options.video', options.video);
+  const videoKind = options.video === undefined || options.video === null ? null : videoSourceKind('options.video', options.video);
   checkModuleArgs(options.wasmUrl, options.backend);
   check('method', (m) => typeof m === 'string', 'a method name (a string)');
   check('camera', (c) => c !== null && typeof c === 'object' && !Array.isArray(c), 'a camera { eye, lookAt, fovYDeg? }');
@@ -160,7 +113,7 @@ function checkOptions(options) {
   check('autoplay', (b) => typeof b === 'boolean', 'true or false');
   check('autostart', (b) => typeof b === 'boolean', 'true or false');
   check('onError', (f) => typeof f === 'function' || f === null, 'a function');
-  return options;
+  return { options, videoKind };
 }
 
 function glue(build) {
@@ -235,19 +188,6 @@ function methodInfo(App) {
 export async function paperViews() {
   const { App } = current ?? (await loadModule());
   return Array.from(App.paperViews(), (v) => ({ key: v.key, eye: Array.from(v.eye), lookAt: Array.from(v.lookAt) }));
-}
-
-export function errorText(err) {
-  try {
-    if (err instanceof Error) {
-      const message = err.message || String(err);
-      return err.name && err.name !== 'Error' ? `${err.name}: ${message}` : message;
-    }
-    return String(err);
-  } catch {
-    // no string form (Object.create(null)), or a getter that throws
-    return Object.prototype.toString.call(err);
-  }
 }
 
 const MEDIA_ERRORS = {
@@ -1077,14 +1017,13 @@ export async function createVideoReflection(canvas, options = {}) {
   if (!(target instanceof HTMLCanvasElement)) {
     throw inputError(`createVideoReflection needs a <canvas> element or a selector for one, got ${shown(canvas)}${target !== canvas ? ` (${shown(target)})` : ''}`);
   }
-  const o = checkOptions(options);
+  const { options: o, videoKind: type } = checkOptions(options);
   const { App } = await loadModule(o.wasmUrl, o.backend);
   if (o.method !== undefined && !methodInfo(App).some((m) => m.name === o.method)) {
     throw inputError(`options.method ${shown(o.method)} is not a method of this build: ${methodInfo(App).map((m) => m.name).join(', ')}`);
   }
   const loadTime = loadTimes[await buildFor(o.backend ?? undefined, o.wasmUrl ?? undefined)];
   const given = o.video ?? null;
-  const type = given === null ? null : videoSourceKind('options.video', given);
   let video = given;
   let owns = false;
   let src = '';

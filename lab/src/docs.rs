@@ -118,7 +118,39 @@ const PARTS: &[Part] = &[
             ))
         },
     },
+    Part {
+        file: "README.md",
+        name: "three-table",
+        write: |root| Ok(three_table(&three_report(root)?)),
+    },
+    Part {
+        file: "README.md",
+        name: "three-lighting",
+        write: |root| Ok(three_lighting(&three_report(root)?)),
+    },
+    Part {
+        file: "README.md",
+        name: "three-spread",
+        write: |root| {
+            let report = three_report(root)?;
+            let (low, high) = extent(
+                report
+                    .in_order()
+                    .flat_map(|(_, b)| &b.cells)
+                    .flat_map(|c| c.variants.values().map(|v| v.round_spread)),
+            );
+            Ok(format!("{:.0}% to {:.0}%", 100.0 * low, 100.0 * high))
+        },
+    },
+    Part {
+        file: "README.md",
+        name: "three-pictures",
+        write: |root| Ok(three_pictures(&three_report(root)?)),
+    },
 ];
+
+/// The three.js comparison's results (`tests/e2e/compare.mjs`, part of `make bench`).
+const THREE_RESULTS: &str = "docs/bench/three.json";
 
 /// The glossy benchmark's results: `make bench-glossy`'s quick run and `make bench`'s full one.
 const QUICK_GLOSSY: &str = "docs/bench/glossy-quick/results.json";
@@ -471,5 +503,204 @@ fn coarse_saving(results: &GlossyResults) -> String {
     format!(
         "every pixel its own over the coarse estimate is {}",
         ranges.join(", ")
+    )
+}
+
+/// What the docs read of the three.js comparison's results.
+#[derive(Deserialize)]
+struct ThreeReport {
+    backends: std::collections::HashMap<String, ThreeBackend>,
+}
+
+impl ThreeReport {
+    /// The backends measured, WebGPU first, as the comparison runs them.
+    fn in_order(&self) -> impl Iterator<Item = (&str, &ThreeBackend)> {
+        ["webgpu", "webgl2"]
+            .into_iter()
+            .filter_map(|name| Some((name, self.backends.get(name)?)))
+    }
+}
+
+#[derive(Deserialize)]
+struct ThreeBackend {
+    machine: ThreeMachine,
+    cells: Vec<ThreeCell>,
+    images: Option<ThreeImages>,
+}
+
+#[derive(Deserialize)]
+struct ThreeMachine {
+    ours: ThreeEngine,
+}
+
+#[derive(Deserialize)]
+struct ThreeEngine {
+    backend: String,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct ThreeCell {
+    width: u32,
+    height: u32,
+    vertex_budget: u32,
+    view: String,
+    ratios: ThreeRatios,
+    variants: std::collections::HashMap<String, ThreeVariant>,
+}
+
+impl ThreeCell {
+    fn label(&self) -> String {
+        format!(
+            "{}x{}, {} vertices, view ({})",
+            self.width,
+            self.height,
+            thousands(self.vertex_budget),
+            self.view
+        )
+    }
+}
+
+#[derive(Deserialize)]
+struct ThreeRatios {
+    geometric_over_three_none: Ratio,
+    stencil_over_three_reflector: Ratio,
+    none_over_three_none: Ratio,
+    none_over_three_our_lighting: Option<Ratio>,
+}
+
+#[derive(Deserialize)]
+struct ThreeVariant {
+    frame_ms_median: f64,
+    round_spread: f64,
+}
+
+#[derive(Deserialize)]
+struct ThreeImages {
+    pairs: Vec<ThreePair>,
+}
+
+#[derive(Deserialize)]
+struct ThreePair {
+    three: String,
+    mean_abs_diff: ThreeDifference,
+}
+
+#[derive(Deserialize)]
+struct ThreeDifference {
+    frame: f64,
+}
+
+/// three.js without a reflection, in node materials that do our lighting (www/compare.js).
+const THREE_OUR_LIGHTING: &str = "three none, our lighting";
+
+fn three_report(root: &Path) -> Result<ThreeReport, DocsError> {
+    read_json(&root.join(THREE_RESULTS))
+}
+
+/// `n` with commas between thousands, as the tables write vertex counts ("10,494").
+fn thousands(n: u32) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, digit) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(digit);
+    }
+    out
+}
+
+/// "LOW-HIGH" of `ratio` over the cells, and how many are at most 1 (no dearer than
+/// three.js), with the worst cell where some are not.
+fn three_ratio_range(cells: &[ThreeCell], ratio: fn(&ThreeRatios) -> Option<&Ratio>) -> String {
+    let measured: Vec<(&ThreeCell, f64)> = cells
+        .iter()
+        .filter_map(|c| Some((c, ratio(&c.ratios)?.median)))
+        .collect();
+    let Some(&(worst_cell, worst)) = measured.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
+        return "-".to_string();
+    };
+    let (low, high) = extent(measured.iter().map(|&(_, r)| r));
+    let no_dearer = measured.iter().filter(|&&(_, r)| r <= 1.0).count();
+    let count = format!("no dearer in {no_dearer} of {}", measured.len());
+    if no_dearer == measured.len() {
+        format!("{low:.2}-{high:.2}: {count}")
+    } else {
+        format!(
+            "{low:.2}-{high:.2}: {count} (worst {worst:.2}, {})",
+            worst_cell.label()
+        )
+    }
+}
+
+/// The README's table of the three.js comparison: each ratio's range over the cells, per
+/// backend.
+fn three_table(report: &ThreeReport) -> String {
+    let mut out = "| backend | our geometric / three.js with no reflection | our stencil / three.js's reflector | our none / three.js none | our none / three.js none with our lighting |\n|---|---|---|---|---|\n".to_string();
+    for (_, backend) in report.in_order() {
+        let cells = &backend.cells;
+        out += &format!(
+            "| {} | {} | {} | {} | {} |\n",
+            backend.machine.ours.backend,
+            three_ratio_range(cells, |r| Some(&r.geometric_over_three_none)),
+            three_ratio_range(cells, |r| Some(&r.stencil_over_three_reflector)),
+            three_ratio_range(cells, |r| Some(&r.none_over_three_none)),
+            if cells
+                .iter()
+                .any(|c| c.ratios.none_over_three_our_lighting.is_some())
+            {
+                three_ratio_range(cells, |r| r.none_over_three_our_lighting.as_ref())
+            } else {
+                "- (node materials are WebGPURenderer's)".to_string()
+            },
+        );
+    }
+    out.trim_end().to_string()
+}
+
+/// Where three.js's frame goes on WebGPU: the share of its frame that its stock lighting
+/// costs over our lighting in node materials, the range over the cells.
+fn three_lighting(report: &ThreeReport) -> String {
+    let shares: Vec<f64> = report
+        .in_order()
+        .flat_map(|(_, b)| &b.cells)
+        .filter_map(|c| {
+            let stock = c.variants.get("three none")?.frame_ms_median;
+            let ours = c.variants.get(THREE_OUR_LIGHTING)?.frame_ms_median;
+            Some(1.0 - ours / stock)
+        })
+        .collect();
+    if shares.is_empty() {
+        return "not measured".to_string();
+    }
+    let (low, high) = extent(shares.into_iter());
+    format!("{:.0}% to {:.0}%", 100.0 * low, 100.0 * high)
+}
+
+/// The mean differences of the side-by-side pictures over the whole frame: without a
+/// reflection (both lightings) and with the mirror, each a range over the backends.
+fn three_pictures(report: &ThreeReport) -> String {
+    let differences = |mirror: bool| {
+        extent(
+            report
+                .in_order()
+                .filter_map(|(_, b)| b.images.as_ref())
+                .flat_map(|images| &images.pairs)
+                .filter(|p| (p.three == "three reflector") == mirror)
+                .map(|p| p.mean_abs_diff.frame),
+        )
+    };
+    let range = |(low, high): (f64, f64)| {
+        if format!("{low:.3}") == format!("{high:.3}") {
+            format!("{low:.3}")
+        } else {
+            format!("{low:.3} to {high:.3}")
+        }
+    };
+    format!(
+        "{} of 255 without a reflection, {} over the frame with the mirror",
+        range(differences(false)),
+        range(differences(true))
     )
 }

@@ -7,6 +7,8 @@ pub mod bench;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod docs;
+/// glTF binary files: the sample scenes and the import tests' scenes.
+pub mod glb;
 /// The floor's microfacet model, shared with the renderer that draws it.
 pub use video_reflection::glossy;
 pub mod metrics;

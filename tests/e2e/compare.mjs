@@ -35,8 +35,8 @@ const outDir = path.resolve(args.out);
 
 // The cell the pictures come from: view (b) shows the screen and its reflection.
 const PICTURE_CELL = { width: 800, height: 600, vertexBudget: 10494, view: 'b' };
-/** The pairs compare.js captures, and the file name of each picture. */
-const PICTURE_NAMES = { stencil: 'reflector-stencil', none: 'none' };
+/** The pairs compare.js captures, by their three.js variant, and the file name of each picture. */
+const PICTURE_NAMES = { 'three none': 'none', 'three none, our lighting': 'our-lighting-none', 'three reflector': 'reflector-stencil' };
 
 function sideBySide(pair) {
   const { width, height } = pair;
@@ -69,22 +69,32 @@ function markdown(report) {
   ];
   for (const [backend, b] of Object.entries(report.backends)) {
     const variants = Object.keys(b.cells[0].variants);
+    const ourLighting = b.cells[0].ratios.none_over_three_our_lighting !== undefined;
     lines.push(`## ${b.machine.ours.backend} (${backend}): ours on ${b.machine.ours.adapter || 'an adapter the browser does not name'}, three.js ${b.machine.three.renderer}`, '');
-    lines.push(`| cell | ${variants.map((v) => `${v} ms`).join(' | ')} | geometric / three none | stencil / three reflector | none / three none | spread |`);
-    lines.push(`|${'---|'.repeat(variants.length + 5)}`);
+    const extra = ourLighting ? ' none / three none, our lighting |' : '';
+    lines.push(`| cell | ${variants.map((v) => `${v} ms`).join(' | ')} | geometric / three none | stencil / three reflector | none / three none |${extra} spread |`);
+    lines.push(`|${'---|'.repeat(variants.length + 5 + (ourLighting ? 1 : 0))}`);
     for (const c of b.cells) {
       const spread = Math.max(...Object.values(c.variants).map((v) => v.round_spread));
-      lines.push(`| ${c.width}x${c.height}, ${c.vertexBudget.toLocaleString('en')}, (${c.view}) | ${variants.map((v) => ms(c.variants[v])).join(' | ')} | ${ratioText(c.ratios.geometric_over_three_none)} | ${ratioText(c.ratios.stencil_over_three_reflector)} | ${ratioText(c.ratios.none_over_three_none)} | ${(100 * spread).toFixed(0)}% |`);
+      lines.push(`| ${c.width}x${c.height}, ${c.vertexBudget.toLocaleString('en')}, (${c.view}) | ${variants.map((v) => ms(c.variants[v])).join(' | ')} | ${ratioText(c.ratios.geometric_over_three_none)} | ${ratioText(c.ratios.stencil_over_three_reflector)} | ${ratioText(c.ratios.none_over_three_none)} |${ourLighting ? ` ${ratioText(c.ratios.none_over_three_our_lighting)} |` : ''} ${(100 * spread).toFixed(0)}% |`);
     }
     lines.push('');
     const s = b.summary;
+    if (ourLighting) {
+      const share = (c) => 1 - c.variants['three none, our lighting'].frame_ms_median / c.variants['three none'].frame_ms_median;
+      const shares = b.cells.map(share);
+      const ratios = b.cells.map((c) => c.ratios.none_over_three_our_lighting.median);
+      const range = (v, f) => `${f(Math.min(...v))}-${f(Math.max(...v))}`;
+      const percent = (x) => `${(100 * x).toFixed(0)}%`;
+      lines.push(`Where three.js's time goes: "three none, our lighting" is three none with node materials that compute our lighting (albedo times ambient plus (1 - ambient) max(n.l, 0), one constant light direction) in place of \`MeshLambertMaterial\` and its directional light, whose per-fragment view-space light transform and normalisation the stock material pays; the pictures below show the two identical. That shading is ${range(shares, percent)} of three.js's frame here (1 - our lighting / three none, per cell), and against three.js with our lighting our \`none\` costs ${range(ratios, (x) => x.toFixed(2))} of its frame instead of ${range(b.cells.map((c) => c.ratios.none_over_three_none.median), (x) => x.toFixed(2))}: what remains of the gap is not the lighting.`, '');
+    }
     lines.push(`geometric no dearer than three.js with no reflection in ${s.geometric_beats_three_none} of ${s.cells} cells (worst ratio ${s.geometric_over_three_none_max.toFixed(2)}); stencil no dearer than three.js's reflector in ${s.stencil_beats_three_reflector} of ${s.cells} (worst ${s.stencil_over_three_reflector_max.toFixed(2)}).`, '');
     if (b.images) {
       const c = b.images.cell;
       lines.push(`Pictures, ${c.width}x${c.height}, ${c.vertexBudget.toLocaleString('en')} vertices, view (${c.view}); three.js left, ours right. Mean absolute RGB difference (0-255) over the whole frame, and over the screen and its reflection (${b.images.mask_margin_px} px inside their outlines):`, '');
       for (const p of b.images.pairs) {
         const d = p.mean_abs_diff;
-        const file = `three-${backend}-${PICTURE_NAMES[p.ours]}.png`;
+        const file = `three-${backend}-${PICTURE_NAMES[p.three]}.png`;
         lines.push(`- ${p.three} against our ${p.ours}: ${d.frame.toFixed(3)} over the frame${d.screen !== undefined ? `, ${d.screen.toFixed(3)} on the screen` : ''}${d.reflection !== undefined ? `, ${d.reflection.toFixed(3)} on the reflection` : ''}: ![${p.three} | ${p.ours}](${file})`);
       }
       lines.push('');
@@ -131,7 +141,7 @@ try {
       if (result.error) throw new Error(`${backend}: the comparison failed: ${result.error}`);
       await page.close();
       for (const p of result.images?.pairs ?? []) {
-        pictures.push([`three-${backend}-${PICTURE_NAMES[p.ours]}.png`, sideBySide(p)]);
+        pictures.push([`three-${backend}-${PICTURE_NAMES[p.three]}.png`, sideBySide(p)]);
         delete p.three_rgba_base64;
         delete p.ours_rgba_base64;
       }

@@ -71,7 +71,9 @@ describeEachBackend('three.js comparison', (backend, browser) => {
 
     const [, cell] = result.cells;
     const names = Object.keys(cell.variants);
-    for (const required of ['three none', 'three reflector', 'none', 'stencil', 'geometric']) {
+    // On WebGPU also three.js with our lighting in node materials: where its time goes.
+    const ourLighting = backend === 'webgpu' ? ['three none, our lighting'] : [];
+    for (const required of ['three none', 'three reflector', 'none', 'stencil', 'geometric', ...ourLighting]) {
       assert.ok(names.includes(required), `variant ${required} is timed (got ${names.join(', ')})`);
     }
     for (const [name, v] of Object.entries(cell.variants)) {
@@ -89,6 +91,8 @@ describeEachBackend('three.js comparison', (backend, browser) => {
 
     const { width, height } = CELL;
     const { corners, pairs } = result.images;
+    // The lighting variant must draw our picture to be a fair account of three.js's time.
+    assert.deepEqual(pairs.map((p) => p.three), ['three none', ...ourLighting, 'three reflector'], 'the pictures compared');
     assert.ok(corners.screen && corners.reflection, 'view (b) shows the screen and its reflection');
     const masks = { screen: insidePolygon(corners.screen, 3), reflection: insidePolygon(corners.reflection, 3) };
     const frames = {};
@@ -107,6 +111,7 @@ describeEachBackend('three.js comparison', (backend, browser) => {
         assert.ok(diff <= SAME_PICTURE, `${p.three} against ${p.ours} on the ${name}: mean difference ${diff.toFixed(3)} > ${SAME_PICTURE}`);
       }
       const whole = meanDiff(three, ours);
+      console.log(`# ${backend}: ${p.three} against our ${p.ours}: ${whole.toFixed(3)} over the frame`);
       assert.ok(whole <= SAME_FRAME, `${p.three} against ${p.ours} over the frame: mean difference ${whole.toFixed(3)} > ${SAME_FRAME}`);
       // The page's own figure is the same measure.
       assert.ok(Math.abs(p.mean_abs_diff.frame - whole) < 1e-6, 'the page reports the frame difference computed here');

@@ -723,6 +723,13 @@ describeEachBackend('page', (backend, browser) => {
     await page.waitForSelector('#method-none', { state: 'visible' });
     const open = await page.locator('#panel').boundingBox();
     assert.ok(open.y >= 0 && open.y + open.height <= 760, 'the open panel is within the height');
+    // Its content too: the texture method's list once widened the method choices past the
+    // panel's edge, cutting off labels (at every window size: the panel is 22rem at most).
+    const [contentWidth, panelWidth] = await page.evaluate(() => {
+      const panel = document.getElementById('panel');
+      return [panel.scrollWidth, panel.clientWidth];
+    });
+    assert.ok(contentWidth <= panelWidth, `the panel's content (${contentWidth} px) fits its width (${panelWidth} px)`);
     const scene = await page.locator('#scene').boundingBox();
     assert.ok(scene.y + scene.height <= open.y + 1 && scene.height >= 0.4 * 760, 'the scene stays visible above the panel');
     await waitFrames(page, 2);

@@ -1,0 +1,712 @@
+//! A user's scene from glTF 2.0 bytes: its triangles in world space, their materials, the
+//! video screens and the mirrors it marks, its light and its camera. Bytes in: no file
+//! system and no image decoding (a page decodes images in the browser, the lab natively).
+//!
+//! glTF has no ratified way to say "screen" or "mirror" (../shared/SCENES.md), so parts are
+//! found by conventions, the first that finds any deciding, so that an explicit mark always
+//! wins over a guess:
+//!
+//! - screens: the names given ([`ImportOptions::screens`], a node's, mesh's or material's
+//!   name); node or mesh extras `{"video": true}`; a material whose base colour texture
+//!   carries the draft `KHR_texture_video` or `EXT_texture_video` extension; a node, mesh or
+//!   material whose name contains "screen" or "video";
+//! - mirrors: the names given ([`ImportOptions::mirrors`]); node or mesh extras
+//!   `{"mirror": {"roughness": r}}` (roughness optional, else the material's); a planar part
+//!   whose material has metallic >= 0.9 and roughness <= 0.5.
+//!
+//! A screen must be a planar parallelogram (the video maps onto one), a mirror a planar
+//! convex polygon, both within [`SHAPE_TOLERANCE`] of their size; a part marked as one and
+//! not of that shape is refused by name, saying why. A part that is a screen is not a mirror.
+
+use std::collections::HashMap;
+
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use gltf::buffer::Source;
+
+use crate::geometry::Plane;
+use crate::scene::MAX_VERTEX_BUDGET;
+
+/// How far a screen or a mirror may stray from its plane, and a screen's fourth corner from
+/// a parallelogram's, as a fraction of its size (the diagonal of its bounds): a millimetre on
+/// a metre-wide screen, as corners exported with a few decimals are, far below what would
+/// show as another shape.
+pub const SHAPE_TOLERANCE: f32 = 1e-3;
+
+/// The extensions a file may require and still be drawn: none of those it can name changes
+/// the triangles (lights are read; the rest only adds to materials we do not draw).
+const READABLE_EXTENSIONS: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_materials_emissive_strength",
+    "KHR_materials_ior",
+    "KHR_materials_specular",
+    "KHR_materials_unlit",
+    "KHR_texture_transform",
+    "KHR_texture_video",
+    "EXT_texture_video",
+];
+
+/// Names given through the API: the parts that are screens and mirrors, whatever the file says.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ImportOptions {
+    /// Node, mesh or material names of the screens.
+    pub screens: Vec<String>,
+    /// Node, mesh or material names of the mirrors.
+    pub mirrors: Vec<String>,
+}
+
+/// Which convention found a screen or a mirror (the module's documentation lists them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FoundBy {
+    /// A name given in [`ImportOptions`].
+    Named,
+    /// `extras` on the node or the mesh.
+    Extras,
+    /// The draft video texture extension on the material's base colour texture.
+    VideoTexture,
+    /// "screen" or "video" in a name.
+    NameContains,
+    /// A metallic, smooth material.
+    Material,
+}
+
+/// One primitive's triangles in world space.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedMesh {
+    /// The node's name, else the mesh's, else "mesh N".
+    pub name: String,
+    pub positions: Vec<Vec3>,
+    /// Unit normals, the file's (transformed) or each triangle's own where it has none.
+    pub normals: Vec<Vec3>,
+    /// The first texture coordinates, (0, 0) where the file has none.
+    pub uvs: Vec<Vec2>,
+    pub indices: Vec<u32>,
+    /// Into [`ImportedScene::materials`]; `None` is glTF's default material.
+    pub material: Option<usize>,
+}
+
+/// What is drawn of a glTF material: no full PBR.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedMaterial {
+    pub name: String,
+    /// Linear RGBA.
+    pub base_color: Vec4,
+    /// The glTF image of the base colour texture, for the platform to decode.
+    pub base_color_image: Option<usize>,
+    pub metallic: f32,
+    pub roughness: f32,
+}
+
+/// A video screen: corners top-left, top-right, bottom-right, bottom-left, as the video is
+/// seen unmirrored (from its texture coordinates, else with world +y up, seen from the side
+/// its triangles face).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedScreen {
+    pub name: String,
+    pub corners: [Vec3; 4],
+    pub found_by: FoundBy,
+}
+
+/// A planar mirror bounded by its own outline.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedMirror {
+    pub name: String,
+    /// Facing the side its triangles face.
+    pub plane: Plane,
+    /// The convex outline, counter-clockwise seen from the side it faces.
+    pub outline: Vec<Vec3>,
+    /// GGX roughness in [0, 1]: the extras' value, else the material's.
+    pub roughness: f32,
+    pub found_by: FoundBy,
+}
+
+/// The scene's camera: the first perspective camera of the scene's nodes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedCamera {
+    pub name: String,
+    pub eye: Vec3,
+    /// A unit vector: the node's -z, where a glTF camera looks.
+    pub forward: Vec3,
+    /// The node's +y.
+    pub up: Vec3,
+    pub fov_y_deg: f32,
+    pub near: f32,
+    /// `None`: glTF's infinite projection.
+    pub far: Option<f32>,
+}
+
+/// Everything drawn of a glTF file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedScene {
+    /// Every triangle primitive but the screens'.
+    pub meshes: Vec<ImportedMesh>,
+    pub materials: Vec<ImportedMaterial>,
+    pub screens: Vec<ImportedScreen>,
+    pub mirrors: Vec<ImportedMirror>,
+    /// Towards the first `KHR_lights_punctual` directional light (its node's +z), if any.
+    pub light_direction: Option<Vec3>,
+    pub camera: Option<ImportedCamera>,
+    /// What was read but not drawn, and why, in words for the user.
+    pub notes: Vec<String>,
+}
+
+impl ImportedScene {
+    pub fn vertex_count(&self) -> usize {
+        self.meshes.iter().map(|m| m.positions.len()).sum()
+    }
+}
+
+/// Why a file was refused. Each names the part at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ImportError {
+    /// Neither a .glb nor .gltf JSON of glTF 2.0's shape.
+    #[error("not a glTF 2.0 file: {0}")]
+    Parse(String),
+    /// A required extension that changes what would be drawn (compressed meshes or textures).
+    #[error("the file requires the glTF extension {0}, which this loader does not read; export without it")]
+    RequiredExtension(String),
+    /// A buffer the .gltf names is not among the files given.
+    #[error(
+        "buffer {index} ({uri}) is not among the files given: give the .gltf with its .bin files"
+    )]
+    MissingBuffer { index: usize, uri: String },
+    /// A buffer shorter than its accessors say, or an accessor the reader cannot read.
+    #[error("mesh `{mesh}`: {what}")]
+    BadMesh { mesh: String, what: String },
+    /// A part marked as a screen that is not a planar parallelogram.
+    #[error("screen `{name}`: {why}")]
+    BadScreen { name: String, why: String },
+    /// A part marked as a mirror (by name or extras) that is not a planar convex polygon.
+    #[error("mirror `{name}`: {why}")]
+    BadMirror { name: String, why: String },
+    /// More vertices than a scene may have.
+    #[error("the scene has {vertices} vertices, more than the {limit} a scene may have")]
+    TooLarge { vertices: usize, limit: usize },
+}
+
+/// A convention: what it is called, and whether it marks a part.
+type Convention<'a> = (FoundBy, &'a dyn Fn(&Part) -> bool);
+
+/// One primitive of one node, in world space, with what marks it.
+struct Part {
+    mesh: ImportedMesh,
+    /// The node's, the mesh's and the material's names, those it has.
+    names: Vec<String>,
+    extras_video: bool,
+    /// `Some(roughness)` for extras `{"mirror": {...}}` (the roughness itself optional).
+    extras_mirror: Option<Option<f32>>,
+    video_texture: bool,
+}
+
+/// Reads a glTF 2.0 file: a .glb, or a .gltf whose external buffers are in `files` by the URI
+/// the file gives them.
+pub fn import_gltf(
+    bytes: &[u8],
+    files: &HashMap<String, Vec<u8>>,
+    options: &ImportOptions,
+) -> Result<ImportedScene, ImportError> {
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| ImportError::Parse(e.to_string()))?;
+    for required in gltf.extensions_required() {
+        if !READABLE_EXTENSIONS.contains(&required) {
+            return Err(ImportError::RequiredExtension(required.to_string()));
+        }
+    }
+    let buffers = gltf
+        .buffers()
+        .map(|buffer| match buffer.source() {
+            Source::Bin => gltf
+                .blob
+                .as_deref()
+                .ok_or_else(|| ImportError::MissingBuffer {
+                    index: buffer.index(),
+                    uri: "the .glb's binary chunk".to_string(),
+                }),
+            Source::Uri(uri) => {
+                files
+                    .get(uri)
+                    .map(Vec::as_slice)
+                    .ok_or_else(|| ImportError::MissingBuffer {
+                        index: buffer.index(),
+                        uri: uri.to_string(),
+                    })
+            }
+        })
+        .collect::<Result<Vec<&[u8]>, ImportError>>()?;
+
+    let materials: Vec<ImportedMaterial> = gltf.materials().map(read_material).collect();
+    let mut notes = Vec::new();
+    let mut parts = Vec::new();
+    let mut light_direction = None;
+    let mut camera = None;
+    let scene = gltf.default_scene().or_else(|| gltf.scenes().next());
+    let mut stack: Vec<(gltf::Node, Mat4)> = scene
+        .iter()
+        .flat_map(|s| s.nodes())
+        .map(|n| (n, Mat4::IDENTITY))
+        .collect();
+    while let Some((node, parent)) = stack.pop() {
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        stack.extend(node.children().map(|child| (child, world)));
+        let node_name = node
+            .name()
+            .map_or_else(|| format!("node {}", node.index()), str::to_string);
+        if let Some(light) = node.light() {
+            match light.kind() {
+                gltf::khr_lights_punctual::Kind::Directional if light_direction.is_none() => {
+                    light_direction = world.transform_vector3(Vec3::Z).try_normalize();
+                }
+                _ => notes.push(format!(
+                    "light `{node_name}`: only the first directional light is used"
+                )),
+            }
+        }
+        if let Some(cam) = node.camera() {
+            match cam.projection() {
+                gltf::camera::Projection::Perspective(p) if camera.is_none() => {
+                    camera = Some(ImportedCamera {
+                        name: node_name.clone(),
+                        eye: world.transform_point3(Vec3::ZERO),
+                        forward: world.transform_vector3(-Vec3::Z).normalize_or(-Vec3::Z),
+                        up: world.transform_vector3(Vec3::Y).normalize_or(Vec3::Y),
+                        fov_y_deg: p.yfov().to_degrees(),
+                        near: p.znear(),
+                        far: p.zfar(),
+                    });
+                }
+                _ => notes.push(format!(
+                    "camera `{node_name}`: only the first perspective camera is used"
+                )),
+            }
+        }
+        let Some(mesh) = node.mesh() else { continue };
+        let extras_video = has_video_extras(node.extras()) || has_video_extras(mesh.extras());
+        let extras_mirror = mirror_extras(node.extras()).or(mirror_extras(mesh.extras()));
+        for primitive in mesh.primitives() {
+            if primitive.mode() != gltf::mesh::Mode::Triangles {
+                notes.push(format!(
+                    "mesh `{node_name}` primitive {}: {:?} are not drawn, only triangles",
+                    primitive.index(),
+                    primitive.mode()
+                ));
+                continue;
+            }
+            let material = primitive.material();
+            let mut names = vec![node_name.clone()];
+            names.extend(mesh.name().map(str::to_string));
+            names.extend(material.name().map(str::to_string));
+            let video_texture = material
+                .pbr_metallic_roughness()
+                .base_color_texture()
+                .and_then(|info| info.texture().extensions().cloned())
+                .is_some_and(|ext| {
+                    ext.contains_key("KHR_texture_video") || ext.contains_key("EXT_texture_video")
+                });
+            let name = if mesh.primitives().len() > 1 {
+                format!("{node_name} (primitive {})", primitive.index())
+            } else {
+                node_name.clone()
+            };
+            parts.push(Part {
+                mesh: read_primitive(&primitive, &buffers, world, name)?,
+                names,
+                extras_video,
+                extras_mirror,
+                video_texture,
+            });
+        }
+    }
+
+    let vertices: usize = parts.iter().map(|p| p.mesh.positions.len()).sum();
+    let limit = MAX_VERTEX_BUDGET as usize;
+    if vertices > limit {
+        return Err(ImportError::TooLarge { vertices, limit });
+    }
+
+    for name in options.screens.iter().chain(&options.mirrors) {
+        if !parts.iter().any(|p| p.names.contains(name)) {
+            notes.push(format!("no node, mesh or material is named `{name}`"));
+        }
+    }
+
+    let screen_marks: [Convention; 4] = [
+        (FoundBy::Named, &|p| named(p, &options.screens)),
+        (FoundBy::Extras, &|p| p.extras_video),
+        (FoundBy::VideoTexture, &|p| p.video_texture),
+        (FoundBy::NameContains, &|p| {
+            p.names.iter().any(|n| {
+                let n = n.to_lowercase();
+                n.contains("screen") || n.contains("video")
+            })
+        }),
+    ];
+    let (screen_parts, rest) = first_convention(parts, &screen_marks);
+    let mut screens = Vec::new();
+    for (part, found_by) in screen_parts {
+        let corners = screen_corners(&part.mesh).map_err(|why| ImportError::BadScreen {
+            name: part.mesh.name.clone(),
+            why,
+        })?;
+        screens.push(ImportedScreen {
+            name: part.mesh.name,
+            corners,
+            found_by,
+        });
+    }
+
+    let material_of = |p: &Part| p.mesh.material.and_then(|i| materials.get(i));
+    let smooth_metal = |p: &Part| {
+        material_of(p).is_some_and(|m| m.metallic >= 0.9 && m.roughness <= 0.5)
+            && planar_outline(&p.mesh).is_ok()
+    };
+    let mirror_marks: [Convention; 3] = [
+        (FoundBy::Named, &|p| named(p, &options.mirrors)),
+        (FoundBy::Extras, &|p| p.extras_mirror.is_some()),
+        (FoundBy::Material, &smooth_metal),
+    ];
+    let (mirror_parts, rest) = first_convention(rest, &mirror_marks);
+    let mut mirrors = Vec::new();
+    let mut meshes: Vec<ImportedMesh> = rest.into_iter().map(|p| p.mesh).collect();
+    for (part, found_by) in mirror_parts {
+        let (plane, outline) =
+            planar_outline(&part.mesh).map_err(|why| ImportError::BadMirror {
+                name: part.mesh.name.clone(),
+                why,
+            })?;
+        let roughness = part
+            .extras_mirror
+            .flatten()
+            .or_else(|| material_of(&part).map(|m| m.roughness))
+            .unwrap_or(0.0)
+            .clamp(0.0, 1.0);
+        mirrors.push(ImportedMirror {
+            name: part.mesh.name.clone(),
+            plane,
+            outline,
+            roughness,
+            found_by,
+        });
+        // A mirror is drawn too: its own material where nothing is reflected.
+        meshes.push(part.mesh);
+    }
+    Ok(ImportedScene {
+        meshes,
+        materials,
+        screens,
+        mirrors,
+        light_direction,
+        camera,
+        notes,
+    })
+}
+
+fn named(part: &Part, names: &[String]) -> bool {
+    part.names.iter().any(|n| names.contains(n))
+}
+
+fn extras_value(extras: &gltf::json::Extras) -> Option<serde_json::Value> {
+    serde_json::from_str(extras.as_ref()?.get()).ok()
+}
+
+/// `{"video": true}`.
+fn has_video_extras(extras: &gltf::json::Extras) -> bool {
+    extras_value(extras).is_some_and(|v| v.get("video") == Some(&serde_json::Value::Bool(true)))
+}
+
+/// `{"mirror": {...}}` (or `"mirror": true`): `Some(roughness if given)`.
+fn mirror_extras(extras: &gltf::json::Extras) -> Option<Option<f32>> {
+    let value = extras_value(extras)?;
+    let mirror = value.get("mirror")?;
+    match mirror {
+        serde_json::Value::Bool(true) => Some(None),
+        serde_json::Value::Object(fields) => Some(
+            fields
+                .get("roughness")
+                .and_then(serde_json::Value::as_f64)
+                .map(|r| r as f32),
+        ),
+        _ => None,
+    }
+}
+
+/// The parts the first convention that finds any marks, each with it, and the others.
+fn first_convention(
+    parts: Vec<Part>,
+    conventions: &[Convention],
+) -> (Vec<(Part, FoundBy)>, Vec<Part>) {
+    for &(found_by, marks) in conventions {
+        if parts.iter().any(marks) {
+            let (marked, rest): (Vec<Part>, Vec<Part>) = parts.into_iter().partition(marks);
+            return (marked.into_iter().map(|p| (p, found_by)).collect(), rest);
+        }
+    }
+    (Vec::new(), parts)
+}
+
+fn read_material(material: gltf::Material) -> ImportedMaterial {
+    let pbr = material.pbr_metallic_roughness();
+    ImportedMaterial {
+        name: material.name().map_or_else(
+            || format!("material {}", material.index().unwrap_or(0)),
+            str::to_string,
+        ),
+        base_color: Vec4::from_array(pbr.base_color_factor()),
+        base_color_image: pbr
+            .base_color_texture()
+            .map(|info| info.texture().source().index()),
+        metallic: pbr.metallic_factor(),
+        roughness: pbr.roughness_factor(),
+    }
+}
+
+/// A triangle primitive's vertices in world space (`world` applied; normals by its inverse
+/// transpose), its indices (0, 1, 2, ... where it has none).
+fn read_primitive(
+    primitive: &gltf::Primitive,
+    buffers: &[&[u8]],
+    world: Mat4,
+    name: String,
+) -> Result<ImportedMesh, ImportError> {
+    let reader = primitive.reader(|buffer| buffers.get(buffer.index()).copied());
+    let bad = |what: &str| ImportError::BadMesh {
+        mesh: name.clone(),
+        what: what.to_string(),
+    };
+    let positions: Vec<Vec3> = reader
+        .read_positions()
+        .ok_or_else(|| bad("it has no positions (or its buffer is too short)"))?
+        .map(|p| world.transform_point3(Vec3::from_array(p)))
+        .collect();
+    if positions.iter().any(|p| !p.is_finite()) {
+        return Err(bad("a position is not a finite number"));
+    }
+    let indices: Vec<u32> = match reader.read_indices() {
+        Some(indices) => indices.into_u32().collect(),
+        None => (0..positions.len() as u32).collect(),
+    };
+    if indices.len() % 3 != 0 {
+        return Err(bad("its index count is not a multiple of 3"));
+    }
+    if let Some(&i) = indices.iter().find(|&&i| i as usize >= positions.len()) {
+        return Err(bad(&format!(
+            "index {i} is past its {} vertices",
+            positions.len()
+        )));
+    }
+    let normal_from_local = Mat3::from_mat4(world).inverse().transpose();
+    let normals: Vec<Vec3> = match reader.read_normals() {
+        Some(normals) => normals
+            .map(|n| (normal_from_local * Vec3::from_array(n)).normalize_or(Vec3::Y))
+            .collect(),
+        None => {
+            // No normals: each vertex takes the last triangle's that uses it (flat enough for
+            // the Lambert term a scene without normals gets).
+            let mut normals = vec![Vec3::Y; positions.len()];
+            for t in indices.chunks_exact(3) {
+                let [a, b, c] = [t[0], t[1], t[2]].map(|i| positions[i as usize]);
+                let n = (b - a).cross(c - a).normalize_or(Vec3::Y);
+                for &i in t {
+                    normals[i as usize] = n;
+                }
+            }
+            normals
+        }
+    };
+    let uvs: Vec<Vec2> = match reader.read_tex_coords(0) {
+        Some(uvs) => uvs.into_f32().map(Vec2::from_array).collect(),
+        None => vec![Vec2::ZERO; positions.len()],
+    };
+    if normals.len() != positions.len() || uvs.len() != positions.len() {
+        return Err(bad(
+            "its normals or texture coordinates are not one per vertex",
+        ));
+    }
+    Ok(ImportedMesh {
+        name,
+        positions,
+        normals,
+        uvs,
+        indices,
+        material: primitive.material().index(),
+    })
+}
+
+/// The plane a mesh lies in, facing the side its triangles face (counter-clockwise in glTF),
+/// and its outline: the convex hull of its vertices, counter-clockwise seen from that side.
+/// Refused, with the reason, where a vertex strays from the plane, the triangles do not cover
+/// their hull (a concave or holed mesh), or it has no area.
+fn planar_outline(mesh: &ImportedMesh) -> Result<(Plane, Vec<Vec3>), String> {
+    let triangles: Vec<[Vec3; 3]> = mesh
+        .indices
+        .chunks_exact(3)
+        .map(|t| [t[0], t[1], t[2]].map(|i| mesh.positions[i as usize]))
+        .collect();
+    // Twice each triangle's area along its normal, summed: the plane's facing, weighted by area.
+    let area_vector: Vec3 = triangles
+        .iter()
+        .map(|[a, b, c]| (*b - *a).cross(*c - *a))
+        .sum();
+    let (low, high) = mesh.positions.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    let size = (high - low).length();
+    let tolerance = SHAPE_TOLERANCE * size;
+    let centre = (low + high) * 0.5;
+    let plane =
+        Plane::new(centre, area_vector).map_err(|_| "its triangles have no area".to_string())?;
+    if let Some(worst) = mesh
+        .positions
+        .iter()
+        .map(|&p| plane.signed_distance(p).abs())
+        .max_by(f32::total_cmp)
+        .filter(|&d| d > tolerance)
+    {
+        return Err(format!(
+            "it is not planar: a vertex lies {worst:.4} from its plane, more than {tolerance:.4} ({SHAPE_TOLERANCE} of its size)"
+        ));
+    }
+    let (u, v) = plane.axes();
+    let local = |p: Vec3| Vec2::new((p - centre).dot(u), (p - centre).dot(v));
+    let hull = convex_hull(
+        &mesh.positions.iter().map(|&p| local(p)).collect::<Vec<_>>(),
+        tolerance,
+    );
+    if hull.len() < 3 {
+        return Err("it has no area".to_string());
+    }
+    // The triangles cover the outline but for a strip of the tolerance's width along it.
+    let hull_area = polygon_area(&hull);
+    let covered = 0.5 * area_vector.length();
+    let perimeter: f32 = hull
+        .iter()
+        .zip(hull.iter().cycle().skip(1))
+        .map(|(a, b)| a.distance(*b))
+        .sum();
+    if (hull_area - covered).abs() > perimeter * tolerance {
+        return Err(format!(
+            "it is not a convex polygon: its triangles cover {covered:.4} of the {hull_area:.4} inside its outline"
+        ));
+    }
+    let outline = hull.iter().map(|q| centre + q.x * u + q.y * v).collect();
+    Ok((plane, outline))
+}
+
+/// A screen's corners, top-left, top-right, bottom-right, bottom-left: a planar outline of
+/// four corners forming a parallelogram.
+fn screen_corners(mesh: &ImportedMesh) -> Result<[Vec3; 4], String> {
+    let (plane, outline) = planar_outline(mesh)?;
+    let [a, b, c, d]: [Vec3; 4] = outline.clone().try_into().map_err(|_| {
+        format!(
+            "its outline has {} corners: a screen is a quadrilateral",
+            outline.len()
+        )
+    })?;
+    let size = (c - a).length().max((d - b).length());
+    let off = (a + c - b - d).length();
+    if off > SHAPE_TOLERANCE * size {
+        return Err(format!(
+            "it is not a parallelogram (its diagonals' midpoints are {off:.4} apart, more than {:.4}): the video maps onto a parallelogram",
+            SHAPE_TOLERANCE * size
+        ));
+    }
+    // Where the video's top-left is: the texture coordinates of the vertex at each corner,
+    // glTF's (0, 0) the image's top-left; without them, world +y is up and the screen is seen
+    // from the side its triangles face.
+    let uv_at = |corner: Vec3| {
+        mesh.positions
+            .iter()
+            .zip(&mesh.uvs)
+            .min_by(|x, y| x.0.distance(corner).total_cmp(&y.0.distance(corner)))
+            .map_or(Vec2::ZERO, |(_, &uv)| uv)
+    };
+    let corners = [a, b, c, d];
+    let uvs = corners.map(uv_at);
+    let spread = uvs.iter().fold(0.0f32, |m, uv| m.max(uv.distance(uvs[0])));
+    let (up, right) = if spread > 1e-6 {
+        // The direction in which v falls and u grows, fitted to the four corners.
+        let gradient = |f: fn(Vec2) -> f32| {
+            let mean = corners.iter().sum::<Vec3>() / 4.0;
+            let value_mean = uvs.iter().map(|&uv| f(uv)).sum::<f32>() / 4.0;
+            corners
+                .iter()
+                .zip(&uvs)
+                .map(|(&p, &uv)| (p - mean) * (f(uv) - value_mean))
+                .sum::<Vec3>()
+        };
+        (gradient(|uv| -uv.y), gradient(|uv| uv.x))
+    } else {
+        let n = plane.normal();
+        let up = Vec3::Y - Vec3::Y.dot(n) * n;
+        let up = if up.length() > 1e-3 {
+            up
+        } else {
+            Vec3::Z - Vec3::Z.dot(n) * n
+        };
+        // Seen from the front (looking along -n), right is up x n.
+        (up, up.cross(n))
+    };
+    let score = |p: Vec3, sx: f32, sy: f32| sx * p.dot(right) + sy * p.dot(up);
+    let pick = |sx: f32, sy: f32| {
+        *corners
+            .iter()
+            .max_by(|p, q| score(**p, sx, sy).total_cmp(&score(**q, sx, sy)))
+            .expect("four corners")
+    };
+    let picked = [
+        pick(-1.0, 1.0),
+        pick(1.0, 1.0),
+        pick(1.0, -1.0),
+        pick(-1.0, -1.0),
+    ];
+    for (i, p) in picked.iter().enumerate() {
+        if picked[..i].contains(p) {
+            return Err(
+                "its texture coordinates do not tell its corners apart (a screen's are those of a rectangle)"
+                    .to_string(),
+            );
+        }
+    }
+    Ok(picked)
+}
+
+/// The convex hull of `points`, counter-clockwise, without corners within `tolerance` of the
+/// line through their neighbours (Andrew's monotone chain).
+fn convex_hull(points: &[Vec2], tolerance: f32) -> Vec<Vec2> {
+    let mut sorted = points.to_vec();
+    sorted.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    sorted.dedup_by(|a, b| a.distance(*b) <= tolerance);
+    if sorted.len() < 3 {
+        return sorted;
+    }
+    // Turns left by more than the tolerance: o, a, b with b at least `tolerance` off line oa.
+    let left = |o: Vec2, a: Vec2, b: Vec2| {
+        let edge = a - o;
+        edge.perp_dot(b - o) > tolerance * edge.length()
+    };
+    let mut hull: Vec<Vec2> = Vec::new();
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &Vec2>> = if pass == 0 {
+            Box::new(sorted.iter())
+        } else {
+            Box::new(sorted.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2 && !left(hull[hull.len() - 2], hull[hull.len() - 1], p) {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// The area of a counter-clockwise polygon.
+fn polygon_area(polygon: &[Vec2]) -> f32 {
+    0.5 * polygon
+        .iter()
+        .zip(polygon.iter().cycle().skip(1))
+        .map(|(a, b)| a.perp_dot(*b))
+        .sum::<f32>()
+}

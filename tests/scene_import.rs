@@ -1,0 +1,377 @@
+//! A user's glTF scene (src/scene_import.rs): the paper's room written as a .glb and read
+//! back gives its own triangles, screen, floor, light and camera; each convention that marks
+//! a screen or a mirror finds it, an explicit mark wins over a guess; and each shape a screen
+//! or a mirror cannot have is refused by name, saying why.
+
+use std::collections::HashMap;
+
+use glam::{Vec2, Vec3};
+use serde_json::json;
+use video_reflection::scene_import::{import_gltf, FoundBy, ImportError, ImportOptions};
+use video_reflection::Scene;
+use video_reflection_lab::glb::{from_scene, write_glb, GlbMaterial, GlbMesh, GlbScene};
+
+fn import(scene: &GlbScene) -> Result<video_reflection::scene_import::ImportedScene, ImportError> {
+    import_gltf(
+        &write_glb(scene),
+        &HashMap::new(),
+        &ImportOptions::default(),
+    )
+}
+
+fn near(a: Vec3, b: Vec3, what: &str) {
+    assert!(a.distance(b) < 1e-4, "{what}: {a} against {b}");
+}
+
+/// A quad with corners `corners` (counter-clockwise seen from the side it faces) and the
+/// video's texture coordinates top-left, top-right, bottom-right, bottom-left... as given.
+fn quad(name: &str, corners: [Vec3; 4], uvs: Vec<Vec2>, material: Option<usize>) -> GlbMesh {
+    let normal = (corners[1] - corners[0])
+        .cross(corners[2] - corners[0])
+        .normalize();
+    GlbMesh {
+        name: name.to_string(),
+        positions: corners.to_vec(),
+        normals: vec![normal; 4],
+        uvs,
+        indices: vec![0, 1, 2, 0, 2, 3],
+        material,
+        extras: None,
+    }
+}
+
+/// A wall-mounted screen facing +z, corners counter-clockwise from the front: bottom-left,
+/// bottom-right, top-right, top-left.
+fn wall_quad(name: &str, z: f32) -> GlbMesh {
+    quad(
+        name,
+        [
+            Vec3::new(-1.0, 1.0, z),
+            Vec3::new(1.0, 1.0, z),
+            Vec3::new(1.0, 2.0, z),
+            Vec3::new(-1.0, 2.0, z),
+        ],
+        Vec::new(),
+        None,
+    )
+}
+
+fn floor_quad(name: &str, material: Option<usize>) -> GlbMesh {
+    quad(
+        name,
+        [
+            Vec3::new(-3.0, 0.0, 3.0),
+            Vec3::new(3.0, 0.0, 3.0),
+            Vec3::new(3.0, 0.0, -3.0),
+            Vec3::new(-3.0, 0.0, -3.0),
+        ],
+        Vec::new(),
+        material,
+    )
+}
+
+fn metal(roughness: f32) -> GlbMaterial {
+    GlbMaterial {
+        name: "polished".to_string(),
+        base_color: [0.9, 0.9, 0.9, 1.0],
+        metallic: 1.0,
+        roughness,
+    }
+}
+
+#[test]
+fn the_paper_room_written_as_glb_reads_back_as_itself() {
+    paper_room_reads_back(&write_glb(&from_scene(&Scene::default())));
+}
+
+/// The sample scene `make scenes` wrote and we ship is the paper's room as this code writes it.
+#[test]
+fn the_committed_paper_room_is_the_paper_room() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/www/scenes/paper-room.glb");
+    let bytes =
+        std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e} (make scenes writes it)"));
+    paper_room_reads_back(&bytes);
+}
+
+fn paper_room_reads_back(bytes: &[u8]) {
+    let scene = Scene::default();
+    let imported = import_gltf(bytes, &HashMap::new(), &ImportOptions::default()).unwrap();
+    assert!(imported.notes.is_empty(), "{:?}", imported.notes);
+
+    assert_eq!(imported.screens.len(), 1);
+    let screen = &imported.screens[0];
+    assert_eq!(screen.found_by, FoundBy::Extras);
+    for (got, want) in screen.corners.iter().zip(scene.screen.corners) {
+        near(*got, want, "screen corner");
+    }
+
+    assert_eq!(imported.mirrors.len(), 1);
+    let mirror = &imported.mirrors[0];
+    assert_eq!(mirror.found_by, FoundBy::Extras);
+    near(mirror.plane.normal(), Vec3::Y, "the floor faces up");
+    assert!(mirror.plane.signed_distance(Vec3::ZERO).abs() < 1e-5);
+    let floor = scene.floor_rect().unwrap();
+    assert_eq!(mirror.outline.len(), 4, "{:?}", mirror.outline);
+    for corner in floor.corners() {
+        assert!(
+            mirror.outline.iter().any(|c| c.distance(corner) < 1e-4),
+            "floor corner {corner} in the outline {:?}",
+            mirror.outline
+        );
+    }
+    assert_eq!(mirror.roughness, 0.0);
+
+    // Every solid vertex, and the floor's own quad (a mirror is drawn too); the screen apart.
+    let meshes = scene.meshes();
+    assert_eq!(
+        imported.vertex_count(),
+        meshes.solids.vertices.len() + 4,
+        "vertices"
+    );
+    let triangles: usize = imported.meshes.iter().map(|m| m.indices.len() / 3).sum();
+    assert_eq!(triangles, meshes.solids.indices.len() / 3 + 2);
+
+    near(
+        imported.light_direction.unwrap(),
+        scene.light.direction.normalize(),
+        "light",
+    );
+    let camera = imported.camera.unwrap();
+    near(camera.eye, scene.camera.eye, "eye");
+    near(
+        camera.forward,
+        (scene.camera.look_at - scene.camera.eye).normalize(),
+        "forward",
+    );
+    assert!((camera.fov_y_deg - scene.camera.fov_y_deg).abs() < 1e-3);
+    assert!(camera.up.dot(Vec3::Y) > 0.9, "up {}", camera.up);
+}
+
+#[test]
+fn an_explicit_mark_wins_over_a_guess() {
+    // A mesh named "Screen" and one marked by extras: the extras decide.
+    let mut marked = wall_quad("panel", -2.0);
+    marked.extras = Some(json!({ "video": true }));
+    let scene = GlbScene {
+        meshes: vec![
+            wall_quad("Screen", -3.0),
+            marked,
+            floor_quad("floor", Some(0)),
+        ],
+        materials: vec![metal(0.2)],
+        ..GlbScene::default()
+    };
+    let imported = import(&scene).unwrap();
+    let names: Vec<&str> = imported.screens.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["panel"]);
+    assert!(
+        imported.meshes.iter().any(|m| m.name == "Screen"),
+        "the other is drawn as a mesh"
+    );
+    // The metallic floor is a mirror by its material, with its roughness.
+    assert_eq!(imported.mirrors.len(), 1);
+    assert_eq!(imported.mirrors[0].found_by, FoundBy::Material);
+    assert!((imported.mirrors[0].roughness - 0.2).abs() < 1e-6);
+
+    // Names given through the API beat both; a name no part has is noted.
+    let options = ImportOptions {
+        screens: vec!["Screen".to_string(), "nothing".to_string()],
+        mirrors: Vec::new(),
+    };
+    let imported = import_gltf(&write_glb(&scene), &HashMap::new(), &options).unwrap();
+    let names: Vec<&str> = imported.screens.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["Screen"]);
+    assert_eq!(imported.screens[0].found_by, FoundBy::Named);
+    assert!(
+        imported.notes.iter().any(|n| n.contains("`nothing`")),
+        "{:?}",
+        imported.notes
+    );
+
+    // Without marks, the name decides; without one, nothing is a screen.
+    let guessed = GlbScene {
+        meshes: vec![wall_quad("TV video", -3.0), wall_quad("poster", -2.0)],
+        ..GlbScene::default()
+    };
+    let imported = import(&guessed).unwrap();
+    assert_eq!(imported.screens.len(), 1);
+    assert_eq!(imported.screens[0].found_by, FoundBy::NameContains);
+    let none = GlbScene {
+        meshes: vec![wall_quad("poster", -2.0)],
+        ..GlbScene::default()
+    };
+    assert!(import(&none).unwrap().screens.is_empty());
+}
+
+#[test]
+fn a_screens_corners_follow_its_texture_coordinates_else_world_up() {
+    let z = -2.0;
+    let (bl, br, tr, tl) = (
+        Vec3::new(-1.0, 1.0, z),
+        Vec3::new(1.0, 1.0, z),
+        Vec3::new(1.0, 2.0, z),
+        Vec3::new(-1.0, 2.0, z),
+    );
+    // Without texture coordinates: +y up, seen from the front (+z).
+    let mut plain = wall_quad("screen", z);
+    plain.extras = Some(json!({ "video": true }));
+    let imported = import(&GlbScene {
+        meshes: vec![plain.clone()],
+        ..GlbScene::default()
+    })
+    .unwrap();
+    assert_eq!(imported.screens[0].corners, [tl, tr, br, bl]);
+    // The video turned a quarter clockwise on the quad: its top-left is at the quad's
+    // top-right corner, and so on round.
+    let mut turned = plain;
+    turned.uvs = vec![
+        Vec2::new(1.0, 1.0), // bottom-left of the quad shows the video's bottom-right
+        Vec2::new(1.0, 0.0), // bottom-right: the video's top-right
+        Vec2::new(0.0, 0.0), // top-right: the video's top-left
+        Vec2::new(0.0, 1.0), // top-left: the video's bottom-left
+    ];
+    let imported = import(&GlbScene {
+        meshes: vec![turned],
+        ..GlbScene::default()
+    })
+    .unwrap();
+    assert_eq!(imported.screens[0].corners, [tr, br, bl, tl]);
+}
+
+#[test]
+fn shapes_a_screen_or_a_mirror_cannot_have_are_refused_by_name() {
+    let refused = |mesh: GlbMesh| {
+        import(&GlbScene {
+            meshes: vec![mesh],
+            ..GlbScene::default()
+        })
+        .unwrap_err()
+        .to_string()
+    };
+    // A screen whose corner is lifted off its plane by 5 cm.
+    let mut bent = wall_quad("screen", -2.0);
+    bent.positions[2].z += 0.05;
+    let error = refused(bent);
+    assert!(
+        error.contains("screen `screen`") && error.contains("not planar"),
+        "{error}"
+    );
+    // A trapezoid.
+    let mut trapezoid = wall_quad("screen", -2.0);
+    trapezoid.positions[2].x = 0.5;
+    let error = refused(trapezoid);
+    assert!(error.contains("not a parallelogram"), "{error}");
+    // An L-shaped mirror: its triangles do not cover its hull.
+    let l_shape = GlbMesh {
+        name: "mirror".to_string(),
+        positions: vec![
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(2.0, 0.0, -1.0),
+            Vec3::new(1.0, 0.0, -1.0),
+            Vec3::new(1.0, 0.0, -2.0),
+            Vec3::new(0.0, 0.0, -2.0),
+        ],
+        normals: vec![Vec3::Y; 6],
+        uvs: Vec::new(),
+        indices: vec![0, 1, 2, 0, 2, 3, 0, 3, 4, 0, 4, 5],
+        material: None,
+        extras: Some(json!({ "mirror": { "roughness": 0.1 } })),
+    };
+    let error = refused(l_shape);
+    assert!(
+        error.contains("mirror `mirror`") && error.contains("not a convex polygon"),
+        "{error}"
+    );
+}
+
+#[test]
+fn a_metallic_sphere_is_not_a_mirror() {
+    // An octahedron of polished metal: smooth and metallic, but not planar.
+    let p = [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
+    let ball = GlbMesh {
+        name: "ball".to_string(),
+        positions: p.to_vec(),
+        normals: p.to_vec(),
+        uvs: Vec::new(),
+        indices: vec![
+            0, 2, 4, 4, 2, 1, 1, 2, 5, 5, 2, 0, 4, 3, 0, 1, 3, 4, 5, 3, 1, 0, 3, 5,
+        ],
+        material: Some(0),
+        extras: None,
+    };
+    let imported = import(&GlbScene {
+        meshes: vec![ball],
+        materials: vec![metal(0.0)],
+        ..GlbScene::default()
+    })
+    .unwrap();
+    assert!(imported.mirrors.is_empty());
+    assert_eq!(imported.meshes.len(), 1, "drawn as a mesh");
+}
+
+/// A .gltf with its buffer apart, a texture carrying the draft video extension, and a
+/// required extension: the parts of the format the .glb writer does not write.
+fn gltf_with(extra: serde_json::Value) -> (Vec<u8>, HashMap<String, Vec<u8>>) {
+    let positions: [[f32; 3]; 4] = [[-1., 1., -2.], [1., 1., -2.], [1., 2., -2.], [-1., 2., -2.]];
+    let indices: [u32; 6] = [0, 1, 2, 0, 2, 3];
+    let mut bin: Vec<u8> = bytemuck::cast_slice(&positions).to_vec();
+    bin.extend_from_slice(bytemuck::cast_slice(&indices));
+    let mut document = json!({
+        "asset": { "version": "2.0" },
+        "scene": 0,
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [{ "name": "panel", "mesh": 0 }],
+        "meshes": [{ "primitives": [{ "attributes": { "POSITION": 0 }, "indices": 1, "material": 0 }] }],
+        "materials": [{ "name": "display", "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }],
+        "textures": [{ "source": 0, "extensions": { "KHR_texture_video": { "source": 0 } } }],
+        "images": [{ "uri": "poster.png" }],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1., 1., -2.], "max": [1., 2., -2.] },
+            { "bufferView": 1, "componentType": 5125, "count": 6, "type": "SCALAR" },
+        ],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 48 },
+            { "buffer": 0, "byteOffset": 48, "byteLength": 24 },
+        ],
+        "buffers": [{ "uri": "panel.bin", "byteLength": 72 }],
+        "extensionsUsed": ["KHR_texture_video"],
+    });
+    for (key, value) in extra.as_object().unwrap() {
+        document[key] = value.clone();
+    }
+    let files = HashMap::from([("panel.bin".to_string(), bin)]);
+    (serde_json::to_vec(&document).unwrap(), files)
+}
+
+#[test]
+fn a_gltf_with_its_files_a_video_texture_and_extensions_it_cannot_read() {
+    let (text, files) = gltf_with(json!({}));
+    let imported = import_gltf(&text, &files, &ImportOptions::default()).unwrap();
+    assert_eq!(imported.screens.len(), 1);
+    assert_eq!(imported.screens[0].found_by, FoundBy::VideoTexture);
+    assert_eq!(imported.materials[0].base_color_image, Some(0));
+
+    let error = import_gltf(&text, &HashMap::new(), &ImportOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("panel.bin"), "{error}");
+
+    let (text, files) = gltf_with(json!({
+        "extensionsUsed": ["KHR_texture_video", "KHR_draco_mesh_compression"],
+        "extensionsRequired": ["KHR_draco_mesh_compression"],
+    }));
+    let error = import_gltf(&text, &files, &ImportOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("KHR_draco_mesh_compression"), "{error}");
+
+    let error = import_gltf(
+        b"{\"asset\": 3}",
+        &HashMap::new(),
+        &ImportOptions::default(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(error.starts_with("not a glTF 2.0 file"), "{error}");
+}
