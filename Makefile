@@ -15,7 +15,12 @@ PORT ?= 8000
 # (its externref table becomes the funcref one) and the browser refuses the module. The
 # features are those wasm-bindgen's output uses (`wasm-opt --print-features`).
 WASM_OPT := node_modules/.bin/wasm-opt
-WASM_OPT_FLAGS := -Oz --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue
+WASM_OPT_FEATURES := --enable-bulk-memory --enable-nontrapping-float-to-int --enable-sign-ext --enable-mutable-globals --enable-reference-types --enable-multivalue
+# The component's two builds, what a page downloads: the smallest (-Oz). The lab's module,
+# which only the benchmark pages load and nobody ships: -O1, 21 s on the build machine
+# against -Oz's 95 s, for a module 7% larger (3.86 against 3.59 MB).
+WASM_OPT_SHIPPED := -Oz
+WASM_OPT_LAB := -O1
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 TEST_PACKAGES := chromium chromium-driver mesa-vulkan-drivers
 # SwiftShader's Vulkan driver, shipped inside Debian's chromium package: the native rendering
@@ -64,11 +69,11 @@ setup-test: setup
 	fi
 	@mkdir -p "$$XDG_RUNTIME_DIR" && chmod 700 "$$XDG_RUNTIME_DIR"
 
-# Optimises the .wasm $(1), written by wasm-bindgen, in place; the result is kept by content in
-# target/wasm-opt/, so an unchanged build is not optimised again.
+# Optimises the .wasm $(1), written by wasm-bindgen, in place at level $(2); the result is kept
+# by content and level in target/wasm-opt/, so an unchanged build is not optimised again.
 define wasm_optimise
-	@sum=$$(sha256sum $(1) | cut -c1-64); cached=target/wasm-opt/$$sum.wasm; \
-	if [ ! -f $$cached ]; then mkdir -p target/wasm-opt; echo "wasm-opt $(1)"; $(WASM_OPT) $(WASM_OPT_FLAGS) $(1) -o $$cached.part && mv $$cached.part $$cached; fi; \
+	@sum=$$(sha256sum $(1) | cut -c1-64); cached=target/wasm-opt/$$sum$(2).wasm; \
+	if [ ! -f $$cached ]; then mkdir -p target/wasm-opt; echo "wasm-opt $(2) $(1)"; $(WASM_OPT) $(2) $(WASM_OPT_FEATURES) $(1) -o $$cached.part && mv $$cached.part $$cached; fi; \
 	cp $$cached $(1)
 endef
 
@@ -86,16 +91,16 @@ wasm-modules: setup
 ## build undoes the other's.
 web: setup setup-npm wasm-modules
 	wasm-bindgen --target web --out-dir www/pkg target/$(WASM_TARGET)/release/video_reflection.wasm
-	$(call wasm_optimise,www/pkg/video_reflection_bg.wasm)
+	$(call wasm_optimise,www/pkg/video_reflection_bg.wasm,$(WASM_OPT_SHIPPED))
 	cargo build --release --target $(WASM_TARGET) -p video-reflection --lib --no-default-features --target-dir target/webgpu-only
 	wasm-bindgen --target web --out-dir www/pkg-webgpu target/webgpu-only/$(WASM_TARGET)/release/video_reflection.wasm
-	$(call wasm_optimise,www/pkg-webgpu/video_reflection_bg.wasm)
+	$(call wasm_optimise,www/pkg-webgpu/video_reflection_bg.wasm,$(WASM_OPT_SHIPPED))
 
 ## web-lab: the in-page benchmark's own module (the lab crate), in www/lab-pkg/; only
 ## benchmark.js loads it
 web-lab: setup setup-npm wasm-modules
 	wasm-bindgen --target web --out-dir www/lab-pkg target/$(WASM_TARGET)/release/video_reflection_lab.wasm
-	$(call wasm_optimise,www/lab-pkg/video_reflection_lab_bg.wasm)
+	$(call wasm_optimise,www/lab-pkg/video_reflection_lab_bg.wasm,$(WASM_OPT_LAB))
 
 ## package: the npm package (`npm pack`): the <video-reflection> element and the component
 ## (www/video-reflection-element.js, www/video-reflection.js, their types) over the two builds

@@ -81,6 +81,26 @@ pub struct Scene {
     /// About how many vertices the scene's meshes have: the pillars' tessellation grows to
     /// meet it, nothing else changes.
     pub vertex_budget: u32,
+    /// A user's triangles (a glTF file's, [`crate::scene_import`]), drawn in place of `room`,
+    /// `pillars` and `benches`, which then draw nothing (nor does `vertex_budget` count
+    /// anything). Never part of the JSON description: a scene read from JSON is the room.
+    #[serde(skip)]
+    pub imported: Option<std::sync::Arc<ImportedSolids>>,
+}
+
+/// A user's triangles in world space, one object per glTF primitive, lit by its base colour.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedSolids {
+    pub objects: Vec<ImportedObject>,
+}
+
+/// One object of a user's scene: at least one triangle, counter-clockwise front faces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedObject {
+    pub name: String,
+    pub vertices: Vec<MeshVertex>,
+    /// Into `vertices`.
+    pub indices: Vec<u32>,
 }
 
 /// The walls: a back wall at z = -depth/2 and two side walls, standing on y = 0.
@@ -297,6 +317,7 @@ impl Default for Scene {
                 roll_deg: 0.0,
             },
             vertex_budget: PAPER_VERTEX_COUNT,
+            imported: None,
         }
     }
 }
@@ -351,6 +372,14 @@ impl Mesh {
         let first = corners.map(|c| self.push_vertex(c, normal, color))[0];
         self.indices
             .extend([0, 1, 2, 0, 2, 3].map(|offset| first + offset));
+    }
+
+    /// A user's object, as it is.
+    fn push_imported(&mut self, object: &ImportedObject) {
+        let first = self.vertices.len() as u32;
+        self.vertices.extend_from_slice(&object.vertices);
+        self.indices
+            .extend(object.indices.iter().map(|&i| first + i));
     }
 
     fn push_box(&mut self, bench: &Bench) {
@@ -651,7 +680,12 @@ impl Scene {
     /// Whether [`Scene::meshes`] gives the same for both: only the camera, the light and the
     /// floor's colour, reflectivity and material differ, which the renderer keeps in uniforms.
     pub fn has_meshes_of(&self, other: &Scene) -> bool {
-        self.room == other.room
+        let same_import = match (&self.imported, &other.imported) {
+            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b) || a == b,
+            (a, b) => a.is_none() && b.is_none(),
+        };
+        same_import
+            && self.room == other.room
             && self.benches == other.benches
             && self.pillars == other.pillars
             && self.vertex_budget == other.vertex_budget
@@ -660,11 +694,27 @@ impl Scene {
                 == (other.floor.point, other.floor.normal, other.floor.size)
     }
 
-    /// Generates the meshes. The pillars share what `vertex_budget` leaves after the fixed
-    /// parts, split into segments around and rings up.
+    /// Generates the meshes: a user's objects as they are, else the room's. The pillars share
+    /// what `vertex_budget` leaves after the fixed parts, split into segments around and rings
+    /// up.
     pub fn meshes(&self) -> SceneMeshes {
         let mut solids = Mesh::default();
         let mut objects = Vec::new();
+        let floor = self
+            .floor_rect()
+            .map(|r| r.corners())
+            .unwrap_or([Vec3::ZERO; 4]);
+        if let Some(imported) = &self.imported {
+            for object in imported.objects.iter().filter(|o| !o.indices.is_empty()) {
+                objects.push(solids.push_object(|m| m.push_imported(object)));
+            }
+            return SceneMeshes {
+                solids,
+                objects,
+                floor,
+                screen: self.screen.corners,
+            };
+        }
         for wall in self.room.walls() {
             objects.push(solids.push_object(|m| m.push_quad(wall, self.room.wall_color)));
         }
@@ -679,10 +729,6 @@ impl Scene {
                 objects.push(solids.push_object(|m| m.push_cylinder(pillar, segments, rings)));
             }
         }
-        let floor = self
-            .floor_rect()
-            .map(|r| r.corners())
-            .unwrap_or([Vec3::ZERO; 4]);
         SceneMeshes {
             solids,
             objects,

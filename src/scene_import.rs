@@ -21,16 +21,24 @@
 use std::collections::HashMap;
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
-use gltf::buffer::Source;
 
-use crate::geometry::Plane;
-use crate::scene::MAX_VERTEX_BUDGET;
+mod gltf_file;
+
+use gltf_file::GltfFile;
+
+use crate::geometry::{Camera, Plane, Rect3};
+use crate::scene::{
+    Floor, ImportedObject, ImportedSolids, Light, MeshVertex, Scene, Screen, MAX_VERTEX_BUDGET,
+};
 
 /// How far a screen or a mirror may stray from its plane, and a screen's fourth corner from
 /// a parallelogram's, as a fraction of its size (the diagonal of its bounds): a millimetre on
 /// a metre-wide screen, as corners exported with a few decimals are, far below what would
 /// show as another shape.
 pub const SHAPE_TOLERANCE: f32 = 1e-3;
+
+/// glTF's primitive mode for a triangle list.
+const TRIANGLES: u64 = 4;
 
 /// The extensions a file may require and still be drawn: none of those it can name changes
 /// the triangles (lights are read; the rest only adds to materials we do not draw).
@@ -116,7 +124,12 @@ pub struct ImportedMirror {
     pub outline: Vec<Vec3>,
     /// GGX roughness in [0, 1]: the extras' value, else the material's.
     pub roughness: f32,
+    /// The share of the mirrored light it shows, in [0, 1]: the extras' value, else the
+    /// material's metallic factor.
+    pub reflectivity: f32,
     pub found_by: FoundBy,
+    /// Its own triangles: an index into [`ImportedScene::meshes`].
+    pub mesh: usize,
 }
 
 /// The scene's camera: the first perspective camera of the scene's nodes.
@@ -153,6 +166,167 @@ impl ImportedScene {
     pub fn vertex_count(&self) -> usize {
         self.meshes.iter().map(|m| m.positions.len()).sum()
     }
+
+    /// The scene the renderer draws, and notes on what it leaves out: the first screen and
+    /// the first mirror (one of each is drawn for now), the mirror as the floor (its material's
+    /// colour, its roughness and reflectivity), the file's light and camera (else the default
+    /// light, and a view of the screen from its front), every other mesh as the scene's solids
+    /// in its base colour.
+    pub fn to_scene(&self) -> Result<(Scene, Vec<String>), ImportError> {
+        let mut notes = self.notes.clone();
+        let screen = self.screens.first().ok_or(ImportError::NoScreen)?;
+        let mirror = self.mirrors.first().ok_or(ImportError::NoMirror)?;
+        for other in &self.screens[1..] {
+            notes.push(format!(
+                "screen `{}`: one screen is drawn for now, `{}`",
+                other.name, screen.name
+            ));
+        }
+        for other in &self.mirrors[1..] {
+            notes.push(format!(
+                "mirror `{}`: one mirror is drawn for now, `{}`",
+                other.name, mirror.name
+            ));
+        }
+        let floor = mirror_rect(mirror)?;
+        let colour_of = |mesh: &ImportedMesh| {
+            mesh.material
+                .and_then(|i| self.materials.get(i))
+                .map_or(Vec3::ONE, |m| m.base_color.truncate())
+        };
+        let floor_colour = self
+            .meshes
+            .get(mirror.mesh)
+            .map_or(Vec3::splat(0.8), colour_of);
+        // The mirror is the floor the renderer draws: not a solid as well.
+        let objects: Vec<ImportedObject> = self
+            .meshes
+            .iter()
+            .enumerate()
+            .filter(|&(i, m)| i != mirror.mesh && !m.indices.is_empty())
+            .map(|(_, mesh)| {
+                let colour = colour_of(mesh).to_array();
+                ImportedObject {
+                    name: mesh.name.clone(),
+                    vertices: mesh
+                        .positions
+                        .iter()
+                        .zip(&mesh.normals)
+                        .map(|(p, n)| MeshVertex {
+                            position: p.to_array(),
+                            normal: n.to_array(),
+                            color: colour,
+                        })
+                        .collect(),
+                    indices: mesh.indices.clone(),
+                }
+            })
+            .collect();
+        let vertices: usize = objects.iter().map(|o| o.vertices.len()).sum();
+        let defaults = Scene::default();
+        let centre = screen.corners.iter().sum::<Vec3>() / 4.0;
+        let camera = match &self.camera {
+            Some(c) => {
+                let up_without_roll =
+                    (Vec3::Y - Vec3::Y.dot(c.forward) * c.forward).normalize_or(Vec3::Y);
+                if c.up.dot(up_without_roll) < 0.9999 {
+                    notes.push(format!(
+                        "camera `{}`: its roll is not used (the view keeps world +y up)",
+                        c.name
+                    ));
+                }
+                // Where it looks: the screen's depth along its line of sight, else 10 m out.
+                let depth = (centre - c.eye).dot(c.forward);
+                Camera {
+                    eye: c.eye,
+                    look_at: c.eye + c.forward * if depth > c.near { depth } else { 10.0 },
+                    fov_y_deg: c.fov_y_deg,
+                    near: c.near,
+                    far: c.far.unwrap_or(defaults.camera.far),
+                    roll_deg: 0.0,
+                }
+            }
+            None => framing(&screen.corners, &defaults.camera),
+        };
+        let scene = Scene {
+            floor: Floor {
+                point: floor.plane().point(),
+                normal: floor.plane().normal(),
+                size: floor.half_size() * 2.0,
+                reflectivity: mirror.reflectivity,
+                color: floor_colour,
+                roughness: mirror.roughness,
+                fresnel_f0: None,
+            },
+            screen: Screen {
+                corners: screen.corners,
+            },
+            pillars: Vec::new(),
+            benches: Vec::new(),
+            light: Light {
+                direction: self.light_direction.unwrap_or(defaults.light.direction),
+                ambient: defaults.light.ambient,
+            },
+            camera,
+            vertex_budget: (vertices as u32).clamp(1, MAX_VERTEX_BUDGET),
+            imported: Some(std::sync::Arc::new(ImportedSolids { objects })),
+            ..defaults
+        };
+        scene
+            .validate()
+            .map_err(|e| ImportError::Scene(e.to_string()))?;
+        Ok((scene, notes))
+    }
+}
+
+/// The floor rectangle a mirror's outline is: four corners, along its plane's axes (world x
+/// projected onto it, as [`Rect3`] has them), the only mirrors the renderer draws for now.
+fn mirror_rect(mirror: &ImportedMirror) -> Result<Rect3, ImportError> {
+    let refuse = |why: String| ImportError::BadMirror {
+        name: mirror.name.clone(),
+        why,
+    };
+    let centre = mirror.outline.iter().sum::<Vec3>() / mirror.outline.len().max(1) as f32;
+    let normal = mirror.plane.normal();
+    let plane = Plane::new(centre, normal).map_err(|e| refuse(e.to_string()))?;
+    let (u, v) = plane.axes();
+    let half = mirror.outline.iter().fold(Vec2::ZERO, |h, &p| {
+        h.max(Vec2::new(
+            (p - centre).dot(u).abs(),
+            (p - centre).dot(v).abs(),
+        ))
+    });
+    let rect = Rect3::new(centre, normal, half * 2.0).map_err(|e| refuse(e.to_string()))?;
+    let tolerance = SHAPE_TOLERANCE * half.length() * 2.0;
+    let fits = mirror.outline.len() == 4
+        && rect
+            .corners()
+            .iter()
+            .all(|c| mirror.outline.iter().any(|p| p.distance(*c) <= tolerance));
+    if !fits {
+        return Err(refuse(format!(
+            "its outline ({} corners) is not a rectangle along world x (projected onto its plane): the only mirrors drawn for now",
+            mirror.outline.len()
+        )));
+    }
+    Ok(rect)
+}
+
+/// A view of the screen from its front, as the default camera's lens sees it: far enough for
+/// the screen to fill half the height, at the height of its centre, looking a little down
+/// towards its foot, where its reflection is.
+fn framing(corners: &[Vec3; 4], lens: &Camera) -> Camera {
+    let [tl, tr, _, bl] = *corners;
+    let centre = corners.iter().sum::<Vec3>() / 4.0;
+    let front = (bl - tl).cross(tr - tl).normalize_or(Vec3::Z);
+    let height = tl.distance(bl).max(tl.distance(tr) * 9.0 / 16.0);
+    let distance = height / (lens.fov_y_deg.to_radians() * 0.5).tan();
+    let down = (tl - bl).normalize_or(Vec3::Y) * (0.25 * height);
+    Camera {
+        eye: centre + front * distance,
+        look_at: centre - down,
+        ..*lens
+    }
 }
 
 /// Why a file was refused. Each names the part at fault.
@@ -170,6 +344,9 @@ pub enum ImportError {
         "buffer {index} ({uri}) is not among the files given: give the .gltf with its .bin files"
     )]
     MissingBuffer { index: usize, uri: String },
+    /// A buffer embedded as a data: URI (base64 text), which is not read.
+    #[error("buffer {index} is embedded as a data: URI, which this loader does not read: export a .glb (glTF binary) instead")]
+    DataUri { index: usize },
     /// A buffer shorter than its accessors say, or an accessor the reader cannot read.
     #[error("mesh `{mesh}`: {what}")]
     BadMesh { mesh: String, what: String },
@@ -182,6 +359,16 @@ pub enum ImportError {
     /// More vertices than a scene may have.
     #[error("the scene has {vertices} vertices, more than the {limit} a scene may have")]
     TooLarge { vertices: usize, limit: usize },
+    /// Nothing is marked or named as a screen.
+    #[error("no screen found: name one (ImportOptions::screens), mark it with extras {{\"video\": true}}, or call it \"screen\"")]
+    NoScreen,
+    /// Nothing is marked, named or made as a mirror.
+    #[error("no mirror found: name one (ImportOptions::mirrors), mark it with extras {{\"mirror\": {{}}}}, or give it a metallic material (metallic >= 0.9, roughness <= 0.5)")]
+    NoMirror,
+    /// What was found makes no scene the renderer can draw (the scene's own check, which
+    /// names the field).
+    #[error("the scene made of the file is refused: {0}")]
+    Scene(String),
 }
 
 /// A convention: what it is called, and whether it marks a part.
@@ -193,8 +380,8 @@ struct Part {
     /// The node's, the mesh's and the material's names, those it has.
     names: Vec<String>,
     extras_video: bool,
-    /// `Some(roughness)` for extras `{"mirror": {...}}` (the roughness itself optional).
-    extras_mirror: Option<Option<f32>>,
+    /// Extras `{"mirror": {...}}`.
+    extras_mirror: Option<MirrorExtras>,
     video_texture: bool,
 }
 
@@ -205,72 +392,105 @@ pub fn import_gltf(
     files: &HashMap<String, Vec<u8>>,
     options: &ImportOptions,
 ) -> Result<ImportedScene, ImportError> {
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| ImportError::Parse(e.to_string()))?;
-    for required in gltf.extensions_required() {
-        if !READABLE_EXTENSIONS.contains(&required) {
-            return Err(ImportError::RequiredExtension(required.to_string()));
-        }
-    }
-    let buffers = gltf
-        .buffers()
-        .map(|buffer| match buffer.source() {
-            Source::Bin => gltf
-                .blob
-                .as_deref()
-                .ok_or_else(|| ImportError::MissingBuffer {
-                    index: buffer.index(),
-                    uri: "the .glb's binary chunk".to_string(),
-                }),
-            Source::Uri(uri) => {
-                files
-                    .get(uri)
-                    .map(Vec::as_slice)
-                    .ok_or_else(|| ImportError::MissingBuffer {
-                        index: buffer.index(),
-                        uri: uri.to_string(),
-                    })
-            }
-        })
-        .collect::<Result<Vec<&[u8]>, ImportError>>()?;
+    let FileParts {
+        parts,
+        materials,
+        light_direction,
+        camera,
+        notes,
+    } = read_file(bytes, files)?;
+    classify(parts, materials, light_direction, camera, notes, options)
+}
 
-    let materials: Vec<ImportedMaterial> = gltf.materials().map(read_material).collect();
+/// Every triangle primitive of the file's scene in world space, in the file's order (depth
+/// first), before screens and mirrors are told apart.
+pub fn read_triangles(
+    bytes: &[u8],
+    files: &HashMap<String, Vec<u8>>,
+) -> Result<Vec<ImportedMesh>, ImportError> {
+    Ok(read_file(bytes, files)?
+        .parts
+        .into_iter()
+        .map(|p| p.mesh)
+        .collect())
+}
+
+/// What a file holds, read: its parts, materials, light and camera, and notes.
+struct FileParts {
+    parts: Vec<Part>,
+    materials: Vec<ImportedMaterial>,
+    light_direction: Option<Vec3>,
+    camera: Option<ImportedCamera>,
+    notes: Vec<String>,
+}
+
+fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts, ImportError> {
+    let file = GltfFile::parse(bytes, files)?;
+    if let Some(required) = file
+        .extensions_required()
+        .find(|e| !READABLE_EXTENSIONS.contains(e))
+    {
+        return Err(ImportError::RequiredExtension(required.to_string()));
+    }
+    let file_materials = file.materials();
+    let materials: Vec<ImportedMaterial> = file_materials
+        .iter()
+        .enumerate()
+        .map(|(i, m)| ImportedMaterial {
+            name: m
+                .name
+                .map_or_else(|| format!("material {i}"), str::to_string),
+            base_color: m.base_color,
+            base_color_image: m.base_color_image,
+            metallic: m.metallic,
+            roughness: m.roughness,
+        })
+        .collect();
     let mut notes = Vec::new();
     let mut parts = Vec::new();
     let mut light_direction = None;
     let mut camera = None;
-    let scene = gltf.default_scene().or_else(|| gltf.scenes().next());
-    let mut stack: Vec<(gltf::Node, Mat4)> = scene
-        .iter()
-        .flat_map(|s| s.nodes())
+    // Depth first, in the file's order (a stack, so each level is pushed reversed); a node met
+    // again (a cycle, which glTF forbids) is refused rather than followed for ever.
+    let mut stack: Vec<(usize, Mat4)> = file
+        .scene_roots()
+        .into_iter()
+        .rev()
         .map(|n| (n, Mat4::IDENTITY))
         .collect();
-    while let Some((node, parent)) = stack.pop() {
-        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
-        stack.extend(node.children().map(|child| (child, world)));
+    let mut visited = std::collections::HashSet::new();
+    while let Some((node_index, parent)) = stack.pop() {
+        if !visited.insert(node_index) {
+            return Err(ImportError::Parse(format!(
+                "node {node_index} is reached twice: glTF nodes form a tree"
+            )));
+        }
+        let node = file.node(node_index)?;
+        let world = parent * node.local;
+        stack.extend(node.children.iter().rev().map(|&child| (child, world)));
         let node_name = node
-            .name()
-            .map_or_else(|| format!("node {}", node.index()), str::to_string);
-        if let Some(light) = node.light() {
-            match light.kind() {
-                gltf::khr_lights_punctual::Kind::Directional if light_direction.is_none() => {
-                    light_direction = world.transform_vector3(Vec3::Z).try_normalize();
-                }
-                _ => notes.push(format!(
+            .name
+            .map_or_else(|| format!("node {node_index}"), str::to_string);
+        if let Some(light) = node.light {
+            if file.light_is_directional(light) && light_direction.is_none() {
+                light_direction = world.transform_vector3(Vec3::Z).try_normalize();
+            } else {
+                notes.push(format!(
                     "light `{node_name}`: only the first directional light is used"
-                )),
+                ));
             }
         }
-        if let Some(cam) = node.camera() {
-            match cam.projection() {
-                gltf::camera::Projection::Perspective(p) if camera.is_none() => {
+        if let Some(cam) = node.camera {
+            match file.perspective(cam) {
+                Some((yfov, znear, zfar)) if camera.is_none() => {
                     camera = Some(ImportedCamera {
                         name: node_name.clone(),
                         eye: world.transform_point3(Vec3::ZERO),
                         forward: world.transform_vector3(-Vec3::Z).normalize_or(-Vec3::Z),
                         up: world.transform_vector3(Vec3::Y).normalize_or(Vec3::Y),
-                        fov_y_deg: p.yfov().to_degrees(),
-                        near: p.znear(),
-                        far: p.zfar(),
+                        fov_y_deg: yfov.to_degrees(),
+                        near: znear,
+                        far: zfar,
                     });
                 }
                 _ => notes.push(format!(
@@ -278,40 +498,35 @@ pub fn import_gltf(
                 )),
             }
         }
-        let Some(mesh) = node.mesh() else { continue };
-        let extras_video = has_video_extras(node.extras()) || has_video_extras(mesh.extras());
-        let extras_mirror = mirror_extras(node.extras()).or(mirror_extras(mesh.extras()));
-        for primitive in mesh.primitives() {
-            if primitive.mode() != gltf::mesh::Mode::Triangles {
+        let Some(mesh_index) = node.mesh else {
+            continue;
+        };
+        let mesh = file.mesh(mesh_index)?;
+        let extras_video = has_video_extras(node.extras) || has_video_extras(mesh.extras);
+        let extras_mirror = mirror_extras(node.extras).or(mirror_extras(mesh.extras));
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            if primitive.mode != TRIANGLES {
                 notes.push(format!(
-                    "mesh `{node_name}` primitive {}: {:?} are not drawn, only triangles",
-                    primitive.index(),
-                    primitive.mode()
+                    "mesh `{node_name}` primitive {p}: mode {} is not drawn, only triangles",
+                    primitive.mode
                 ));
                 continue;
             }
-            let material = primitive.material();
+            let material = primitive.material.and_then(|i| file_materials.get(i));
             let mut names = vec![node_name.clone()];
-            names.extend(mesh.name().map(str::to_string));
-            names.extend(material.name().map(str::to_string));
-            let video_texture = material
-                .pbr_metallic_roughness()
-                .base_color_texture()
-                .and_then(|info| info.texture().extensions().cloned())
-                .is_some_and(|ext| {
-                    ext.contains_key("KHR_texture_video") || ext.contains_key("EXT_texture_video")
-                });
-            let name = if mesh.primitives().len() > 1 {
-                format!("{node_name} (primitive {})", primitive.index())
+            names.extend(mesh.name.map(str::to_string));
+            names.extend(material.and_then(|m| m.name).map(str::to_string));
+            let name = if mesh.primitives.len() > 1 {
+                format!("{node_name} (primitive {p})")
             } else {
                 node_name.clone()
             };
             parts.push(Part {
-                mesh: read_primitive(&primitive, &buffers, world, name)?,
+                mesh: read_primitive(&file, primitive, world, name)?,
                 names,
                 extras_video,
                 extras_mirror,
-                video_texture,
+                video_texture: material.is_some_and(|m| m.video_texture),
             });
         }
     }
@@ -321,7 +536,24 @@ pub fn import_gltf(
     if vertices > limit {
         return Err(ImportError::TooLarge { vertices, limit });
     }
+    Ok(FileParts {
+        parts,
+        materials,
+        light_direction,
+        camera,
+        notes,
+    })
+}
 
+/// The screens and mirrors among `parts`, by the first convention that finds any of each.
+fn classify(
+    parts: Vec<Part>,
+    materials: Vec<ImportedMaterial>,
+    light_direction: Option<Vec3>,
+    camera: Option<ImportedCamera>,
+    mut notes: Vec<String>,
+    options: &ImportOptions,
+) -> Result<ImportedScene, ImportError> {
     for name in options.screens.iter().chain(&options.mirrors) {
         if !parts.iter().any(|p| p.names.contains(name)) {
             notes.push(format!("no node, mesh or material is named `{name}`"));
@@ -372,10 +604,17 @@ pub fn import_gltf(
                 name: part.mesh.name.clone(),
                 why,
             })?;
-        let roughness = part
-            .extras_mirror
-            .flatten()
-            .or_else(|| material_of(&part).map(|m| m.roughness))
+        let extras = part.extras_mirror.unwrap_or_default();
+        let material = material_of(&part);
+        let roughness = extras
+            .roughness
+            .or(material.map(|m| m.roughness))
+            .unwrap_or(0.0)
+            .clamp(0.0, 1.0);
+        // A metal reflects as much as it is metallic; glTF's default material is not.
+        let reflectivity = extras
+            .reflectivity
+            .or(material.map(|m| m.metallic))
             .unwrap_or(0.0)
             .clamp(0.0, 1.0);
         mirrors.push(ImportedMirror {
@@ -383,7 +622,9 @@ pub fn import_gltf(
             plane,
             outline,
             roughness,
+            reflectivity,
             found_by,
+            mesh: meshes.len(),
         });
         // A mirror is drawn too: its own material where nothing is reflected.
         meshes.push(part.mesh);
@@ -403,27 +644,33 @@ fn named(part: &Part, names: &[String]) -> bool {
     part.names.iter().any(|n| names.contains(n))
 }
 
-fn extras_value(extras: &gltf::json::Extras) -> Option<serde_json::Value> {
-    serde_json::from_str(extras.as_ref()?.get()).ok()
-}
-
 /// `{"video": true}`.
-fn has_video_extras(extras: &gltf::json::Extras) -> bool {
-    extras_value(extras).is_some_and(|v| v.get("video") == Some(&serde_json::Value::Bool(true)))
+fn has_video_extras(extras: Option<&serde_json::Value>) -> bool {
+    extras.is_some_and(|v| v.get("video") == Some(&serde_json::Value::Bool(true)))
 }
 
-/// `{"mirror": {...}}` (or `"mirror": true`): `Some(roughness if given)`.
-fn mirror_extras(extras: &gltf::json::Extras) -> Option<Option<f32>> {
-    let value = extras_value(extras)?;
-    let mirror = value.get("mirror")?;
-    match mirror {
-        serde_json::Value::Bool(true) => Some(None),
-        serde_json::Value::Object(fields) => Some(
-            fields
-                .get("roughness")
-                .and_then(serde_json::Value::as_f64)
-                .map(|r| r as f32),
-        ),
+/// What `{"mirror": {"roughness": r, "reflectivity": k}}` (or `"mirror": true`) says; each
+/// number optional.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct MirrorExtras {
+    roughness: Option<f32>,
+    reflectivity: Option<f32>,
+}
+
+fn mirror_extras(extras: Option<&serde_json::Value>) -> Option<MirrorExtras> {
+    let value = extras?;
+    let number = |fields: &serde_json::Map<String, serde_json::Value>, key: &str| {
+        fields
+            .get(key)
+            .and_then(serde_json::Value::as_f64)
+            .map(|x| x as f32)
+    };
+    match value.get("mirror")? {
+        serde_json::Value::Bool(true) => Some(MirrorExtras::default()),
+        serde_json::Value::Object(fields) => Some(MirrorExtras {
+            roughness: number(fields, "roughness"),
+            reflectivity: number(fields, "reflectivity"),
+        }),
         _ => None,
     }
 }
@@ -442,45 +689,32 @@ fn first_convention(
     (Vec::new(), parts)
 }
 
-fn read_material(material: gltf::Material) -> ImportedMaterial {
-    let pbr = material.pbr_metallic_roughness();
-    ImportedMaterial {
-        name: material.name().map_or_else(
-            || format!("material {}", material.index().unwrap_or(0)),
-            str::to_string,
-        ),
-        base_color: Vec4::from_array(pbr.base_color_factor()),
-        base_color_image: pbr
-            .base_color_texture()
-            .map(|info| info.texture().source().index()),
-        metallic: pbr.metallic_factor(),
-        roughness: pbr.roughness_factor(),
-    }
-}
-
 /// A triangle primitive's vertices in world space (`world` applied; normals by its inverse
 /// transpose), its indices (0, 1, 2, ... where it has none).
 fn read_primitive(
-    primitive: &gltf::Primitive,
-    buffers: &[&[u8]],
+    file: &GltfFile,
+    primitive: &gltf_file::Primitive,
     world: Mat4,
     name: String,
 ) -> Result<ImportedMesh, ImportError> {
-    let reader = primitive.reader(|buffer| buffers.get(buffer.index()).copied());
     let bad = |what: &str| ImportError::BadMesh {
         mesh: name.clone(),
         what: what.to_string(),
     };
-    let positions: Vec<Vec3> = reader
-        .read_positions()
-        .ok_or_else(|| bad("it has no positions (or its buffer is too short)"))?
+    let position = primitive
+        .position
+        .ok_or_else(|| bad("it has no positions"))?;
+    let positions: Vec<Vec3> = file
+        .read_floats::<3>(position)
+        .map_err(|e| bad(&e))?
+        .into_iter()
         .map(|p| world.transform_point3(Vec3::from_array(p)))
         .collect();
     if positions.iter().any(|p| !p.is_finite()) {
         return Err(bad("a position is not a finite number"));
     }
-    let indices: Vec<u32> = match reader.read_indices() {
-        Some(indices) => indices.into_u32().collect(),
+    let indices: Vec<u32> = match primitive.indices {
+        Some(accessor) => file.read_indices(accessor).map_err(|e| bad(&e))?,
         None => (0..positions.len() as u32).collect(),
     };
     if indices.len() % 3 != 0 {
@@ -493,8 +727,11 @@ fn read_primitive(
         )));
     }
     let normal_from_local = Mat3::from_mat4(world).inverse().transpose();
-    let normals: Vec<Vec3> = match reader.read_normals() {
-        Some(normals) => normals
+    let normals: Vec<Vec3> = match primitive.normal {
+        Some(accessor) => file
+            .read_floats::<3>(accessor)
+            .map_err(|e| bad(&e))?
+            .into_iter()
             .map(|n| (normal_from_local * Vec3::from_array(n)).normalize_or(Vec3::Y))
             .collect(),
         None => {
@@ -511,8 +748,13 @@ fn read_primitive(
             normals
         }
     };
-    let uvs: Vec<Vec2> = match reader.read_tex_coords(0) {
-        Some(uvs) => uvs.into_f32().map(Vec2::from_array).collect(),
+    let uvs: Vec<Vec2> = match primitive.uv {
+        Some(accessor) => file
+            .read_floats::<2>(accessor)
+            .map_err(|e| bad(&e))?
+            .into_iter()
+            .map(Vec2::from_array)
+            .collect(),
         None => vec![Vec2::ZERO; positions.len()],
     };
     if normals.len() != positions.len() || uvs.len() != positions.len() {
@@ -526,7 +768,7 @@ fn read_primitive(
         normals,
         uvs,
         indices,
-        material: primitive.material().index(),
+        material: primitive.material,
     })
 }
 
@@ -587,7 +829,18 @@ fn planar_outline(mesh: &ImportedMesh) -> Result<(Plane, Vec<Vec3>), String> {
             "it is not a convex polygon: its triangles cover {covered:.4} of the {hull_area:.4} inside its outline"
         ));
     }
-    let outline = hull.iter().map(|q| centre + q.x * u + q.y * v).collect();
+    // Each corner is the file's own vertex there, not one rebuilt from the plane's axes
+    // (which would move it by rounding).
+    let outline = hull
+        .iter()
+        .map(|q| {
+            *mesh
+                .positions
+                .iter()
+                .min_by(|a, b| local(**a).distance(*q).total_cmp(&local(**b).distance(*q)))
+                .expect("a hull has vertices")
+        })
+        .collect();
     Ok((plane, outline))
 }
 

@@ -929,6 +929,11 @@ impl App {
                 "vertexBudget is {budget}, not a whole number of vertices"
             )));
         }
+        if self.renderer.scene().imported.is_some() {
+            return Err(js_error(
+                "vertexBudget: a glTF scene's vertices are its own (the budget tessellates the built-in room)",
+            ));
+        }
         self.change_scene(|scene| scene.vertex_budget = budget.min(f64::from(u32::MAX)) as u32)
     }
 
@@ -950,6 +955,75 @@ impl App {
     pub fn set_scene(&mut self, json: &str) -> Result<(), JsValue> {
         let scene = Scene::from_json(json).map_err(js_error)?;
         self.renderer.set_scene(scene).map_err(js_error)
+    }
+
+    /// Replaces the scene by a user's glTF 2.0 file, a .glb (or a .gltf whose buffers are in
+    /// it): its screen, mirror, light and camera, found as src/scene_import.rs says. Returns
+    /// what was found, `{ screens, mirrors, vertices, notes }` (names, the vertex count, what
+    /// was left out); an error names the part at fault and keeps the previous scene.
+    /// `settings`, the JSON of a scene (`sceneJson`), gives the camera and the floor's
+    /// reflectivity, roughness and Fresnel in place of the file's: a rebuild after a lost GPU
+    /// keeps what the user had set.
+    #[wasm_bindgen(js_name = loadSceneGltf)]
+    pub fn load_scene_gltf(
+        &mut self,
+        bytes: &[u8],
+        settings: Option<String>,
+    ) -> Result<JsValue, JsValue> {
+        let imported = crate::scene_import::import_gltf(
+            bytes,
+            &std::collections::HashMap::new(),
+            &crate::scene_import::ImportOptions::default(),
+        )
+        .map_err(js_error)?;
+        let (mut scene, notes) = imported.to_scene().map_err(js_error)?;
+        if let Some(settings) = settings {
+            let kept = Scene::from_json(&settings).map_err(js_error)?;
+            scene.camera = kept.camera;
+            scene.floor.reflectivity = kept.floor.reflectivity;
+            scene.floor.roughness = kept.floor.roughness;
+            scene.floor.fresnel_f0 = kept.floor.fresnel_f0;
+        }
+        let names = |names: Vec<&str>| {
+            names
+                .into_iter()
+                .map(JsValue::from)
+                .collect::<js_sys::Array>()
+        };
+        // What is drawn: the first of each (one screen and one mirror for now; the notes say so).
+        let summary = js_sys::Object::new();
+        set_field(
+            &summary,
+            "screens",
+            names(
+                imported
+                    .screens
+                    .iter()
+                    .take(1)
+                    .map(|s| s.name.as_str())
+                    .collect(),
+            ),
+        );
+        set_field(
+            &summary,
+            "mirrors",
+            names(
+                imported
+                    .mirrors
+                    .iter()
+                    .take(1)
+                    .map(|m| m.name.as_str())
+                    .collect(),
+            ),
+        );
+        self.renderer.set_scene(scene).map_err(js_error)?;
+        set_field(&summary, "vertices", self.renderer.vertex_count() as f64);
+        set_field(
+            &summary,
+            "notes",
+            names(notes.iter().map(String::as_str).collect()),
+        );
+        Ok(summary.into())
     }
 
     /// Feeds the screen from another `<video>` element (its next frame is uploaded).

@@ -1,22 +1,126 @@
 //! A user's glTF scene (src/scene_import.rs): the paper's room written as a .glb and read
-//! back gives its own triangles, screen, floor, light and camera; each convention that marks
-//! a screen or a mirror finds it, an explicit mark wins over a guess; and each shape a screen
-//! or a mirror cannot have is refused by name, saying why.
+//! back gives its own triangles, screen, floor, light and camera, and every method draws it as
+//! it draws the built-in room; each convention that marks a screen or a mirror finds it, an
+//! explicit mark wins over a guess; and each shape a screen or a mirror cannot have is refused
+//! by name, saying why.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
 
 use std::collections::HashMap;
 
 use glam::{Vec2, Vec3};
 use serde_json::json;
+use video_reflection::headless::render_to_rgba;
+use video_reflection::scene::PAPER_VIEWS;
 use video_reflection::scene_import::{import_gltf, FoundBy, ImportError, ImportOptions};
-use video_reflection::Scene;
+use video_reflection::{Method, Scene};
 use video_reflection_lab::glb::{from_scene, write_glb, GlbMaterial, GlbMesh, GlbScene};
+use video_reflection_lab::metrics::mean_abs_difference;
 
 fn import(scene: &GlbScene) -> Result<video_reflection::scene_import::ImportedScene, ImportError> {
-    import_gltf(
-        &write_glb(scene),
-        &HashMap::new(),
-        &ImportOptions::default(),
-    )
+    let bytes = write_glb(scene);
+    agrees_with_the_gltf_crate(&bytes, &HashMap::new());
+    import_gltf(&bytes, &HashMap::new(), &ImportOptions::default())
+}
+
+/// Our reader (src/scene_import/gltf_file.rs) against the `gltf` crate's, which the component
+/// does not link for its size: for every triangle primitive of the file, in the same order,
+/// the same world positions (to rounding) and normals, the same texture coordinates, indices
+/// and material. Files the
+/// crate refuses are skipped here (their refusal is tested apart).
+fn agrees_with_the_gltf_crate(bytes: &[u8], files: &HashMap<String, Vec<u8>>) {
+    let Ok(gltf) = gltf::Gltf::from_slice(bytes) else {
+        return;
+    };
+    let buffers: Vec<&[u8]> = gltf
+        .buffers()
+        .map(|b| match b.source() {
+            gltf::buffer::Source::Bin => gltf.blob.as_deref().unwrap_or(&[]),
+            gltf::buffer::Source::Uri(uri) => files.get(uri).map_or(&[][..], Vec::as_slice),
+        })
+        .collect();
+    let mut theirs = Vec::new();
+    let mut stack: Vec<(gltf::Node, glam::Mat4)> = gltf
+        .default_scene()
+        .or_else(|| gltf.scenes().next())
+        .iter()
+        .flat_map(|s| s.nodes())
+        .map(|n| (n, glam::Mat4::IDENTITY))
+        .collect();
+    stack.reverse();
+    while let Some((node, parent)) = stack.pop() {
+        let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
+        let children: Vec<gltf::Node> = node.children().collect();
+        stack.extend(children.into_iter().rev().map(|c| (c, world)));
+        let Some(mesh) = node.mesh() else { continue };
+        for primitive in mesh
+            .primitives()
+            .filter(|p| p.mode() == gltf::mesh::Mode::Triangles)
+        {
+            let reader = primitive.reader(|b| buffers.get(b.index()).copied());
+            let positions: Vec<Vec3> = reader
+                .read_positions()
+                .unwrap()
+                .map(|p| world.transform_point3(Vec3::from(p)))
+                .collect();
+            let normal_from_local = glam::Mat3::from_mat4(world).inverse().transpose();
+            let normals: Option<Vec<Vec3>> = reader.read_normals().map(|n| {
+                n.map(|n| (normal_from_local * Vec3::from(n)).normalize())
+                    .collect()
+            });
+            let uvs: Option<Vec<Vec2>> = reader
+                .read_tex_coords(0)
+                .map(|t| t.into_f32().map(Vec2::from).collect());
+            let indices: Option<Vec<u32>> = reader.read_indices().map(|i| i.into_u32().collect());
+            theirs.push((
+                positions,
+                normals,
+                uvs,
+                indices,
+                primitive.material().index(),
+            ));
+        }
+    }
+    let ours = video_reflection::scene_import::read_triangles(bytes, files).unwrap();
+    assert_eq!(ours.len(), theirs.len(), "primitives");
+    for (mine, (positions, normals, uvs, indices, material)) in ours.iter().zip(&theirs) {
+        // The same to rounding: the two compose a node's translation, rotation and scale in
+        // another order of operations (a few units in the last place).
+        assert_eq!(
+            mine.positions.len(),
+            positions.len(),
+            "{}: positions",
+            mine.name
+        );
+        for (a, b) in mine.positions.iter().zip(positions) {
+            assert!(
+                a.distance(*b) <= 1e-6 * (1.0 + b.length()),
+                "{}: position {a} against {b}",
+                mine.name
+            );
+        }
+        if let Some(normals) = normals {
+            for (a, b) in mine.normals.iter().zip(normals) {
+                assert!(
+                    a.distance(*b) < 1e-6,
+                    "{}: normal {a} against {b}",
+                    mine.name
+                );
+            }
+        }
+        if let Some(uvs) = uvs {
+            assert_eq!(&mine.uvs, uvs, "{}: texture coordinates", mine.name);
+        }
+        let all: Vec<u32> = (0..positions.len() as u32).collect();
+        assert_eq!(
+            &mine.indices,
+            indices.as_ref().unwrap_or(&all),
+            "{}: indices",
+            mine.name
+        );
+        assert_eq!(mine.material, *material, "{}: material", mine.name);
+    }
 }
 
 fn near(a: Vec3, b: Vec3, what: &str) {
@@ -87,10 +191,70 @@ fn the_paper_room_written_as_glb_reads_back_as_itself() {
 /// The sample scene `make scenes` wrote and we ship is the paper's room as this code writes it.
 #[test]
 fn the_committed_paper_room_is_the_paper_room() {
+    paper_room_reads_back(&committed_paper_room());
+}
+
+fn committed_paper_room() -> Vec<u8> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/www/scenes/paper-room.glb");
     let bytes =
         std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e} (make scenes writes it)"));
-    paper_room_reads_back(&bytes);
+    agrees_with_the_gltf_crate(&bytes, &HashMap::new());
+    bytes
+}
+
+/// The one path a user's scene takes, drawn: the committed paper-room.glb, made a scene, is
+/// drawn by every method as the built-in room is, from the file's camera and from the paper's
+/// view (a). Metric: mean absolute sRGB difference over the whole frame (every pixel is the
+/// scene's). The two are the same triangles in the same order, lit alike, and differ only by
+/// what the file rounds (the look-at point, which the file holds as a direction, and the
+/// floor's corners, refitted from the mirror's outline), each within 1e-5 m: measured 0.0000
+/// on lavapipe, at most 0.02 on SwiftShader (`texture@0.5`; the others 0.0005 at most). The
+/// bound, 0.25, is a few hundred edge pixels turning the other way on another rasteriser; the
+/// floor's colour 10% off is 2.4, one object missing tens.
+#[test]
+fn the_imported_paper_room_draws_as_the_built_in_one_by_every_method() {
+    let imported = import_gltf(
+        &committed_paper_room(),
+        &HashMap::new(),
+        &ImportOptions::default(),
+    )
+    .unwrap();
+    let (from_file, notes) = imported.to_scene().unwrap();
+    assert!(notes.is_empty(), "{notes:?}");
+    let size = (320, 180);
+    let everywhere = vec![true; (size.0 * size.1) as usize];
+    let view_a = common::pose(PAPER_VIEWS[0].1, PAPER_VIEWS[0].2);
+    for (view, camera) in [("the file's view", None), ("view (a)", Some(view_a))] {
+        let mut built_in = Scene::default();
+        let mut file = from_file.clone();
+        if let Some(camera) = camera {
+            built_in.camera = camera;
+            file.camera = camera;
+        }
+        let mut ours = common::pattern_renderer(built_in);
+        let mut theirs = common::pattern_renderer(file);
+        assert_eq!(ours.vertex_count(), theirs.vertex_count());
+        for method in Method::all() {
+            ours.set_method(method);
+            theirs.set_method(method);
+            let a = render_to_rgba(&mut ours, size).unwrap();
+            let b = render_to_rgba(&mut theirs, size).unwrap();
+            let difference = mean_abs_difference(&a, &b, &everywhere);
+            println!("{view}, {}: {difference:.4}", method.name());
+            if difference > 0.25 {
+                let path = common::save_failure(
+                    &format!("import-{}", method.name()),
+                    size,
+                    &[("built-in", &a), ("from-the-file", &b)],
+                );
+                panic!(
+                    "{} from {view}: the file's room differs from the built-in one by {difference:.3} (images: {})",
+                    method.name(),
+                    path.display()
+                );
+            }
+        }
+    }
 }
 
 fn paper_room_reads_back(bytes: &[u8]) {
@@ -347,6 +511,7 @@ fn gltf_with(extra: serde_json::Value) -> (Vec<u8>, HashMap<String, Vec<u8>>) {
 #[test]
 fn a_gltf_with_its_files_a_video_texture_and_extensions_it_cannot_read() {
     let (text, files) = gltf_with(json!({}));
+    agrees_with_the_gltf_crate(&text, &files);
     let imported = import_gltf(&text, &files, &ImportOptions::default()).unwrap();
     assert_eq!(imported.screens.len(), 1);
     assert_eq!(imported.screens[0].found_by, FoundBy::VideoTexture);
@@ -374,4 +539,56 @@ fn a_gltf_with_its_files_a_video_texture_and_extensions_it_cannot_read() {
     .unwrap_err()
     .to_string();
     assert!(error.starts_with("not a glTF 2.0 file"), "{error}");
+}
+
+/// The parts of glTF the .glb writer does not use, read as the `gltf` crate reads them: a
+/// parent with translation, rotation and scale over a child with a matrix, an interleaved
+/// buffer view (positions and normals in one stride), 16-bit indices, texture coordinates as
+/// normalised bytes, and a primitive without indices.
+#[test]
+fn our_reader_reads_transforms_strides_and_packed_data_as_the_gltf_crate_does() {
+    // Interleaved: position (12 bytes) and normal (12 bytes), stride 24; four vertices.
+    let quad: [[f32; 6]; 4] = [
+        [0., 0., 0., 0., 0., 1.],
+        [1., 0., 0., 0., 0., 1.],
+        [1., 1., 0., 0., 0., 1.],
+        [0., 1., 0., 0., 0., 1.],
+    ];
+    let mut bin: Vec<u8> = bytemuck::cast_slice(&quad).to_vec(); // 96 bytes
+    bin.extend_from_slice(bytemuck::cast_slice(&[0u16, 1, 2, 0, 2, 3])); // 12 bytes at 96
+    bin.extend_from_slice(&[0, 0, 255, 0, 255, 255, 0, 255]); // uv bytes at 108
+    let document = json!({
+        "asset": { "version": "2.0" },
+        "scenes": [{ "nodes": [0] }],
+        "nodes": [
+            { "name": "parent", "translation": [1.0, 2.0, -3.0], "rotation": [0.0, 0.3826834, 0.0, 0.9238795], "scale": [2.0, 2.0, 2.0], "children": [1] },
+            { "name": "child", "mesh": 0, "matrix": [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.5, 0.0, 0.25, 1.0] },
+        ],
+        "meshes": [{ "primitives": [
+            { "attributes": { "POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 3 }, "indices": 2 },
+            { "attributes": { "POSITION": 4 } },
+        ] }],
+        "accessors": [
+            { "bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0., 0., 0.], "max": [1., 1., 0.] },
+            { "bufferView": 0, "byteOffset": 12, "componentType": 5126, "count": 4, "type": "VEC3" },
+            { "bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR" },
+            { "bufferView": 2, "componentType": 5121, "normalized": true, "count": 4, "type": "VEC2" },
+            { "bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0., 0., 0.], "max": [1., 1., 0.] },
+        ],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 96, "byteStride": 24 },
+            { "buffer": 0, "byteOffset": 96, "byteLength": 12 },
+            { "buffer": 0, "byteOffset": 108, "byteLength": 8 },
+        ],
+        "buffers": [{ "uri": "packed.bin", "byteLength": 116 }],
+    });
+    let text = serde_json::to_vec(&document).unwrap();
+    let files = HashMap::from([("packed.bin".to_string(), bin)]);
+    agrees_with_the_gltf_crate(&text, &files);
+    let meshes = video_reflection::scene_import::read_triangles(&text, &files).unwrap();
+    assert_eq!(meshes.len(), 2);
+    // Not vacuous: the transforms moved the quad, the bytes became (1, 1) at the far corner.
+    assert!(meshes[0].positions[0].distance(Vec3::ZERO) > 1.0);
+    assert_eq!(meshes[0].uvs[2], Vec2::new(1.0, 1.0));
+    assert_eq!(meshes[1].indices, [0, 1, 2]);
 }

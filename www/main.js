@@ -34,7 +34,12 @@ const VIEWS = {
   a: { label: '(a) Reflection', title: 'The paper’s view (a): looking down at the floor, only the reflection in view' },
   b: { label: '(b) Screen + reflection', title: 'The paper’s view (b): the screen and its reflection' },
 };
-const DEFAULTS = { method: 'geometric', view: 'b', res: 'fit', verts: 10494, refl: 0.45, rough: 0, f0: null };
+const DEFAULTS = { method: 'geometric', view: 'b', res: 'fit', verts: 10494, refl: 0.45, rough: 0, f0: null, scene: '' };
+/** The rooms the panel offers: '' the built-in one, else a glTF scene's address (make scenes). */
+const SCENES = [
+  { key: '', label: 'Paper room (built in)' },
+  { key: 'www/scenes/paper-room.glb', label: 'Paper room (glTF)' },
+];
 
 const canvas = document.getElementById('scene');
 const stage = document.getElementById('stage');
@@ -111,6 +116,8 @@ function readUrl() {
     warnings.push(`backend=${params.get('backend')} is not webgpu or webgl2; choosing automatically.`);
   } else state.backend = backend;
   if (params.has('method')) state.method = params.get('method').trim();
+  if (params.has('scene')) state.scene = params.get('scene').trim();
+  state.viewGiven = params.has('view') || params.has('eye') || params.has('at');
   if (params.has('view')) {
     const v = params.get('view').trim().toLowerCase();
     if (Object.hasOwn(VIEWS, v)) state.view = v;
@@ -165,12 +172,15 @@ function writeUrl() {
     const params = new URLSearchParams();
     if (state.backend) params.set('backend', state.backend);
     params.set('method', state.method);
+    // A scene from a file (dropped, chosen) has no address to write.
+    if (state.scene && !state.sceneIsFile) params.set('scene', state.scene);
     if (state.view === 'custom' && state.camera) {
       params.set('eye', state.camera.eye.map(round).join(','));
       params.set('at', state.camera.lookAt.map(round).join(','));
     } else params.set('view', state.view);
     params.set('res', state.res);
-    params.set('verts', String(state.verts));
+    // A glTF scene's vertices are its own.
+    if (!state.scene) params.set('verts', String(state.verts));
     params.set('refl', String(round(state.refl)));
     // Left out at their defaults: a mirror floor, Fresnel off.
     if (state.rough) params.set('rough', String(round(state.rough)));
@@ -308,6 +318,66 @@ function setComplexity(n) {
       setLoading('');
     }, 0),
   );
+}
+
+// --- the scene: the built-in room, or a glTF file ---------------------------------------
+
+let builtInScene = ''; // the built-in room's JSON, to go back to it
+
+/** What the page shows of the scene drawn: the panel's choice and the floor's settings. */
+function showScene(label) {
+  state.refl = view.reflectivity;
+  state.rough = view.roughness;
+  state.f0 = view.fresnelF0;
+  panel?.set({ scene: state.sceneIsFile ? 'file' : state.scene, sceneLabel: label, sceneOwnVertices: Boolean(state.scene), reflectivity: state.refl, roughness: state.rough, fresnelF0: state.f0, view: state.view, complexity: view.vertexBudget });
+  writeUrl();
+}
+
+/** Draws the glTF scene `source` (an address or a File), named `label`; on failure says why and
+ * keeps the scene drawn. Resolves to whether it was drawn. */
+async function loadScene(source, label, isFile) {
+  setLoading(`Loading the scene ${label}…`);
+  try {
+    const summary = await view.loadScene(source);
+    state.scene = isFile ? 'file' : source;
+    state.sceneIsFile = isFile;
+    // The file's own camera, a custom view.
+    state.view = 'custom';
+    state.camera = { eye: view.camera.eye, lookAt: view.camera.lookAt };
+    clearMessage('scene');
+    const notes = summary.notes.length ? ` Left out: ${summary.notes.join('; ')}.` : '';
+    showMessage('scene', `Scene ${label}: the video plays on "${summary.screens[0]}", reflected in "${summary.mirrors[0]}"; ${summary.vertices.toLocaleString('en-US')} vertices.${notes}`, 'info');
+    showScene(label);
+    return true;
+  } catch (err) {
+    showMessage('scene', `Could not load the scene ${label}: ${errorText(err)}. The room drawn before is kept.`, 'error');
+    showScene();
+    return false;
+  } finally {
+    setLoading('');
+  }
+}
+
+function setScene(key) {
+  if (key) {
+    loadScene(key, key, false);
+    return;
+  }
+  if (!guarded('scene', 'Could not go back to the built-in room', () => view.setScene(builtInScene))) return;
+  clearMessage('scene');
+  Object.assign(state, { scene: '', sceneIsFile: false, verts: view.vertexBudget, view: 'b' });
+  view.setCamera(VIEWS.b);
+  state.camera = { eye: view.camera.eye, lookAt: view.camera.lookAt };
+  showScene();
+}
+
+function useSceneFile(file) {
+  if (file) loadScene(file, `"${file.name}"`, true);
+}
+
+/** A file for the scene rather than the video: a glTF binary. */
+function isSceneFile(file) {
+  return /\.glb$/i.test(file?.name || '') || file?.type === 'model/gltf-binary';
 }
 
 // --- video sources ------------------------------------------------------------------
@@ -506,7 +576,9 @@ function watchDrops() {
     e.preventDefault();
     depth = 0;
     document.body.classList.remove('dragging');
-    useFile(e.dataTransfer.files[0]);
+    const file = e.dataTransfer.files[0];
+    if (isSceneFile(file)) useSceneFile(file);
+    else useFile(file);
   });
 }
 
@@ -600,6 +672,16 @@ async function main() {
     return;
   }
   view.addEventListener('restored', () => clearMessage('renderer'));
+  builtInScene = view.sceneJson();
+  // A glTF scene from the address first: its camera and its floor are then the defaults that
+  // the rest of the address changes.
+  const fromUrl = { ...state };
+  state.scene = '';
+  if (fromUrl.scene && (await loadScene(fromUrl.scene, fromUrl.scene, false))) {
+    Object.assign(state, { refl: fromUrl.refl, rough: fromUrl.rough, f0: fromUrl.f0 });
+    if (!fromUrl.viewGiven) Object.assign(state, { view: 'custom', camera: { eye: view.camera.eye, lookAt: view.camera.lookAt } });
+    else Object.assign(state, { view: fromUrl.view, camera: fromUrl.camera });
+  }
 
   // Initial state from the URL; each part that fails is reported and left at its default.
   if (!guarded('method', `Unknown reflection method "${state.method}" in the URL (available: ${view.methods.join(', ')})`, () => view.setMethod(state.method))) {
@@ -611,7 +693,7 @@ async function main() {
   state.rough = view.roughness;
   if (state.f0 !== DEFAULTS.f0 && !guarded('fresnel', 'f0 in the URL', () => view.setFresnelF0(state.f0))) state.f0 = view.fresnelF0;
   state.f0 = view.fresnelF0;
-  if (state.verts !== view.vertexBudget) {
+  if (!state.scene && state.verts !== view.vertexBudget) {
     setLoading(`Building the scene with ${state.verts.toLocaleString('en-US')} vertices…`);
     if (!guarded('complexity', 'verts in the URL', () => view.setVertexBudget(state.verts))) state.verts = view.vertexBudget;
   }
@@ -628,8 +710,11 @@ async function main() {
     resolutions: RESOLUTIONS,
     complexities: COMPLEXITIES,
     views: Object.entries(VIEWS).map(([key, v]) => ({ key, label: v.label, title: v.title, shortcut: key.toUpperCase() })),
+    scenes: SCENES,
     on: {
       method: setMethod,
+      scene: setScene,
+      sceneFile: useSceneFile,
       view: setView,
       reset: resetView,
       reflectivity: setReflectivity,
@@ -652,7 +737,7 @@ async function main() {
       hide: togglePanel,
     },
   });
-  panel.set({ method: view.method, view: state.view, reflectivity: state.refl, roughness: state.rough, fresnelF0: state.f0, resolution: state.res, complexity: view.vertexBudget });
+  panel.set({ method: view.method, view: state.view, reflectivity: state.refl, roughness: state.rough, fresnelF0: state.f0, resolution: state.res, complexity: view.vertexBudget, scene: state.scene, sceneLabel: state.scene, sceneOwnVertices: Boolean(state.scene) });
   updateVideo();
   mountBenchmarkSection();
 
@@ -666,11 +751,14 @@ async function main() {
   for (const w of warnings) showMessage(`url-${w}`, `In the address: ${w}`, 'warn');
   writeUrl();
 
-  view.addEventListener('ready', () => {
+  const ready = () => {
     setLoading('');
     document.body.dataset.ready = '1';
     window.videoReflection.ready = true;
-  });
+  };
+  // Drawn already while a glTF scene from the address loaded: ready now.
+  if (view.ready) queueMicrotask(ready);
+  else view.addEventListener('ready', ready, { once: true });
   // The panel follows the component's frames: none are drawn while the tab is hidden.
   view.addEventListener('frame', () => {
     const s = view.stats();

@@ -1,8 +1,8 @@
 // The control panel: plain DOM, no framework. It only shows controls and calls back; the
 // page (main.js) owns the state and the renderer.
 //
-//   const panel = buildPanel(container, { methods, resolutions, complexities, views, on: {...} });
-//   panel.set({ method, view, reflectivity, roughness, fresnelF0, resolution, complexity });
+//   const panel = buildPanel(container, { methods, resolutions, complexities, views, scenes, on: {...} });
+//   panel.set({ method, view, reflectivity, roughness, fresnelF0, resolution, complexity, scene, sceneLabel });
 //                                                   // reflect state (fresnelF0 null: off)
 //   panel.setVideo({ label, paused, time, duration, loop, loading });
 //   panel.setStats(stats);   // VideoReflection.stats()
@@ -41,8 +41,10 @@ const GRAPH_MS = 100; // the graph's full height, ms
  * @param {{key: string, label: string}[]} o.resolutions
  * @param {number[]} o.complexities
  * @param {{key: string, label: string, title: string, shortcut: string}[]} o.views
+ * @param {{key: string, label: string}[]} o.scenes  the rooms to choose from ('' is the built-in)
  * @param {object} o.on  callbacks: method(name), view(key), reset(), reflectivity(v),
- *   roughness(v), fresnel(f0, or null: off), resolution(key), complexity(n), sample(),
+ *   roughness(v), fresnel(f0, or null: off), resolution(key), complexity(n), scene(key),
+ *   sceneFile(File), sample(),
  *   file(File), url(string), webcam(), playPause(), seek(seconds), loop(bool), hide()
  */
 export function buildPanel(container, o) {
@@ -191,7 +193,27 @@ export function buildPanel(container, o) {
   o.complexities.forEach((n, i) => addComplexity(n, i === 0 ? ' (paper)' : ''));
   complexity.addEventListener('change', () => on.complexity(Number(complexity.value)));
 
+  // The scene: the built-in room, a sample glTF scene, or the user's .glb.
+  const scene = el('select', { id: 'scene-choice', title: 'The room drawn: the built-in one, or a glTF scene with a screen and a mirror' });
+  for (const sc of o.scenes) scene.append(el('option', { value: sc.key, text: sc.label }));
+  scene.addEventListener('change', () => on.scene(scene.value));
+  const sceneInput = el('input', { type: 'file', id: 'scene-file', accept: '.glb,model/gltf-binary', className: 'visually-hidden' });
+  sceneInput.addEventListener('change', () => {
+    const file = sceneInput.files && sceneInput.files[0];
+    if (file) on.sceneFile(file);
+    sceneInput.value = '';
+  });
+  const sceneButton = el('label', { for: 'scene-file', className: 'button', role: 'button', tabindex: '0', text: '.glb…', title: 'Your glTF scene (.glb): its screen plays the video, its floor mirror reflects it' });
+  sceneButton.addEventListener('keydown', (e) => {
+    if (e.key === 'Enter' || e.key === ' ') {
+      e.preventDefault();
+      sceneInput.click();
+    }
+  });
+
   const settings = el('div', { className: 'grid' }, [
+    el('label', { for: 'scene-choice', text: 'Room' }),
+    el('span', { className: 'scene-row' }, [scene, sceneButton, sceneInput]),
     el('label', { for: 'reflectivity', text: 'Reflectivity' }),
     el('span', { className: 'slider' }, [reflectivity, reflectivityOut]),
     el('label', { for: 'roughness', text: 'Roughness' }),
@@ -328,6 +350,18 @@ export function buildPanel(container, o) {
       updateMaterialHint();
     }
     if (state.resolution !== undefined) resolution.value = state.resolution;
+    if (state.scene !== undefined) {
+      // A scene of its own (a file, an address from the URL) gets an entry of its own.
+      const value = String(state.scene);
+      let option = [...scene.options].find((opt) => opt.value === value);
+      if (!option) {
+        option = el('option', { value, text: value });
+        scene.append(option);
+      }
+      if (state.sceneLabel && !o.scenes.some((sc) => sc.key === value)) option.textContent = state.sceneLabel;
+      scene.value = value;
+    }
+    if (state.sceneOwnVertices !== undefined) complexity.disabled = state.sceneOwnVertices;
     if (state.complexity !== undefined) {
       const value = String(state.complexity);
       if (![...complexity.options].some((opt) => opt.value === value)) addComplexity(state.complexity);

@@ -1,7 +1,7 @@
 // Types for video-reflection-element.js: the <video-reflection> element, registered by
 // importing the module, which also re-exports the component's API (video-reflection.js).
 
-import type { Camera, ErrorKind, MethodName, Size, VideoReflection } from './video-reflection.js';
+import type { Camera, ErrorKind, MethodName, SceneSummary, Size, VideoReflection } from './video-reflection.js';
 
 export * from './video-reflection.js';
 
@@ -27,11 +27,13 @@ export interface VideoReflectionElementEventMap extends Omit<HTMLElementEventMap
   videoready: CustomEvent<{ src: string }>;
   videoerror: CustomEvent<{ message: string; src: string }>;
   restored: CustomEvent<{ why: string }>;
+  /** The `scene` attribute's glTF file drawn: what was found in it. */
+  sceneload: CustomEvent<SceneSummary>;
 }
 
 /**
- * `<video-reflection src method reflectivity roughness fresnel-f0 camera size vertex-budget
- * backend>`. Each setting
+ * `<video-reflection src scene method reflectivity roughness fresnel-f0 camera size
+ * vertex-budget backend>`. Each setting
  * is an attribute and a property kept in sync; a property reads the live value while the
  * renderer runs (else the attribute's, or null), and setting it sets the attribute. A refused
  * value is an 'error' event (kind 'input') and a message in the element, never an exception.
@@ -40,6 +42,10 @@ export declare class VideoReflectionElement extends HTMLElement {
   static readonly observedAttributes: string[];
   /** The video's address; '' when the source is a <video> child (or none). */
   src: string;
+  /** A glTF scene's address (.glb): its screen plays the video, its mirror reflects it; ''
+   * (no attribute): the built-in room. A file that fails is an 'error' event (kind 'input',
+   * attribute 'scene'), the scene drawn kept; one drawn is a 'sceneload' event. */
+  scene: string;
   /** Read when the renderer starts (changing it restarts it); null: the best available. */
   get backend(): 'webgpu' | 'webgl2' | null;
   set backend(value: 'webgpu' | 'webgl2' | null);

@@ -136,7 +136,7 @@ const STYLE = `
 const ElementBase = globalThis.HTMLElement ?? class {};
 
 export class VideoReflectionElement extends ElementBase {
-  static observedAttributes = ['src', 'backend', ...SETTINGS.map((s) => s.attribute)];
+  static observedAttributes = ['src', 'scene', 'backend', ...SETTINGS.map((s) => s.attribute)];
 
   // The settings' properties: the live value while the renderer runs, else the attribute's;
   // setting one sets the attribute, which the element applies.
@@ -163,6 +163,8 @@ export class VideoReflectionElement extends ElementBase {
 
   #view = null;
   #canvas = null;
+  #builtInScene = ''; // the built-in room's JSON, drawn again when the scene attribute goes
+  #sceneQueue = Promise.resolve(); // the scenes asked for, drawn in turn
   #canvasBackend = undefined; // the backend attribute the canvas's context was made for
   #message;
   #slot;
@@ -208,6 +210,20 @@ export class VideoReflectionElement extends ElementBase {
     this.#reflect('src', value, String);
   }
 
+  get scene() {
+    return this.getAttribute('scene') ?? '';
+  }
+
+  set scene(value) {
+    if (value !== null && value !== undefined && typeof value !== 'string' && !(value instanceof URL)) {
+      this.#inputError('scene', `scene must be a glTF file's address (a string or URL), got ${shown(value)}; kept ${shown(this.scene)}`);
+      return;
+    }
+    if (this.#messages.delete('attribute:scene')) this.#showMessages();
+    // '' is no scene attribute: the built-in room.
+    this.#reflect('scene', value === '' ? null : value, String);
+  }
+
   get backend() {
     const value = this.getAttribute('backend');
     return BACKENDS.includes(value) ? value : null;
@@ -241,7 +257,7 @@ export class VideoReflectionElement extends ElementBase {
 
   connectedCallback() {
     // Properties set before the element was defined shadow the class's accessors.
-    for (const name of ['src', 'backend', ...SETTINGS.map((s) => s.property)]) {
+    for (const name of ['src', 'scene', 'backend', ...SETTINGS.map((s) => s.property)]) {
       if (Object.hasOwn(this, name)) {
         const value = this[name];
         delete this[name];
@@ -262,6 +278,7 @@ export class VideoReflectionElement extends ElementBase {
     if (previous === value || !this.#view) return; // a starting renderer reads every attribute
     if (name === this.#appliedFromProperty) return; // #setProperty applied it already
     if (name === 'src') this.#sourceChanged();
+    else if (name === 'scene') this.#sceneChanged();
     else if (name === 'backend') {
       if (value !== null && !BACKENDS.includes(value)) {
         this.#inputError('backend', `backend="${value}" is not "webgpu" or "webgl2"; the renderer keeps drawing as it was`);
@@ -316,8 +333,43 @@ export class VideoReflectionElement extends ElementBase {
     this.#view = view;
     for (const type of FORWARDED_EVENTS) view.addEventListener(type, (event) => this.#forward(event));
     for (const setting of SETTINGS) this.#defaults[setting.property] = setting.read(view);
+    this.#builtInScene = view.sceneJson();
+    if (this.hasAttribute('scene')) this.#sceneChanged();
     for (const setting of SETTINGS) if (this.hasAttribute(setting.attribute)) this.#apply(setting);
     view.start();
+  }
+
+  /** Draws the `scene` attribute's glTF file, or the built-in room without one, after the
+   * scenes asked for before it (so the last one set is the one drawn, whichever file loads
+   * faster). */
+  #sceneChanged() {
+    this.#sceneQueue = this.#sceneQueue.then(() => this.#drawScene());
+  }
+
+  /** The `scene` attribute's scene drawn now; a file that fails keeps the scene drawn. The
+   * settings' attributes apply to the scene loaded. Never throws. */
+  async #drawScene() {
+    const view = this.#view;
+    if (!view) return;
+    const address = this.getAttribute('scene');
+    if (this.#messages.delete('attribute:scene')) this.#showMessages();
+    if (!address) {
+      try {
+        view.setScene(this.#builtInScene);
+      } catch (err) {
+        this.#inputError('scene', `the built-in room could not be drawn again: ${errorText(err)}`, err?.kind);
+      }
+      return;
+    }
+    try {
+      const summary = await view.loadScene(address);
+      if (view !== this.#view) return;
+      // The file's camera and floor, then what the element's attributes say.
+      for (const setting of SETTINGS) if (this.hasAttribute(setting.attribute) && setting.attribute !== 'vertex-budget') this.#apply(setting);
+      this.dispatchEvent(new CustomEvent('sceneload', { detail: summary }));
+    } catch (err) {
+      if (view === this.#view) this.#inputError('scene', `scene="${address}": ${errorText(err)}; kept the scene drawn`, err?.kind);
+    }
   }
 
   #stop() {

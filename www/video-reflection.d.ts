@@ -178,6 +178,18 @@ export interface StartupProfile {
   firstVideoFrame: number | null;
 }
 
+/** What loadScene found and drew: one screen and one mirror for now. */
+export interface SceneSummary {
+  /** The name of the screen drawn (a node's, else its mesh's). */
+  screens: string[];
+  /** The name of the mirror drawn, the floor the reflection lies on. */
+  mirrors: string[];
+  /** The vertices drawn once per view. */
+  vertices: number;
+  /** What was read but left out, and why (other screens and mirrors, lines, a camera roll). */
+  notes: string[];
+}
+
 export declare class VideoReflection extends EventTarget {
   readonly backend: 'WebGPU' | 'WebGL2';
   readonly adapter: string;
@@ -221,6 +233,11 @@ export declare class VideoReflection extends EventTarget {
   sceneJson(): string;
   /** Errors name the field at fault, e.g. "floor.reflectivity is 3, outside [0, 1]". */
   setScene(scene: string | object): void;
+  /** A glTF 2.0 scene (a .glb, or a .gltf with its buffers inside it): its screen plays the
+   * video, its mirror reflects it, its light and camera are used. Rejects (kind 'input'),
+   * the previous scene kept, naming what is wrong: the address that failed, or the part of
+   * the file at fault ("screen `TV`: it is not planar: ..."). */
+  loadScene(source: string | URL | ArrayBuffer | ArrayBufferView | Blob): Promise<SceneSummary>;
   /** Resolves once the new video has a frame; rejects with an explanation (kind 'video'). A
    * bad `source` or `name` or a destroyed instance rejects (kind 'input'; never throws) before
    * anything changes. `name`: how failure messages name the video (a dropped file's name: its

@@ -354,6 +354,7 @@ export class VideoReflection extends EventTarget {
   #buildScheduled = false;
   #videoSrc = '';
   #videoName = '';
+  #sceneFile = null; // the glTF bytes of the scene loadScene drew, for a rebuild after a loss
   /** The wasm module's App class, of the build this instance runs on. */
   #App;
   #videoFailed = false;
@@ -762,7 +763,7 @@ export class VideoReflection extends EventTarget {
     try {
       // The same backend again: a canvas keeps its kind of context for life, so a restored
       // WebGL2 canvas need not ask for a WebGPU adapter first.
-      state = { method: old.method(), scene: old.sceneJson(), backend: old.backend().toLowerCase() };
+      state = { method: old.method(), scene: old.sceneJson(), sceneFile: this.#sceneFile, backend: old.backend().toLowerCase() };
     } catch {
       // keep the defaults
     }
@@ -783,7 +784,10 @@ export class VideoReflection extends EventTarget {
         this.#lost = false;
         if (state) {
           try {
-            app.setScene(state.scene);
+            // A glTF scene has no JSON of its triangles: read again from its bytes, with the
+            // camera and the floor's settings of the JSON.
+            if (state.sceneFile) app.loadSceneGltf(state.sceneFile, state.scene);
+            else app.setScene(state.scene);
             app.setMethod(state.method);
           } catch {
             // the new app's defaults
@@ -917,6 +921,42 @@ export class VideoReflection extends EventTarget {
     }
     if (typeof text !== 'string') throw inputError(`setScene takes JSON text or an object of the scene's shape, got ${shown(scene)}`);
     app.setScene(text);
+    this.#sceneFile = null;
+  }
+
+  /**
+   * Replaces the scene by a glTF 2.0 file: a .glb (or a .gltf whose buffers are inside it),
+   * as an address (string or URL), an ArrayBuffer, a typed array, a Blob or a File. Its
+   * screen plays the video; its mirror reflects it; its light and camera are used. Resolves
+   * with `{ screens, mirrors, vertices, notes }`: the names of the screen and mirror drawn,
+   * the vertices, what was left out. Rejects, the previous scene kept, with kind 'input' and a
+   * message naming what is wrong (the address that failed, the part of the file at fault).
+   */
+  async loadScene(source) {
+    this.#alive();
+    let bytes;
+    if (source instanceof ArrayBuffer) bytes = new Uint8Array(source);
+    else if (ArrayBuffer.isView(source)) bytes = new Uint8Array(source.buffer, source.byteOffset, source.byteLength);
+    else if (typeof Blob !== 'undefined' && source instanceof Blob) bytes = new Uint8Array(await source.arrayBuffer());
+    else if (typeof source === 'string' || source instanceof URL) {
+      const address = String(source).trim();
+      if (!address) throw inputError("loadScene's address is empty");
+      let response;
+      try {
+        response = await fetch(address);
+      } catch (err) {
+        throw inputError(`the scene ${shown(address)} could not be fetched: ${errorText(err)}`);
+      }
+      if (!response.ok) throw inputError(`the scene ${shown(address)} could not be fetched: HTTP ${response.status} ${response.statusText}`.trim());
+      bytes = new Uint8Array(await response.arrayBuffer());
+    } else {
+      throw inputError(`loadScene takes a glTF file: an address, an ArrayBuffer, a typed array, a Blob or a File, got ${shown(source)}`);
+    }
+    // Checked again after the wait: destroyed meanwhile, nothing is drawn.
+    const app = this.#alive();
+    const summary = app.loadSceneGltf(bytes, undefined);
+    this.#sceneFile = bytes.slice();
+    return summary;
   }
 
   /** The reflection points of the screen's corners in drawing-buffer pixels, or null. */

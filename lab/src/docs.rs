@@ -147,7 +147,108 @@ const PARTS: &[Part] = &[
         name: "three-pictures",
         write: |root| Ok(three_pictures(&three_report(root)?)),
     },
+    Part {
+        file: "README.md",
+        name: "wasm-size",
+        write: |root| {
+            let size = wasm_sizes(root)?;
+            Ok(format!(
+                "the WebGPU-only renderer is {} B, {} B gzipped; the one with WebGL2, loaded only where WebGPU is missing, {} B, {} B gzipped; the npm package that holds both (`make package`) is {} B",
+                thousands_u64(size.component_webgpu_only.wasm_opt_bytes),
+                thousands_u64(size.component_webgpu_only.wasm_opt_gzip_bytes),
+                thousands_u64(size.component.wasm_opt_bytes),
+                thousands_u64(size.component.wasm_opt_gzip_bytes),
+                thousands_u64(size.package.tarball_bytes),
+            ))
+        },
+    },
+    Part {
+        file: "README.md",
+        name: "package-size",
+        write: |root| {
+            let package = wasm_sizes(root)?.package;
+            Ok(format!(
+                "{} B ({} B unpacked, {} files",
+                thousands_u64(package.tarball_bytes),
+                thousands_u64(package.unpacked_bytes),
+                package.files
+            ))
+        },
+    },
+    Part {
+        file: "docs/results.md",
+        name: "wasm-size-table",
+        write: |root| Ok(wasm_size_table(&wasm_sizes(root)?)),
+    },
 ];
+
+/// What a page downloads (`make wasm-size`'s file).
+#[derive(Deserialize)]
+struct WasmSizes {
+    component: WasmSize,
+    component_webgpu_only: WasmSize,
+    lab: WasmSize,
+    package: PackageSize,
+}
+
+#[derive(Deserialize)]
+struct WasmSize {
+    /// wasm-bindgen's output, before wasm-opt (not recorded for the lab).
+    wasm_bytes: Option<u64>,
+    wasm_opt_bytes: u64,
+    wasm_opt_gzip_bytes: u64,
+}
+
+#[derive(Deserialize)]
+struct PackageSize {
+    tarball_bytes: u64,
+    unpacked_bytes: u64,
+    files: u64,
+}
+
+fn wasm_sizes(root: &Path) -> Result<WasmSizes, DocsError> {
+    read_json(&root.join("docs/bench/wasm-size.json"))
+}
+
+/// docs/results.md's table of the modules' sizes, and the package's line after it.
+fn wasm_size_table(size: &WasmSizes) -> String {
+    let row = |label: &str, m: &WasmSize| {
+        format!(
+            "| {label} | {} | {} B | {} B |",
+            m.wasm_bytes
+                .map_or(String::new(), |b| format!("{} B", thousands_u64(b))),
+            thousands_u64(m.wasm_opt_bytes),
+            thousands_u64(m.wasm_opt_gzip_bytes)
+        )
+    };
+    [
+        "| module | wasm-bindgen output | served (wasm-opt) | gzipped |".to_string(),
+        "|---|---|---|---|".to_string(),
+        row("component, WebGPU only (`www/pkg-webgpu/`)", &size.component_webgpu_only),
+        row("component, WebGPU and WebGL2 (`www/pkg/`)", &size.component),
+        row("the lab (`www/lab-pkg/`, the benchmark only)", &size.lab),
+        String::new(),
+        format!(
+            "The npm package (`make package`: both builds of the component, their glue, the element, types,\nREADME and licence) is {} B as a tarball, {} B unpacked, {} files.",
+            thousands_u64(size.package.tarball_bytes),
+            thousands_u64(size.package.unpacked_bytes),
+            size.package.files
+        ),
+    ]
+    .join("\n")
+}
+
+fn thousands_u64(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, digit) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(digit);
+    }
+    out
+}
 
 /// The three.js comparison's results (`tests/e2e/compare.mjs`, part of `make bench`).
 const THREE_RESULTS: &str = "docs/bench/three.json";
@@ -600,15 +701,7 @@ fn three_report(root: &Path) -> Result<ThreeReport, DocsError> {
 
 /// `n` with commas between thousands, as the tables write vertex counts ("10,494").
 fn thousands(n: u32) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, digit) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(digit);
-    }
-    out
+    thousands_u64(u64::from(n))
 }
 
 /// "LOW-HIGH" of `ratio` over the cells, and how many are at most 1 (no dearer than

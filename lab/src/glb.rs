@@ -304,7 +304,7 @@ pub fn from_scene(scene: &video_reflection::Scene) -> GlbScene {
         // The corners run counter-clockwise seen from above.
         indices: vec![0, 1, 2, 0, 2, 3],
         material: Some(out.materials.len() - 1),
-        extras: Some(json!({ "mirror": { "roughness": floor.roughness } })),
+        extras: Some(json!({ "mirror": { "roughness": floor.roughness, "reflectivity": floor.reflectivity } })),
     });
     out
 }

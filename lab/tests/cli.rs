@@ -8,6 +8,9 @@ use serde_json::Value;
 use video_reflection::Scene;
 use video_reflection_lab::bench::exact_corners_px;
 
+/// The sample scene `make scenes` writes.
+const PAPER_ROOM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../www/scenes/paper-room.glb");
+
 /// Runs `render` as a user would by hand: with no `XDG_RUNTIME_DIR`, which it must cope with
 /// quietly.
 fn render(args: &[&str]) -> Output {
@@ -132,6 +135,13 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
     std::fs::write(&bad_scene, scene.to_string()).unwrap();
     let not_json = out_path("cli-not-json.json");
     std::fs::write(&not_json, "{ this is not json").unwrap();
+    let not_glb = out_path("cli-not-gltf.glb");
+    std::fs::write(&not_glb, "glTF, or so it says").unwrap();
+    // The paper's room without its screen: the floor alone marked.
+    let no_screen = out_path("cli-no-screen.glb");
+    let mut room = video_reflection_lab::glb::from_scene(&Scene::default());
+    room.meshes.retain(|m| m.name != "screen");
+    std::fs::write(&no_screen, video_reflection_lab::glb::write_glb(&room)).unwrap();
     let out = out_path("cli-bad.png");
     let base = ["--size", "64x36", "--out", out.as_str()];
     let cases: Vec<(Vec<&str>, &str)> = vec![
@@ -193,6 +203,25 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
             vec!["--method", "geometric", "--fresnel-f0", "-0.1"],
             "`floor.fresnel_f0` is -0.1",
         ),
+        // A glTF scene: a file that is none, one without a screen, and what it cannot do yet.
+        (
+            vec!["--method", "geometric", "--scene", &not_glb],
+            "not a glTF 2.0 file",
+        ),
+        (
+            vec!["--method", "geometric", "--scene", &no_screen],
+            "no screen found",
+        ),
+        (
+            vec![
+                "--method",
+                "geometric",
+                "--ground-truth",
+                "--scene",
+                PAPER_ROOM,
+            ],
+            "the ground truth traces the built-in room only",
+        ),
     ];
     for (args, expected) in cases {
         let mut all: Vec<&str> = base.to_vec();
@@ -248,4 +277,41 @@ fn reported_corners_are_the_chosen_methods_own() {
         corners("geometric", pitched.0, pitched.1),
         "stencil's mirrored screen lands on the closed form's corners"
     );
+}
+
+/// `render --scene paper-room.glb` draws what `render` draws of the built-in room: the same
+/// PNG, byte for byte, for the method and pose a script would give (the file's camera
+/// replaced by `--eye` and `--look-at`, as for a JSON scene).
+#[test]
+fn a_gltf_scene_renders_as_the_built_in_room() {
+    let built_in = out_path("cli-built-in.png");
+    let from_file = out_path("cli-from-glb.png");
+    let pose = [
+        "--method",
+        "stencil",
+        "--size",
+        "96x54",
+        "--eye",
+        "0,2,6",
+        "--look-at",
+        "0,1.4,-4",
+    ];
+    for (out, scene) in [(&built_in, None), (&from_file, Some(PAPER_ROOM))] {
+        let mut args: Vec<&str> = pose.to_vec();
+        args.extend(["--out", out.as_str()]);
+        if let Some(scene) = scene {
+            args.extend(["--scene", scene]);
+        }
+        let run = render(&args);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+    let (a, b) = (
+        std::fs::read(&built_in).unwrap(),
+        std::fs::read(&from_file).unwrap(),
+    );
+    assert!(a == b, "{built_in} and {from_file} differ");
 }

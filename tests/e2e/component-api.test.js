@@ -225,6 +225,11 @@ describe('the component API refuses bad arguments, with a kind, and changes noth
           ["setVideo(a frame's <video>)", 'rejected', () => v.setVideo(t.foreign.createElement('video'))],
           ["setVideo(another document's <video>)", 'rejected', () => v.setVideo(t.inert.createElement('video'))],
           ['setVideo(a URL, 7)', 'rejected', () => v.setVideo('/tests/e2e/media/frame-numbers.webm', 7)],
+          // A glTF scene: what is no file, a file that is not glTF, an address that fails.
+          ...[42, null, undefined, {}, ''].map((x) => [`loadScene(${t.label(x)})`, 'rejected', () => v.loadScene(x)]),
+          ['loadScene(three bytes)', 'rejected', () => v.loadScene(new Uint8Array([1, 2, 3]))],
+          ['loadScene(a JSON scene)', 'rejected', () => v.loadScene(new Blob([v.sceneJson()]))],
+          ['loadScene(a missing address)', 'rejected', () => v.loadScene('/www/scenes/missing.glb')],
         ];
         return t.run(cases, [v]);
       }, backend);
@@ -272,6 +277,7 @@ describe('the component API refuses bad arguments, with a kind, and changes noth
         ['setVertexBudget(20000)', 'thrown', () => spent.setVertexBudget(20000)],
         ['sceneJson()', 'thrown', () => spent.sceneJson()],
         ['setScene("{}")', 'thrown', () => spent.setScene('{}')],
+        ['loadScene(the paper room)', 'rejected', () => spent.loadScene('/www/scenes/paper-room.glb')],
         ['setSize("fit")', 'thrown', () => spent.setSize('fit')],
         ['resize(100, 100)', 'thrown', () => spent.resize(100, 100)],
         ['stats()', 'thrown', () => spent.stats()],
@@ -316,6 +322,8 @@ describe('the component API refuses bad arguments, with a kind, and changes noth
         property('backend', 42),
         property('src', 42),
         property('src', {}),
+        property('scene', 42),
+        property('scene', {}),
         ...[['reflectivity', '2'], ['reflectivity', 'x'], ['roughness', '-1'], ['fresnel-f0', 'NaN'], ['camera', '1,2 3'], ['size', '0x0'], ['vertex-budget', '0'], ['method', 'mirror'], ['backend', 'webgl']].map(([a, text]) => [`setAttribute("${a}", "${text}")`, a, () => room.setAttribute(a, text), false]),
       ];
       const out = [];
@@ -335,6 +343,7 @@ describe('the component API refuses bad arguments, with a kind, and changes noth
       for (const a of ['reflectivity', 'roughness', 'fresnel-f0', 'camera', 'size', 'vertex-budget', 'backend']) room.removeAttribute(a);
       room.setAttribute('method', 'geometric');
       room.src = room.src; // eslint-disable-line no-self-assign -- a valid src clears its refusal's message
+      room.scene = room.scene; // eslint-disable-line no-self-assign -- the same for the scene
       const message = room.shadowRoot.querySelector('.message');
       const cleared = message.hidden ? '' : message.textContent;
       const listener = await t.attempt(() => room.addEventListener('error', 42));

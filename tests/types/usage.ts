@@ -16,7 +16,7 @@ import {
 } from '../../www/video-reflection.js';
 import { createVideoReflection as elementApi, TAG_NAME, VideoReflectionElement } from '../../www/video-reflection-element.js';
 import type { ElementErrorDetail } from '../../www/video-reflection-element.js';
-import type { Camera, CameraState, ErrorDetail, ErrorKind, MethodInfo, RendererError, MethodName, Options, Point, Size, StartupProfile, Stats, Vec3 } from '../../www/video-reflection.js';
+import type { Camera, CameraState, ErrorDetail, ErrorKind, MethodInfo, RendererError, MethodName, Options, Point, SceneSummary, Size, StartupProfile, Stats, Vec3 } from '../../www/video-reflection.js';
 
 export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): Promise<void> {
   await loadModule();
@@ -94,6 +94,12 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   a.setVertexBudget(1_000_000);
   a.setScene(JSON.parse(a.sceneJson()) as object);
   a.setScene(b.sceneJson());
+  // A glTF scene: an address, a file, bytes; the summary names what was drawn.
+  const summary: SceneSummary = await a.loadScene('/www/scenes/paper-room.glb');
+  console.log(summary.screens[0], summary.mirrors.join(', '), summary.vertices.toFixed(0), summary.notes.length);
+  await a.loadScene(new URL('scenes/paper-room.glb', location.href));
+  await a.loadScene(new Uint8Array(8)).catch((err: unknown) => console.warn(errorText(err)));
+  await a.loadScene(new Blob([new ArrayBuffer(8)]));
   a.setSize([800, 600]);
   a.setSize('fit');
   a.resize(1280, 720);
@@ -184,6 +190,8 @@ export async function refused(canvas: HTMLCanvasElement, view: VideoReflection):
   await createVideoReflection(canvas, { size: [640] });
   // @ts-expect-error a camera needs three numbers
   view.setCamera([0, 2], [0, 1.4, -4]);
+  // @ts-expect-error a glTF scene is a file or its address, not a number
+  await view.loadScene(42);
   // @ts-expect-error a camera object needs lookAt
   view.setCamera({ eye: [0, 2, 6] });
   // @ts-expect-error the method is read-only; setMethod changes it

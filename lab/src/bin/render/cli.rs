@@ -29,7 +29,9 @@ struct Args {
     /// Point looked at X,Y,Z (default: the scene's camera).
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     look_at: Option<Vec3>,
-    /// A scene description (JSON); the built-in scene when absent.
+    /// A scene: a glTF 2.0 file (.glb, or .gltf beside its buffers) with a screen and a mirror
+    /// (src/scene_import.rs says how they are found), or a scene description (JSON); the
+    /// built-in scene when absent.
     #[arg(long)]
     scene: Option<PathBuf>,
     /// Frame number of the test pattern that plays the video's role.
@@ -97,6 +99,22 @@ fn parse_vec3(text: &str) -> Result<Vec3, String> {
 
 fn run(args: Args) -> Result<(), String> {
     let mut scene = match &args.scene {
+        Some(path) if is_gltf(path) => {
+            let scene = read_gltf_scene(path)?;
+            if args.dump_scene {
+                return Err(format!(
+                    "{}: a glTF scene's triangles have no JSON description to dump",
+                    path.display()
+                ));
+            }
+            if args.ground_truth {
+                return Err(format!(
+                    "{}: the ground truth traces the built-in room only, not a glTF scene's triangles (yet)",
+                    path.display()
+                ));
+            }
+            scene
+        }
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| format!("cannot read scene {}: {e}", path.display()))?;
@@ -213,4 +231,45 @@ pub fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+fn is_gltf(path: &std::path::Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("glb") || e.eq_ignore_ascii_case("gltf"))
+}
+
+/// A glTF file made a scene: its external buffers read from beside it; what it leaves out
+/// printed to stderr.
+fn read_gltf_scene(path: &std::path::Path) -> Result<Scene, String> {
+    let read = |p: &std::path::Path| {
+        std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
+    };
+    let bytes = read(path)?;
+    let mut files = std::collections::HashMap::new();
+    if !bytes.starts_with(b"glTF") {
+        // A .gltf: the buffers it names by relative URI, from its folder.
+        let document: serde_json::Value = serde_json::from_slice(&bytes)
+            .map_err(|e| format!("{}: not glTF JSON: {e}", path.display()))?;
+        let folder = path.parent().unwrap_or(std::path::Path::new("."));
+        let uris = document["buffers"].as_array().into_iter().flatten();
+        for uri in uris.filter_map(|b| b["uri"].as_str()) {
+            if !uri.starts_with("data:") {
+                files.insert(uri.to_string(), read(&folder.join(uri))?);
+            }
+        }
+    }
+    let imported = video_reflection::scene_import::import_gltf(
+        &bytes,
+        &files,
+        &video_reflection::scene_import::ImportOptions::default(),
+    )
+    .map_err(|e| format!("{}: {e}", path.display()))?;
+    let (scene, notes) = imported
+        .to_scene()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    for note in notes {
+        eprintln!("render: {}: {note}", path.display());
+    }
+    Ok(scene)
 }

@@ -1,0 +1,189 @@
+// A user's glTF scene in the page, on both backends (issue 24): the component's
+// loadScene(address) reads www/scenes/paper-room.glb (make scenes) and draws it as it draws the
+// built-in room; what was found is summarised; a file that is not glTF is refused with kind
+// input and the scene kept; and a lost WebGL context is rebuilt with the glTF scene, not the
+// built-in room. Run by `make test-e2e`.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { canvasPixels, meanDiff, openDemo, waitFrames } from './browser.js';
+import { closePagesAfterEach, describeEachBackend, serveRepository } from './suite.js';
+
+const T = { timeout: 180_000 };
+// Mean absolute RGB difference (0-255) between the built-in room and the same room read from
+// its .glb, paused on one video frame: the same triangles, camera and light (natively, every
+// method: 0.000, tests/scene_import.rs), so what differs is rounding at edges. A missing
+// object or a floor of the wrong colour differs by tens.
+const SAME_PICTURE = 1;
+const PAPER_ROOM = '/www/scenes/paper-room.glb';
+
+const server = serveRepository();
+const keepPage = closePagesAfterEach();
+
+async function open(browser) {
+  const demo = await openDemo(browser, `${server.url}/index.html`);
+  keepPage(demo.page);
+  await demo.page.evaluate(() => document.getElementById('video').pause());
+  await waitFrames(demo.page, 3);
+  return demo;
+}
+
+/** What the view draws from: vertices, and whether the budget (the built-in room's) applies. */
+async function drawn(page) {
+  return page.evaluate(() => {
+    const view = window.videoReflection.view;
+    let budget = 'accepted';
+    try {
+      view.setVertexBudget(view.vertexBudget);
+    } catch (err) {
+      budget = `${err.kind}: ${err.message}`;
+    }
+    return { vertices: view.stats().vertexCount, budget };
+  });
+}
+
+/** The page's messages, as text. */
+async function messages(page) {
+  return page.$$eval('#messages .message', (items) => items.map((i) => i.firstChild.textContent));
+}
+
+/** Drops a file named `name` holding `bytes` (an address to fetch them from, or a byte list)
+ * on the page, as a user drags one from the desktop. */
+async function drop(page, name, bytes) {
+  await page.evaluate(async ([n, b]) => {
+    const data = typeof b === 'string' ? await (await fetch(b)).arrayBuffer() : new Uint8Array(b);
+    const transfer = new DataTransfer();
+    transfer.items.add(new File([data], n));
+    window.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, cancelable: true }));
+  }, [name, bytes]);
+}
+
+describeEachBackend('a glTF scene', (backend, browser) => {
+  test('loadScene: the paper room from its .glb draws as the built-in room; a bad file is refused, the scene kept', T, async () => {
+    const { page, errors } = await open(browser());
+    const builtIn = await canvasPixels(page, `${backend}-scene-built-in.png`);
+    const before = await drawn(page);
+    assert.equal(before.budget, 'accepted', 'the built-in room takes a vertex budget');
+
+    const summary = await page.evaluate((url) => window.videoReflection.view.loadScene(url), PAPER_ROOM);
+    assert.deepEqual(summary, { screens: ['screen'], mirrors: ['floor'], vertices: before.vertices, notes: [] });
+    await waitFrames(page, 3);
+    const fromFile = await canvasPixels(page, `${backend}-scene-paper-room-glb.png`);
+    const difference = meanDiff(builtIn, fromFile);
+    console.log(`# ${backend}: the paper room's .glb against the built-in room: ${difference.toFixed(3)} of 255`);
+    assert.ok(difference <= SAME_PICTURE, `the .glb draws as the built-in room (mean difference ${difference.toFixed(3)})`);
+    const loaded = await drawn(page);
+    assert.match(loaded.budget, /^input: vertexBudget: a glTF scene's vertices are its own/, 'the glTF scene is drawn, not the room');
+
+    // Not glTF: refused by name, kind input; the glTF scene stays.
+    const refused = await page.evaluate(() => window.videoReflection.view.loadScene(new Uint8Array([1, 2, 3])).then(
+      () => 'resolved',
+      (err) => `${err.kind}: ${err.message}`,
+    ));
+    assert.match(refused, /^input: not a glTF 2\.0 file/);
+    await waitFrames(page, 2);
+    assert.ok(meanDiff(fromFile, await canvasPixels(page)) <= SAME_PICTURE, 'the scene is kept');
+    assert.match((await drawn(page)).budget, /glTF scene/);
+
+    assert.deepEqual(await errors(), []);
+    if (backend === 'webgl2') {
+      // A lost context: the renderer is rebuilt with the glTF scene, not the built-in room.
+      await page.evaluate(() => {
+        window.loseContext = document.getElementById('scene').getContext('webgl2').getExtension('WEBGL_lose_context');
+        window.loseContext.loseContext();
+      });
+      await page.waitForFunction(() => /WebGL context was lost/.test(document.getElementById('messages').textContent));
+      await page.evaluate(() => window.loseContext.restoreContext());
+      await page.waitForFunction(() => !/WebGL context was lost/.test(document.getElementById('messages').textContent), null, { timeout: 60_000 });
+      await waitFrames(page, 3);
+      const rebuilt = await drawn(page);
+      assert.match(rebuilt.budget, /glTF scene/, 'rebuilt with the glTF scene');
+      assert.equal(rebuilt.vertices, before.vertices);
+      // Only what dropping the lost context's objects warns of (as any rebuild does: the
+      // page's own lost-context test), no page error.
+      const afterLoss = (await errors()).filter((e) => !/delete\w*: object does not belong to this context/.test(e));
+      assert.deepEqual(afterLoss, []);
+    }
+  });
+
+  test('the page: ?scene= draws a glTF scene, a dropped .glb is drawn, a bad one explained with the room kept, and back to the built-in room', T, async () => {
+    const { page, errors } = await openDemo(browser(), `${server.url}/index.html?scene=${PAPER_ROOM.slice(1)}`);
+    keepPage(page);
+    const said = () => messages(page).then((m) => m.join(' | '));
+    assert.match(await said(), /Scene www\/scenes\/paper-room\.glb: the video plays on "screen", reflected in "floor"; [\d,]+ vertices\./);
+    assert.equal(await page.inputValue('#scene-choice'), PAPER_ROOM.slice(1));
+    assert.equal(await page.isDisabled('#complexity'), true, 'a glTF scene has its own vertices');
+    assert.match((await drawn(page)).budget, /glTF scene/);
+    await page.waitForFunction(() => /[?&]scene=www%2Fscenes%2Fpaper-room\.glb(&|$)/.test(location.search));
+    assert.doesNotMatch(await page.evaluate(() => location.search), /verts=/);
+
+    // A dropped file that is not glTF: explained, the glTF scene kept.
+    await drop(page, 'bad.glb', [1, 2, 3]);
+    await page.waitForFunction(() => /Could not load the scene "bad\.glb"/.test(document.getElementById('messages').textContent));
+    assert.match(await said(), /Could not load the scene "bad\.glb": not a glTF 2\.0 file.*The room drawn before is kept/);
+    assert.match((await drawn(page)).budget, /glTF scene/);
+
+    // Back to the built-in room from the panel.
+    await page.selectOption('#scene-choice', '');
+    await page.waitForFunction(() => !/[?&]scene=/.test(location.search));
+    assert.equal((await drawn(page)).budget, 'accepted', 'the built-in room again');
+    assert.equal(await page.isDisabled('#complexity'), false);
+
+    // A dropped .glb: drawn, named in the panel, not in the address (a file has none).
+    await drop(page, 'my-room.glb', PAPER_ROOM);
+    await page.waitForFunction(() => /Scene "my-room\.glb"/.test(document.getElementById('messages').textContent));
+    assert.match((await drawn(page)).budget, /glTF scene/);
+    assert.equal(await page.inputValue('#scene-choice'), 'file');
+    assert.equal(await page.$eval('#scene-choice', (s) => s.selectedOptions[0].textContent), '"my-room.glb"');
+    await waitFrames(page, 3);
+    assert.doesNotMatch(await page.evaluate(() => location.search), /scene=/);
+    assert.deepEqual(await errors(), []);
+  });
+
+  test('<video-reflection scene>: the attribute draws a glTF scene; a file that fails is an error event, the scene kept; without it, the built-in room', T, async () => {
+    const page = await browser().newPage({ viewport: { width: 640, height: 400 } });
+    keepPage(page);
+    const address = `${server.url}/element-scene.html`;
+    await page.route(address, (route) => route.fulfill({ contentType: 'text/html', body: `<!doctype html><body>
+      <video-reflection src="/www/media/sample.webm" scene="${PAPER_ROOM}" backend="${backend}" style="width: 320px; height: 200px"></video-reflection>
+      <script type="module">
+        import '/www/video-reflection-element.js';
+        const room = document.querySelector('video-reflection');
+        window.events = [];
+        room.addEventListener('sceneload', (e) => window.events.push(['sceneload', e.detail.screens, e.detail.mirrors]));
+        room.addEventListener('error', (e) => window.events.push(['error', e.detail.kind, e.detail.attribute, e.detail.message]));
+      </script></body>` }));
+    await page.goto(address);
+    await page.waitForFunction(() => window.events?.length >= 1, null, { timeout: 90_000 });
+    const budget = () => page.evaluate(() => {
+      const view = document.querySelector('video-reflection').view;
+      try {
+        view.setVertexBudget(view.vertexBudget);
+        return 'accepted';
+      } catch (err) {
+        return err.kind;
+      }
+    });
+    assert.deepEqual(await page.evaluate(() => window.events), [['sceneload', ['screen'], ['floor']]]);
+    assert.equal(await budget(), 'input', 'the glTF scene is drawn');
+
+    await page.evaluate(() => { document.querySelector('video-reflection').scene = '/www/scenes/missing.glb'; });
+    await page.waitForFunction(() => window.events.length >= 2);
+    const [kind, attribute, message] = (await page.evaluate(() => window.events[1])).slice(1);
+    assert.deepEqual([kind, attribute], ['input', 'scene']);
+    assert.match(message, /scene="\/www\/scenes\/missing\.glb": the scene "\/www\/scenes\/missing\.glb" could not be fetched: HTTP 404.*kept the scene drawn/);
+    assert.equal(await budget(), 'input', 'the glTF scene is kept');
+
+    await page.evaluate(() => document.querySelector('video-reflection').removeAttribute('scene'));
+    await page.waitForFunction(() => {
+      const view = document.querySelector('video-reflection').view;
+      try {
+        view.setVertexBudget(view.vertexBudget);
+        return true;
+      } catch {
+        return false;
+      }
+    });
+    assert.equal(await budget(), 'accepted', 'the built-in room without the attribute');
+  });
+});
