@@ -176,6 +176,11 @@ const PARTS: &[Part] = &[
         },
     },
     Part {
+        file: "README.md",
+        name: "test-times",
+        write: |root| test_times(&read(&root.join("docs/bench/test-times.txt"))?),
+    },
+    Part {
         file: "docs/results.md",
         name: "wasm-size-table",
         write: |root| Ok(wasm_size_table(&wasm_sizes(root)?)),
@@ -796,4 +801,43 @@ fn three_pictures(report: &ThreeReport) -> String {
         range(differences(false)),
         range(differences(true))
     )
+}
+
+/// `make test-times`'s output ("PART rc=N SECONDS s" lines, then "total SECONDS s") in words:
+/// the total, then each part's seconds.
+fn test_times(text: &str) -> Result<String, DocsError> {
+    let bad = |line: &str| DocsError::Results {
+        path: PathBuf::from("docs/bench/test-times.txt"),
+        error: format!("not a `make test-times` line: {line:?}"),
+    };
+    let seconds = |field: Option<&str>, line: &str| {
+        field
+            .and_then(|s| s.parse::<u64>().ok())
+            .ok_or_else(|| bad(line))
+    };
+    let mut parts = Vec::new();
+    let mut total = None;
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        match fields.as_slice() {
+            ["total", s, "s"] => total = Some(seconds(Some(s), line)?),
+            [part, rc, s, "s"] if rc.starts_with("rc=") => {
+                if *rc != "rc=0" {
+                    return Err(bad(line));
+                }
+                let s = seconds(Some(s), line)?;
+                if s > 0 {
+                    parts.push(format!("{part} {s} s"));
+                }
+            }
+            _ => return Err(bad(line)),
+        }
+    }
+    let total = total.ok_or_else(|| bad("(no total line)"))?;
+    Ok(format!(
+        "{} min {} s in the latest run ({})",
+        total / 60,
+        total % 60,
+        parts.join(", ")
+    ))
 }

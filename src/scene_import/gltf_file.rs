@@ -3,7 +3,7 @@
 //! nodes, meshes, materials, cameras and `KHR_lights_punctual` lights.
 //!
 //! Why not the `gltf` crate: its typed deserialisers (one per glTF type, monomorphised for
-//! serde_json) added 139 KB gzipped to the WebGPU-only build (199,966 to 338,832 bytes), over
+//! serde_json) added 142 KB gzipped to the WebGPU-only build (197,103 to 338,832 bytes), over
 //! the 280,000 the component may weigh; a reader over the `Value` the component already parses
 //! scene JSON with costs a fraction of that. The `gltf` crate stays the judge:
 //! tests/scene_import.rs reads every test file with both and requires the same triangles.
