@@ -161,10 +161,11 @@ test-e2e: setup-e2e web web-lab package
 
 ## soak: the demo plays in headless Chromium for SOAK_SECONDS (default 600: ten minutes, half
 ## on WebGPU, half on WebGL2) while methods and views are switched; wasm memory, JS heap and
-## live GPU objects must stay within 5% after warm-up, with no error logged
+## live GPU objects must stay within 5% after warm-up, with no error logged; writes
+## docs/bench/soak.json (the table in docs/tests.md, by make docs)
 SOAK_SECONDS ?= 600
 soak: setup-e2e web
-	SOAK_SECONDS=$(SOAK_SECONDS) node tests/e2e/soak.mjs
+	SOAK_SECONDS=$(SOAK_SECONDS) SOAK_OUT=docs/bench/soak.json node tests/e2e/soak.mjs
 
 # The one-minute soak of `make test` (30 s a backend).
 test-soak: setup-e2e web

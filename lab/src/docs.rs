@@ -181,6 +181,11 @@ const PARTS: &[Part] = &[
         write: |root| test_times(&read(&root.join("docs/bench/test-times.txt"))?),
     },
     Part {
+        file: "docs/tests.md",
+        name: "soak",
+        write: |root| Ok(soak_table(&read_json(&root.join("docs/bench/soak.json"))?)),
+    },
+    Part {
         file: "docs/results.md",
         name: "wasm-size-table",
         write: |root| Ok(wasm_size_table(&wasm_sizes(root)?)),
@@ -840,4 +845,111 @@ fn test_times(text: &str) -> Result<String, DocsError> {
         total % 60,
         parts.join(", ")
     ))
+}
+
+/// `make soak`'s file (tests/e2e/soak.mjs with SOAK_OUT).
+#[derive(Deserialize)]
+struct SoakRun {
+    command: String,
+    machine: String,
+    chromium: String,
+    date: String,
+    reports: Vec<SoakReport>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct SoakReport {
+    backend: String,
+    seconds: f64,
+    warmup_seconds: f64,
+    switches: u64,
+    frames_drawn: u64,
+    uploads: u64,
+    baseline: SoakBaseline,
+    worst_deviation: std::collections::BTreeMap<String, f64>,
+    worst_deviation_percent: std::collections::BTreeMap<String, f64>,
+    problems: Vec<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct SoakBaseline {
+    wasm_bytes: f64,
+    js_object_bytes: f64,
+    gpu: std::collections::BTreeMap<String, f64>,
+}
+
+/// docs/tests.md's soak table: per backend, what was drawn and how far each figure moved
+/// after the warm-up.
+fn soak_table(run: &SoakRun) -> String {
+    let signed = |x: f64| {
+        if x > 0.0 {
+            format!("+{x:.0}")
+        } else {
+            format!("{x:.0}")
+        }
+    };
+    let worst = |r: &SoakReport, key: &str| r.worst_deviation.get(key).copied().unwrap_or(0.0);
+    let gpu_name = |kind: &str, n: f64| {
+        let name = match kind {
+            "bindGroup" => "bind group",
+            "vertexarray" => "vertex array",
+            other => other,
+        };
+        format!("{n:.0} {name}{}", if n == 1.0 { "" } else { "s" })
+    };
+    let mut lines = vec![
+        format!(
+            "Measured by `make soak` (`{}`) on {}, Chromium {}, {}:",
+            run.command, run.machine, run.chromium, run.date
+        ),
+        String::new(),
+        "| backend | seconds (warm-up) | frames drawn | uploads | method switches | wasm memory | JS values | V8 used heap | GPU objects, texels | errors |".to_string(),
+        "|---|---|---|---|---|---|---|---|---|---|".to_string(),
+    ];
+    for r in &run.reports {
+        let wasm = worst(r, "wasmBytes");
+        let objects = worst(r, "jsObjectBytes");
+        let heap = r
+            .worst_deviation_percent
+            .get("jsHeapBytes")
+            .copied()
+            .unwrap_or(0.0);
+        let mut gpu: Vec<String> = r
+            .baseline
+            .gpu
+            .iter()
+            .filter(|(kind, _)| kind.as_str() != "texels")
+            .map(|(kind, &n)| gpu_name(kind, n))
+            .collect();
+        gpu.push(format!(
+            "{} texels",
+            thousands_u64(r.baseline.gpu.get("texels").copied().unwrap_or(0.0) as u64)
+        ));
+        let gpu_worst = r
+            .worst_deviation
+            .iter()
+            .filter(|(k, _)| k.starts_with("gpu."))
+            .map(|(_, v)| v.abs())
+            .fold(0.0, f64::max);
+        lines.push(format!(
+            "| {} | {:.0} ({:.0}) | {} | {} | {} | {} B, {} | {} B, {} B at worst | {}% at worst | {}: {} | {} |",
+            if r.backend == "webgpu" { "WebGPU" } else { "WebGL2" },
+            r.seconds,
+            r.warmup_seconds,
+            thousands_u64(r.frames_drawn),
+            thousands_u64(r.uploads),
+            r.switches,
+            thousands_u64(r.baseline.wasm_bytes as u64),
+            if wasm == 0.0 { "flat".to_string() } else { format!("{} B at worst", signed(wasm)) },
+            thousands_u64(r.baseline.js_object_bytes as u64),
+            signed(objects),
+            if heap > 0.0 { format!("+{heap:.1}") } else { format!("{heap:.1}") },
+            gpu.join(", "),
+            if gpu_worst == 0.0 { "flat".to_string() } else { format!("within {gpu_worst:.0} at worst") },
+            if r.problems.is_empty() { "none".to_string() } else { r.problems.len().to_string() },
+        ));
+    }
+    lines.join("\n")
 }

@@ -10,7 +10,10 @@
 //   SOAK_BACKENDS=webgl2 ...           # one backend
 //
 // Prints one JSON line per backend and exits non-zero when a figure leaves its tolerance.
+// SOAK_OUT=path also writes the backends' reports there, as a JSON array (`make soak` writes
+// docs/bench/soak.json, the table in docs/tests.md comes from it by `make docs`).
 
+import { writeFileSync } from 'node:fs';
 import { cdpEvaluate, gpuFigures, launch, openDemo } from './browser.js';
 import { serve } from './server.js';
 
@@ -155,14 +158,23 @@ async function soak(backend, seconds) {
       problems,
     };
     console.log(JSON.stringify(report));
+    reports.push({ ...report, series: undefined });
     for (const p of problems) failures.push(`${backend}: ${p}`);
   } finally {
     await browser.close();
   }
 }
 
+const reports = [];
 try {
   for (const backend of BACKENDS) await soak(backend, SECONDS / BACKENDS.length);
+  if (process.env.SOAK_OUT) {
+    const browser = await launch(BACKENDS[0]);
+    const version = browser.version();
+    await browser.close();
+    const machine = 'the 2-core build machine: Debian 12, no GPU, headless Chromium with SwiftShader';
+    writeFileSync(process.env.SOAK_OUT, `${JSON.stringify({ command: `SOAK_SECONDS=${SECONDS} node tests/e2e/soak.mjs`, machine, chromium: version, date: new Date().toISOString().slice(0, 10), reports }, null, 1)}\n`);
+  }
 } catch (err) {
   failures.push(`the soak could not run: ${err.stack || err}`);
 } finally {
