@@ -32,6 +32,12 @@ export XDG_RUNTIME_DIR ?= /tmp/video-reflection-runtime
 export CHROMEDRIVER ?= /usr/bin/chromedriver
 # Software rendering is slow: give each browser test room instead of shrinking the work.
 export WASM_BINDGEN_TEST_TIMEOUT ?= 180
+# The property tests' cases from one fixed seed in `make test`, so that CI meets the cases this
+# seed was run with on both rasterisers: proptest 1.12's f32 range sampler fails its own
+# assertion (`self.low - result < initial.step`, float_samplers.rs) on rare random draws, which
+# a fresh-clone run met once in tests/geometry.rs. `cargo test` by hand still draws anew
+# (PROPTEST_RNG_SEED unset); a case it finds goes into the test as a case of its own.
+export PROPTEST_RNG_SEED ?= 20261221
 
 .PHONY: demo test setup setup-test setup-npm setup-e2e wasm-modules web web-lab package lint test-native test-native-swiftshader test-web test-types test-scenes scenes test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table mutants docs test-times
 
