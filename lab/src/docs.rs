@@ -154,11 +154,11 @@ const PARTS: &[Part] = &[
             let size = wasm_sizes(root)?;
             Ok(format!(
                 "the WebGPU-only renderer is {} B, {} B gzipped; the one with WebGL2, loaded only where WebGPU is missing, {} B, {} B gzipped; the npm package that holds both (`make package`) is {} B",
-                thousands_u64(size.component_webgpu_only.wasm_opt_bytes),
-                thousands_u64(size.component_webgpu_only.wasm_opt_gzip_bytes),
-                thousands_u64(size.component.wasm_opt_bytes),
-                thousands_u64(size.component.wasm_opt_gzip_bytes),
-                thousands_u64(size.package.tarball_bytes),
+                thousands(size.component_webgpu_only.wasm_opt_bytes),
+                thousands(size.component_webgpu_only.wasm_opt_gzip_bytes),
+                thousands(size.component.wasm_opt_bytes),
+                thousands(size.component.wasm_opt_gzip_bytes),
+                thousands(size.package.tarball_bytes),
             ))
         },
     },
@@ -169,8 +169,8 @@ const PARTS: &[Part] = &[
             let package = wasm_sizes(root)?.package;
             Ok(format!(
                 "{} B ({} B unpacked, {} files",
-                thousands_u64(package.tarball_bytes),
-                thousands_u64(package.unpacked_bytes),
+                thousands(package.tarball_bytes),
+                thousands(package.unpacked_bytes),
                 package.files
             ))
         },
@@ -226,9 +226,9 @@ fn wasm_size_table(size: &WasmSizes) -> String {
         format!(
             "| {label} | {} | {} B | {} B |",
             m.wasm_bytes
-                .map_or(String::new(), |b| format!("{} B", thousands_u64(b))),
-            thousands_u64(m.wasm_opt_bytes),
-            thousands_u64(m.wasm_opt_gzip_bytes)
+                .map_or(String::new(), |b| format!("{} B", thousands(b))),
+            thousands(m.wasm_opt_bytes),
+            thousands(m.wasm_opt_gzip_bytes)
         )
     };
     [
@@ -240,16 +240,17 @@ fn wasm_size_table(size: &WasmSizes) -> String {
         String::new(),
         format!(
             "The npm package (`make package`: both builds of the component, their glue, the element, types,\nREADME and licence) is {} B as a tarball, {} B unpacked, {} files.",
-            thousands_u64(size.package.tarball_bytes),
-            thousands_u64(size.package.unpacked_bytes),
+            thousands(size.package.tarball_bytes),
+            thousands(size.package.unpacked_bytes),
             size.package.files
         ),
     ]
     .join("\n")
 }
 
-fn thousands_u64(n: u64) -> String {
-    let digits = n.to_string();
+/// `n` with commas between thousands, as the tables write vertex counts ("10,494").
+fn thousands(n: impl Into<u64>) -> String {
+    let digits = n.into().to_string();
     let mut out = String::new();
     for (i, digit) in digits.chars().enumerate() {
         if i > 0 && (digits.len() - i) % 3 == 0 {
@@ -709,11 +710,6 @@ fn three_report(root: &Path) -> Result<ThreeReport, DocsError> {
     read_json(&root.join(THREE_RESULTS))
 }
 
-/// `n` with commas between thousands, as the tables write vertex counts ("10,494").
-fn thousands(n: u32) -> String {
-    thousands_u64(u64::from(n))
-}
-
 /// "LOW-HIGH" of `ratio` over the cells, and how many are at most 1 (no dearer than
 /// three.js), with the worst cell where some are not.
 fn three_ratio_range(cells: &[ThreeCell], ratio: fn(&ThreeRatios) -> Option<&Ratio>) -> String {
@@ -925,7 +921,7 @@ fn soak_table(run: &SoakRun) -> String {
             .collect();
         gpu.push(format!(
             "{} texels",
-            thousands_u64(r.baseline.gpu.get("texels").copied().unwrap_or(0.0) as u64)
+            thousands(r.baseline.gpu.get("texels").copied().unwrap_or(0.0) as u64)
         ));
         let gpu_worst = r
             .worst_deviation
@@ -938,12 +934,12 @@ fn soak_table(run: &SoakRun) -> String {
             if r.backend == "webgpu" { "WebGPU" } else { "WebGL2" },
             r.seconds,
             r.warmup_seconds,
-            thousands_u64(r.frames_drawn),
-            thousands_u64(r.uploads),
+            thousands(r.frames_drawn),
+            thousands(r.uploads),
             r.switches,
-            thousands_u64(r.baseline.wasm_bytes as u64),
+            thousands(r.baseline.wasm_bytes as u64),
             if wasm == 0.0 { "flat".to_string() } else { format!("{} B at worst", signed(wasm)) },
-            thousands_u64(r.baseline.js_object_bytes as u64),
+            thousands(r.baseline.js_object_bytes as u64),
             signed(objects),
             if heap > 0.0 { format!("+{heap:.1}") } else { format!("{heap:.1}") },
             gpu.join(", "),
