@@ -39,7 +39,7 @@ export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 # (PROPTEST_RNG_SEED unset); a case it finds goes into the test as a case of its own.
 export PROPTEST_RNG_SEED ?= 20261221
 
-.PHONY: demo test setup setup-test setup-npm setup-e2e wasm-modules web web-lab package lint test-native test-native-swiftshader test-web test-types test-scenes scenes test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table mutants docs test-times
+.PHONY: demo test setup setup-test setup-npm setup-e2e wasm-modules web web-lab package lint test-native test-native-swiftshader test-web test-types test-scenes scenes ltc test-e2e test-soak soak screenshots bench startup bench-quick bench-glossy wasm-size failure-table mutants docs test-times
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web web-lab
@@ -158,6 +158,11 @@ test-scenes: setup-npm
 ## scenes: writes the sample scenes into www/scenes/ (lab/src/bin/scenes.rs; CC0)
 scenes:
 	cargo run --quiet -p video-reflection-lab --bin scenes
+
+## ltc: fits the glossy floor's LTC table to our GGX lobe (lab/src/ltc_fit.rs) and writes
+## src/glossy/ltc/table.rs and its fit error, docs/bench/ltc-fit.json
+ltc:
+	cargo run --release --quiet -p video-reflection-lab --bin fit-ltc
 
 ## test-e2e: the page, the component and embed.html in headless Chromium, on WebGPU and
 ## WebGL2, and the npm package (make package) installed offline into a fresh project, in a

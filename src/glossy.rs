@@ -10,6 +10,8 @@
 
 use glam::{Vec2, Vec3};
 
+pub mod ltc;
+
 /// The floor's material: how rough, and how its reflectance depends on the angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GlossyMaterial {

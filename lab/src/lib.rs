@@ -11,6 +11,8 @@ pub mod docs;
 pub mod glb;
 /// The floor's microfacet model, shared with the renderer that draws it.
 pub use video_reflection::glossy;
+/// The glossy floor's LTC tables, fitted to that model (`make ltc`).
+pub mod ltc_fit;
 pub mod metrics;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod png_file;
