@@ -25,10 +25,17 @@ pub const FLOOR_MAPPED: &str = wgsl_module!("scene.wgsl", "floor_mapped.wgsl");
 /// of its own, since the GL backend wants every binding a module declares in the layout).
 pub const TEXTURE: &str = wgsl_module!("scene.wgsl", "texture.wgsl");
 
-/// `geometric` on a rough floor: the polygon's vertex layout, its own stages (bind group 2: the
-/// lobe and the prefiltered video).
-pub const GEOMETRIC_GLOSSY: &str =
-    wgsl_module!("geometric.wgsl", "ggx.wgsl", "geometric_glossy.wgsl");
+/// `geometric` on a rough floor: the polygon's vertex layout, the rough screen's uniforms and
+/// chain (bind group 2), the two estimates (the lobe sampled, and the screen as an LTC area
+/// light), each in a coarse pass and at full resolution over its coarse estimate (bind group
+/// 3).
+pub const GEOMETRIC_GLOSSY: &str = wgsl_module!(
+    "geometric.wgsl",
+    "ggx.wgsl",
+    "glossy_screen.wgsl",
+    "geometric_ltc.wgsl",
+    "geometric_glossy.wgsl"
+);
 
 /// The texture method on a rough floor: the mirrored scene's stages that also write each
 /// point's distance from the floor, and the glossy floor (bind group 2: the reflection target

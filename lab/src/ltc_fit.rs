@@ -141,7 +141,9 @@ pub fn fit(roughness: f32, angle: f32, start: [f32; PARAMS]) -> Fit {
             inverse: matrix(p, mean).inverse(),
         })
     };
-    let (params, distance) = nelder_mead(distance_of, start, 600);
+    // Restarted once from its result: a simplex that has collapsed along a valley stalls.
+    let (first, _) = nelder_mead(distance_of, start, 600);
+    let (params, distance) = nelder_mead(distance_of, first, 600);
     let inverse = matrix(params, mean).inverse();
     let scale = 1.0 / inverse.y_axis.y;
     Fit {

@@ -16,6 +16,10 @@ use glam::{Mat3, Vec3};
 use super::GlossyMaterial;
 
 #[rustfmt::skip]
+#[allow(
+    clippy::excessive_precision,
+    reason = "generated: six decimals each, more than an f32 holds for some"
+)]
 mod table;
 
 /// The table's roughnesses: `(j + 1) / ROUGHNESS_BINS`, from 0.05 to 1.

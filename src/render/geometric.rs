@@ -193,7 +193,7 @@ impl GeometricReflection {
         }
         let mut pass = frame.begin_main_pass(encoder, "geometric, glossy");
         frame.draw.draw_floor_opaque(&mut pass);
-        let pipeline = glossy.bind(&mut pass);
+        let pipeline = glossy.bind(frame, &mut pass);
         self.draw_polygon(&mut pass, pipeline);
         frame.draw.draw_objects(&mut pass);
     }

@@ -22,6 +22,7 @@ use super::pipeline::{
 use super::scene_draw::ScenePipelines;
 use super::Frame;
 use crate::geometry::{reflection_corners, Plane};
+use crate::glossy::ltc::{self, LtcCell, ANGLE_BINS};
 use crate::glossy::{GlossyMaterial, LobeTable};
 use crate::scene::Floor;
 
@@ -51,6 +52,23 @@ struct GlossyUniforms {
     chain: [f32; 4],
     material: [f32; 4],
     coarse: [f32; 4],
+    screen_across: [f32; 4],
+    screen_down: [f32; 4],
+    ltc_matrix: [[f32; 4]; ANGLE_BINS],
+    ltc_reflectance: [[f32; 4]; ANGLE_BINS / 4],
+}
+
+/// How `geometric` estimates a rough floor's reflection of the screen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GlossyEstimate {
+    /// The screen as an area light: the lobe's share over it by linearly transformed cosines,
+    /// in closed form, and one lookup of the video blurred by the lobe's footprint
+    /// (`shaders/geometric_ltc.wgsl`). Under [`ltc::MIN_ROUGHNESS`] the sampled lobe draws.
+    #[default]
+    AreaLight,
+    /// The lobe sampled in 32 directions, each looked up in the chain blurred by its share
+    /// (`shaders/geometric_glossy.wgsl`): the reference, several times dearer.
+    SampledLobe,
 }
 
 /// The video frame blurred at every scale, in a bordered square.
@@ -60,13 +78,21 @@ struct VideoChain {
     video_size: (u32, u32),
 }
 
+/// One estimate's two pipelines.
+struct EstimatePipelines {
+    /// The polygon in the frame, reading the coarse estimate where the blur is wide.
+    frame: wgpu::RenderPipeline,
+    /// The polygon into the coarse target.
+    coarse: wgpu::RenderPipeline,
+}
+
 /// What the glossy `geometric` draws with; built by the first rough frame, so that a mirror
 /// floor's start-up pays nothing for it.
 pub(crate) struct GlossyPolygon {
-    /// The polygon in the frame (`fs_glossy`).
-    pipeline: wgpu::RenderPipeline,
-    /// The polygon into the coarse target (`fs_glossy_coarse`).
-    coarse_pipeline: wgpu::RenderPipeline,
+    /// The lobe sampled (`fs_glossy`, `fs_glossy_coarse`).
+    sampled: EstimatePipelines,
+    /// The screen an LTC area light (`fs_area_light`, `fs_area_light_coarse`).
+    area_light: EstimatePipelines,
     /// Made for the drawing's size; group 3 of `pipeline` reads it.
     coarse: Option<CoarseEstimate>,
     first_level: wgpu::RenderPipeline,
@@ -83,6 +109,8 @@ pub(crate) struct GlossyPolygon {
     chain_upload: Option<u64>,
     /// The lobe table and the material it was computed for: recomputed only when that changes.
     table: Option<(GlossyMaterial, LobeTable)>,
+    /// The LTC fit's row at a roughness.
+    ltc_row: Option<(f32, [LtcCell; ANGLE_BINS])>,
     prefilters: u64,
 }
 
@@ -118,11 +146,27 @@ impl GlossyPolygon {
         // Group 3, the coarse estimate: a texture and a sampler, as the video's group.
         let polygon_layout =
             shared.layout_with(device, "geometric: glossy", &[&layout, video_layout]);
-        let pipeline = spec.build(device, &polygon_layout, target_format);
-        spec.label = "geometric: glossy reflection, coarse";
-        spec.fragment_entry = "fs_glossy_coarse";
         let coarse_layout = shared.layout_with(device, "geometric: glossy, coarse", &[&layout]);
-        let coarse_pipeline = coarse_pipeline(device, spec, &coarse_layout);
+        let mut pipelines = |label, frame_entry, coarse_entry| {
+            spec.label = label;
+            spec.fragment_entry = frame_entry;
+            let frame = spec.build(device, &polygon_layout, target_format);
+            spec.fragment_entry = coarse_entry;
+            EstimatePipelines {
+                frame,
+                coarse: coarse_pipeline(device, spec.clone(), &coarse_layout),
+            }
+        };
+        let sampled = pipelines(
+            "geometric: glossy reflection, lobe sampled",
+            "fs_glossy",
+            "fs_glossy_coarse",
+        );
+        let area_light = pipelines(
+            "geometric: glossy reflection, area light",
+            "fs_area_light",
+            "fs_area_light_coarse",
+        );
 
         let (prefilter_module, prefilter_layout) =
             prefilter_module_and_layout(device, "geometric: prefilter", video_layout);
@@ -137,8 +181,8 @@ impl GlossyPolygon {
             )
         };
         Self {
-            pipeline,
-            coarse_pipeline,
+            sampled,
+            area_light,
             coarse: None,
             first_level: pass("geometric: prefilter, level 0", "fs_first_level"),
             next_level: pass("geometric: prefilter, next level", NEXT_LEVEL_ENTRY),
@@ -150,6 +194,7 @@ impl GlossyPolygon {
             chain: None,
             chain_upload: None,
             table: None,
+            ltc_row: None,
             prefilters: 0,
         }
     }
@@ -208,6 +253,18 @@ impl GlossyPolygon {
         if self.table.as_ref().is_none_or(|(m, _)| *m != material) {
             self.table = Some((material, LobeTable::new(&material, 1.0)));
         }
+        if self
+            .ltc_row
+            .as_ref()
+            .is_none_or(|(r, _)| *r != material.roughness)
+        {
+            self.ltc_row = Some((material.roughness, ltc::row_at(material.roughness)));
+        }
+        let row = &self.ltc_row.as_ref().expect("just made").1;
+        let mut ltc_reflectance = [[0.0; 4]; ANGLE_BINS / 4];
+        for (i, cell) in row.iter().enumerate() {
+            ltc_reflectance[i / 4][i % 4] = cell.reflectance(&material, floor.reflectivity);
+        }
         let table = &self.table.as_ref().expect("just made").1;
         let corners = &frame.scene.screen.corners;
         let margin = blur_margin(table, frame.floor.plane(), frame.scene.camera.eye, corners);
@@ -228,6 +285,10 @@ impl GlossyPolygon {
             chain: [BORDER, levels as f32, 0.0, 0.0],
             material: material_uniform(floor),
             coarse: coarse_uniform(frame.size, frame.coarse_glossy),
+            screen_across: across.extend(0.0).to_array(),
+            screen_down: down.extend(0.0).to_array(),
+            ltc_matrix: row.map(|c| [c.m00, c.m02, c.m20, c.m22]),
+            ltc_reflectance,
         };
         frame
             .queue
@@ -246,17 +307,33 @@ impl GlossyPolygon {
         let mut pass = coarse.begin_pass(frame, encoder, "geometric: glossy, coarse");
         let (_, chain) = self.chain.as_ref().expect("prepare made the chain");
         pass.set_bind_group(2, chain, &[]);
-        (pass, &self.coarse_pipeline)
+        (pass, &self.pipelines(frame).coarse)
+    }
+
+    /// The pipelines of the frame's estimate: the area light unless the sampled lobe is asked
+    /// for or the floor is under the LTC table's least roughness.
+    fn pipelines(&self, frame: &Frame<'_>) -> &EstimatePipelines {
+        if frame.glossy_estimate == GlossyEstimate::AreaLight
+            && frame.scene.floor.roughness >= ltc::MIN_ROUGHNESS
+        {
+            &self.area_light
+        } else {
+            &self.sampled
+        }
     }
 
     /// Binds groups 2 and 3 into `pass`, after the coarse pass; the pipeline to draw the grown
     /// polygon with.
-    pub fn bind(&self, pass: &mut wgpu::RenderPass<'_>) -> &wgpu::RenderPipeline {
+    pub fn bind(
+        &self,
+        frame: &Frame<'_>,
+        pass: &mut wgpu::RenderPass<'_>,
+    ) -> &wgpu::RenderPipeline {
         let (_, chain) = self.chain.as_ref().expect("prepare made the chain");
         let coarse = self.coarse.as_ref().expect("prepare made the target");
         pass.set_bind_group(2, chain, &[]);
         pass.set_bind_group(3, coarse.bind_group(), &[]);
-        &self.pipeline
+        &self.pipelines(frame).frame
     }
 
     fn create_chain(&self, device: &wgpu::Device, video_size: (u32, u32)) -> VideoChain {

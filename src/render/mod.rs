@@ -34,6 +34,7 @@ use crate::geometry::{Frustum, Rect3};
 use crate::scene::{Scene, SceneError};
 use crate::Method;
 
+pub use glossy::GlossyEstimate;
 pub use platform::Platform;
 pub use readback::{read_buffer, read_texture_rgba};
 pub use timing::PassTimestamps;
@@ -151,6 +152,8 @@ pub(crate) struct Frame<'a> {
     /// Whether a rough floor's wide blur is read from the coarse estimate
     /// ([`coarse`]) instead of computed at every pixel.
     pub coarse_glossy: bool,
+    /// See [`Renderer::set_glossy_estimate`].
+    pub glossy_estimate: GlossyEstimate,
 }
 
 /// What a pass does with the stencil of its depth-stencil target.
@@ -376,6 +379,8 @@ pub struct Renderer {
     culling: bool,
     /// See [`Renderer::set_coarse_glossy`].
     coarse_glossy: bool,
+    /// See [`Renderer::set_glossy_estimate`].
+    glossy_estimate: GlossyEstimate,
     /// This frame's solids (index ranges) for the real view and the mirrored one.
     real_solids: Vec<std::ops::Range<u32>>,
     mirrored_solids: Vec<std::ops::Range<u32>>,
@@ -445,6 +450,7 @@ impl Renderer {
             objects: meshes.objects,
             culling: true,
             coarse_glossy: true,
+            glossy_estimate: GlossyEstimate::default(),
             real_solids: Vec::new(),
             mirrored_solids: Vec::new(),
             scene,
@@ -520,6 +526,12 @@ impl Renderer {
     /// times both.
     pub fn set_coarse_glossy(&mut self, coarse: bool) {
         self.coarse_glossy = coarse;
+    }
+
+    /// How `geometric` estimates a rough floor: the screen as an LTC area light (the default)
+    /// or the lobe sampled (the reference). The other methods are not affected.
+    pub fn set_glossy_estimate(&mut self, estimate: GlossyEstimate) {
+        self.glossy_estimate = estimate;
     }
 
     /// The objects (walls, benches, pillars) the last frame drew in the real view and in the
@@ -639,6 +651,7 @@ impl Renderer {
             },
             video: &self.video,
             coarse_glossy: self.coarse_glossy,
+            glossy_estimate: self.glossy_estimate,
         };
         let mut encoder = self
             .device

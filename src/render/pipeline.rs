@@ -2,6 +2,7 @@
 //! how its pipelines differ (blending, stencil, winding, depth).
 
 /// How one pipeline differs from an opaque, depth-tested, back-face-culled draw.
+#[derive(Clone)]
 pub(crate) struct PipelineSpec<'a> {
     pub label: &'a str,
     pub module: &'a wgpu::ShaderModule,

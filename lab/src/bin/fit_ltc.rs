@@ -76,17 +76,6 @@ mod native {
         let table_path = root.join("src/glossy/ltc/table.rs");
         std::fs::write(&table_path, table).map_err(|e| format!("{}: {e}", table_path.display()))?;
 
-        if std::env::var_os("LTC_DEBUG").is_some() {
-            for row in &rows {
-                let d: Vec<String> = row.iter().map(|f| format!("{:.2}", f.distance)).collect();
-                let p: Vec<String> = row
-                    .iter()
-                    .step_by(6)
-                    .map(|f| format!("{:.3?}", f.params))
-                    .collect();
-                println!("{:.2}: {} | {}", row[0].roughness, d.join(" "), p.join(" "));
-            }
-        }
         let all: Vec<f32> = rows.iter().flatten().map(|f| f.distance).collect();
         let report = Report {
             distance_max: all.iter().copied().fold(0.0, f32::max),

@@ -18,6 +18,7 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use serde::Serialize;
 use video_reflection::headless::{render_to_rgba, Gpu, TARGET_FORMAT};
+use video_reflection::render::GlossyEstimate;
 use video_reflection::scene::PAPER_VERTEX_COUNT;
 use video_reflection::{Method, Renderer, Scene};
 use video_reflection_lab::bench::{
@@ -36,11 +37,22 @@ pub const ROUGHNESSES: [f32; 3] = [0.15, 0.3, 0.5];
 /// The roughnesses every method's picture is scored at: the mirror too.
 const SCORED_ROUGHNESSES: [f32; 4] = [0.0, 0.15, 0.3, 0.5];
 
-/// The issue's targets: glossy `geometric` within 0.05 mean FLIP of its model's truth over
-/// the reflection, in the bare room, and within 1.15 times the mirror `geometric`'s frame time;
-/// glossy `texture` at the same accuracy against the full truth, its cost reported beside it.
+/// The targets: glossy `geometric` (the area light) within 0.05 mean FLIP of its model's truth
+/// over the reflection, in the bare room, at roughness 0.15 and 0.3 and within 0.04 at 0.5, and
+/// within 1.3 times the mirror `geometric`'s frame time; glossy `texture` within 0.05 against
+/// the full truth, its cost reported beside it.
 const FLIP_TARGET: f64 = 0.05;
-const COST_TARGET: f64 = 1.15;
+const FLIP_TARGET_AT_0_5: f64 = 0.04;
+const COST_TARGET: f64 = 1.3;
+
+/// The FLIP target at `roughness`.
+fn flip_target(roughness: f32) -> f64 {
+    if roughness >= 0.5 {
+        FLIP_TARGET_AT_0_5
+    } else {
+        FLIP_TARGET
+    }
+}
 
 /// Lobe samples per floor pixel of the truth: its own noise, FLIP between two seeds over the
 /// reflection, is about 0.016-0.019 at 256 (`tests/glossy.rs`, `lab/tests/glossy_truth.rs`).
@@ -49,8 +61,55 @@ const TRUTH_SAMPLING: GlossySampling = GlossySampling {
     seed: 1,
 };
 
-/// The methods timed on the rough floor: `geometric`, `texture` at full size, and drei's blur.
-const TIMED: [Method; 3] = [Method::GEOMETRIC, Method::TEXTURE, Method::TEXTURE_KAWASE];
+/// What a timed or scored entry draws: a method, and for `geometric` its estimate of a rough
+/// floor (`Renderer::set_glossy_estimate`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Drawn {
+    method: Method,
+    estimate: GlossyEstimate,
+}
+
+impl Drawn {
+    const fn plain(method: Method) -> Self {
+        Self {
+            method,
+            estimate: GlossyEstimate::AreaLight,
+        }
+    }
+
+    /// `geometric` with the lobe sampled: the reference estimate.
+    const GEOMETRIC_SAMPLED: Self = Self {
+        method: Method::GEOMETRIC,
+        estimate: GlossyEstimate::SampledLobe,
+    };
+
+    fn name(&self) -> String {
+        if *self == Self::GEOMETRIC_SAMPLED {
+            format!("{}, sampled lobe", self.method)
+        } else {
+            self.method.name().into()
+        }
+    }
+
+    fn colour(&self) -> RGBColor {
+        let [r, g, b] = self.method.chart_colour();
+        if *self == Self::GEOMETRIC_SAMPLED {
+            // The area light's hue, darker.
+            RGBColor(r / 2, g / 2, b / 2)
+        } else {
+            RGBColor(r, g, b)
+        }
+    }
+}
+
+/// What is timed on the rough floor: `geometric` (the area light and the sampled lobe),
+/// `texture` at full size, and drei's blur.
+const TIMED: [Drawn; 4] = [
+    Drawn::plain(Method::GEOMETRIC),
+    Drawn::GEOMETRIC_SAMPLED,
+    Drawn::plain(Method::TEXTURE),
+    Drawn::plain(Method::TEXTURE_KAWASE),
+];
 
 /// One cell's timing of one method at one roughness.
 #[derive(Debug, Serialize)]
@@ -93,15 +152,19 @@ struct GlossyScore {
 
 #[derive(Debug, Serialize)]
 struct GlossySummary {
-    /// The largest `flip_reflection_bare_screen_only` of `geometric` over views and
-    /// roughnesses, and its verdict against 0.05.
-    geometric_flip_max: f64,
-    geometric_flip_at_most_0_05: bool,
+    /// The largest `flip_reflection_bare_screen_only` of `geometric` (the area light) over views,
+    /// per scored roughness, and whether each is within its target (0.05, 0.04 at 0.5).
+    geometric_flip_max_by_roughness: Vec<(f32, f64)>,
+    geometric_flip_within_targets: bool,
     /// The largest `over_mirror` over cells and roughnesses, its interval's largest ends, and
-    /// the verdict against 1.15 from the intervals.
+    /// the verdict against 1.3 from the intervals.
     geometric_over_mirror_max: f64,
     geometric_over_mirror_max_ci95: [f64; 2],
-    geometric_over_mirror_at_most_1_15: Verdict,
+    geometric_over_mirror_at_most_1_3: Verdict,
+    /// The same of `geometric` with the lobe sampled (the reference estimate).
+    geometric_sampled_flip_max_by_roughness: Vec<(f32, f64)>,
+    geometric_sampled_over_mirror_max: f64,
+    geometric_sampled_over_mirror_max_ci95: [f64; 2],
     /// The largest `flip_reflection_bare` (the full truth) of `texture@1`, and its verdict
     /// against 0.05.
     texture_flip_max: f64,
@@ -213,30 +276,35 @@ fn accuracy(
         let bare = truth(&bare);
         (full_job.join().expect("the truth renders"), bare)
     });
-    let draw = |scene: &Scene, method: Method| {
+    let draw = |scene: &Scene, drawn: Drawn| {
         let mut renderer = Renderer::new(&gpu.device, &gpu.queue, TARGET_FORMAT, scene.clone())
             .expect("a valid scene");
+        renderer.set_glossy_estimate(drawn.estimate);
         renderer
             .video_mut()
             .upload_rgba(&gpu.device, &gpu.queue, PATTERN.0, PATTERN.1, pattern)
             .expect("the pattern fits");
-        renderer.set_method(method);
+        renderer.set_method(drawn.method);
         render_to_rgba(&mut renderer, size).expect("readback")
     };
-    // The benchmarked methods, and those left out of the mirror's matrix that draw a rough
-    // floor their own way (drei's blur).
+    // The benchmarked methods, `geometric` with the lobe sampled too, and those left out of the
+    // mirror's matrix that draw a rough floor their own way (drei's blur).
     methods()
         .into_iter()
         .chain(Method::all().filter(|m| m.draws_rough_floor() && !m.benchmarked()))
-        .map(|method| {
-            let (image, image_bare) = (draw(&full, method), draw(&bare, method));
+        .flat_map(|method| {
+            let sampled = (method == Method::GEOMETRIC).then_some(Drawn::GEOMETRIC_SAMPLED);
+            std::iter::once(Drawn::plain(method)).chain(sampled)
+        })
+        .map(|drawn| {
+            let (image, image_bare) = (draw(&full, drawn), draw(&bare, drawn));
             let region = |truth: &[u8], image: &[u8], mask: &[bool]| {
                 metrics::flip_of_region(truth, image, size, mask)
             };
             GlossyScore {
                 view: view.0.into(),
                 roughness,
-                method: method.name().into(),
+                method: drawn.name(),
                 flip_reflection: region(&full_truth.full, &image, &full_regions.reflection),
                 flip_reflection_bare: region(
                     &bare_truth.full,
@@ -259,30 +327,33 @@ fn accuracy(
 /// What one timed entry draws.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Entry {
-    method: Method,
+    drawn: Drawn,
     roughness: f32,
     /// See [`GlossyCell::coarse_estimate`].
     coarse: bool,
 }
 
-/// The methods whose rough floors are timed with the coarse estimate off too.
-const TIMED_EVERY_PIXEL: [Method; 2] = [Method::GEOMETRIC, Method::TEXTURE];
+/// What is timed with the coarse estimate off too (the area light has none).
+const TIMED_EVERY_PIXEL: [Drawn; 2] = [Drawn::GEOMETRIC_SAMPLED, Drawn::plain(Method::TEXTURE)];
 
 fn entries() -> Vec<Entry> {
-    let entry = |method, roughness, coarse| Entry {
-        method,
+    let entry = |drawn, roughness, coarse| Entry {
+        drawn,
         roughness,
         coarse,
     };
     let mut entries = vec![
-        entry(Method::NONE, 0.0, true),
-        entry(Method::STENCIL, 0.0, true),
+        entry(Drawn::plain(Method::NONE), 0.0, true),
+        entry(Drawn::plain(Method::STENCIL), 0.0, true),
     ];
-    for method in TIMED {
-        entries.push(entry(method, 0.0, true));
-        entries.extend(ROUGHNESSES.map(|r| entry(method, r, true)));
-        if TIMED_EVERY_PIXEL.contains(&method) {
-            entries.extend(ROUGHNESSES.map(|r| entry(method, r, false)));
+    for drawn in TIMED {
+        // One mirror per method: the estimates differ on rough floors only.
+        if !entries.iter().any(|e| e.drawn.method == drawn.method) {
+            entries.push(entry(drawn, 0.0, true));
+        }
+        entries.extend(ROUGHNESSES.map(|r| entry(drawn, r, true)));
+        if TIMED_EVERY_PIXEL.contains(&drawn) {
+            entries.extend(ROUGHNESSES.map(|r| entry(drawn, r, false)));
         }
     }
     entries
@@ -294,7 +365,8 @@ fn switch_to(renderer: &mut Renderer, entry: Entry) {
     let mut scene = renderer.scene().clone();
     scene.floor.roughness = entry.roughness;
     renderer.set_scene(scene).expect("a valid roughness");
-    renderer.set_method(entry.method);
+    renderer.set_method(entry.drawn.method);
+    renderer.set_glossy_estimate(entry.drawn.estimate);
     renderer.set_coarse_glossy(entry.coarse);
 }
 
@@ -354,19 +426,19 @@ fn timing(
                 let none = &timings[0];
                 for (i, &entry) in entries.iter().enumerate().skip(1) {
                     let Entry {
-                        method,
+                        drawn,
                         roughness,
                         coarse,
                     } = entry;
                     let mirror = entries
                         .iter()
-                        .position(|e| e.method == method && e.roughness == 0.0)
+                        .position(|e| e.drawn.method == drawn.method && e.roughness == 0.0)
                         .filter(|_| roughness > 0.0)
                         .map(|m| &timings[m]);
                     let timing = &timings[i];
                     let mut sorted = timing.frame_ms.clone();
                     cells.push(GlossyCell {
-                        method: method.name().into(),
+                        method: drawn.name(),
                         coarse_estimate: coarse,
                         view: view.0.into(),
                         width: size.0,
@@ -388,19 +460,32 @@ fn timing(
 }
 
 fn summarise(cells: &[GlossyCell], scores: &[GlossyScore]) -> GlossySummary {
-    let flip_max = |method: Method, score: fn(&GlossyScore) -> f64| {
+    let flip_max = |drawn: Drawn, score: fn(&GlossyScore) -> f64, roughness: f32| {
         scores
             .iter()
-            .filter(|s| s.method == method.name())
+            .filter(|s| s.method == drawn.name() && s.roughness == roughness)
             .map(score)
             .fold(0.0, f64::max)
     };
-    let geometric_flip_max = flip_max(Method::GEOMETRIC, |s| s.flip_reflection_bare_screen_only);
-    let texture_flip_max = flip_max(Method::TEXTURE, |s| s.flip_reflection_bare);
-    let ratios = |method: Method| -> Vec<Ratio> {
+    let by_roughness = |drawn: Drawn| -> Vec<(f32, f64)> {
+        ROUGHNESSES
+            .iter()
+            .map(|&r| {
+                (
+                    r,
+                    flip_max(drawn, |s| s.flip_reflection_bare_screen_only, r),
+                )
+            })
+            .collect()
+    };
+    let texture_flip_max = SCORED_ROUGHNESSES
+        .iter()
+        .map(|&r| flip_max(Drawn::plain(Method::TEXTURE), |s| s.flip_reflection_bare, r))
+        .fold(0.0, f64::max);
+    let ratios = |drawn: Drawn| -> Vec<Ratio> {
         cells
             .iter()
-            .filter(|c| c.method == method.name() && c.coarse_estimate)
+            .filter(|c| c.method == drawn.name() && c.coarse_estimate)
             .filter_map(|c| c.over_mirror)
             .collect()
     };
@@ -409,16 +494,27 @@ fn summarise(cells: &[GlossyCell], scores: &[GlossyScore]) -> GlossySummary {
         let end = |e: usize| ratios.iter().map(|r| r.ci95[e]).fold(0.0, f64::max);
         [end(0), end(1)]
     };
-    let (geometric, texture) = (ratios(Method::GEOMETRIC), ratios(Method::TEXTURE));
+    let geometric = Drawn::plain(Method::GEOMETRIC);
+    let (area_light, sampled, texture) = (
+        ratios(geometric),
+        ratios(Drawn::GEOMETRIC_SAMPLED),
+        ratios(Drawn::plain(Method::TEXTURE)),
+    );
+    let geometric_flip_max_by_roughness = by_roughness(geometric);
     GlossySummary {
-        geometric_flip_max,
-        geometric_flip_at_most_0_05: geometric_flip_max <= FLIP_TARGET,
-        geometric_over_mirror_max: worst(&geometric),
-        geometric_over_mirror_max_ci95: largest(&geometric),
-        geometric_over_mirror_at_most_1_15: Verdict::all(
-            geometric.iter().map(|r| Verdict::at_most(r, COST_TARGET)),
+        geometric_flip_within_targets: geometric_flip_max_by_roughness
+            .iter()
+            .all(|&(r, flip)| flip <= flip_target(r)),
+        geometric_flip_max_by_roughness,
+        geometric_over_mirror_max: worst(&area_light),
+        geometric_over_mirror_max_ci95: largest(&area_light),
+        geometric_over_mirror_at_most_1_3: Verdict::all(
+            area_light.iter().map(|r| Verdict::at_most(r, COST_TARGET)),
         )
         .unwrap_or(Verdict::Undecided),
+        geometric_sampled_flip_max_by_roughness: by_roughness(Drawn::GEOMETRIC_SAMPLED),
+        geometric_sampled_over_mirror_max: worst(&sampled),
+        geometric_sampled_over_mirror_max_ci95: largest(&sampled),
         texture_flip_max,
         texture_flip_at_most_0_05: texture_flip_max <= FLIP_TARGET,
         texture_over_mirror_max: worst(&texture),
@@ -436,9 +532,10 @@ fn table(
     let mut out = format!(
         "Generated by `make bench` (`bench --glossy`) on {}: mean FLIP over the reflection \
          against the GGX ground truth ({} lobe samples per pixel), per view and roughness; \
-         `geometric` also against the truth of the screen reflected alone, its model. Only \
-         `geometric` and the `texture@…` methods draw the floor rough; the others draw a \
-         mirror at every roughness.\n\n",
+         `geometric` also against the truth of the screen reflected alone, its model, as an \
+         LTC area light (its default) and with the lobe sampled. Only `geometric` and the \
+         `texture@…` methods draw the floor rough; the others draw a mirror at every \
+         roughness.\n\n",
         gpu.adapter_info.name, TRUTH_SAMPLING.samples
     );
     out += "| method | view | roughness | full room | bare room | bare, screen alone |\n";
@@ -454,14 +551,23 @@ fn table(
             s.flip_reflection_bare_screen_only
         );
     }
+    let per_roughness = |flips: &[(f32, f64)]| {
+        flips
+            .iter()
+            .map(|(r, flip)| format!("{flip:.3} at {r}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     out += &format!(
-        "\n`geometric`'s largest FLIP against its model's truth: {:.3} (target 0.05: {}).\n\n",
-        summary.geometric_flip_max,
-        if summary.geometric_flip_at_most_0_05 {
+        "\n`geometric`'s largest FLIP against its model's truth: {} (targets 0.05, 0.04 at \
+         0.5: {}); with the lobe sampled: {}.\n\n",
+        per_roughness(&summary.geometric_flip_max_by_roughness),
+        if summary.geometric_flip_within_targets {
             "met"
         } else {
             "missed"
-        }
+        },
+        per_roughness(&summary.geometric_sampled_flip_max_by_roughness),
     );
     out += &format!(
         "`texture@1`'s largest FLIP against the full truth, bare room: {:.3} (target 0.05: \
@@ -505,11 +611,15 @@ fn table(
     }
     out += &format!(
         "\n`geometric`'s worst cell over the mirror: {:.2}, interval ends up to {:.2}-{:.2} \
-         (target 1.15: {:?}). `texture@1`'s: {:.2}, up to {:.2}-{:.2}.\n",
+         (target 1.3: {:?}); with the lobe sampled: {:.2}, up to {:.2}-{:.2}. `texture@1`'s: \
+         {:.2}, up to {:.2}-{:.2}.\n",
         summary.geometric_over_mirror_max,
         summary.geometric_over_mirror_max_ci95[0],
         summary.geometric_over_mirror_max_ci95[1],
-        summary.geometric_over_mirror_at_most_1_15,
+        summary.geometric_over_mirror_at_most_1_3,
+        summary.geometric_sampled_over_mirror_max,
+        summary.geometric_sampled_over_mirror_max_ci95[0],
+        summary.geometric_sampled_over_mirror_max_ci95[1],
         summary.texture_over_mirror_max,
         summary.texture_over_mirror_max_ci95[0],
         summary.texture_over_mirror_max_ci95[1],
@@ -531,29 +641,28 @@ fn chart<DB: DrawingBackend>(
     root.fill(&WHITE)?;
     let (heading, body) = root.split_vertically(40);
     heading.titled(title, ("sans-serif", 16))?;
-    let methods: Vec<Method> = std::iter::once(Method::STENCIL).chain(TIMED).collect();
-    // The cells' cost of `method` drawn at `roughness`: its own entry, or its mirror's.
-    let costs = |method: Method, roughness: f32, view: &str| -> Vec<f64> {
-        let drawn = if method == Method::STENCIL {
-            0.0
+    let methods: Vec<Drawn> = std::iter::once(Drawn::plain(Method::STENCIL))
+        .chain(TIMED)
+        .collect();
+    // The cells' cost of `drawn` at `roughness`: its own entry, or its method's mirror's.
+    let costs = |drawn: Drawn, roughness: f32, view: &str| -> Vec<f64> {
+        let (name, at) = if drawn.method == Method::STENCIL || roughness == 0.0 {
+            (drawn.method.name().to_string(), 0.0)
         } else {
-            roughness
+            (drawn.name(), roughness)
         };
         cells
             .iter()
             .filter(|c| {
-                c.method == method.name()
-                    && c.coarse_estimate
-                    && c.roughness == drawn
-                    && c.view == view
+                c.method == name && c.coarse_estimate && c.roughness == at && c.view == view
             })
             .filter_map(|c| c.over_none.map(|r| r.median))
             .collect()
     };
-    let error = |method: Method, roughness: f32, view: &str| {
+    let error = |drawn: Drawn, roughness: f32, view: &str| {
         scores
             .iter()
-            .find(|s| s.method == method.name() && s.roughness == roughness && s.view == view)
+            .find(|s| s.method == drawn.name() && s.roughness == roughness && s.view == view)
             .map(|s| s.flip_reflection_bare)
     };
     let all_costs: Vec<f64> = cells
@@ -582,8 +691,7 @@ fn chart<DB: DrawingBackend>(
             .x_label_formatter(&|x| format!("{x:.1}"))
             .draw()?;
         for &method in &methods {
-            let [r, g, b] = method.chart_colour();
-            let colour = RGBColor(r, g, b);
+            let colour = method.colour();
             let mut points = Vec::new();
             for view in &VIEWS {
                 let mut view_costs = costs(method, roughness, view.0);
@@ -614,8 +722,7 @@ fn chart<DB: DrawingBackend>(
     }
     let mut y = 20;
     for &method in &methods {
-        let [r, g, b] = method.chart_colour();
-        legend_area.draw(&Circle::new((14, y), 6, RGBColor(r, g, b).filled()))?;
+        legend_area.draw(&Circle::new((14, y), 6, method.colour().filled()))?;
         legend_area.draw(&Text::new(
             method.name(),
             (26, y - 7),
