@@ -73,6 +73,30 @@ const PARTS: &[Part] = &[
     },
     Part {
         file: "README.md",
+        name: "glossy-area-light-flips",
+        write: |root| {
+            let summary = glossy_results(root, QUICK_GLOSSY)?.summary;
+            Ok(summary
+                .geometric_flip_max_by_roughness
+                .iter()
+                .map(|(r, flip)| format!("{flip:.3} at {r:.2}"))
+                .collect::<Vec<_>>()
+                .join(", "))
+        },
+    },
+    Part {
+        file: "README.md",
+        name: "glossy-sampled-flip",
+        write: |root| {
+            Ok(flip_range(
+                &glossy_results(root, QUICK_GLOSSY)?,
+                "geometric, sampled lobe",
+                |s| s.flip_reflection_bare_screen_only,
+            ))
+        },
+    },
+    Part {
+        file: "README.md",
         name: "glossy-texture-flip-bare",
         write: |root| {
             Ok(flip_range(
@@ -454,6 +478,9 @@ fn extent(values: impl Iterator<Item = f64>) -> (f64, f64) {
 struct GlossySummary {
     geometric_over_mirror_max: f64,
     geometric_over_mirror_max_ci95: [f64; 2],
+    /// Absent from runs before the area light.
+    #[serde(default)]
+    geometric_flip_max_by_roughness: Vec<(f64, f64)>,
 }
 
 /// What the docs read of a glossy results file.
@@ -526,12 +553,18 @@ fn three_figures(x: f64) -> String {
     format!("{x:.decimals$}")
 }
 
-/// Frame time over the same method on the mirror, per view and roughness: the glossy methods
-/// with the coarse estimate and with every pixel its own, and drei's blur.
+/// Frame time over the same method on the mirror, per view and roughness: `geometric` as an
+/// area light and with the lobe sampled (with the coarse estimate and every pixel its own),
+/// `texture@1` both ways, and drei's blur.
 fn glossy_cost_table(results: &GlossyResults) -> Result<String, DocsError> {
     let rows = [
-        ("`geometric`", "geometric", true),
-        ("`geometric`, every pixel its own", "geometric", false),
+        ("`geometric`, area light (LTC)", "geometric", true),
+        ("`geometric`, sampled lobe", "geometric, sampled lobe", true),
+        (
+            "`geometric`, sampled lobe, every pixel its own",
+            "geometric, sampled lobe",
+            false,
+        ),
         ("`texture@1`", "texture@1", true),
         ("`texture@1`, every pixel its own", "texture@1", false),
         ("drei's blur", "texture@256-kawase", true),
