@@ -16,10 +16,6 @@ use glam::{Mat3, Vec3};
 use super::GlossyMaterial;
 
 #[rustfmt::skip]
-#[allow(
-    clippy::excessive_precision,
-    reason = "generated: six decimals each, more than an f32 holds for some"
-)]
 mod table;
 
 /// The table's roughnesses: `(j + 1) / ROUGHNESS_BINS`, from 0.05 to 1.
@@ -100,6 +96,17 @@ impl LtcCell {
         ]
     }
 
+    /// From the table's half floats, as [`LtcCell::to_bits`] wrote them.
+    pub fn from_bits(bits: [u16; 6]) -> Self {
+        Self::from_array(bits.map(|b| half::f16::from_bits(b).to_f32()))
+    }
+
+    /// As the table stores it: half floats, whose 11 significant bits are well under the fit's
+    /// own error and keep the component's download small (7.7 KB for the table).
+    pub fn to_bits(&self) -> [u16; 6] {
+        self.to_array().map(|v| half::f16::from_f32(v).to_bits())
+    }
+
     pub fn from_array(a: [f32; 6]) -> Self {
         Self {
             m00: a[0],
@@ -120,7 +127,7 @@ pub fn row_at(roughness: f32) -> [LtcCell; ANGLE_BINS] {
     let j = (x as usize).min(ROUGHNESS_BINS - 2);
     let t = x - j as f32;
     std::array::from_fn(|i| {
-        let cell = |row: usize| LtcCell::from_array(table::TABLE[row * ANGLE_BINS + i]);
+        let cell = |row: usize| LtcCell::from_bits(table::TABLE[row * ANGLE_BINS + i]);
         cell(j).lerp(&cell(j + 1), t)
     })
 }

@@ -60,15 +60,15 @@ mod native {
         let mut table = String::from(
             "// Written by `make ltc` (lab/src/bin/fit_ltc.rs): the LTC fit of the floor's GGX lobe,\n\
              // rows by roughness, columns by viewing angle (see `super`), each\n\
-             // [m00, m02, m20, m22, albedo, fresnel]. Do not edit.\n\
-             pub(super) const TABLE: [[f32; 6]; super::ROUGHNESS_BINS * super::ANGLE_BINS] = [\n",
+             // [m00, m02, m20, m22, albedo, fresnel] as half floats' bits. Do not edit.\n\
+             pub(super) const TABLE: [[u16; 6]; super::ROUGHNESS_BINS * super::ANGLE_BINS] = [\n",
         );
         for fit in rows.iter().flatten() {
             let values: Vec<String> = fit
                 .cell
-                .to_array()
+                .to_bits()
                 .iter()
-                .map(|v| format!("{v:.6}"))
+                .map(|v| format!("0x{v:04x}"))
                 .collect();
             writeln!(table, "    [{}],", values.join(", ")).expect("a string");
         }
