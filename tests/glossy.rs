@@ -42,7 +42,10 @@ const ROUGH_CASES: [([f32; 3], [f32; 3], f32, Option<f32>); 5] = [
 
 /// One of [`ROUGH_CASES`] set up: the rough scene and its mirror, the reflection region, and
 /// the truth of the rough one at `size`.
+#[derive(Clone)]
 struct RoughCase {
+    eye: [f32; 3],
+    fresnel_f0: Option<f32>,
     scene: Scene,
     mirror_scene: Scene,
     region: Vec<bool>,
@@ -63,10 +66,31 @@ fn rough_case(
     scene.floor.fresnel_f0 = fresnel_f0;
     let reference = ReferenceScene::new(&scene).unwrap();
     RoughCase {
+        eye,
+        fresnel_f0,
         region: reference.regions(size).reflection,
         truth: reference.render_glossy(size, video, &scene.floor.material(), SAMPLING),
         scene,
         mirror_scene,
+    }
+}
+
+/// Every one of [`ROUGH_CASES`] at `size`. At the tests' own size the truths are traced once
+/// per test binary: both of `geometric`'s estimates are judged by the same ones.
+fn rough_cases(size: (u32, u32), video: &VideoFrame) -> std::borrow::Cow<'static, [RoughCase]> {
+    static AT_SIZE: std::sync::OnceLock<Vec<RoughCase>> = std::sync::OnceLock::new();
+    let make = || {
+        ROUGH_CASES
+            .iter()
+            .map(|&(eye, look_at, roughness, f0)| {
+                rough_case(eye, look_at, roughness, f0, size, video)
+            })
+            .collect::<Vec<_>>()
+    };
+    if size == SIZE {
+        std::borrow::Cow::Borrowed(AT_SIZE.get_or_init(make))
+    } else {
+        std::borrow::Cow::Owned(make())
     }
 }
 
@@ -150,18 +174,21 @@ fn score_rough_cases(
     };
     let mut mirrors = Vec::new();
     let mut failures = Vec::new();
-    for (eye, look_at, roughness, fresnel_f0) in ROUGH_CASES {
+    for case in rough_cases(size, &video).iter() {
         let RoughCase {
+            eye,
+            fresnel_f0,
             scene,
             mirror_scene,
             region,
             truth,
-        } = rough_case(eye, look_at, roughness, fresnel_f0, size, &video);
-        let truth = judged_by(&truth);
-        let glossy = draw_estimated(method, estimate, &scene, size, &rgba, PATTERN);
-        let score = metrics::flip_of_region(truth, &glossy, size, &region);
-        let mirror = draw(method, &mirror_scene, size, &rgba, PATTERN);
-        let mirror_score = metrics::flip_of_region(truth, &mirror, size, &region);
+        } = case;
+        let roughness = scene.floor.roughness;
+        let truth = judged_by(truth);
+        let glossy = draw_estimated(method, estimate, scene, size, &rgba, PATTERN);
+        let score = metrics::flip_of_region(truth, &glossy, size, region);
+        let mirror = draw(method, mirror_scene, size, &rgba, PATTERN);
+        let mirror_score = metrics::flip_of_region(truth, &mirror, size, region);
         let case = format!(
             "{method} ({estimate:?}), eye {eye:?}, roughness {roughness}, F0 {fresnel_f0:?}"
         );
