@@ -178,7 +178,6 @@ fn ltc_estimate(world: vec3<f32>) -> vec4<f32> {
 // of the chain along its long axis, each blurred by its short one.
 fn screen_footprint(uv: vec2<f32>, axis_1: vec3<f32>, axis_2: vec3<f32>, grad_u: vec3<f32>,
     grad_v: vec3<f32>, wide: bool) -> vec4<f32> {
-    let taps = 4.0;
     let texels = vec2<f32>(glossy.u_from_world.w, glossy.v_from_world.w);
     // The covariance in texels, A A^T, and its axes.
     let a_u = vec2<f32>(dot(grad_u, axis_1), dot(grad_u, axis_2)) * texels.x;
@@ -196,19 +195,13 @@ fn screen_footprint(uv: vec2<f32>, axis_1: vec3<f32>, axis_2: vec3<f32>, grad_u:
     } else if cvv > cuu {
         axis = vec2<f32>(0.0, 1.0);
     }
-    // `taps` taps a step apart about uv: their spread adds (taps^2 - 1) / 3 steps^2 to each
-    // tap's own variance. Taps narrower than a step would show as copies: widened then.
-    let spread = (taps * taps - 1.0) / 3.0;
+    // Four taps at -3, -1, 1 and 3 steps about uv: their spread adds 5 steps^2 to each tap's
+    // own variance. Taps narrower than a step would show as copies: widened then.
     var tap_sigma = sqrt(short_variance);
-    var step = 0.0;
-    if spread > 0.0 {
-        step = sqrt(max(long_variance - short_variance, 0.0) / spread);
-        if step > tap_sigma {
-            tap_sigma = sqrt(0.5 * (short_variance + step * step));
-            step = sqrt(max(long_variance - tap_sigma * tap_sigma, 0.0) / spread);
-        }
-    } else {
-        tap_sigma = sqrt(0.5 * (short_variance + long_variance));
+    var step = sqrt(max(long_variance - short_variance, 0.0) / 5.0);
+    if step > tap_sigma {
+        tap_sigma = sqrt(0.5 * (short_variance + step * step));
+        step = sqrt(max(long_variance - tap_sigma * tap_sigma, 0.0) / 5.0);
     }
     let offset = axis * step / texels;
     // Unrolled: a software rasteriser runs a loop lane by lane under a mask.
@@ -218,17 +211,4 @@ fn screen_footprint(uv: vec2<f32>, axis_1: vec3<f32>, axis_2: vec3<f32>, grad_u:
     }
     return 0.25 * (screen_blurred(uv - 3.0 * offset, tap_sigma) + screen_blurred(uv - offset, tap_sigma)
         + screen_blurred(uv + offset, tap_sigma) + screen_blurred(uv + 3.0 * offset, tap_sigma));
-}
-
-// As `screen_blurred`, from the chain alone, for blurs well over a level-0 texel's: one lookup.
-fn chain_blurred(uv: vec2<f32>, sigma: f32) -> vec4<f32> {
-    let border = glossy.chain.x;
-    let chain_uv = (uv + border) / (1.0 + 2.0 * border);
-    let scale = clamp(log2(max(sigma, CHAIN_SIGMA) / CHAIN_SIGMA), 0.0, glossy.chain.y - 1.0);
-    let whole = floor(scale);
-    let level = whole + (exp2(2.0 * (scale - whole)) - 1.0) / 3.0;
-    let reach = exp2(level) / vec2<f32>(textureDimensions(chain_texture, 0));
-    let in_chain = all(chain_uv >= vec2<f32>(0.0)) && all(chain_uv <= vec2<f32>(1.0));
-    return select(vec4<f32>(0.0), textureSampleGrad(chain_texture, chain_sampler, chain_uv,
-        vec2<f32>(reach.x, 0.0), vec2<f32>(0.0, reach.y)), in_chain);
 }

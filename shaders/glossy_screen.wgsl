@@ -61,24 +61,11 @@ const RAW_VARIANCE: f32 = 0.1667;
 // the variances add up to sigma's, which a mix by the logarithm would overshoot by up to a
 // quarter.
 fn screen_blurred(uv: vec2<f32>, sigma: f32) -> vec4<f32> {
-    let border = glossy.chain.x;
-    let chain_uv = (uv + border) / (1.0 + 2.0 * border);
-    let scale = clamp(log2(max(sigma, CHAIN_SIGMA) / CHAIN_SIGMA), 0.0, glossy.chain.y - 1.0);
-    let whole = floor(scale);
-    let level = whole + (exp2(2.0 * (scale - whole)) - 1.0) / 3.0;
-    // Past the chain's square the blurred screen is taken as nothing; the clamping sampler
-    // would repeat the square's edge, which at coarse levels holds part of the screen.
-    let in_chain = all(chain_uv >= vec2<f32>(0.0)) && all(chain_uv <= vec2<f32>(1.0));
     let to_chain = clamp((sigma * sigma - RAW_VARIANCE) / (CHAIN_SIGMA * CHAIN_SIGMA - RAW_VARIANCE),
         0.0, 1.0);
     var blurred = vec4<f32>(0.0);
-    if to_chain > 0.0 && in_chain {
-        // Gradients that select `level`: software rasterisers take one level per 2x2 quad
-        // from gradients, where an explicit level costs a level per pixel (several times
-        // slower on llvmpipe).
-        let reach = exp2(level) / vec2<f32>(textureDimensions(chain_texture, 0));
-        blurred = textureSampleGrad(chain_texture, chain_sampler, chain_uv,
-            vec2<f32>(reach.x, 0.0), vec2<f32>(0.0, reach.y));
+    if to_chain > 0.0 {
+        blurred = chain_blurred(uv, sigma);
     }
     var raw = vec4<f32>(0.0);
     let on_screen = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0));
@@ -86,4 +73,23 @@ fn screen_blurred(uv: vec2<f32>, sigma: f32) -> vec4<f32> {
         raw = vec4<f32>(textureSampleLevel(video_texture, video_sampler, uv, 0.0).rgb, 1.0);
     }
     return mix(raw, blurred, to_chain);
+}
+
+// The chain's part of `screen_blurred`, at the level of `sigma` (at least level 0): the one
+// lookup where the blur is wide enough that the raw video has no share.
+fn chain_blurred(uv: vec2<f32>, sigma: f32) -> vec4<f32> {
+    let border = glossy.chain.x;
+    let chain_uv = (uv + border) / (1.0 + 2.0 * border);
+    let scale = clamp(log2(max(sigma, CHAIN_SIGMA) / CHAIN_SIGMA), 0.0, glossy.chain.y - 1.0);
+    let whole = floor(scale);
+    let level = whole + (exp2(2.0 * (scale - whole)) - 1.0) / 3.0;
+    // Gradients that select `level`: software rasterisers take one level per 2x2 quad from
+    // gradients, where an explicit level costs a level per pixel (several times slower on
+    // llvmpipe).
+    let reach = exp2(level) / vec2<f32>(textureDimensions(chain_texture, 0));
+    // Past the chain's square the blurred screen is taken as nothing; the clamping sampler
+    // would repeat the square's edge, which at coarse levels holds part of the screen.
+    let in_chain = all(chain_uv >= vec2<f32>(0.0)) && all(chain_uv <= vec2<f32>(1.0));
+    return select(vec4<f32>(0.0), textureSampleGrad(chain_texture, chain_sampler, chain_uv,
+        vec2<f32>(reach.x, 0.0), vec2<f32>(0.0, reach.y)), in_chain);
 }
