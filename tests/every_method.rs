@@ -15,8 +15,11 @@
 
 mod common;
 
-use common::{bare_room, pattern_renderer, reflection_region, save_failure, scene_at, PATTERN};
+use common::{
+    bare_room, pattern_renderer, reflection_region, sample_scene, save_failure, scene_at, PATTERN,
+};
 use glam::{Vec2, Vec3};
+use video_reflection::geometry::Camera;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
 use video_reflection::{Method, Scene};
@@ -237,6 +240,55 @@ fn exact_methods_draw_the_ray_traced_mirror() {
     assert!(
         failures.is_empty(),
         "over {EXACT_BOUND} from the truth (images in target/test-output/): {failures:#?}"
+    );
+}
+
+/// Poses in the showroom: the file's own camera, and low from the left.
+const SHOWROOM_POSES: [Option<([f32; 3], [f32; 3])>; 2] =
+    [None, Some(([-1.8, 1.1, 3.6], [0.4, 0.6, -3.0]))];
+
+/// A glTF scene of ours, read as a user's file is: the showroom (www/scenes/showroom.glb),
+/// whose three stands hide parts of the screen's reflection. The methods that claim the full
+/// room draw it as the truth traced on the file's own triangles; those that reflect the screen
+/// alone draw it over the stands' mirror images, and miss by more than a wrong method must
+/// (so the test sees what the stands hide). Measured 0.17-0.18 on lavapipe and 0.24-0.42 on
+/// SwiftShader for `stencil`,
+/// `texture@1` and `geometric-occluders` (bound [`EXACT_BOUND`]), 17-26 for `geometric` and
+/// `geometric-floor` (at least [`WRONG_AT_LEAST`]); the truth traced with back faces for front
+/// ones puts the exact methods at 7.8.
+#[test]
+fn exact_methods_draw_a_gltf_scene_as_the_truth_traced_on_its_triangles() {
+    let (showroom, _) = sample_scene("showroom.glb");
+    let mut failures = Vec::new();
+    for (i, chosen) in SHOWROOM_POSES.iter().enumerate() {
+        let mut scene = mirror(showroom.clone());
+        if let Some((eye, look_at)) = chosen {
+            scene.camera = Camera {
+                eye: Vec3::from(*eye),
+                look_at: Vec3::from(*look_at),
+                ..scene.camera
+            };
+        }
+        let hiding = ReferenceScene::new(&scene)
+            .unwrap()
+            .objects_hiding_the_reflection(SIZE);
+        assert!(!hiding.is_empty(), "pose {i}: nothing hides the reflection");
+        for (method, claim) in methods_claiming(|c| matches!(c, Claim::Exact { .. })) {
+            let (error, _) = error_against_truth(&scene, method, &format!("showroom-pose{i}"));
+            if claim == (Claim::Exact { full_room: true }) {
+                if error > EXACT_BOUND {
+                    failures.push(format!("{method}, pose {i}: {error:.3} > {EXACT_BOUND}"));
+                }
+            } else if error < WRONG_AT_LEAST {
+                failures.push(format!(
+                    "{method}, pose {i}: only {error:.3} off, under {WRONG_AT_LEAST}, though it draws the screen over the stands' images"
+                ));
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "the showroom (images in target/test-output/): {failures:#?}"
     );
 }
 

@@ -17,6 +17,9 @@ use video_reflection::scene_import::{import_gltf, FoundBy, ImportError, ImportOp
 use video_reflection::{Method, Scene};
 use video_reflection_lab::glb::{from_scene, write_glb, GlbMaterial, GlbMesh, GlbScene};
 use video_reflection_lab::metrics::mean_abs_difference;
+use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
+use video_reflection_lab::showroom::showroom;
+use video_reflection_lab::test_pattern;
 
 fn import(scene: &GlbScene) -> Result<video_reflection::scene_import::ImportedScene, ImportError> {
     let bytes = write_glb(scene);
@@ -255,6 +258,121 @@ fn the_imported_paper_room_draws_as_the_built_in_one_by_every_method() {
             }
         }
     }
+}
+
+/// The ground truth on a file's triangles (lab/src/reference/triangles.rs, through a BVH) is
+/// the truth of the room the file describes, traced as shapes: the committed paper-room.glb
+/// against the built-in room, from views (a) and (b), a perfect mirror floor. The two differ
+/// only at the pillars, which the file holds as facets (normals interpolated across them, a
+/// silhouette a fraction of a pixel inside the true cylinder's). Metric: mean absolute sRGB
+/// difference over the whole frame: measured 0.006 in both views, bound 0.5 (both images are
+/// the CPU's, no rasteriser's). The triangles not traced give 49.7, back faces taken for
+/// front ones 37.7.
+#[test]
+fn the_truth_traced_on_a_files_triangles_is_the_truth_of_the_room_it_describes() {
+    let (from_file, _) = common::sample_scene("paper-room.glb");
+    let size = (320, 180);
+    let everywhere = vec![true; (size.0 * size.1) as usize];
+    let pattern = test_pattern::frame_rgba(37, common::PATTERN.0, common::PATTERN.1);
+    let video = VideoFrame {
+        width: common::PATTERN.0,
+        height: common::PATTERN.1,
+        rgba: &pattern,
+    };
+    for (view, eye, look_at) in PAPER_VIEWS {
+        let mut built_in = Scene {
+            camera: common::pose(eye, look_at),
+            ..Scene::default()
+        };
+        built_in.floor.reflectivity = 1.0;
+        let mut file = from_file.clone();
+        file.camera = built_in.camera;
+        file.floor.reflectivity = 1.0;
+        let shapes = ReferenceScene::new(&built_in).unwrap().render(size, &video);
+        let triangles = ReferenceScene::new(&file).unwrap().render(size, &video);
+        let difference = mean_abs_difference(&shapes, &triangles, &everywhere);
+        println!("view ({view}): the truth on the file's triangles differs from the shapes' by {difference:.4}");
+        if difference > 0.5 {
+            let path = common::save_failure(
+                &format!("truth-on-triangles-{view}"),
+                size,
+                &[("shapes", &shapes), ("triangles", &triangles)],
+            );
+            panic!(
+                "view ({view}): {difference:.3} > 0.5 (images: {})",
+                path.display()
+            );
+        }
+    }
+}
+
+/// The showroom (lab/src/showroom.rs), as committed and as `make scenes` writes it: two
+/// screens and two mirrors found by their marks, the main screen and the floor drawn (one of
+/// each for now, and the summary says which), the stands, the ball and the wall mirror drawn
+/// as solids.
+#[test]
+fn the_showroom_has_its_screens_mirrors_and_stands() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/www/scenes/showroom.glb");
+    let committed =
+        std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e} (make scenes writes it)"));
+    agrees_with_the_gltf_crate(&committed, &HashMap::new());
+    let written = import(&showroom()).unwrap();
+    let imported = import_gltf(&committed, &HashMap::new(), &ImportOptions::default()).unwrap();
+    assert_eq!(imported.meshes.len(), written.meshes.len(), "meshes");
+    for (a, b) in imported.meshes.iter().zip(&written.meshes) {
+        assert_eq!(a.name, b.name);
+        assert_eq!(a.indices, b.indices, "{}", a.name);
+        for (p, q) in a.positions.iter().zip(&b.positions) {
+            near(*p, *q, &a.name);
+        }
+    }
+    let names = |parts: Vec<&str>| parts.join(", ");
+    assert_eq!(
+        names(imported.screens.iter().map(|s| s.name.as_str()).collect()),
+        "Screen main, Screen side"
+    );
+    assert_eq!(
+        names(imported.mirrors.iter().map(|m| m.name.as_str()).collect()),
+        "floor, wall mirror"
+    );
+    assert!(imported
+        .screens
+        .iter()
+        .all(|s| s.found_by == FoundBy::Extras));
+    let (scene, notes) = imported.to_scene().unwrap();
+    let notes = notes.join("; ");
+    assert!(
+        notes.contains("screen `Screen side`") && notes.contains("mirror `wall mirror`"),
+        "{notes}"
+    );
+    near(scene.floor.normal, Vec3::Y, "the floor mirror");
+    assert!((scene.floor.reflectivity - 0.6).abs() < 1e-6);
+    let solids: Vec<&str> = scene
+        .imported
+        .as_ref()
+        .unwrap()
+        .objects
+        .iter()
+        .map(|o| o.name.as_str())
+        .collect();
+    for expected in [
+        "stand 1",
+        "stand 2",
+        "stand 3",
+        "ball",
+        "bench",
+        "wall mirror",
+        "back wall",
+    ] {
+        assert!(
+            solids.contains(&expected),
+            "{expected} is not drawn: {solids:?}"
+        );
+    }
+    assert!(
+        !solids.contains(&"floor"),
+        "the floor is the mirror, not a solid too"
+    );
 }
 
 fn paper_room_reads_back(bytes: &[u8]) {

@@ -39,6 +39,7 @@ const DEFAULTS = { method: 'geometric', view: 'b', res: 'fit', verts: 10494, ref
 const SCENES = [
   { key: '', label: 'Paper room (built in)' },
   { key: 'www/scenes/paper-room.glb', label: 'Paper room (glTF)' },
+  { key: 'www/scenes/showroom.glb', label: 'Showroom (glTF)' },
 ];
 
 const canvas = document.getElementById('scene');

@@ -11,3 +11,48 @@ pub fn method_parser() -> impl clap::builder::TypedValueParser<Value = Method> {
     clap::builder::PossibleValuesParser::new(names)
         .map(|name| name.parse().expect("clap passes only the registry's names"))
 }
+
+/// Whether `path` names a glTF file (.glb or .gltf) rather than a scene description.
+pub fn is_gltf(path: &std::path::Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("glb") || e.eq_ignore_ascii_case("gltf"))
+}
+
+/// A glTF file made a scene, its external buffers read from beside it; what it leaves out
+/// printed to stderr after `program`'s name.
+pub fn read_gltf_scene(
+    program: &str,
+    path: &std::path::Path,
+) -> Result<video_reflection::Scene, String> {
+    let read = |p: &std::path::Path| {
+        std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
+    };
+    let bytes = read(path)?;
+    let mut files = std::collections::HashMap::new();
+    if !bytes.starts_with(b"glTF") {
+        // A .gltf: the buffers it names by relative URI, from its folder.
+        let document: serde_json::Value = serde_json::from_slice(&bytes)
+            .map_err(|e| format!("{}: not glTF JSON: {e}", path.display()))?;
+        let folder = path.parent().unwrap_or(std::path::Path::new("."));
+        let uris = document["buffers"].as_array().into_iter().flatten();
+        for uri in uris.filter_map(|b| b["uri"].as_str()) {
+            if !uri.starts_with("data:") {
+                files.insert(uri.to_string(), read(&folder.join(uri))?);
+            }
+        }
+    }
+    let imported = video_reflection::scene_import::import_gltf(
+        &bytes,
+        &files,
+        &video_reflection::scene_import::ImportOptions::default(),
+    )
+    .map_err(|e| format!("{}: {e}", path.display()))?;
+    let (scene, notes) = imported
+        .to_scene()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    for note in notes {
+        eprintln!("{program}: {}: {note}", path.display());
+    }
+    Ok(scene)
+}

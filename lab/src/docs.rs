@@ -57,6 +57,11 @@ const PARTS: &[Part] = &[
     },
     Part {
         file: "README.md",
+        name: "showroom",
+        write: |root| Ok(showroom_table(&read_json(&root.join(SHOWROOM))?)),
+    },
+    Part {
+        file: "README.md",
         name: "glossy-cost",
         write: |root| glossy_cost_table(&glossy_results(root, QUICK_GLOSSY)?),
     },
@@ -291,6 +296,65 @@ const THREE_RESULTS: &str = "docs/bench/three.json";
 /// The glossy benchmark's results: `make bench-glossy`'s quick run and `make bench`'s full one.
 const QUICK_GLOSSY: &str = "docs/bench/glossy-quick/results.json";
 const FULL_GLOSSY: &str = "docs/bench/glossy/results.json";
+
+/// `make bench-scene`'s run in the showroom, as `make bench` writes it.
+const SHOWROOM: &str = "docs/bench/showroom/results.json";
+
+/// A benchmark run's cells, the parts the docs quote.
+#[derive(Deserialize)]
+struct BenchResults {
+    machine: BenchMachine,
+    cells: Vec<BenchCell>,
+}
+
+#[derive(Deserialize)]
+struct BenchMachine {
+    adapter: String,
+}
+
+#[derive(Deserialize)]
+struct BenchCell {
+    method: String,
+    frame_time_over_none: Option<PairedRatio>,
+    accuracy: BenchAccuracy,
+}
+
+#[derive(Deserialize)]
+struct PairedRatio {
+    median: f64,
+    ci95: [f64; 2],
+}
+
+#[derive(Deserialize)]
+struct BenchAccuracy {
+    flip_reflection: Option<f64>,
+}
+
+/// Each method's frame time over `none` (median and 95% interval of the paired rounds) and
+/// FLIP over the reflection, in a one-cell run (`make bench-scene`).
+fn showroom_table(results: &BenchResults) -> String {
+    let mut table = format!(
+        "| method | frame time over `none`, {} (95% interval) | FLIP over the reflection |\n|---|---|---|\n",
+        results.machine.adapter
+    );
+    for cell in &results.cells {
+        let Some(ratio) = &cell.frame_time_over_none else {
+            continue;
+        };
+        let flip = cell
+            .accuracy
+            .flip_reflection
+            .map_or("-".to_string(), |f| format!("{f:.3}"));
+        table += &format!(
+            "| {} | {} ({}-{}) | {flip} |\n",
+            cell.method,
+            three_figures(ratio.median),
+            three_figures(ratio.ci95[0]),
+            three_figures(ratio.ci95[1]),
+        );
+    }
+    table
+}
 
 /// Every file with generated parts, as `make docs` would write it: `(path, text)`.
 pub fn regenerate(root: &Path) -> Result<Vec<(PathBuf, String)>, DocsError> {

@@ -17,6 +17,8 @@ pub mod metrics;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod png_file;
 pub mod reference;
+/// The showroom, a sample scene the built-in room cannot describe (make scenes).
+pub mod showroom;
 pub mod test_pattern;
 
 #[cfg(target_arch = "wasm32")]

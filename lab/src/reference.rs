@@ -3,7 +3,8 @@
 //! reflected exactly and traced again; the video is sampled with the same bilinear filter (on
 //! linear values, as an sRGB texture is); colours blend with the same reflectivity and are lit
 //! by the same model as `shaders/common.wgsl`. Pillars are true cylinders (the GPU draws their
-//! tessellation, a sub-pixel difference at the scene's budgets).
+//! tessellation, a sub-pixel difference at the scene's budgets). A glTF scene's triangles are
+//! traced as they are, through a BVH ([`triangles`]).
 
 use glam::{Vec2, Vec3};
 
@@ -11,6 +12,10 @@ use video_reflection::geometry::Rect3;
 
 use crate::glossy::{hammersley, reflect, GlossyMaterial};
 use video_reflection::scene::{Scene, BACKGROUND};
+
+mod triangles;
+
+use triangles::Triangles;
 
 /// One video frame: sRGB RGBA8, top row first.
 #[derive(Debug, Clone, Copy)]
@@ -103,6 +108,8 @@ pub struct ReferenceScene<'a> {
     floor: Rect3,
     /// Each shape with its surface and its object (see [`Hit::object`]).
     shapes: Vec<(Shape, Surface, Option<usize>)>,
+    /// A glTF scene's triangles, drawn instead of the room's walls, benches and pillars.
+    triangles: Option<Triangles>,
     light: Vec3,
 }
 
@@ -115,32 +122,39 @@ impl<'a> ReferenceScene<'a> {
             edge_u: c[1] - c[0],
             edge_v: c[3] - c[0],
         };
-        // Objects numbered in the meshes' order: walls, benches, pillars.
+        // Objects numbered in the meshes' order: walls, benches, pillars; or a glTF scene's
+        // objects, which the renderer draws in their place.
         let mut shapes = Vec::new();
         let mut objects = 0..;
-        for wall in scene.room.walls() {
-            let object = objects.next();
-            shapes.push((quad(wall), Surface::Lit(scene.room.wall_color), object));
-        }
-        for bench in &scene.benches {
-            let object = objects.next();
-            for face in bench.faces() {
-                shapes.push((quad(face), Surface::Lit(bench.color), object));
+        let triangles = scene
+            .imported
+            .as_ref()
+            .map(|solids| Triangles::new(solids, 0));
+        if triangles.is_none() {
+            for wall in scene.room.walls() {
+                let object = objects.next();
+                shapes.push((quad(wall), Surface::Lit(scene.room.wall_color), object));
             }
-        }
-        for p in &scene.pillars {
-            let object = objects.next();
-            let side = Shape::CylinderSide {
-                base: p.base,
-                radius: p.radius,
-                height: p.height,
-            };
-            let cap = Shape::Disc {
-                centre: p.base + Vec3::Y * p.height,
-                radius: p.radius,
-            };
-            shapes.push((side, Surface::Lit(p.color), object));
-            shapes.push((cap, Surface::Lit(p.color), object));
+            for bench in &scene.benches {
+                let object = objects.next();
+                for face in bench.faces() {
+                    shapes.push((quad(face), Surface::Lit(bench.color), object));
+                }
+            }
+            for p in &scene.pillars {
+                let object = objects.next();
+                let side = Shape::CylinderSide {
+                    base: p.base,
+                    radius: p.radius,
+                    height: p.height,
+                };
+                let cap = Shape::Disc {
+                    centre: p.base + Vec3::Y * p.height,
+                    radius: p.radius,
+                };
+                shapes.push((side, Surface::Lit(p.color), object));
+                shapes.push((cap, Surface::Lit(p.color), object));
+            }
         }
         // Top-left, bottom-left, top-right: the front (u x v) faces the viewer.
         let [tl, tr, _, bl] = scene.screen.corners;
@@ -157,6 +171,7 @@ impl<'a> ReferenceScene<'a> {
             scene,
             floor,
             shapes,
+            triangles,
             light: scene.light.direction.normalize_or(Vec3::Y),
         })
     }
@@ -201,6 +216,21 @@ impl<'a> ReferenceScene<'a> {
                     });
                 }
             }
+        }
+        // Only a triangle nearer than the nearest shape can be seen.
+        let limit = best.as_ref().map_or(range.1, |b| b.distance);
+        let triangle = self
+            .triangles
+            .as_ref()
+            .and_then(|t| t.nearest(origin, direction, (range.0, limit)));
+        if let Some(t) = triangle {
+            best = Some(Hit {
+                distance: t.distance,
+                point: origin + direction * t.distance,
+                normal: t.normal.normalize_or_zero(),
+                surface: Surface::Lit(t.albedo),
+                object: Some(t.object),
+            });
         }
         best
     }

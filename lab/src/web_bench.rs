@@ -132,7 +132,7 @@ pub async fn run_benchmark(
         for view in &VIEWS {
             let scene = Scene {
                 vertex_budget: budget,
-                camera: camera(view),
+                camera: camera(&Scene::default(), view),
                 ..Scene::default()
             };
             let mut renderer =

@@ -203,7 +203,7 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
             vec!["--method", "geometric", "--fresnel-f0", "-0.1"],
             "`floor.fresnel_f0` is -0.1",
         ),
-        // A glTF scene: a file that is none, one without a screen, and what it cannot do yet.
+        // A glTF scene: a file that is none, and one without a screen.
         (
             vec!["--method", "geometric", "--scene", &not_glb],
             "not a glTF 2.0 file",
@@ -211,16 +211,6 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
         (
             vec!["--method", "geometric", "--scene", &no_screen],
             "no screen found",
-        ),
-        (
-            vec![
-                "--method",
-                "geometric",
-                "--ground-truth",
-                "--scene",
-                PAPER_ROOM,
-            ],
-            "the ground truth traces the built-in room only",
         ),
     ];
     for (args, expected) in cases {
@@ -281,7 +271,7 @@ fn reported_corners_are_the_chosen_methods_own() {
 
 /// `render --scene paper-room.glb` draws what `render` draws of the built-in room: the same
 /// PNG, byte for byte, for the method and pose a script would give (the file's camera
-/// replaced by `--eye` and `--look-at`, as for a JSON scene).
+/// replaced by `--eye` and `--look-at`, as for a JSON scene); and `--ground-truth` traces it.
 #[test]
 fn a_gltf_scene_renders_as_the_built_in_room() {
     let built_in = out_path("cli-built-in.png");
@@ -314,4 +304,24 @@ fn a_gltf_scene_renders_as_the_built_in_room() {
         std::fs::read(&from_file).unwrap(),
     );
     assert!(a == b, "{built_in} and {from_file} differ");
+
+    // And its ground truth, traced on the file's triangles (tests/scene_import.rs compares it
+    // with the built-in room's).
+    let truth = out_path("cli-glb-truth.png");
+    let mut args: Vec<&str> = pose.to_vec();
+    args.extend([
+        "--ground-truth",
+        "--scene",
+        PAPER_ROOM,
+        "--out",
+        truth.as_str(),
+    ]);
+    let run = render(&args);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let written = std::fs::read(&truth).unwrap();
+    assert!(written.starts_with(b"\x89PNG"), "{truth} is not a PNG");
 }

@@ -140,3 +140,22 @@ pub fn reflection_region(scene: &Scene, size: (u32, u32), edge: usize) -> Vec<bo
         .unwrap()
         .inner_reflection(size, edge)
 }
+
+/// A sample scene we ship (www/scenes/NAME, written by `make scenes`), read as a user's file
+/// is, and the notes on what it leaves out.
+#[allow(
+    dead_code,
+    reason = "each test binary compiles this module; not all use it"
+)]
+pub fn sample_scene(name: &str) -> (Scene, Vec<String>) {
+    let path = format!("{}/www/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
+    let bytes =
+        std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e} (make scenes writes it)"));
+    video_reflection::scene_import::import_gltf(
+        &bytes,
+        &std::collections::HashMap::new(),
+        &video_reflection::scene_import::ImportOptions::default(),
+    )
+    .and_then(|imported| imported.to_scene())
+    .unwrap_or_else(|e| panic!("{path}: {e}"))
+}

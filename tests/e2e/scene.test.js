@@ -6,7 +6,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { canvasPixels, meanDiff, openDemo, waitFrames } from './browser.js';
+import { brightness, canvasPixels, meanDiff, openDemo, waitFrames } from './browser.js';
 import { closePagesAfterEach, describeEachBackend, serveRepository } from './suite.js';
 
 const T = { timeout: 180_000 };
@@ -122,6 +122,14 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     await page.waitForFunction(() => /Could not load the scene "bad\.glb"/.test(document.getElementById('messages').textContent));
     assert.match(await said(), /Could not load the scene "bad\.glb": not a glTF 2\.0 file.*The room drawn before is kept/);
     assert.match((await drawn(page)).budget, /glTF scene/);
+
+    // The showroom from the panel: what it draws for now, and what it leaves out, said.
+    await page.selectOption('#scene-choice', 'www/scenes/showroom.glb');
+    await page.waitForFunction(() => /Scene www\/scenes\/showroom\.glb/.test(document.getElementById('messages').textContent));
+    assert.match(await said(), /the video plays on "Screen main", reflected in "floor"; [\d,]+ vertices\. Left out: screen `Screen side`: one screen is drawn for now.*mirror `wall mirror`: one mirror is drawn for now/);
+    await page.waitForFunction(() => /[?&]scene=www%2Fscenes%2Fshowroom\.glb(&|$)/.test(location.search));
+    const showroom = await canvasPixels(page, `${backend}-scene-showroom.png`);
+    assert.ok(brightness(showroom).std > 20, 'the showroom is drawn');
 
     // Back to the built-in room from the panel.
     await page.selectOption('#scene-choice', '');

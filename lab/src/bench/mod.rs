@@ -189,12 +189,12 @@ pub fn methods() -> Vec<Method> {
     Method::all().filter(|m| m.benchmarked()).collect()
 }
 
-/// The camera of one of [`VIEWS`].
-pub fn camera(view: &(&str, [f32; 3], [f32; 3])) -> Camera {
+/// The camera of a view (one of [`VIEWS`], or a file's own) through `room`'s lens.
+pub fn camera(room: &Scene, view: &(&str, [f32; 3], [f32; 3])) -> Camera {
     Camera {
         eye: Vec3::from(view.1),
         look_at: Vec3::from(view.2),
-        ..Scene::default().camera
+        ..room.camera
     }
 }
 
@@ -336,7 +336,7 @@ pub fn room(crowded: bool) -> Scene {
 /// `room` seen from one of [`VIEWS`], and the same without pillars and benches.
 pub fn scenes(room: &Scene, view: &(&str, [f32; 3], [f32; 3])) -> (Scene, Scene) {
     let full = Scene {
-        camera: camera(view),
+        camera: camera(room, view),
         ..room.clone()
     };
     let bare = full.clone().bare();

@@ -1,25 +1,35 @@
-//! `make scenes`: writes the sample scenes, CC0, into www/scenes/: `paper-room.glb`, the
-//! paper's room (the default scene) as glTF, its screen marked `{"video": true}` and its floor
-//! `{"mirror": {...}}`. `make test` validates every file there with the Khronos validator
-//! (tests/scenes/validate.test.js) and reads it back (tests/scene_import.rs).
+//! `make scenes`: writes the sample scenes, CC0, into www/scenes/:
+//! - `paper-room.glb`, the paper's room (the default scene) as glTF, its screen marked
+//!   `{"video": true}` and its floor `{"mirror": {...}}`;
+//! - `showroom.glb`, a room the built-in one cannot describe (lab/src/showroom.rs).
+//!
+//! `make test` validates every file there with the Khronos validator
+//! (tests/scenes/validate.test.js) and reads them back (tests/scene_import.rs).
 
 use std::path::Path;
 
 use video_reflection::Scene;
 use video_reflection_lab::glb::{from_scene, write_glb};
+use video_reflection_lab::showroom::showroom;
 
 fn main() {
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("../www/scenes");
-    let written = std::fs::create_dir_all(&out).and_then(|()| {
-        let path = out.join("paper-room.glb");
-        std::fs::write(&path, write_glb(&from_scene(&Scene::default())))?;
-        Ok(path)
-    });
-    match written {
-        Ok(path) => println!("wrote {}", path.display()),
-        Err(error) => {
-            eprintln!("scenes: could not write {}: {error}", out.display());
-            std::process::exit(1);
+    let scenes = [
+        ("paper-room.glb", from_scene(&Scene::default())),
+        ("showroom.glb", showroom()),
+    ];
+    if let Err(error) = std::fs::create_dir_all(&out) {
+        eprintln!("scenes: could not create {}: {error}", out.display());
+        std::process::exit(1);
+    }
+    for (name, scene) in scenes {
+        let path = out.join(name);
+        match std::fs::write(&path, write_glb(&scene)) {
+            Ok(()) => println!("wrote {}", path.display()),
+            Err(error) => {
+                eprintln!("scenes: could not write {}: {error}", path.display());
+                std::process::exit(1);
+            }
         }
     }
 }

@@ -387,7 +387,7 @@ fn timing(
                 vertex_budget: budget,
                 ..room(false)
             };
-            scene.camera = camera(view);
+            scene.camera = camera(&scene, view);
             let mut renderer = Renderer::new(&gpu.device, &gpu.queue, TARGET_FORMAT, scene)
                 .expect("a valid scene");
             for &size in resolutions {

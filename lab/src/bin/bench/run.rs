@@ -23,7 +23,7 @@ use video_reflection_lab::bench::{
     summarise, table3, to_csv, Accuracies, Accuracy, Cell, Scores, Summary, Timing, COMPLEXITIES,
     PATTERN, RESOLUTIONS, ROUND_FRAMES, VIDEO_FRAMES, VIEWS,
 };
-use video_reflection_lab::cli::method_parser;
+use video_reflection_lab::cli::{method_parser, read_gltf_scene};
 use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
 
@@ -43,6 +43,12 @@ struct Args {
     /// one resolution and complexity. Writes results.json and glossy.md.
     #[arg(long, conflicts_with_all = ["crowded", "redraw"])]
     glossy: bool,
+    /// A glTF scene (.glb, or .gltf beside its buffers) instead of the paper's room: every
+    /// method timed and scored against the ground truth in it, from the file's camera (else a
+    /// view that frames its screen), at its own vertex count; with --quick, at 1280x1024 only.
+    /// A file has no bare variant, so `flip_reflection_bare` is the scene as it is.
+    #[arg(long, conflicts_with_all = ["crowded", "glossy", "redraw"])]
+    scene: Option<PathBuf>,
     /// Draw the chart and the tables again from `OUT_DIR/results.json`, measuring nothing.
     #[arg(long)]
     redraw: bool,
@@ -137,7 +143,22 @@ struct Matrix {
 }
 
 impl Matrix {
-    fn of(args: &Args) -> Self {
+    fn of(args: &Args) -> Result<Self, String> {
+        if let Some(path) = &args.scene {
+            let room = read_gltf_scene("bench", path)?;
+            let camera = room.camera;
+            return Ok(Self {
+                views: vec![("file", camera.eye.to_array(), camera.look_at.to_array())],
+                resolutions: if args.quick {
+                    vec![(1280, 1024)]
+                } else {
+                    RESOLUTIONS.to_vec()
+                },
+                complexities: vec![room.vertex_budget],
+                methods: methods(),
+                room,
+            });
+        }
         if args.crowded {
             let shown = [
                 Method::NONE,
@@ -145,7 +166,7 @@ impl Matrix {
                 Method::GEOMETRIC,
                 Method::GEOMETRIC_OCCLUDERS,
             ];
-            return Self {
+            return Ok(Self {
                 room: room(true),
                 views: vec![VIEWS[1]],
                 resolutions: vec![(1280, 1024)],
@@ -154,7 +175,7 @@ impl Matrix {
                     .into_iter()
                     .filter(|m| shown.contains(m))
                     .collect(),
-            };
+            });
         }
         let (resolutions, complexities) = if args.quick {
             (vec![(1280, 1024)], vec![PAPER_VERTEX_COUNT, 1_000_000])
@@ -164,13 +185,13 @@ impl Matrix {
         let always = [Method::NONE, Method::STENCIL, Method::GEOMETRIC];
         let chosen =
             |m: &Method| args.methods.is_empty() || always.contains(m) || args.methods.contains(m);
-        Self {
+        Ok(Self {
             room: room(false),
             views: VIEWS.to_vec(),
             resolutions,
             complexities,
             methods: methods().into_iter().filter(chosen).collect(),
-        }
+        })
     }
 }
 
@@ -245,7 +266,7 @@ fn run(args: &Args) -> Result<(), String> {
             "no (wall time only)"
         }
     );
-    let matrix = Matrix::of(args);
+    let matrix = Matrix::of(args)?;
     let methods = || matrix.methods.iter().copied();
     // Seeded: the same run shuffles its rounds the same way.
     let mut rng = SmallRng::seed_from_u64(0x726f756e64);
@@ -268,7 +289,7 @@ fn run(args: &Args) -> Result<(), String> {
                 vertex_budget: budget,
                 ..matrix.room.clone()
             };
-            scene.camera = camera(view);
+            scene.camera = camera(&matrix.room, view);
             let mut renderer = Renderer::new(&gpu.device, &gpu.queue, TARGET_FORMAT, scene)
                 .map_err(|e| e.to_string())?;
             for &size in &matrix.resolutions {

@@ -9,7 +9,7 @@ use video_reflection::geometry::paper_reflection_corners;
 use video_reflection::headless::{render_to_rgba, Gpu};
 use video_reflection::render::registry::PlacedCorners;
 use video_reflection::{Method, Renderer, Scene};
-use video_reflection_lab::cli::method_parser;
+use video_reflection_lab::cli::{is_gltf, method_parser, read_gltf_scene};
 use video_reflection_lab::reference::{GlossySampling, ReferenceScene, VideoFrame};
 use video_reflection_lab::{png_file, test_pattern};
 
@@ -100,16 +100,10 @@ fn parse_vec3(text: &str) -> Result<Vec3, String> {
 fn run(args: Args) -> Result<(), String> {
     let mut scene = match &args.scene {
         Some(path) if is_gltf(path) => {
-            let scene = read_gltf_scene(path)?;
+            let scene = read_gltf_scene("render", path)?;
             if args.dump_scene {
                 return Err(format!(
                     "{}: a glTF scene's triangles have no JSON description to dump",
-                    path.display()
-                ));
-            }
-            if args.ground_truth {
-                return Err(format!(
-                    "{}: the ground truth traces the built-in room only, not a glTF scene's triangles (yet)",
                     path.display()
                 ));
             }
@@ -231,45 +225,4 @@ pub fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
-}
-
-fn is_gltf(path: &std::path::Path) -> bool {
-    path.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("glb") || e.eq_ignore_ascii_case("gltf"))
-}
-
-/// A glTF file made a scene: its external buffers read from beside it; what it leaves out
-/// printed to stderr.
-fn read_gltf_scene(path: &std::path::Path) -> Result<Scene, String> {
-    let read = |p: &std::path::Path| {
-        std::fs::read(p).map_err(|e| format!("cannot read {}: {e}", p.display()))
-    };
-    let bytes = read(path)?;
-    let mut files = std::collections::HashMap::new();
-    if !bytes.starts_with(b"glTF") {
-        // A .gltf: the buffers it names by relative URI, from its folder.
-        let document: serde_json::Value = serde_json::from_slice(&bytes)
-            .map_err(|e| format!("{}: not glTF JSON: {e}", path.display()))?;
-        let folder = path.parent().unwrap_or(std::path::Path::new("."));
-        let uris = document["buffers"].as_array().into_iter().flatten();
-        for uri in uris.filter_map(|b| b["uri"].as_str()) {
-            if !uri.starts_with("data:") {
-                files.insert(uri.to_string(), read(&folder.join(uri))?);
-            }
-        }
-    }
-    let imported = video_reflection::scene_import::import_gltf(
-        &bytes,
-        &files,
-        &video_reflection::scene_import::ImportOptions::default(),
-    )
-    .map_err(|e| format!("{}: {e}", path.display()))?;
-    let (scene, notes) = imported
-        .to_scene()
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    for note in notes {
-        eprintln!("render: {}: {note}", path.display());
-    }
-    Ok(scene)
 }
