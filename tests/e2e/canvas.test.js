@@ -116,7 +116,9 @@ describeEachBackend('canvas', (backend, browser) => {
     // setting (setSize) on odd ones; every third step a second change piles onto the same
     // frame, as a dragged window's do.
     // The methods alternate too: the texture method's targets follow the size (a scale of
-    // it, or a fixed square), each replaced target destroyed.
+    // it, or a fixed square), each replaced target destroyed. Sizes up to 480x360: a resize
+    // replaces the same objects at any size, and a software rasteriser's frame costs its
+    // pixels (up to 960x720, the storms took twice as long).
     const storm = (steps, seed) =>
       page.evaluate(
         async ([n, s]) => {
@@ -132,7 +134,7 @@ describeEachBackend('canvas', (backend, browser) => {
           let changes = 0; // drawing-buffer sizes seen at frames
           let last = '';
           for (let i = 0; i < n; i += 1) {
-            const [w, h] = [random(960), random(720)];
+            const [w, h] = [random(480), random(360)];
             if (i % 2 === 0) {
               if (view.size !== 'fit') view.setSize('fit');
               Object.assign(canvas.style, { width: `${w}px`, height: `${h}px` });
