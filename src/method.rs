@@ -91,6 +91,11 @@ impl Method {
         self.spec().rough_floor
     }
 
+    /// Why it cannot draw `scene`, if it cannot (the registry's `declines`).
+    pub fn declines(self, scene: &crate::Scene) -> Option<&'static str> {
+        (self.spec().declines)(scene)
+    }
+
     /// The family it is a variant of (`texture` for every `texture@…`), if any.
     pub fn variant(self) -> Option<&'static Variant> {
         self.spec().variant.as_ref()

@@ -835,11 +835,42 @@ impl App {
         self.renderer.method().name().into()
     }
 
-    /// Takes effect on the next frame; an unknown name throws and changes nothing.
+    /// Takes effect on the next frame; an unknown name, or a method that declines the scene
+    /// (see `declinedMethods`), throws and changes nothing.
     #[wasm_bindgen(js_name = setMethod)]
     pub fn set_method(&mut self, name: &str) -> Result<(), JsValue> {
-        self.renderer.set_method(name.parse().map_err(js_error)?);
+        let method: Method = name.parse().map_err(js_error)?;
+        if let Some(why) = method.declines(self.renderer.scene()) {
+            return Err(js_error(format!("{method} cannot draw this scene: {why}")));
+        }
+        self.renderer.set_method(method);
         Ok(())
+    }
+
+    /// The methods that cannot draw the current scene, each with why: `{ name: reason }`
+    /// (empty for the built-in room, where every method draws).
+    #[wasm_bindgen(js_name = declinedMethods)]
+    pub fn declined_methods(&self) -> js_sys::Object {
+        let declined = js_sys::Object::new();
+        for method in Method::all() {
+            if let Some(why) = method.declines(self.renderer.scene()) {
+                set_field(&declined, method.name(), why);
+            }
+        }
+        declined
+    }
+
+    /// After a new scene: a method that declines it gives way to `geometric`, and the note
+    /// says so.
+    fn keep_a_method_that_draws(&mut self, notes: &mut Vec<String>) {
+        let method = self.renderer.method();
+        if let Some(why) = method.declines(self.renderer.scene()) {
+            self.renderer.set_method(Method::GEOMETRIC);
+            notes.push(format!(
+                "{method} cannot draw this scene ({why}): {} draws it",
+                Method::GEOMETRIC
+            ));
+        }
     }
 
     /// Moves the camera: `eye` and `lookAt` are `[x, y, z]` in the scene's units (y up);
@@ -954,7 +985,10 @@ impl App {
     #[wasm_bindgen(js_name = setScene)]
     pub fn set_scene(&mut self, json: &str) -> Result<(), JsValue> {
         let scene = Scene::from_json(json).map_err(js_error)?;
-        self.renderer.set_scene(scene).map_err(js_error)
+        self.renderer.set_scene(scene).map_err(js_error)?;
+        // A scene description's floor may face any way: the method gives way as for a file.
+        self.keep_a_method_that_draws(&mut Vec::new());
+        Ok(())
     }
 
     /// Replaces the scene by a user's glTF 2.0 file, a .glb (or a .gltf whose buffers are in
@@ -1017,6 +1051,8 @@ impl App {
             ),
         );
         self.renderer.set_scene(scene).map_err(js_error)?;
+        let mut notes = notes;
+        self.keep_a_method_that_draws(&mut notes);
         set_field(&summary, "vertices", self.renderer.vertex_count() as f64);
         set_field(
             &summary,

@@ -543,3 +543,51 @@ fn affine_methods_draw_the_papers_mapping_and_miss_the_truth_by_its_error() {
         }
     }
 }
+
+/// A mirror that does not face up: the showroom with its wall mirror the one drawn
+/// (`showroom_with_a_wall_mirror`), seen from across the room. The methods that claim the
+/// full room draw it as the truth; `geometric-paper`, whose printed equations are for a floor,
+/// declines it (the registry's `declines`) rather than draw nothing or a wrong picture.
+/// Measured 0.16 for `stencil`, `texture@1` and `geometric-occluders` on lavapipe, 0.29 on
+/// SwiftShader.
+#[test]
+fn a_wall_mirror_is_drawn_as_the_truth_and_declined_by_the_floor_only_method() {
+    use std::collections::HashMap;
+    use video_reflection::scene_import::{import_gltf, ImportOptions};
+    let bytes = video_reflection_lab::glb::write_glb(
+        &video_reflection_lab::showroom::showroom_with_a_wall_mirror(),
+    );
+    let (scene, _) = import_gltf(&bytes, &HashMap::new(), &ImportOptions::default())
+        .and_then(|imported| imported.to_scene())
+        .unwrap();
+    assert!(
+        scene.floor.normal.y.abs() < 1e-3,
+        "the mirror is a wall: {:?}",
+        scene.floor
+    );
+    let scene = mirror(scene);
+    let mut failures = Vec::new();
+    for method in Method::all() {
+        assert_eq!(
+            method.declines(&Scene::default()),
+            None,
+            "{method}: the built-in room"
+        );
+        let declines = method.declines(&scene);
+        assert_eq!(
+            declines.is_some(),
+            method == Method::GEOMETRIC_PAPER,
+            "{method} declines a wall mirror: {declines:?}"
+        );
+    }
+    for (method, _) in methods_claiming(|c| c == Claim::Exact { full_room: true }) {
+        let (error, _) = error_against_truth(&scene, method, "wall-mirror");
+        if error > EXACT_BOUND {
+            failures.push(format!("{method}: {error:.3} > {EXACT_BOUND}"));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "a wall mirror (images in target/test-output/): {failures:#?}"
+    );
+}

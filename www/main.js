@@ -330,7 +330,9 @@ function showScene(label) {
   state.refl = view.reflectivity;
   state.rough = view.roughness;
   state.f0 = view.fresnelF0;
-  panel?.set({ scene: state.sceneIsFile ? 'file' : state.scene, sceneLabel: label, sceneOwnVertices: Boolean(state.scene), reflectivity: state.refl, roughness: state.rough, fresnelF0: state.f0, view: state.view, complexity: view.vertexBudget });
+  // A method that declines the scene has given way to geometric (the summary's notes say so).
+  state.method = view.method;
+  panel?.set({ scene: state.sceneIsFile ? 'file' : state.scene, sceneLabel: label, sceneOwnVertices: Boolean(state.scene), reflectivity: state.refl, roughness: state.rough, fresnelF0: state.f0, view: state.view, complexity: view.vertexBudget, method: view.method, declined: view.declinedMethods });
   writeUrl();
 }
 

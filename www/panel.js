@@ -362,6 +362,19 @@ export function buildPanel(container, o) {
       scene.value = value;
     }
     if (state.sceneOwnVertices !== undefined) complexity.disabled = state.sceneOwnVertices;
+    // The methods the scene declines: their radio (a family's, when all its variants do)
+    // or their entry in the family's list disabled, the reason as its tooltip.
+    if (state.declined !== undefined) {
+      for (const choice of choices) {
+        const reasons = choice.variants.map((v) => state.declined[v.name]);
+        choice.input.disabled = reasons.every(Boolean);
+        choice.input.parentElement.dataset.declined = choice.input.disabled ? reasons[0] : '';
+        choice.input.parentElement.title = choice.input.disabled ? `Not for this scene: ${reasons[0]}` : choice.variants[0].description;
+        if (choice.select) {
+          for (const option of choice.select.options) option.disabled = Boolean(state.declined[option.value]);
+        }
+      }
+    }
     if (state.complexity !== undefined) {
       const value = String(state.complexity);
       if (![...complexity.options].some((opt) => opt.value === value)) addComplexity(state.complexity);

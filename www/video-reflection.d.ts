@@ -197,6 +197,10 @@ export declare class VideoReflection extends EventTarget {
   /** Every method with its label and one-line description, in panel order. */
   readonly methodInfo: MethodInfo[];
   readonly method: MethodName;
+  /** The methods that cannot draw the current scene (say, the paper's equations over a wall
+   * mirror), each with why; setMethod refuses them, and a scene one of them cannot draw
+   * switches it to 'geometric' (loadScene's notes say so). Empty for the built-in room. */
+  readonly declinedMethods: Partial<Record<MethodName, string>>;
   readonly camera: CameraState;
   readonly reflectivity: number;
   /** The floor's GGX roughness, in [0, 1]; 0 is a mirror. */

@@ -828,6 +828,11 @@ export class VideoReflection extends EventTarget {
     return this.#alive().method();
   }
 
+  /** The methods that cannot draw the current scene, each with why: { name: reason }. */
+  get declinedMethods() {
+    return Object.fromEntries(Object.entries(this.#alive().declinedMethods()).map(([k, v]) => [k, String(v)]));
+  }
+
   /** 'none', 'stencil', 'geometric', … (see .methods); effective on the next frame. */
   setMethod(name) {
     const app = this.#alive();

@@ -155,6 +155,23 @@ pub fn showroom() -> GlbScene {
     scene
 }
 
+/// The showroom with a plain floor (its mirror mark taken off): the wall mirror is then the
+/// mirror drawn, a mirror that does not face up, for the tests of what that changes.
+pub fn showroom_with_a_wall_mirror() -> GlbScene {
+    let mut scene = showroom();
+    for mesh in scene.meshes.iter_mut().filter(|m| m.name == "floor") {
+        mesh.extras = None;
+    }
+    scene.camera = Some(GlbCamera {
+        eye: Vec3::new(1.5, 1.6, 0.8),
+        look_at: Vec3::new(4.0, 1.5, -1.2),
+        fov_y_deg: 55.0,
+        near: 0.1,
+        far: 60.0,
+    });
+    scene
+}
+
 /// A flat quad, `corners` counter-clockwise seen from its front.
 fn quad(name: &str, corners: [Vec3; 4], material: Option<usize>) -> GlbMesh {
     let normal = (corners[1] - corners[0])

@@ -142,6 +142,9 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
     let mut room = video_reflection_lab::glb::from_scene(&Scene::default());
     room.meshes.retain(|m| m.name != "screen");
     std::fs::write(&no_screen, video_reflection_lab::glb::write_glb(&room)).unwrap();
+    let wall_mirror = out_path("cli-wall-mirror.glb");
+    let room = video_reflection_lab::showroom::showroom_with_a_wall_mirror();
+    std::fs::write(&wall_mirror, video_reflection_lab::glb::write_glb(&room)).unwrap();
     let out = out_path("cli-bad.png");
     let base = ["--size", "64x36", "--out", out.as_str()];
     let cases: Vec<(Vec<&str>, &str)> = vec![
@@ -211,6 +214,11 @@ fn bad_input_gets_a_clear_error_and_no_panic() {
         (
             vec!["--method", "geometric", "--scene", &no_screen],
             "no screen found",
+        ),
+        // A method that declines the scene (the registry's `declines`).
+        (
+            vec!["--method", "geometric-paper", "--scene", &wall_mirror],
+            "geometric-paper cannot draw this scene: the paper's equations are for a floor",
         ),
     ];
     for (args, expected) in cases {

@@ -8,6 +8,7 @@
 
 use super::scene_draw::ScenePipelines;
 use super::{floor_mapped, geometric, none, occluders, stencil, texture, ReflectionMethod};
+use crate::scene::Scene;
 use geometric::{CornerSolver, GeometricReflection, TextureMapping};
 use texture::{RoughBlur, TargetSize, TexturePipelines, TextureReflection};
 
@@ -61,8 +62,30 @@ pub struct MethodSpec {
     /// Whether it draws a rough floor (`floor.roughness`, `floor.fresnel_f0`) as such; the
     /// others draw every floor as a mirror.
     pub rough_floor: bool,
+    /// Why it cannot draw a scene, if it cannot: the page, the API and the CLI refuse it
+    /// there, saying this, rather than draw a picture that means nothing.
+    pub declines: fn(&Scene) -> Option<&'static str>,
     pub(crate) build: fn(&MethodBuild) -> Box<dyn ReflectionMethod>,
 }
+
+/// A method that draws any scene of one screen and one planar mirror.
+fn draws_any(_: &Scene) -> Option<&'static str> {
+    None
+}
+
+/// The printed equations take the plane of incidence to be the one the view's up vector
+/// spans with the line of sight: only over a mirror that faces up can that be so (and even
+/// there only from a level camera, the failure they are kept to show). Over a wall mirror
+/// they have no solution, or a wrong one.
+fn paper_needs_a_floor(scene: &Scene) -> Option<&'static str> {
+    let faces_up = scene.floor.normal.normalize_or_zero().y >= FLOOR_COSINE;
+    (!faces_up).then_some(
+        "the paper's equations are for a floor, and this scene's mirror does not face up",
+    )
+}
+
+/// How near straight up a mirror's normal must be to count as a floor (within 2.6 degrees).
+const FLOOR_COSINE: f32 = 0.999;
 
 fn geometric(
     build: &MethodBuild,
@@ -89,6 +112,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::NoReflection,
         rough_floor: false,
+        declines: draws_any,
         variant: None,
         build: |_| Box::new(none::NoReflection),
     },
@@ -100,6 +124,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: false,
+        declines: draws_any,
         variant: None,
         build: |b| Box::new(stencil::StencilReflection::new(b)),
     },
@@ -111,6 +136,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
+        declines: draws_any,
         variant: None,
         build: |b| geometric(b, CornerSolver::ClosedForm, TextureMapping::Projective),
     },
@@ -122,6 +148,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: false,
+        declines: draws_any,
         variant: None,
         build: |b| Box::new(floor_mapped::FloorMappedReflection::new(b)),
     },
@@ -133,6 +160,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: false,
+        declines: draws_any,
         variant: None,
         build: |b| geometric(b, CornerSolver::ClosedForm, TextureMapping::Affine),
     },
@@ -144,6 +172,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: false,
+        declines: draws_any,
         variant: None,
         build: |b| Box::new(occluders::OccluderReflection::new(b)),
     },
@@ -157,6 +186,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: false,
         corners: PlacedCorners::PrintedEquations,
         rough_floor: false,
+        declines: paper_needs_a_floor,
         variant: None,
         build: |b| geometric(b, CornerSolver::PrintedEquations, TextureMapping::Projective),
     },
@@ -171,6 +201,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -186,6 +217,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -201,6 +233,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -216,6 +249,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -231,6 +265,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -248,6 +283,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: false,
         corners: PlacedCorners::Exact,
         rough_floor: true,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,

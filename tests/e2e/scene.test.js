@@ -6,7 +6,9 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { brightness, canvasPixels, meanDiff, openDemo, waitFrames } from './browser.js';
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { brightness, canvasPixels, meanDiff, openDemo, ROOT, waitFrames } from './browser.js';
 import { closePagesAfterEach, describeEachBackend, serveRepository } from './suite.js';
 
 const T = { timeout: 180_000 };
@@ -45,6 +47,26 @@ async function drawn(page) {
 /** The page's messages, as text. */
 async function messages(page) {
   return page.$$eval('#messages .message', (items) => items.map((i) => i.firstChild.textContent));
+}
+
+/** The showroom with its floor's mirror mark taken off, so that its wall mirror, which does
+ * not face up, is the mirror drawn (as lab/src/showroom.rs's showroom_with_a_wall_mirror):
+ * the .glb's bytes, its JSON chunk edited. */
+function showroomWithAWallMirror() {
+  const glb = readFileSync(path.join(ROOT, 'www/scenes/showroom.glb'));
+  const jsonLength = glb.readUInt32LE(12);
+  const document = JSON.parse(glb.subarray(20, 20 + jsonLength).toString('utf8'));
+  for (const node of document.nodes) if (node.name === 'floor') delete node.extras;
+  const text = Buffer.from(JSON.stringify(document), 'utf8');
+  const json = Buffer.concat([text, Buffer.alloc((4 - (text.length % 4)) % 4, 0x20)]);
+  const bin = glb.subarray(20 + jsonLength);
+  const header = Buffer.alloc(20);
+  header.write('glTF', 0, 'latin1');
+  header.writeUInt32LE(2, 4);
+  header.writeUInt32LE(20 + json.length + bin.length, 8);
+  header.writeUInt32LE(json.length, 12);
+  header.write('JSON', 16, 'latin1');
+  return [...Buffer.concat([header, json, bin])];
 }
 
 /** Drops a file named `name` holding `bytes` (an address to fetch them from, or a byte list)
@@ -145,6 +167,39 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.equal(await page.$eval('#scene-choice', (s) => s.selectedOptions[0].textContent), '"my-room.glb"');
     await waitFrames(page, 3);
     assert.doesNotMatch(await page.evaluate(() => location.search), /scene=/);
+
+    // A scene a method declines (the paper's equations over a wall mirror): chosen before,
+    // it gives way to geometric, and the message says why; its radio is disabled, its reason
+    // the tooltip; the API refuses it, naming the reason; back in a floor's room it is offered.
+    await page.click('#method-geometric-paper');
+    assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'geometric-paper');
+    await drop(page, 'wall-mirror.glb', showroomWithAWallMirror());
+    await page.waitForFunction(() => /Scene "wall-mirror\.glb"/.test(document.getElementById('messages').textContent));
+    assert.match(await said(), /reflected in "wall mirror".*geometric-paper cannot draw this scene \(the paper's equations are for a floor, and this scene's mirror does not face up\): geometric draws it/);
+    assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'geometric');
+    assert.equal(await page.isChecked('#method-geometric'), true);
+    assert.equal(await page.isDisabled('#method-geometric-paper'), true);
+    assert.match(await page.getAttribute('label[for="method-geometric-paper"]', 'title'), /^Not for this scene: the paper's equations are for a floor/);
+    assert.equal(await page.isDisabled('#method-stencil'), false);
+    const refused = await page.evaluate(() => {
+      try {
+        window.videoReflection.view.setMethod('geometric-paper');
+        return null;
+      } catch (err) {
+        return { kind: err.kind, message: err.message };
+      }
+    });
+    assert.equal(refused?.kind, 'input');
+    assert.match(refused.message, /geometric-paper cannot draw this scene: the paper's equations are for a floor/);
+    assert.deepEqual(await page.evaluate(() => window.videoReflection.view.declinedMethods), {
+      'geometric-paper': "the paper's equations are for a floor, and this scene's mirror does not face up",
+    });
+    const wall = await canvasPixels(page, `${backend}-scene-wall-mirror.png`);
+    assert.ok(brightness(wall).std > 20, 'the wall mirror scene is drawn');
+    await page.selectOption('#scene-choice', '');
+    await page.waitForFunction(() => !/[?&]scene=/.test(location.search));
+    assert.equal(await page.isDisabled('#method-geometric-paper'), false);
+    assert.deepEqual(await page.evaluate(() => window.videoReflection.view.declinedMethods), {});
     assert.deepEqual(await errors(), []);
   });
 

@@ -55,6 +55,11 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   for (const name of a.methods) a.setMethod(name);
   // The registry's labels and descriptions, as the panel shows them.
   const info: MethodInfo[] = a.methodInfo;
+  // The methods the scene declines, with why.
+  const declined: string | undefined = a.declinedMethods['geometric-paper'];
+  console.log(declined);
+  // @ts-expect-error: the scene decides which methods decline it
+  a.declinedMethods = {};
   try {
     a.setMethod('mirror');
   } catch (err) {

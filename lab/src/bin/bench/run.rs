@@ -155,7 +155,16 @@ impl Matrix {
                     RESOLUTIONS.to_vec()
                 },
                 complexities: vec![room.vertex_budget],
-                methods: methods(),
+                methods: methods()
+                    .into_iter()
+                    .filter(|m| match m.declines(&room) {
+                        Some(why) => {
+                            eprintln!("bench: {m} left out: {why}");
+                            false
+                        }
+                        None => true,
+                    })
+                    .collect(),
                 room,
             });
         }

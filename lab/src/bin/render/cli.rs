@@ -129,6 +129,10 @@ fn run(args: Args) -> Result<(), String> {
         (Some(m), Some(s), Some(o)) => (m, s, o),
         _ => unreachable!("clap requires them without --dump-scene"),
     };
+    // The ground truth draws any scene; a method that declines one says why.
+    if let Some(why) = method.declines(&scene).filter(|_| !args.ground_truth) {
+        return Err(format!("{method} cannot draw this scene: {why}"));
+    }
     let gpu = Gpu::new().map_err(|e| e.to_string())?;
     let mut renderer = Renderer::new(
         &gpu.device,
