@@ -997,16 +997,37 @@ impl App {
     /// was left out); an error names the part at fault and keeps the previous scene.
     /// `settings`, the JSON of a scene (`sceneJson`), gives the camera and the floor's
     /// reflectivity, roughness and Fresnel in place of the file's: a rebuild after a lost GPU
-    /// keeps what the user had set.
+    /// keeps what the user had set. `files`, for a .gltf, holds the files it names by their
+    /// URI, `{ uri: Uint8Array }` (a missing one is refused by name).
     #[wasm_bindgen(js_name = loadSceneGltf)]
     pub fn load_scene_gltf(
         &mut self,
         bytes: &[u8],
         settings: Option<String>,
+        files: Option<js_sys::Object>,
     ) -> Result<JsValue, JsValue> {
+        let mut named = std::collections::HashMap::new();
+        for entry in files
+            .map(|f| js_sys::Object::entries(&f))
+            .into_iter()
+            .flatten()
+        {
+            let entry: js_sys::Array = entry.unchecked_into();
+            let uri = entry.get(0).as_string().unwrap_or_default();
+            let contents = entry.get(1);
+            if !contents.is_instance_of::<js_sys::Uint8Array>() {
+                return Err(js_error(format!(
+                    "the file {uri:?} is not bytes (a Uint8Array)"
+                )));
+            }
+            named.insert(
+                uri,
+                contents.unchecked_into::<js_sys::Uint8Array>().to_vec(),
+            );
+        }
         let imported = crate::scene_import::import_gltf(
             bytes,
-            &std::collections::HashMap::new(),
+            &named,
             &crate::scene_import::ImportOptions::default(),
         )
         .map_err(js_error)?;

@@ -374,13 +374,16 @@ function setScene(key) {
   showScene();
 }
 
-function useSceneFile(file) {
-  if (file) loadScene(file, `"${file.name}"`, true);
+/** A scene from files: a .glb, or a .gltf with the files it names (its .bin). */
+function useSceneFile(files) {
+  const list = [...(files?.length !== undefined ? files : [files])].filter(Boolean);
+  const scene = list.find(isSceneFile);
+  if (scene) loadScene(list, `"${scene.name}"`, true);
 }
 
-/** A file for the scene rather than the video: a glTF binary. */
+/** A file for the scene rather than the video: glTF, binary or JSON. */
 function isSceneFile(file) {
-  return /\.glb$/i.test(file?.name || '') || file?.type === 'model/gltf-binary';
+  return /\.(glb|gltf)$/i.test(file?.name || '') || ['model/gltf-binary', 'model/gltf+json'].includes(file?.type);
 }
 
 // --- video sources ------------------------------------------------------------------
@@ -579,9 +582,10 @@ function watchDrops() {
     e.preventDefault();
     depth = 0;
     document.body.classList.remove('dragging');
-    const file = e.dataTransfer.files[0];
-    if (isSceneFile(file)) useSceneFile(file);
-    else useFile(file);
+    // A scene may come with its files (a .gltf and its .bin); a video comes alone.
+    const files = [...e.dataTransfer.files];
+    if (files.some(isSceneFile)) useSceneFile(files);
+    else useFile(files[0]);
   });
 }
 

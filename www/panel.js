@@ -44,7 +44,7 @@ const GRAPH_MS = 100; // the graph's full height, ms
  * @param {{key: string, label: string}[]} o.scenes  the rooms to choose from ('' is the built-in)
  * @param {object} o.on  callbacks: method(name), view(key), reset(), reflectivity(v),
  *   roughness(v), fresnel(f0, or null: off), resolution(key), complexity(n), scene(key),
- *   sceneFile(File), sample(),
+ *   sceneFile(File[]), sample(),
  *   file(File), url(string), webcam(), playPause(), seek(seconds), loop(bool), hide()
  */
 export function buildPanel(container, o) {
@@ -197,13 +197,14 @@ export function buildPanel(container, o) {
   const scene = el('select', { id: 'scene-choice', title: 'The room drawn: the built-in one, or a glTF scene with a screen and a mirror' });
   for (const sc of o.scenes) scene.append(el('option', { value: sc.key, text: sc.label }));
   scene.addEventListener('change', () => on.scene(scene.value));
-  const sceneInput = el('input', { type: 'file', id: 'scene-file', accept: '.glb,model/gltf-binary', className: 'visually-hidden' });
+  // A .glb, or a .gltf chosen with the files it names (its .bin).
+  const sceneInput = el('input', { type: 'file', id: 'scene-file', accept: '.glb,.gltf,.bin,model/gltf-binary,model/gltf+json', multiple: true, className: 'visually-hidden' });
   sceneInput.addEventListener('change', () => {
-    const file = sceneInput.files && sceneInput.files[0];
-    if (file) on.sceneFile(file);
+    const files = [...(sceneInput.files || [])];
+    if (files.length) on.sceneFile(files);
     sceneInput.value = '';
   });
-  const sceneButton = el('label', { for: 'scene-file', className: 'button', role: 'button', tabindex: '0', text: '.glb…', title: 'Your glTF scene (.glb): its screen plays the video, its floor mirror reflects it' });
+  const sceneButton = el('label', { for: 'scene-file', className: 'button', role: 'button', tabindex: '0', text: 'glTF…', title: 'Your glTF scene: a .glb, or a .gltf chosen with its .bin; its screen plays the video, its floor mirror reflects it' });
   sceneButton.addEventListener('keydown', (e) => {
     if (e.key === 'Enter' || e.key === ' ') {
       e.preventDefault();

@@ -237,11 +237,17 @@ export declare class VideoReflection extends EventTarget {
   sceneJson(): string;
   /** Errors name the field at fault, e.g. "floor.reflectivity is 3, outside [0, 1]". */
   setScene(scene: string | object): void;
-  /** A glTF 2.0 scene (a .glb, or a .gltf with its buffers inside it): its screen plays the
-   * video, its mirror reflects it, its light and camera are used. Rejects (kind 'input'),
-   * the previous scene kept, naming what is wrong: the address that failed, or the part of
-   * the file at fault ("screen `TV`: it is not planar: ..."). */
-  loadScene(source: string | URL | ArrayBuffer | ArrayBufferView | Blob): Promise<SceneSummary>;
+  /** A glTF 2.0 scene: its screen plays the video, its mirror reflects it, its light and
+   * camera are used. A .glb, or a .gltf with its buffers: from an address (they are fetched
+   * from beside it), or given in `files` by the URI it names them with, or as a list of files
+   * (a .gltf dropped with its .bin: the .gltf or .glb among them is the scene, the others its
+   * files). Rejects (kind 'input'), the previous scene kept, naming what is wrong: the
+   * address that failed, a file it names and was not given, or the part of the file at fault
+   * ("screen `TV`: it is not planar: ..."). */
+  loadScene(
+    source: string | URL | ArrayBuffer | ArrayBufferView | Blob | File[] | FileList,
+    files?: Record<string, ArrayBuffer | ArrayBufferView | Blob>,
+  ): Promise<SceneSummary>;
   /** Resolves once the new video has a frame; rejects with an explanation (kind 'video'). A
    * bad `source` or `name` or a destroyed instance rejects (kind 'input'; never throws) before
    * anything changes. `name`: how failure messages name the video (a dropped file's name: its

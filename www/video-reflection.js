@@ -172,6 +172,44 @@ export async function loadModule(wasmUrl, backend) {
 }
 
 /** The reflection methods' names, in their panel order (needs the module loaded). */
+/** The bytes of an ArrayBuffer, a typed array or a Blob, else null. */
+async function bytesOf(source) {
+  if (source instanceof ArrayBuffer) return new Uint8Array(source);
+  if (ArrayBuffer.isView(source)) return new Uint8Array(source.buffer, source.byteOffset, source.byteLength);
+  if (typeof Blob !== 'undefined' && source instanceof Blob) return new Uint8Array(await source.arrayBuffer());
+  return null;
+}
+
+/** The bytes at `address`; a failure rejects with kind 'input', naming `what`. */
+async function fetchBytes(address, what) {
+  let response;
+  try {
+    response = await fetch(address);
+  } catch (err) {
+    throw inputError(`${what} ${shown(address)} could not be fetched: ${errorText(err)}`);
+  }
+  if (!response.ok) throw inputError(`${what} ${shown(address)} could not be fetched: HTTP ${response.status} ${response.statusText}`.trim());
+  return new Uint8Array(await response.arrayBuffer());
+}
+
+/** Whether `bytes` start as a .glb does. */
+function isGlb(bytes) {
+  return bytes.length >= 4 && String.fromCharCode(...bytes.subarray(0, 4)) === 'glTF';
+}
+
+/** The buffers a .gltf's JSON names by URI, data: URIs left out (images are not drawn yet,
+ * so not fetched); nothing when it is not JSON (the renderer then says what is wrong). */
+function gltfUris(bytes) {
+  let document;
+  try {
+    document = JSON.parse(new TextDecoder().decode(bytes));
+  } catch {
+    return [];
+  }
+  const uris = (Array.isArray(document?.buffers) ? document.buffers : []).map((b) => b?.uri);
+  return [...new Set(uris.filter((u) => typeof u === 'string' && !u.startsWith('data:')))];
+}
+
 export async function methods() {
   return methodInfo((current ?? (await loadModule())).App).map((m) => m.name);
 }
@@ -354,7 +392,7 @@ export class VideoReflection extends EventTarget {
   #buildScheduled = false;
   #videoSrc = '';
   #videoName = '';
-  #sceneFile = null; // the glTF bytes of the scene loadScene drew, for a rebuild after a loss
+  #sceneFile = null; // { bytes, files } of the glTF scene loadScene drew, for a rebuild after a loss
   /** The wasm module's App class, of the build this instance runs on. */
   #App;
   #videoFailed = false;
@@ -786,7 +824,7 @@ export class VideoReflection extends EventTarget {
           try {
             // A glTF scene has no JSON of its triangles: read again from its bytes, with the
             // camera and the floor's settings of the JSON.
-            if (state.sceneFile) app.loadSceneGltf(state.sceneFile, state.scene);
+            if (state.sceneFile) app.loadSceneGltf(state.sceneFile.bytes, state.scene, state.sceneFile.files);
             else app.setScene(state.scene);
             app.setMethod(state.method);
           } catch {
@@ -937,30 +975,45 @@ export class VideoReflection extends EventTarget {
    * the vertices, what was left out. Rejects, the previous scene kept, with kind 'input' and a
    * message naming what is wrong (the address that failed, the part of the file at fault).
    */
-  async loadScene(source) {
+  async loadScene(source, files) {
     this.#alive();
+    // Several files (a .gltf dropped with its .bin): the .gltf or .glb among them is the scene,
+    // the others the files it names.
+    if (Array.isArray(source) || (typeof FileList !== 'undefined' && source instanceof FileList)) {
+      const all = [...source];
+      const scene = all.find((f) => /\.(gltf|glb)$/i.test(f?.name ?? ''));
+      if (!scene) throw inputError(`loadScene was given ${all.length} files and none is a .gltf or a .glb: ${all.map((f) => shown(f?.name)).join(', ')}`);
+      files = { ...Object.fromEntries(all.filter((f) => f !== scene).map((f) => [f.name, f])), ...(files ?? {}) };
+      source = scene;
+    }
+    if (files !== undefined && (files === null || typeof files !== 'object')) throw inputError(`loadScene's files are an object of { uri: bytes }, got ${shown(files)}`);
     let bytes;
-    if (source instanceof ArrayBuffer) bytes = new Uint8Array(source);
-    else if (ArrayBuffer.isView(source)) bytes = new Uint8Array(source.buffer, source.byteOffset, source.byteLength);
-    else if (typeof Blob !== 'undefined' && source instanceof Blob) bytes = new Uint8Array(await source.arrayBuffer());
+    let base = null; // where a fetched .gltf's relative URIs resolve
+    if (source instanceof ArrayBuffer || ArrayBuffer.isView(source) || (typeof Blob !== 'undefined' && source instanceof Blob)) bytes = await bytesOf(source);
     else if (typeof source === 'string' || source instanceof URL) {
       const address = String(source).trim();
       if (!address) throw inputError("loadScene's address is empty");
-      let response;
-      try {
-        response = await fetch(address);
-      } catch (err) {
-        throw inputError(`the scene ${shown(address)} could not be fetched: ${errorText(err)}`);
-      }
-      if (!response.ok) throw inputError(`the scene ${shown(address)} could not be fetched: HTTP ${response.status} ${response.statusText}`.trim());
-      bytes = new Uint8Array(await response.arrayBuffer());
+      bytes = await fetchBytes(address, 'the scene');
+      base = new URL(address, document.baseURI);
     } else {
-      throw inputError(`loadScene takes a glTF file: an address, an ArrayBuffer, a typed array, a Blob or a File, got ${shown(source)}`);
+      throw inputError(`loadScene takes a glTF file: an address, an ArrayBuffer, a typed array, a Blob or a File, or a list of files, got ${shown(source)}`);
+    }
+    const named = {};
+    for (const [uri, contents] of Object.entries(files ?? {})) {
+      const got = await bytesOf(contents);
+      if (!got) throw inputError(`loadScene's file ${shown(uri)} is not bytes (an ArrayBuffer, a typed array or a Blob)`);
+      named[uri] = got;
+    }
+    // A .gltf fetched from an address: the buffers it names by relative URI, from beside it.
+    if (base && !isGlb(bytes)) {
+      for (const uri of gltfUris(bytes)) {
+        if (!(uri in named)) named[uri] = await fetchBytes(new URL(uri, base).href, `the scene's file ${shown(uri)}`);
+      }
     }
     // Checked again after the wait: destroyed meanwhile, nothing is drawn.
     const app = this.#alive();
-    const summary = app.loadSceneGltf(bytes, undefined);
-    this.#sceneFile = bytes.slice();
+    const summary = app.loadSceneGltf(bytes, undefined, named);
+    this.#sceneFile = { bytes: bytes.slice(), files: named };
     return summary;
   }
 

@@ -6,7 +6,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { brightness, canvasPixels, meanDiff, openDemo, ROOT, waitFrames } from './browser.js';
 import { closePagesAfterEach, describeEachBackend, serveRepository } from './suite.js';
@@ -69,15 +69,40 @@ function showroomWithAWallMirror() {
   return [...Buffer.concat([header, json, bin])];
 }
 
+/** The showroom as a .gltf beside its .bin, written under target/e2e/gltf/ (the test server
+ * serves the repository): the .glb's JSON chunk with its buffer named by URI, and its binary
+ * chunk as the file. Returns the two files' addresses and bytes. */
+function showroomAsGltf() {
+  const glb = readFileSync(path.join(ROOT, 'www/scenes/showroom.glb'));
+  const jsonLength = glb.readUInt32LE(12);
+  const document = JSON.parse(glb.subarray(20, 20 + jsonLength).toString('utf8'));
+  const binLength = glb.readUInt32LE(20 + jsonLength);
+  const bin = glb.subarray(28 + jsonLength, 28 + jsonLength + binLength);
+  document.buffers[0].uri = 'showroom.bin';
+  const gltf = Buffer.from(JSON.stringify(document), 'utf8');
+  const folder = path.join(ROOT, 'target/e2e/gltf');
+  mkdirSync(folder, { recursive: true });
+  writeFileSync(path.join(folder, 'showroom.gltf'), gltf);
+  writeFileSync(path.join(folder, 'showroom.bin'), bin);
+  return { gltf: [...gltf], bin: [...bin], address: '/target/e2e/gltf/showroom.gltf' };
+}
+
 /** Drops a file named `name` holding `bytes` (an address to fetch them from, or a byte list)
  * on the page, as a user drags one from the desktop. */
 async function drop(page, name, bytes) {
-  await page.evaluate(async ([n, b]) => {
-    const data = typeof b === 'string' ? await (await fetch(b)).arrayBuffer() : new Uint8Array(b);
+  await dropFiles(page, [[name, bytes]]);
+}
+
+/** Drops several files at once, `[[name, bytes], ...]` as `drop` takes one. */
+async function dropFiles(page, files) {
+  await page.evaluate(async (list) => {
     const transfer = new DataTransfer();
-    transfer.items.add(new File([data], n));
+    for (const [n, b] of list) {
+      const data = typeof b === 'string' ? await (await fetch(b)).arrayBuffer() : new Uint8Array(b);
+      transfer.items.add(new File([data], n));
+    }
     window.dispatchEvent(new DragEvent('drop', { dataTransfer: transfer, cancelable: true }));
-  }, [name, bytes]);
+  }, files);
 }
 
 describeEachBackend('a glTF scene', (backend, browser) => {
@@ -201,6 +226,42 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.equal(await page.isDisabled('#method-geometric-paper'), false);
     assert.deepEqual(await page.evaluate(() => window.videoReflection.view.declinedMethods), {});
     assert.deepEqual(await errors(), []);
+  });
+
+  test('a .gltf with its .bin: from its address (the .bin fetched from beside it), given to loadScene, dropped together; without its .bin, refused by name', T, async () => {
+    const gltf = showroomAsGltf();
+    const { page, errors } = await open(browser());
+    const summary = (files) => page.evaluate(([address, f]) => window.videoReflection.view.loadScene(address, f).then((s) => s.mirrors.join(), (err) => `${err.kind}: ${err.message}`), files);
+    // From its address.
+    assert.equal(await summary([gltf.address]), 'floor');
+    await waitFrames(page, 2);
+    const fromAddress = await canvasPixels(page, `${backend}-scene-gltf.png`);
+    assert.ok(brightness(fromAddress).std > 20, 'the .gltf is drawn');
+    // Its bytes and its .bin by URI, and the two as a list of files: the same picture.
+    const given = await page.evaluate(async ([g, b]) => {
+      const view = window.videoReflection.view;
+      const a = await view.loadScene(new Uint8Array(g), { 'showroom.bin': new Uint8Array(b) });
+      const c = await view.loadScene([new File([new Uint8Array(b)], 'showroom.bin'), new File([new Uint8Array(g)], 'showroom.gltf')]);
+      return [a.screens.join(), c.screens.join()];
+    }, [gltf.gltf, gltf.bin]);
+    assert.deepEqual(given, ['Screen main', 'Screen main']);
+    await waitFrames(page, 2);
+    assert.ok(meanDiff(fromAddress, await canvasPixels(page)) <= SAME_PICTURE, 'the same scene from its bytes and files');
+    // Without its .bin: the buffer named, the scene kept.
+    const refused = await page.evaluate((g) => window.videoReflection.view.loadScene(new Uint8Array(g)).then(() => 'resolved', (err) => `${err.kind}: ${err.message}`), gltf.gltf);
+    assert.match(refused, /^input: buffer 0 \(showroom\.bin\) is not among the files given/);
+    const missing = await summary(['/target/e2e/gltf/nowhere.gltf']);
+    assert.match(missing, /^input: the scene "\/target\/e2e\/gltf\/nowhere\.gltf" could not be fetched: HTTP 404/);
+
+    // The page: both dropped together are drawn; the .gltf alone is explained, the scene kept.
+    await page.evaluate(() => window.videoReflection.view.setScene(window.videoReflection.view.sceneJson()));
+    await dropFiles(page, [['showroom.gltf', gltf.gltf], ['showroom.bin', gltf.bin]]);
+    await page.waitForFunction(() => /Scene "showroom\.gltf": the video plays on "Screen main"/.test(document.getElementById('messages').textContent));
+    await drop(page, 'alone.gltf', gltf.gltf);
+    await page.waitForFunction(() => /Could not load the scene "alone\.gltf"/.test(document.getElementById('messages').textContent));
+    assert.match((await messages(page)).join(' | '), /Could not load the scene "alone\.gltf": buffer 0 \(showroom\.bin\) is not among the files given: give the \.gltf with its \.bin files\. The room drawn before is kept/);
+    // The browser logs the address that was not found; nothing else.
+    assert.deepEqual((await errors()).filter((e) => !/status of 404 \(Not Found\)/.test(e)), []);
   });
 
   test('<video-reflection scene>: the attribute draws a glTF scene; a file that fails is an error event, the scene kept; without it, the built-in room', T, async () => {

@@ -105,6 +105,9 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   await a.loadScene(new URL('scenes/paper-room.glb', location.href));
   await a.loadScene(new Uint8Array(8)).catch((err: unknown) => console.warn(errorText(err)));
   await a.loadScene(new Blob([new ArrayBuffer(8)]));
+  // A .gltf with its buffer, given by the URI it names it with, or both as a list of files.
+  await a.loadScene(new Blob(['{}']), { 'room.bin': new ArrayBuffer(8) });
+  await a.loadScene([new File(['{}'], 'room.gltf'), new File([new ArrayBuffer(8)], 'room.bin')]);
   a.setSize([800, 600]);
   a.setSize('fit');
   a.resize(1280, 720);
@@ -197,6 +200,8 @@ export async function refused(canvas: HTMLCanvasElement, view: VideoReflection):
   view.setCamera([0, 2], [0, 1.4, -4]);
   // @ts-expect-error a glTF scene is a file or its address, not a number
   await view.loadScene(42);
+  // @ts-expect-error a .gltf's files are bytes by URI
+  await view.loadScene('room.gltf', { 'room.bin': 'not bytes' });
   // @ts-expect-error a camera object needs lookAt
   view.setCamera({ eye: [0, 2, 6] });
   // @ts-expect-error the method is read-only; setMethod changes it
