@@ -9,8 +9,8 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;
 
+use super::method_spec::MethodBuild;
 use super::pipeline::{uniform_buffer, PipelineSpec, UNIFORM_BLOCK};
-use super::registry::MethodBuild;
 use super::scene_draw::FLOOR_LAYOUT;
 use super::{Frame, ReflectionMethod};
 use crate::geometry::reflection_polygon;

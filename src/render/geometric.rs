@@ -11,8 +11,8 @@
 use bytemuck::{Pod, Zeroable};
 
 use super::glossy::GlossyPolygon;
+use super::method_spec::MethodBuild;
 use super::pipeline::{PipelineSpec, ALPHA_BLEND};
-use super::registry::MethodBuild;
 use super::{Frame, ReflectionMethod};
 use crate::geometry::{
     paper_reflection_polygon, reflection_polygon, ReflectionPolygon, MAX_REFLECTION_VERTICES,

@@ -12,6 +12,7 @@ mod floor_mapped;
 mod geometric;
 mod glossy;
 mod kawase;
+mod method_spec;
 mod mip_chain;
 mod none;
 mod occluders;
@@ -40,8 +41,8 @@ pub use readback::{read_buffer, read_texture_rgba};
 pub use timing::PassTimestamps;
 pub use video::{VideoError, VideoTexture, VIDEO_FORMAT};
 
+use method_spec::MethodBuild;
 use pipeline::uniform_buffer;
-use registry::MethodBuild;
 use scene_draw::{SceneBuffers, SceneDraw, ScenePipelines};
 
 /// The depth-stencil format every method draws with; the stencil method uses its stencil.

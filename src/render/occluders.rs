@@ -23,8 +23,8 @@
 //! nothing in proportion to the floor or the polygon.
 
 use super::geometric::{self, CornerSolver, GeometricReflection, TextureMapping};
+use super::method_spec::MethodBuild;
 use super::pipeline::{stencil_test, PipelineSpec, ALPHA_BLEND};
-use super::registry::MethodBuild;
 use super::scene_draw::{SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{Frame, ReflectionMethod};
 use crate::geometry::OccluderVolume;

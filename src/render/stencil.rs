@@ -2,8 +2,8 @@
 //! the whole scene mirrored about the floor plane only there (winding flipped, everything
 //! below the plane cut away), blend the floor over it, then draw the scene as it is.
 
+use super::method_spec::MethodBuild;
 use super::pipeline::{stencil_test, PipelineSpec, ALPHA_BLEND};
-use super::registry::MethodBuild;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{Frame, ReflectionMethod};
 

@@ -32,6 +32,7 @@ use bytemuck::{Pod, Zeroable};
 use super::coarse::{coarse_pipeline, coarse_uniform, CoarseEstimate};
 use super::glossy::material_uniform;
 use super::kawase::{blur_mix, KawaseBlur, KawasePipelines};
+use super::method_spec::MethodBuild;
 use super::mip_chain::{
     chain_sampler, level_pipeline, level_sampler, prefilter_module_and_layout, MipChain,
     NEXT_LEVEL_ENTRY,
@@ -39,7 +40,6 @@ use super::mip_chain::{
 use super::pipeline::{
     uniform_buffer, uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
 };
-use super::registry::MethodBuild;
 use super::scene_draw::ScenePipelines;
 use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{
