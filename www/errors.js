@@ -1,5 +1,5 @@
 // The errors the component and the element throw: each an Error with a `kind` (ErrorKind in
-// video-reflection.d.ts, src/web.rs's ErrorKind), and the text a refusal shows a value as.
+// video-reflection.d.ts, src/web/errors.rs's ErrorKind), and the text a refusal shows a value as.
 // Internal to the package: video-reflection.js re-exports `errorText`, the one part of its API.
 
 /** An Error with a `kind` (ErrorKind in video-reflection.d.ts), as the renderer's own are. */

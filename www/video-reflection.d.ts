@@ -58,7 +58,7 @@ export interface MethodInfo {
 }
 
 /** The kind every error the component and the renderer throw (or reject with) carries as its
- * `kind` property (src/web.rs, `ErrorKind`): 'input' (a bad argument or scene, or a call on a
+ * `kind` property (src/web/errors.rs, `ErrorKind`): 'input' (a bad argument or scene, or a call on a
  * destroyed instance; nothing changed), 'video' (the video failed), 'context' (the GPU device
  * or context was lost, or the renderer is restarting after it), 'gpu' (it could not start:
  * neither WebGPU nor WebGL2, or its WebAssembly module did not load; or it failed while

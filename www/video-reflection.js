@@ -10,7 +10,7 @@
 // Types: video-reflection.d.ts beside this file. Every call checks its arguments: a bad one
 // is refused with an Error naming the argument or scene field at fault, thrown (or, where the
 // call returns a Promise, rejected), and nothing changes, the page's own <video> included.
-// Every error thrown or rejected with has a `kind` (ErrorKind in the .d.ts, src/web.rs's
+// Every error thrown or rejected with has a `kind` (ErrorKind in the .d.ts, src/web/errors.rs's
 // ErrorKind): 'input' for a bad argument or a destroyed instance. Failures while running (a
 // video that does not load, a lost GPU context) are reported as 'error' / 'videoerror' events
 // and through options.onError; the scene keeps drawing where it can.
@@ -765,7 +765,7 @@ export class VideoReflection extends EventTarget {
         this.#report(`The renderer stopped on an internal error (${text}); reload the page.`, err, true, 'internal');
         return;
       }
-      // The renderer's errors say their kind (src/web.rs, ErrorKind).
+      // The renderer's errors say their kind (src/web/errors.rs, ErrorKind).
       if (err?.kind === 'context') {
         this.#report(`${text}; restarting the renderer…`, err, false, 'context');
         this.#rebuild('the GPU device was lost');
