@@ -8,6 +8,7 @@
 //   rough=<0..1>            (the floor's roughness; left out: 0, a mirror; only geometric and
 //                           the texture methods draw it rough)
 //   f0=<0..1>               (Schlick's Fresnel with this F0, e.g. 0.04; left out: Fresnel off)
+//   est=area-light|sampled-lobe  (how geometric draws a rough floor; left out: area-light)
 //
 // For tests and the curious: window.videoReflection = { view, ready, state } and
 // document.body.dataset.ready = "1" once the first frame is drawn; a fatal error sets
@@ -19,6 +20,7 @@ import { attachOrbit } from './orbit.js';
 
 const SAMPLE = 'www/media/sample.webm';
 const BACKENDS = ['webgpu', 'webgl2'];
+const ESTIMATES = ['area-light', 'sampled-lobe'];
 const RESOLUTIONS = [
   { key: 'fit', label: 'Fit window' },
   { key: '800x600', label: '800 × 600' },
@@ -34,7 +36,7 @@ const VIEWS = {
   a: { label: '(a) Reflection', title: 'The paper’s view (a): looking down at the floor, only the reflection in view' },
   b: { label: '(b) Screen + reflection', title: 'The paper’s view (b): the screen and its reflection' },
 };
-const DEFAULTS = { method: 'geometric', view: 'b', res: 'fit', verts: 10494, refl: 0.45, rough: 0, f0: null, scene: '' };
+const DEFAULTS = { method: 'geometric', view: 'b', res: 'fit', verts: 10494, refl: 0.45, rough: 0, f0: null, est: 'area-light', scene: '' };
 /** The rooms the panel offers: '' the built-in one, else a glTF scene's address (make scenes). */
 const SCENES = [
   { key: '', label: 'Paper room (built in)' },
@@ -158,6 +160,11 @@ function readUrl() {
     if (r !== null) state.rough = r;
     else warnings.push(`rough=${params.get('rough')} is outside 0..1; using ${DEFAULTS.rough} (a mirror floor).`);
   }
+  if (params.has('est')) {
+    const est = params.get('est');
+    if (ESTIMATES.includes(est)) state.est = est;
+    else warnings.push(`est=${est} is not ${ESTIMATES.join(' or ')}; using ${DEFAULTS.est}.`);
+  }
   if (params.has('f0')) {
     const f0 = unit('f0');
     if (f0 !== null) state.f0 = f0;
@@ -186,6 +193,7 @@ function writeUrl() {
     // Left out at their defaults: a mirror floor, Fresnel off.
     if (state.rough) params.set('rough', String(round(state.rough)));
     if (state.f0 !== null) params.set('f0', String(round(state.f0)));
+    if (state.est !== DEFAULTS.est) params.set('est', state.est);
     const url = `${window.location.pathname}?${params}${window.location.hash}`;
     try {
       history.replaceState(history.state, '', url);
@@ -284,6 +292,14 @@ const setRoughness = perFrame((v) => {
     writeUrl();
   }
 });
+
+function setGlossyEstimate(name) {
+  if (guarded('estimate', 'Could not change how the rough floor is drawn', () => view.setGlossyEstimate(name))) {
+    state.est = view.glossyEstimate;
+    writeUrl();
+  }
+  panel.set({ glossyEstimate: view.glossyEstimate });
+}
 
 /** f0: Schlick's F0 in [0, 1], or null: Fresnel off. */
 const setFresnel = perFrame((f0) => {
@@ -700,6 +716,8 @@ async function main() {
   state.rough = view.roughness;
   if (state.f0 !== DEFAULTS.f0 && !guarded('fresnel', 'f0 in the URL', () => view.setFresnelF0(state.f0))) state.f0 = view.fresnelF0;
   state.f0 = view.fresnelF0;
+  if (state.est !== DEFAULTS.est && !guarded('estimate', 'est in the URL', () => view.setGlossyEstimate(state.est))) state.est = view.glossyEstimate;
+  state.est = view.glossyEstimate;
   if (!state.scene && state.verts !== view.vertexBudget) {
     setLoading(`Building the scene with ${state.verts.toLocaleString('en-US')} vertices…`);
     if (!guarded('complexity', 'verts in the URL', () => view.setVertexBudget(state.verts))) state.verts = view.vertexBudget;
@@ -726,6 +744,7 @@ async function main() {
       reset: resetView,
       reflectivity: setReflectivity,
       roughness: setRoughness,
+      glossyEstimate: setGlossyEstimate,
       fresnel: setFresnel,
       resolution: setResolution,
       complexity: setComplexity,
@@ -744,7 +763,7 @@ async function main() {
       hide: togglePanel,
     },
   });
-  panel.set({ method: view.method, view: state.view, reflectivity: state.refl, roughness: state.rough, fresnelF0: state.f0, resolution: state.res, complexity: view.vertexBudget, scene: state.scene, sceneLabel: state.scene, sceneOwnVertices: Boolean(state.scene) });
+  panel.set({ method: view.method, view: state.view, reflectivity: state.refl, roughness: state.rough, glossyEstimate: state.est, fresnelF0: state.f0, resolution: state.res, complexity: view.vertexBudget, scene: state.scene, sceneLabel: state.scene, sceneOwnVertices: Boolean(state.scene) });
   updateVideo();
   mountBenchmarkSection();
 

@@ -43,7 +43,7 @@ const GRAPH_MS = 100; // the graph's full height, ms
  * @param {{key: string, label: string, title: string, shortcut: string}[]} o.views
  * @param {{key: string, label: string}[]} o.scenes  the rooms to choose from ('' is the built-in)
  * @param {object} o.on  callbacks: method(name), view(key), reset(), reflectivity(v),
- *   roughness(v), fresnel(f0, or null: off), resolution(key), complexity(n), scene(key),
+ *   roughness(v), glossyEstimate(name), fresnel(f0, or null: off), resolution(key), complexity(n), scene(key),
  *   sceneFile(File[]), sample(),
  *   file(File), url(string), webcam(), playPause(), seek(seconds), loop(bool), hide()
  */
@@ -144,6 +144,11 @@ export function buildPanel(container, o) {
     updateMaterialHint();
     on.roughness(Number(roughness.value));
   });
+  // How `geometric` draws it: the screen as an area light (fast), or the lobe sampled (the
+  // reference).
+  const estimate = el('select', { id: 'glossy-estimate', title: 'How geometric draws a rough floor: the screen as an area light (LTC, the faster) or 32 samples of the lobe (the reference)' });
+  estimate.append(el('option', { value: 'area-light', text: 'area light (LTC)' }), el('option', { value: 'sampled-lobe', text: 'sampled lobe (reference)' }));
+  estimate.addEventListener('change', () => on.glossyEstimate(estimate.value));
   // Inline flex: none, as the slider row's inputs otherwise stretch.
   const fresnel = el('input', { type: 'checkbox', id: 'fresnel', 'aria-describedby': 'roughness-hint', style: 'flex: none; margin: 0' });
   const f0 = el('input', {
@@ -219,6 +224,8 @@ export function buildPanel(container, o) {
     el('span', { className: 'slider' }, [reflectivity, reflectivityOut]),
     el('label', { for: 'roughness', text: 'Roughness' }),
     el('span', { className: 'slider' }, [roughness, roughnessOut]),
+    el('label', { for: 'glossy-estimate', text: 'Rough by' }),
+    estimate,
     el('label', { for: 'fresnel', text: 'Fresnel' }),
     el('span', { className: 'slider' }, [fresnel, el('label', { for: 'fresnel-f0', text: 'F0' }), f0]),
     materialHint,
@@ -344,6 +351,7 @@ export function buildPanel(container, o) {
       roughnessOut.textContent = Number(state.roughness).toFixed(2);
       updateMaterialHint();
     }
+    if (state.glossyEstimate !== undefined) estimate.value = state.glossyEstimate;
     // null: Fresnel off; the F0 field keeps its last value for the next time it is turned on.
     if (state.fresnelF0 !== undefined && document.activeElement !== fresnel && document.activeElement !== f0) {
       fresnel.checked = state.fresnelF0 !== null;

@@ -1,7 +1,7 @@
 // Types for video-reflection-element.js: the <video-reflection> element, registered by
 // importing the module, which also re-exports the component's API (video-reflection.js).
 
-import type { Camera, ErrorKind, MethodName, SceneSummary, Size, VideoReflection } from './video-reflection.js';
+import type { Camera, ErrorKind, GlossyEstimate, MethodName, SceneSummary, Size, VideoReflection } from './video-reflection.js';
 
 export * from './video-reflection.js';
 
@@ -32,7 +32,7 @@ export interface VideoReflectionElementEventMap extends Omit<HTMLElementEventMap
 }
 
 /**
- * `<video-reflection src scene method reflectivity roughness fresnel-f0 camera size
+ * `<video-reflection src scene method reflectivity roughness glossy-estimate fresnel-f0 camera size
  * vertex-budget backend>`. Each setting
  * is an attribute and a property kept in sync; a property reads the live value while the
  * renderer runs (else the attribute's, or null), and setting it sets the attribute. A refused
@@ -57,6 +57,10 @@ export declare class VideoReflectionElement extends HTMLElement {
    * and the `texture@…` methods draw it rough. */
   get roughness(): number | null;
   set roughness(value: number | null);
+  /** The attribute: glossy-estimate, how `geometric` draws a rough floor ('area-light', the
+   * default, or 'sampled-lobe'); null: the default. */
+  get glossyEstimate(): GlossyEstimate | null;
+  set glossyEstimate(value: GlossyEstimate | null);
   /** The attribute: fresnel-f0, Schlick's F0 in [0, 1]; null (no attribute): Fresnel off. */
   get fresnelF0(): number | null;
   set fresnelF0(value: number | null);

@@ -7,7 +7,8 @@
 //
 // The source is the `src` attribute, or else a <video> child (yours to control). Attributes
 // and properties of the same name (properties in camelCase) are kept in sync: method,
-// reflectivity, roughness (0 is a mirror; only `geometric` and `texture@…` draw it rough), fresnel-f0
+// reflectivity, roughness (0 is a mirror; only `geometric` and `texture@…` draw it rough),
+// glossy-estimate (how `geometric` draws it: "area-light", the default, or "sampled-lobe"), fresnel-f0
 // (Schlick's F0; without the attribute Fresnel is off), camera ("eyeX,eyeY,eyeZ
 // lookAtX,lookAtY,lookAtZ [fovYDeg]"), size ("fit" or "WIDTHxHEIGHT"), vertex-budget; backend ("webgpu" or "webgl2") is read when the renderer
 // starts. The element is sized by CSS (300x150 by default, like a <video>); its drawing buffer
@@ -42,6 +43,11 @@ function formatNumber(property) {
 
 function formatMethod(value) {
   if (typeof value !== 'string') throw new Error(`method must be a method name (a string), got ${shown(value)}`);
+  return value;
+}
+
+function formatEstimate(value) {
+  if (typeof value !== 'string') throw new Error(`glossyEstimate must be 'area-light' or 'sampled-lobe', got ${shown(value)}`);
   return value;
 }
 
@@ -113,6 +119,7 @@ const SETTINGS = [
   { attribute: 'method', property: 'method', parse: (text) => text.trim(), format: formatMethod, apply: (view, name) => view.setMethod(name), read: (view) => view.method },
   { attribute: 'reflectivity', property: 'reflectivity', parse: parseNumber('reflectivity'), format: formatNumber('reflectivity'), apply: (view, r) => view.setReflectivity(r), read: (view) => view.reflectivity },
   { attribute: 'roughness', property: 'roughness', parse: parseNumber('roughness'), format: formatNumber('roughness'), apply: (view, r) => view.setRoughness(r), read: (view) => view.roughness },
+  { attribute: 'glossy-estimate', property: 'glossyEstimate', parse: (text) => text.trim(), format: formatEstimate, apply: (view, name) => view.setGlossyEstimate(name), read: (view) => view.glossyEstimate },
   // Removing the attribute (or setting the property to null) turns Fresnel off: its default.
   { attribute: 'fresnel-f0', property: 'fresnelF0', parse: parseNumber('fresnel-f0'), format: formatNumber('fresnelF0'), apply: (view, f0) => view.setFresnelF0(f0), read: (view) => view.fresnelF0 },
   { attribute: 'camera', property: 'camera', parse: parseCamera, format: formatCamera, apply: (view, camera) => view.setCamera(camera), read: (view) => view.camera },

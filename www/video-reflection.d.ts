@@ -81,6 +81,11 @@ export interface ErrorDetail {
   kind: 'video' | 'context' | 'gpu' | 'internal';
 }
 
+/** How `geometric` draws a rough floor: 'area-light', the screen as a textured area light
+ * by linearly transformed cosines (the default, the cheaper), or 'sampled-lobe', 32
+ * directions of the GGX lobe each looked up in the blurred video (the reference). */
+export type GlossyEstimate = 'area-light' | 'sampled-lobe';
+
 export interface Options {
   /** A <video> element (yours, of this page: the component never pauses, empties or removes
    * it), a URL (played muted and looping in the component's own hidden element), or a
@@ -96,6 +101,8 @@ export interface Options {
    * the `texture@…` methods draw it rough (`MethodInfo.roughFloor`); the others keep a mirror
    * floor. */
   roughness?: number;
+  /** How `geometric` draws a rough floor (default 'area-light'). */
+  glossyEstimate?: GlossyEstimate;
   /** Schlick's Fresnel reflectance at normal incidence, in [0, 1] (0.04: polished stone), or
    * null (default): Fresnel off, the reflectivity at every angle. */
   fresnelF0?: number | null;
@@ -127,6 +134,7 @@ export interface Stats {
   vertexBudget: number;
   reflectivity: number;
   roughness: number;
+  glossyEstimate: GlossyEstimate;
   /** null when Fresnel is off. */
   fresnelF0: number | null;
   framesDrawn: number;
@@ -205,6 +213,7 @@ export declare class VideoReflection extends EventTarget {
   readonly reflectivity: number;
   /** The floor's GGX roughness, in [0, 1]; 0 is a mirror. */
   readonly roughness: number;
+  readonly glossyEstimate: GlossyEstimate;
   /** Schlick's F0, or null when Fresnel is off. */
   readonly fresnelF0: number | null;
   readonly vertexBudget: number;
@@ -228,6 +237,8 @@ export declare class VideoReflection extends EventTarget {
   /** In [0, 1]; only the methods with `roughFloor` draw a rough floor. Outside [0, 1] or NaN throws
    * ("roughness is 1.5, outside [0, 1]") and changes nothing. */
   setRoughness(value: number): void;
+  /** 'area-light' or 'sampled-lobe'; anything else throws and changes nothing. */
+  setGlossyEstimate(name: GlossyEstimate): void;
   /** In [0, 1] turns Fresnel on, null (or undefined) turns it off; a bad value throws
    * ("fresnelF0 is 2, outside [0, 1]") and changes nothing. */
   setFresnelF0(value: number | null | undefined): void;

@@ -104,6 +104,7 @@ function checkOptions(options) {
   const videoKind = options.video === undefined || options.video === null ? null : videoSourceKind('options.video', options.video);
   checkModuleArgs(options.wasmUrl, options.backend);
   check('method', (m) => typeof m === 'string', 'a method name (a string)');
+  check('glossyEstimate', (e) => e === 'area-light' || e === 'sampled-lobe', "'area-light' or 'sampled-lobe'");
   check('camera', (c) => c !== null && typeof c === 'object' && !Array.isArray(c), 'a camera { eye, lookAt, fovYDeg? }');
   for (const name of ['reflectivity', 'roughness']) if (options[name] !== undefined) numberArg(`options.${name}`, options[name]);
   if (options.fresnelF0 !== undefined && options.fresnelF0 !== null) numberArg('options.fresnelF0', options.fresnelF0);
@@ -420,6 +421,7 @@ export class VideoReflection extends EventTarget {
     if (o.camera !== undefined) this.setCamera(o.camera);
     if (o.reflectivity !== undefined) this.setReflectivity(o.reflectivity);
     if (o.roughness !== undefined) this.setRoughness(o.roughness);
+    if (o.glossyEstimate !== undefined) this.setGlossyEstimate(o.glossyEstimate);
     if (o.fresnelF0 !== undefined) this.setFresnelF0(o.fresnelF0);
     if (o.vertexBudget !== undefined) this.setVertexBudget(o.vertexBudget);
     const signal = this.#listeners.signal;
@@ -801,7 +803,7 @@ export class VideoReflection extends EventTarget {
     try {
       // The same backend again: a canvas keeps its kind of context for life, so a restored
       // WebGL2 canvas need not ask for a WebGPU adapter first.
-      state = { method: old.method(), scene: old.sceneJson(), sceneFile: this.#sceneFile, backend: old.backend().toLowerCase() };
+      state = { method: old.method(), glossyEstimate: old.glossyEstimate(), scene: old.sceneJson(), sceneFile: this.#sceneFile, backend: old.backend().toLowerCase() };
     } catch {
       // keep the defaults
     }
@@ -827,6 +829,7 @@ export class VideoReflection extends EventTarget {
             if (state.sceneFile) app.loadSceneGltf(state.sceneFile.bytes, state.scene, state.sceneFile.files);
             else app.setScene(state.scene);
             app.setMethod(state.method);
+            app.setGlossyEstimate(state.glossyEstimate);
           } catch {
             // the new app's defaults
           }
@@ -920,6 +923,19 @@ export class VideoReflection extends EventTarget {
   setRoughness(value) {
     const app = this.#alive();
     app.setRoughness(numberArg('roughness', value));
+  }
+
+  /** How `geometric` draws a rough floor: 'area-light' (the default: the screen as an LTC
+   * area light, the cheaper) or 'sampled-lobe' (32 directions of the lobe, the reference). */
+  get glossyEstimate() {
+    return this.#alive().glossyEstimate();
+  }
+
+  /** See glossyEstimate; another value throws (kind 'input') and changes nothing. */
+  setGlossyEstimate(name) {
+    const app = this.#alive();
+    if (typeof name !== 'string') throw inputError(`setGlossyEstimate takes 'area-light' or 'sampled-lobe', got ${shown(name)}`);
+    app.setGlossyEstimate(name);
   }
 
   /** Schlick's reflectance at normal incidence, or null when Fresnel is off (the floor

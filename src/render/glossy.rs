@@ -71,6 +71,35 @@ pub enum GlossyEstimate {
     SampledLobe,
 }
 
+/// The name given is neither estimate's.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown glossy estimate {0:?}: expected \"area-light\" or \"sampled-lobe\"")]
+pub struct UnknownGlossyEstimate(pub String);
+
+impl GlossyEstimate {
+    /// Both, the default first.
+    pub const ALL: [GlossyEstimate; 2] = [GlossyEstimate::AreaLight, GlossyEstimate::SampledLobe];
+
+    /// The name the API, the page's address and the element's attribute use.
+    pub fn name(self) -> &'static str {
+        match self {
+            GlossyEstimate::AreaLight => "area-light",
+            GlossyEstimate::SampledLobe => "sampled-lobe",
+        }
+    }
+}
+
+impl std::str::FromStr for GlossyEstimate {
+    type Err = UnknownGlossyEstimate;
+
+    fn from_str(name: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|e| e.name() == name)
+            .ok_or_else(|| UnknownGlossyEstimate(name.to_owned()))
+    }
+}
+
 /// The video frame blurred at every scale, in a bordered square.
 struct VideoChain {
     levels: MipChain,

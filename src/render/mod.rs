@@ -35,7 +35,7 @@ use crate::geometry::{Frustum, Rect3};
 use crate::scene::{Scene, SceneError};
 use crate::Method;
 
-pub use glossy::GlossyEstimate;
+pub use glossy::{GlossyEstimate, UnknownGlossyEstimate};
 pub use platform::Platform;
 pub use readback::{read_buffer, read_texture_rgba};
 pub use timing::PassTimestamps;
@@ -533,6 +533,11 @@ impl Renderer {
     /// or the lobe sampled (the reference). The other methods are not affected.
     pub fn set_glossy_estimate(&mut self, estimate: GlossyEstimate) {
         self.glossy_estimate = estimate;
+    }
+
+    /// See [`Renderer::set_glossy_estimate`].
+    pub fn glossy_estimate(&self) -> GlossyEstimate {
+        self.glossy_estimate
     }
 
     /// The objects (walls, benches, pillars) the last frame drew in the real view and in the

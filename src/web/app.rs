@@ -314,6 +314,21 @@ impl App {
         self.renderer.scene().floor.roughness as f64
     }
 
+    /// How `geometric` draws a rough floor: `'area-light'` (the default: the screen as an LTC
+    /// area light, the cheaper) or `'sampled-lobe'` (32 directions of the lobe, the reference).
+    #[wasm_bindgen(js_name = glossyEstimate)]
+    pub fn glossy_estimate(&self) -> String {
+        self.renderer.glossy_estimate().name().into()
+    }
+
+    /// See `glossyEstimate`; another name throws and changes nothing.
+    #[wasm_bindgen(js_name = setGlossyEstimate)]
+    pub fn set_glossy_estimate(&mut self, name: &str) -> Result<(), JsValue> {
+        self.renderer
+            .set_glossy_estimate(name.parse().map_err(js_error)?);
+        Ok(())
+    }
+
     /// Sets the floor's roughness; outside [0, 1] (or not a number) throws and changes
     /// nothing. Only uniforms change: a dragged slider rebuilds no meshes.
     #[wasm_bindgen(js_name = setRoughness)]
@@ -555,8 +570,8 @@ impl App {
     }
 
     /// A snapshot, as a plain object: `{ backend, adapter, method, width, height,
-    /// vertexCount, vertexBudget, reflectivity, roughness, fresnelF0, framesDrawn, uploads,
-    /// prefilters, videoFramesPresented, videoError, wasmMemoryBytes }` (`fresnelF0` and
+    /// vertexCount, vertexBudget, reflectivity, roughness, glossyEstimate, fresnelF0,
+    /// framesDrawn, uploads, prefilters, videoFramesPresented, videoError, wasmMemoryBytes }` (`fresnelF0` and
     /// `videoError` are `null` when there is none; `prefilters` counts the video frames
     /// prefiltered for a rough floor;
     /// `wasmMemoryBytes` is the module's linear memory, which only grows: a leak shows there).
@@ -571,6 +586,7 @@ impl App {
         set_field(&out, "vertexBudget", self.vertex_budget());
         set_field(&out, "reflectivity", self.reflectivity());
         set_field(&out, "roughness", self.roughness());
+        set_field(&out, "glossyEstimate", self.glossy_estimate());
         set_field(
             &out,
             "fresnelF0",

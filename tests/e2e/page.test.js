@@ -389,6 +389,32 @@ describeEachBackend('page', (backend, browser) => {
     await bad.close();
   });
 
+  test('the rough floor estimate from the panel and the URL: the sampled lobe and the area light draw the same blur, apart by little', T, async () => {
+    const page = await openPage(browser(), '?rough=0.3&est=sampled-lobe');
+    assert.equal((await stats(page)).glossyEstimate, 'sampled-lobe');
+    assert.equal(await page.inputValue('#glossy-estimate'), 'sampled-lobe');
+    await pauseVideo(page);
+    await page.waitForFunction(() => window.videoReflection.view.stats().prefilters >= 1, null, { timeout: 30_000 });
+    const { reflection } = await regions(page);
+    const sampled = await canvasPixels(page, `${backend}-estimate-sampled.png`);
+    await page.selectOption('#glossy-estimate', 'area-light');
+    await page.waitForFunction(() => window.videoReflection.view.glossyEstimate === 'area-light');
+    await page.waitForFunction(() => !/[?&]est=/.test(location.search));
+    await waitFrames(page, 2);
+    const area = await canvasPixels(page, `${backend}-estimate-area-light.png`);
+    // Two estimates of one integral: apart by a few levels over the reflection (natively, FLIP
+    // 0.02-0.05 between them), not by what a mirror differs from a blur (tens).
+    const apart = meanDiff(sampled, area, insidePolygon(reflection, 4));
+    console.log(`# ${backend}: the two estimates differ by ${apart.toFixed(2)} of 255 over the reflection`);
+    assert.ok(apart > 0.05 && apart < 8, `the estimates differ by ${apart.toFixed(2)}`);
+    assert.deepEqual(await messages(page), []);
+    await page.close();
+    const bad = await openPage(browser(), '?rough=0.3&est=blurry');
+    assert.match((await messages(bad)).join(' '), /est=blurry is not area-light or sampled-lobe; using area-light/);
+    assert.equal((await stats(bad)).glossyEstimate, 'area-light');
+    await bad.close();
+  });
+
   test('<video-reflection>: the roughness and fresnel-f0 attributes, kept in sync with their properties', T, async () => {
     const page = await newPage(browser());
     const problems = [];
@@ -420,6 +446,14 @@ describeEachBackend('page', (backend, browser) => {
       room.roughness = null;
       await frame();
       out.defaults = { roughness: room.roughness, fresnelF0: room.fresnelF0, attributes: [room.getAttribute('roughness'), room.getAttribute('fresnel-f0')] };
+      // How geometric draws the rough floor: the attribute, the property, a refused name.
+      out.estimates = [room.glossyEstimate];
+      room.setAttribute('glossy-estimate', 'sampled-lobe');
+      out.estimates.push(room.glossyEstimate, room.view.stats().glossyEstimate);
+      room.setAttribute('glossy-estimate', 'blurry');
+      out.estimates.push(room.glossyEstimate, window.elementErrors.at(-1)?.message);
+      room.glossyEstimate = 'area-light';
+      out.estimates.push(room.getAttribute('glossy-estimate'), room.view.glossyEstimate);
       return out;
     });
     const near = (a, b) => typeof a === 'number' && Math.abs(a - b) < 1e-6;
@@ -435,6 +469,9 @@ describeEachBackend('page', (backend, browser) => {
     assert.ok(near(result.set.roughness, 0.5) && near(result.set.fresnelF0, 0.1), JSON.stringify(result.set));
     assert.deepEqual(result.set.attributes, ['0.5', '0.1']);
     assert.deepEqual(result.defaults, { roughness: 0, fresnelF0: null, attributes: [null, null] }, 'without the attributes: a mirror, Fresnel off');
+    const [first, set, drawn, kept, refusal, attribute, back] = result.estimates;
+    assert.deepEqual([first, set, drawn, kept, attribute, back], ['area-light', 'sampled-lobe', 'sampled-lobe', 'sampled-lobe', 'area-light', 'area-light'], JSON.stringify(result.estimates));
+    assert.match(refusal, /glossy-estimate="blurry": unknown glossy estimate "blurry": expected "area-light" or "sampled-lobe"/);
     assert.deepEqual(problems, []);
     await page.close();
   });

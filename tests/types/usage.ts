@@ -16,7 +16,7 @@ import {
 } from '../../www/video-reflection.js';
 import { createVideoReflection as elementApi, TAG_NAME, VideoReflectionElement } from '../../www/video-reflection-element.js';
 import type { ElementErrorDetail } from '../../www/video-reflection-element.js';
-import type { Camera, CameraState, ErrorDetail, ErrorKind, MethodInfo, RendererError, MethodName, Options, Point, SceneSummary, Size, StartupProfile, Stats, Vec3 } from '../../www/video-reflection.js';
+import type { Camera, CameraState, ErrorDetail, ErrorKind, GlossyEstimate, MethodInfo, RendererError, MethodName, Options, Point, SceneSummary, Size, StartupProfile, Stats, Vec3 } from '../../www/video-reflection.js';
 
 export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): Promise<void> {
   await loadModule();
@@ -49,7 +49,11 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   };
   const a: VideoReflection = await createVideoReflection(canvas, options);
   const b = await createVideoReflection('#b', { video: 'media/sample.webm', method: 'stencil', size: [640, 360] });
-  const c = await createVideoReflection('#c', { scene: a.sceneJson(), fresnelF0: null });
+  const c = await createVideoReflection('#c', { scene: a.sceneJson(), fresnelF0: null, glossyEstimate: 'sampled-lobe' });
+  const estimate: GlossyEstimate = c.glossyEstimate;
+  c.setGlossyEstimate(estimate === 'area-light' ? 'sampled-lobe' : 'area-light');
+  // @ts-expect-error: the estimates are named
+  c.setGlossyEstimate('blurry');
 
   // Methods: the build's names and any string (new methods need no new types).
   for (const name of a.methods) a.setMethod(name);
