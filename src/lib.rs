@@ -4,7 +4,7 @@
 //! there instead of rendering the scene twice.
 //!
 //! Layers: [`geometry`] (plain maths, no GPU), [`scene`] (the serde description and its
-//! meshes), [`scene_import`] (a user's glTF 2.0 scene: its triangles, screens and mirrors), [`render`] (wgpu: one module per method), and platform glue apart from them:
+//! meshes), [`scene::gltf`] (a user's glTF 2.0 scene: its triangles, screens and mirrors), [`render`] (wgpu: one module per method), and platform glue apart from them:
 //! `headless` natively, `web` in a browser.
 
 pub mod geometry;
@@ -12,7 +12,6 @@ pub mod glossy;
 mod method;
 pub mod render;
 pub mod scene;
-pub mod scene_import;
 pub mod shaders;
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -553,7 +553,7 @@ fn affine_methods_draw_the_papers_mapping_and_miss_the_truth_by_its_error() {
 #[test]
 fn a_wall_mirror_is_drawn_as_the_truth_and_declined_by_the_floor_only_method() {
     use std::collections::HashMap;
-    use video_reflection::scene_import::{import_gltf, ImportOptions};
+    use video_reflection::scene::gltf::{import_gltf, ImportOptions};
     let bytes = video_reflection_lab::glb::write_glb(
         &video_reflection_lab::showroom::showroom_with_a_wall_mirror(),
     );

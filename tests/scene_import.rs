@@ -1,4 +1,4 @@
-//! A user's glTF scene (src/scene_import.rs): the paper's room written as a .glb and read
+//! A user's glTF scene (src/scene/gltf.rs): the paper's room written as a .glb and read
 //! back gives its own triangles, screen, floor, light and camera, and every method draws it as
 //! it draws the built-in room; each convention that marks a screen or a mirror finds it, an
 //! explicit mark wins over a guess; and each shape a screen or a mirror cannot have is refused
@@ -12,8 +12,8 @@ use std::collections::HashMap;
 use glam::{Vec2, Vec3};
 use serde_json::json;
 use video_reflection::headless::render_to_rgba;
+use video_reflection::scene::gltf::{import_gltf, FoundBy, ImportError, ImportOptions};
 use video_reflection::scene::PAPER_VIEWS;
-use video_reflection::scene_import::{import_gltf, FoundBy, ImportError, ImportOptions};
 use video_reflection::{Method, Scene};
 use video_reflection_lab::glb::{from_scene, write_glb, GlbMaterial, GlbMesh, GlbScene};
 use video_reflection_lab::metrics::mean_abs_difference;
@@ -21,13 +21,13 @@ use video_reflection_lab::reference::{ReferenceScene, VideoFrame};
 use video_reflection_lab::showroom::showroom;
 use video_reflection_lab::test_pattern;
 
-fn import(scene: &GlbScene) -> Result<video_reflection::scene_import::ImportedScene, ImportError> {
+fn import(scene: &GlbScene) -> Result<video_reflection::scene::gltf::ImportedScene, ImportError> {
     let bytes = write_glb(scene);
     agrees_with_the_gltf_crate(&bytes, &HashMap::new());
     import_gltf(&bytes, &HashMap::new(), &ImportOptions::default())
 }
 
-/// Our reader (src/scene_import/gltf_file.rs) against the `gltf` crate's, which the component
+/// Our reader (src/scene/gltf/file.rs) against the `gltf` crate's, which the component
 /// does not link for its size: for every triangle primitive of the file, in the same order,
 /// the same world positions (to rounding) and normals, the same texture coordinates, indices
 /// and material. Files the
@@ -85,7 +85,7 @@ fn agrees_with_the_gltf_crate(bytes: &[u8], files: &HashMap<String, Vec<u8>>) {
             ));
         }
     }
-    let ours = video_reflection::scene_import::read_triangles(bytes, files).unwrap();
+    let ours = video_reflection::scene::gltf::read_triangles(bytes, files).unwrap();
     assert_eq!(ours.len(), theirs.len(), "primitives");
     for (mine, (positions, normals, uvs, indices, material)) in ours.iter().zip(&theirs) {
         // The same to rounding: the two compose a node's translation, rotation and scale in
@@ -703,7 +703,7 @@ fn our_reader_reads_transforms_strides_and_packed_data_as_the_gltf_crate_does() 
     let text = serde_json::to_vec(&document).unwrap();
     let files = HashMap::from([("packed.bin".to_string(), bin)]);
     agrees_with_the_gltf_crate(&text, &files);
-    let meshes = video_reflection::scene_import::read_triangles(&text, &files).unwrap();
+    let meshes = video_reflection::scene::gltf::read_triangles(&text, &files).unwrap();
     assert_eq!(meshes.len(), 2);
     // Not vacuous: the transforms moved the quad, the bytes became (1, 1) at the far corner.
     assert!(meshes[0].positions[0].distance(Vec3::ZERO) > 1.0);

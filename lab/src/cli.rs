@@ -42,10 +42,10 @@ pub fn read_gltf_scene(
             }
         }
     }
-    let imported = video_reflection::scene_import::import_gltf(
+    let imported = video_reflection::scene::gltf::import_gltf(
         &bytes,
         &files,
-        &video_reflection::scene_import::ImportOptions::default(),
+        &video_reflection::scene::gltf::ImportOptions::default(),
     )
     .map_err(|e| format!("{}: {e}", path.display()))?;
     let (scene, notes) = imported

@@ -398,7 +398,7 @@ impl App {
     }
 
     /// Replaces the scene by a user's glTF 2.0 file, a .glb (or a .gltf whose buffers are in
-    /// it): its screen, mirror, light and camera, found as src/scene_import.rs says. Returns
+    /// it): its screen, mirror, light and camera, found as src/scene/gltf.rs says. Returns
     /// what was found, `{ screens, mirrors, vertices, notes }` (names, the vertex count, what
     /// was left out); an error names the part at fault and keeps the previous scene.
     /// `settings`, the JSON of a scene (`sceneJson`), gives the camera and the floor's
@@ -431,10 +431,10 @@ impl App {
                 contents.unchecked_into::<js_sys::Uint8Array>().to_vec(),
             );
         }
-        let imported = crate::scene_import::import_gltf(
+        let imported = crate::scene::gltf::import_gltf(
             bytes,
             &named,
-            &crate::scene_import::ImportOptions::default(),
+            &crate::scene::gltf::ImportOptions::default(),
         )
         .map_err(js_error)?;
         let (mut scene, notes) = imported.to_scene().map_err(js_error)?;

@@ -151,10 +151,10 @@ pub fn sample_scene(name: &str) -> (Scene, Vec<String>) {
     let path = format!("{}/www/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
     let bytes =
         std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e} (make scenes writes it)"));
-    video_reflection::scene_import::import_gltf(
+    video_reflection::scene::gltf::import_gltf(
         &bytes,
         &std::collections::HashMap::new(),
-        &video_reflection::scene_import::ImportOptions::default(),
+        &video_reflection::scene::gltf::ImportOptions::default(),
     )
     .and_then(|imported| imported.to_scene())
     .unwrap_or_else(|e| panic!("{path}: {e}"))

@@ -30,7 +30,7 @@ struct Args {
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
     look_at: Option<Vec3>,
     /// A scene: a glTF 2.0 file (.glb, or .gltf beside its buffers) with a screen and a mirror
-    /// (src/scene_import.rs says how they are found), or a scene description (JSON); the
+    /// (src/scene/gltf.rs says how they are found), or a scene description (JSON); the
     /// built-in scene when absent.
     #[arg(long)]
     scene: Option<PathBuf>,

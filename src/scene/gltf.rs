@@ -22,9 +22,9 @@ use std::collections::HashMap;
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
-mod gltf_file;
+mod file;
 
-use gltf_file::GltfFile;
+use file::GltfFile;
 
 use crate::geometry::{Camera, Plane, Rect3};
 use crate::scene::{
@@ -693,7 +693,7 @@ fn first_convention(
 /// transpose), its indices (0, 1, 2, ... where it has none).
 fn read_primitive(
     file: &GltfFile,
-    primitive: &gltf_file::Primitive,
+    primitive: &file::Primitive,
     world: Mat4,
     name: String,
 ) -> Result<ImportedMesh, ImportError> {

@@ -1,0 +1,214 @@
+//! The triangle meshes a scene generates: the lit solids (a user's objects as they are, else
+//! the room's walls, benches and pillars, tessellated to the vertex budget), the floor and
+//! the screen.
+
+use std::f32::consts::TAU;
+
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+
+use super::{Bench, ImportedObject, Pillar, Scene};
+use crate::geometry::Aabb;
+
+/// A vertex of the lit meshes; mirrors `MeshVertex` in `shaders/common.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct MeshVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub color: [f32; 3],
+}
+
+/// An indexed triangle list, counter-clockwise front faces.
+#[derive(Debug, Default, Clone)]
+pub struct Mesh {
+    pub vertices: Vec<MeshVertex>,
+    pub indices: Vec<u32>,
+}
+
+impl Mesh {
+    fn push_vertex(&mut self, position: Vec3, normal: Vec3, color: Vec3) -> u32 {
+        let index = self.vertices.len() as u32;
+        self.vertices.push(MeshVertex {
+            position: position.to_array(),
+            normal: normal.to_array(),
+            color: color.to_array(),
+        });
+        index
+    }
+
+    /// What `push` adds, as one object.
+    fn push_object(&mut self, push: impl FnOnce(&mut Self)) -> SceneObject {
+        let (first_vertex, first_index) = (self.vertices.len(), self.indices.len() as u32);
+        push(self);
+        let own = &self.vertices[first_vertex..];
+        SceneObject {
+            indices: first_index..self.indices.len() as u32,
+            vertex_count: own.len() as u32,
+            bounds: Aabb::enclosing(own.iter().map(|v| Vec3::from(v.position)))
+                .expect("every object has vertices"),
+        }
+    }
+
+    /// A quad from corners counter-clockwise seen from the front.
+    fn push_quad(&mut self, corners: [Vec3; 4], color: Vec3) {
+        // A face too small for single precision has no normal: it is then lit by the ambient
+        // term alone, never NaN.
+        let normal = (corners[1] - corners[0])
+            .cross(corners[3] - corners[0])
+            .normalize_or_zero();
+        let first = corners.map(|c| self.push_vertex(c, normal, color))[0];
+        self.indices
+            .extend([0, 1, 2, 0, 2, 3].map(|offset| first + offset));
+    }
+
+    /// A user's object, as it is.
+    fn push_imported(&mut self, object: &ImportedObject) {
+        let first = self.vertices.len() as u32;
+        self.vertices.extend_from_slice(&object.vertices);
+        self.indices
+            .extend(object.indices.iter().map(|&i| first + i));
+    }
+
+    fn push_box(&mut self, bench: &Bench) {
+        for face in bench.faces() {
+            self.push_quad(face, bench.color);
+        }
+    }
+
+    /// A cylinder's side (`segments` around, `rings` up) and its top cap.
+    fn push_cylinder(&mut self, pillar: &Pillar, segments: u32, rings: u32) {
+        let first = self.vertices.len() as u32;
+        for ring in 0..=rings {
+            let y = pillar.height * ring as f32 / rings as f32;
+            for segment in 0..=segments {
+                let angle = TAU * segment as f32 / segments as f32;
+                let normal = Vec3::new(angle.cos(), 0.0, -angle.sin());
+                let position = pillar.base + normal * pillar.radius + Vec3::Y * y;
+                self.push_vertex(position, normal, pillar.color);
+            }
+        }
+        let row = segments + 1;
+        for ring in 0..rings {
+            for segment in 0..segments {
+                let a = first + ring * row + segment;
+                let b = a + row;
+                self.indices.extend([a, a + 1, b + 1, a, b + 1, b]);
+            }
+        }
+        let top = pillar.base + Vec3::Y * pillar.height;
+        let center = self.push_vertex(top, Vec3::Y, pillar.color);
+        let rim_first = self.vertices.len() as u32;
+        for segment in 0..=segments {
+            let angle = TAU * segment as f32 / segments as f32;
+            let offset = Vec3::new(angle.cos(), 0.0, -angle.sin()) * pillar.radius;
+            self.push_vertex(top + offset, Vec3::Y, pillar.color);
+        }
+        for segment in 0..segments {
+            self.indices
+                .extend([center, rim_first + segment, rim_first + segment + 1]);
+        }
+    }
+}
+
+/// One object of the solids' mesh: a wall, a bench or a pillar.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneObject {
+    /// Its triangles: a range of the solids' index list.
+    pub indices: std::ops::Range<u32>,
+    /// How many vertices of the solids' mesh are its own.
+    pub vertex_count: u32,
+    pub bounds: Aabb,
+}
+
+/// The meshes a scene generates, each drawn by its own pipeline.
+#[derive(Debug, Clone)]
+pub struct SceneMeshes {
+    /// Walls, pillars and benches: lit, opaque.
+    pub solids: Mesh,
+    /// The solids one by one, in the order the scene lists them: the walls (as
+    /// [`Room::walls`]), then [`Scene::benches`], then [`Scene::pillars`].
+    pub objects: Vec<SceneObject>,
+    /// The floor rectangle's corners, counter-clockwise seen from above.
+    pub floor: [Vec3; 4],
+    /// The screen's corners, as in [`Screen::corners`].
+    pub screen: [Vec3; 4],
+}
+
+impl SceneMeshes {
+    /// The same meshes with `origin` moved to (0, 0, 0). Far from the world's origin, single
+    /// precision on the GPU cannot tell nearby points apart (differences of large numbers):
+    /// positions relative to a point near the scene keep their precision.
+    pub fn relative_to(mut self, origin: Vec3) -> Self {
+        if origin != Vec3::ZERO {
+            for v in &mut self.solids.vertices {
+                v.position = (Vec3::from(v.position) - origin).to_array();
+            }
+            for object in &mut self.objects {
+                object.bounds = object.bounds.translated(-origin);
+            }
+            self.floor = self.floor.map(|c| c - origin);
+            self.screen = self.screen.map(|c| c - origin);
+        }
+        self
+    }
+
+    /// Every vertex drawn once per view: the scene's complexity.
+    pub fn vertex_count(&self) -> usize {
+        self.solids.vertices.len() + self.floor.len() + self.screen.len()
+    }
+}
+
+impl Scene {
+    /// Generates the meshes: a user's objects as they are, else the room's. The pillars share
+    /// what `vertex_budget` leaves after the fixed parts, split into segments around and rings
+    /// up.
+    pub fn meshes(&self) -> SceneMeshes {
+        let mut solids = Mesh::default();
+        let mut objects = Vec::new();
+        let floor = self
+            .floor_rect()
+            .map(|r| r.corners())
+            .unwrap_or([Vec3::ZERO; 4]);
+        if let Some(imported) = &self.imported {
+            for object in imported.objects.iter().filter(|o| !o.indices.is_empty()) {
+                objects.push(solids.push_object(|m| m.push_imported(object)));
+            }
+            return SceneMeshes {
+                solids,
+                objects,
+                floor,
+                screen: self.screen.corners,
+            };
+        }
+        for wall in self.room.walls() {
+            objects.push(solids.push_object(|m| m.push_quad(wall, self.room.wall_color)));
+        }
+        for bench in &self.benches {
+            objects.push(solids.push_object(|m| m.push_box(bench)));
+        }
+        let fixed = solids.vertices.len() as u32 + 8;
+        if !self.pillars.is_empty() {
+            let per_pillar = self.vertex_budget.saturating_sub(fixed) / self.pillars.len() as u32;
+            let (segments, rings) = cylinder_tessellation(per_pillar);
+            for pillar in &self.pillars {
+                objects.push(solids.push_object(|m| m.push_cylinder(pillar, segments, rings)));
+            }
+        }
+        SceneMeshes {
+            solids,
+            objects,
+            floor,
+            screen: self.screen.corners,
+        }
+    }
+}
+
+/// Segments around and rings up for a cylinder of about `vertices` vertices:
+/// (segments + 1)(rings + 1) on the side plus segments + 2 on the cap.
+fn cylinder_tessellation(vertices: u32) -> (u32, u32) {
+    let segments = ((vertices as f32).sqrt() as u32).clamp(8, 4096);
+    let side = vertices.saturating_sub(segments + 2);
+    let rings = (side / (segments + 1)).saturating_sub(1).max(1);
+    (segments, rings)
+}
