@@ -710,3 +710,153 @@ fn our_reader_reads_transforms_strides_and_packed_data_as_the_gltf_crate_does() 
     assert_eq!(meshes[0].uvs[2], Vec2::new(1.0, 1.0));
     assert_eq!(meshes[1].indices, [0, 1, 2]);
 }
+
+/// Each bad input a user may give is refused with an error that names the problem, and none
+/// panics: not glTF, a .glb cut short, glTF 1.0, extensions that change the triangles
+/// (meshopt, KTX2), a position that is not a number, coordinates too large to draw, more
+/// vertices than a scene may have (claimed by one accessor, or reached by one mesh instanced
+/// by two nodes: refused from the accessors' counts, before those triangles are read), no
+/// screen, no mirror. (A .gltf without its buffer, Draco and data: URIs: the test above.)
+#[test]
+fn every_bad_input_is_refused_by_name_and_nothing_panics() {
+    let refusal = |bytes: &[u8], files: &HashMap<String, Vec<u8>>| {
+        let outcome = std::panic::catch_unwind(|| {
+            import_gltf(bytes, files, &ImportOptions::default())
+                .and_then(|imported| imported.to_scene().map(|_| ()))
+        });
+        match outcome {
+            Ok(Ok(())) => panic!("accepted"),
+            Ok(Err(error)) => error.to_string(),
+            Err(_) => panic!("panicked"),
+        }
+    };
+    let none = HashMap::new();
+    let paper_room = committed_paper_room();
+    let (one_oh, files_10) = gltf_with(json!({ "asset": { "version": "1.0" } }));
+    let (meshopt, files_m) = gltf_with(json!({
+        "extensionsUsed": ["EXT_meshopt_compression"],
+        "extensionsRequired": ["EXT_meshopt_compression"],
+    }));
+    let (basisu, files_b) = gltf_with(json!({
+        "extensionsUsed": ["KHR_texture_basisu"],
+        "extensionsRequired": ["KHR_texture_basisu"],
+    }));
+    let accessor = |count: u64| {
+        json!([
+            { "bufferView": 0, "componentType": 5126, "count": count, "type": "VEC3", "min": [-1., 1., -2.], "max": [1., 2., -2.] },
+            { "bufferView": 1, "componentType": 5125, "count": 6, "type": "SCALAR" },
+        ])
+    };
+    let (claimed, files_c) = gltf_with(json!({ "accessors": accessor(4_000_001) }));
+    // 2,500,000 real vertices (zeros), read for the first node; the second would double them.
+    let (instanced, mut files_i) = gltf_with(json!({
+        "accessors": accessor(2_500_000),
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 30_000_000 },
+            { "buffer": 0, "byteOffset": 30_000_000, "byteLength": 24 },
+        ],
+        "buffers": [{ "uri": "panel.bin", "byteLength": 30_000_024 }],
+        "scenes": [{ "nodes": [0, 1] }],
+        "nodes": [{ "name": "panel", "mesh": 0 }, { "name": "again", "mesh": 0 }],
+    }));
+    let mut bin = vec![0_u8; 30_000_000];
+    bin.extend(bytemuck::cast_slice(&[0_u32, 1, 2, 0, 2, 3]));
+    files_i.insert("panel.bin".to_string(), bin);
+    let floor = floor_quad("floor", Some(0));
+    let mirror_only = GlbScene {
+        meshes: vec![floor.clone()],
+        materials: vec![metal(0.0)],
+        ..GlbScene::default()
+    };
+    let screen_only = GlbScene {
+        meshes: vec![wall_quad("screen", -2.0)],
+        ..GlbScene::default()
+    };
+    let mut not_a_number = mirror_only.clone();
+    not_a_number.meshes.push(wall_quad("screen", -2.0));
+    not_a_number.meshes[1].positions[2].x = f32::NAN;
+    let mut far_away = mirror_only.clone();
+    far_away.meshes.push(wall_quad("screen", -2.0));
+    // The screen a million kilometres off: each number finite, too large to draw in f32.
+    for p in &mut far_away.meshes[1].positions {
+        p.z -= 1e9;
+    }
+    // (what, the file, its other files, what the error must say)
+    type Case<'a> = (&'a str, Vec<u8>, &'a HashMap<String, Vec<u8>>, &'a str);
+    let cases: Vec<Case> = vec![
+        (
+            "not glTF",
+            b"a video, not a scene".to_vec(),
+            &none,
+            "not a glTF 2.0 file",
+        ),
+        (
+            "a .glb cut short",
+            paper_room[..200].to_vec(),
+            &none,
+            "not a glTF 2.0 file",
+        ),
+        (
+            "glTF 1.0",
+            one_oh,
+            &files_10,
+            "asset.version is \"1.0\", not 2.x",
+        ),
+        (
+            "meshopt",
+            meshopt,
+            &files_m,
+            "requires the glTF extension EXT_meshopt_compression",
+        ),
+        (
+            "KTX2",
+            basisu,
+            &files_b,
+            "requires the glTF extension KHR_texture_basisu",
+        ),
+        (
+            "claimed vertices",
+            claimed,
+            &files_c,
+            "at least 4000001 vertices, more than the 4000000",
+        ),
+        (
+            "instanced vertices",
+            instanced,
+            &files_i,
+            "at least 5000000 vertices, more than the 4000000",
+        ),
+        (
+            "no screen",
+            write_glb(&mirror_only),
+            &none,
+            "no screen found",
+        ),
+        (
+            "no mirror",
+            write_glb(&screen_only),
+            &none,
+            "no mirror found",
+        ),
+        (
+            "NaN",
+            write_glb(&not_a_number),
+            &none,
+            "mesh `screen`: a position is not a finite number",
+        ),
+        (
+            "far away",
+            write_glb(&far_away),
+            &none,
+            "mesh `screen`: a position (-1.000e0, 1.000e0, -1.000e9) lies beyond the 1e7 units",
+        ),
+    ];
+    for (what, bytes, files, expected) in cases {
+        let error = refusal(&bytes, files);
+        println!("{what}: {error}");
+        assert!(
+            error.contains(expected),
+            "{what}: {error:?} does not say {expected:?}"
+        );
+    }
+}

@@ -28,7 +28,8 @@ use file::GltfFile;
 
 use crate::geometry::{Camera, Plane, Rect3};
 use crate::scene::{
-    Floor, ImportedObject, ImportedSolids, Light, MeshVertex, Scene, Screen, MAX_VERTEX_BUDGET,
+    Floor, ImportedObject, ImportedSolids, Light, MeshVertex, Scene, Screen, MAX_COORDINATE,
+    MAX_VERTEX_BUDGET,
 };
 
 /// How far a screen or a mirror may stray from its plane, and a screen's fourth corner from
@@ -357,7 +358,7 @@ pub enum ImportError {
     #[error("mirror `{name}`: {why}")]
     BadMirror { name: String, why: String },
     /// More vertices than a scene may have.
-    #[error("the scene has {vertices} vertices, more than the {limit} a scene may have")]
+    #[error("the scene has at least {vertices} vertices, more than the {limit} a scene may have")]
     TooLarge { vertices: usize, limit: usize },
     /// Nothing is marked or named as a screen.
     #[error("no screen found: name one (ImportOptions::screens), mark it with extras {{\"video\": true}}, or call it \"screen\"")]
@@ -448,6 +449,7 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
         .collect();
     let mut notes = Vec::new();
     let mut parts = Vec::new();
+    let (mut vertices, limit) = (0_usize, MAX_VERTEX_BUDGET as usize);
     let mut light_direction = None;
     let mut camera = None;
     // Depth first, in the file's order (a stack, so each level is pushed reversed); a node met
@@ -521,6 +523,14 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
             } else {
                 node_name.clone()
             };
+            // Counted before the primitive is read, so that a file claiming more vertices
+            // than a scene may have (or one mesh instanced by many nodes) is refused before
+            // its triangles fill the memory.
+            vertices =
+                vertices.saturating_add(primitive.position.map_or(0, |a| file.accessor_count(a)));
+            if vertices > limit {
+                return Err(ImportError::TooLarge { vertices, limit });
+            }
             parts.push(Part {
                 mesh: read_primitive(&file, primitive, world, name)?,
                 names,
@@ -531,11 +541,6 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
         }
     }
 
-    let vertices: usize = parts.iter().map(|p| p.mesh.positions.len()).sum();
-    let limit = MAX_VERTEX_BUDGET as usize;
-    if vertices > limit {
-        return Err(ImportError::TooLarge { vertices, limit });
-    }
     Ok(FileParts {
         parts,
         materials,
@@ -712,6 +717,15 @@ fn read_primitive(
         .collect();
     if positions.iter().any(|p| !p.is_finite()) {
         return Err(bad("a position is not a finite number"));
+    }
+    if let Some(far) = positions
+        .iter()
+        .find(|p| p.abs().max_element() > MAX_COORDINATE)
+    {
+        return Err(bad(&format!(
+            "a position ({:.3e}, {:.3e}, {:.3e}) lies beyond the {MAX_COORDINATE:e} units from the origin a scene may reach (single precision could not tell its points apart)",
+            far.x, far.y, far.z
+        )));
     }
     let indices: Vec<u32> = match primitive.indices {
         Some(accessor) => file.read_indices(accessor).map_err(|e| bad(&e))?,

@@ -300,6 +300,13 @@ impl<'a> GltfFile<'a> {
             .collect())
     }
 
+    /// How many elements an accessor says it has, before any is read (0 when it says none).
+    pub fn accessor_count(&self, accessor: usize) -> usize {
+        self.doc["accessors"][accessor]["count"]
+            .as_u64()
+            .map_or(0, |n| usize::try_from(n).unwrap_or(usize::MAX))
+    }
+
     /// An index accessor's values (unsigned bytes, shorts or ints).
     pub fn read_indices(&self, accessor: usize) -> Result<Vec<u32>, String> {
         let view = self.accessor_view(accessor, 1)?;
