@@ -264,7 +264,7 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.deepEqual((await errors()).filter((e) => !/status of 404 \(Not Found\)/.test(e)), []);
   });
 
-  test('<video-reflection scene>: the attribute draws a glTF scene; a file that fails is an error event, the scene kept; without it, the built-in room', T, async () => {
+  test('<video-reflection scene>: the attribute draws a glTF scene; a file that fails is an error event, the scene kept; without it, the built-in room; switched while the video plays', T, async () => {
     const page = await browser().newPage({ viewport: { width: 640, height: 400 } });
     keepPage(page);
     const address = `${server.url}/element-scene.html`;
@@ -309,5 +309,20 @@ describeEachBackend('a glTF scene', (backend, browser) => {
       }
     });
     assert.equal(await budget(), 'accepted', 'the built-in room without the attribute');
+
+    // A scene switched while the video plays: drawn, and the video goes on uploading frames.
+    const playing = await page.evaluate(async () => {
+      const room = document.querySelector('video-reflection');
+      const video = room.view.video;
+      if (video.paused) await video.play();
+      const before = room.view.stats().uploads;
+      room.scene = '/www/scenes/showroom.glb';
+      return { before, paused: video.paused };
+    });
+    assert.equal(playing.paused, false, 'the video plays');
+    await page.waitForFunction(() => window.events.some((e) => e[0] === 'sceneload' && e[1][0] === 'Screen main'), null, { timeout: 60_000 });
+    await page.waitForFunction((n) => document.querySelector('video-reflection').view.stats().uploads >= n + 3, playing.before, { timeout: 60_000 });
+    assert.equal(await budget(), 'input', 'the showroom is drawn');
+    assert.deepEqual((await page.evaluate(() => window.events)).filter((e) => e[0] === 'error').length, 1, 'no error but the missing file');
   });
 });
