@@ -640,6 +640,22 @@ fn a_gltf_with_its_files_a_video_texture_and_extensions_it_cannot_read() {
         .to_string();
     assert!(error.contains("panel.bin"), "{error}");
 
+    // URIs as exporters write them: percent-encoded, or in a folder, given by file name.
+    for (uri, name) in [
+        ("my%20panel.bin", "my panel.bin"),
+        ("buffers/panel.bin", "panel.bin"),
+    ] {
+        let (text, mut files) = gltf_with(json!({ "buffers": [{ "uri": uri, "byteLength": 72 }] }));
+        let bin = files.remove("panel.bin").unwrap();
+        files.insert(name.to_string(), bin);
+        let imported = import_gltf(&text, &files, &ImportOptions::default());
+        assert!(
+            imported.is_ok(),
+            "{uri} given as {name:?}: {:?}",
+            imported.err()
+        );
+    }
+
     let (text, files) = gltf_with(json!({
         "extensionsUsed": ["KHR_texture_video", "KHR_draco_mesh_compression"],
         "extensionsRequired": ["KHR_draco_mesh_compression"],
@@ -715,7 +731,8 @@ fn our_reader_reads_transforms_strides_and_packed_data_as_the_gltf_crate_does() 
 /// panics: not glTF, a .glb cut short, glTF 1.0, extensions that change the triangles
 /// (meshopt, KTX2), a position that is not a number, coordinates too large to draw, more
 /// vertices than a scene may have (claimed by one accessor, or reached by one mesh instanced
-/// by two nodes: refused from the accessors' counts, before those triangles are read), no
+/// by two nodes: refused from the accessors' counts, before those triangles are read), more
+/// indices than that many vertices may have, no
 /// screen, no mirror. (A .gltf without its buffer, Draco and data: URIs: the test above.)
 #[test]
 fn every_bad_input_is_refused_by_name_and_nothing_panics() {
@@ -762,6 +779,13 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
     let mut bin = vec![0_u8; 30_000_000];
     bin.extend(bytemuck::cast_slice(&[0_u32, 1, 2, 0, 2, 3]));
     files_i.insert("panel.bin".to_string(), bin);
+    // A quad's 4 vertices with 48,000,003 indices claimed: refused from the count.
+    let (corners, files_x) = gltf_with(json!({
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1., 1., -2.], "max": [1., 2., -2.] },
+            { "bufferView": 1, "componentType": 5125, "count": 48_000_003_u64, "type": "SCALAR" },
+        ],
+    }));
     let floor = floor_quad("floor", Some(0));
     let mirror_only = GlbScene {
         meshes: vec![floor.clone()],
@@ -825,6 +849,12 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
             instanced,
             &files_i,
             "at least 5000000 vertices, more than the 4000000",
+        ),
+        (
+            "claimed indices",
+            corners,
+            &files_x,
+            "at least 48000003 triangle corners (indices), more than the 48000000",
         ),
         (
             "no screen",

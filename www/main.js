@@ -701,13 +701,17 @@ async function main() {
   const fromUrl = { ...state };
   state.scene = '';
   if (fromUrl.scene && (await loadScene(fromUrl.scene, fromUrl.scene, false))) {
-    Object.assign(state, { refl: fromUrl.refl, rough: fromUrl.rough, f0: fromUrl.f0 });
+    // The address's own method too: set below, where one the scene declines is explained.
+    Object.assign(state, { method: fromUrl.method, refl: fromUrl.refl, rough: fromUrl.rough, f0: fromUrl.f0 });
     if (!fromUrl.viewGiven) Object.assign(state, { view: 'custom', camera: { eye: view.camera.eye, lookAt: view.camera.lookAt } });
     else Object.assign(state, { view: fromUrl.view, camera: fromUrl.camera });
   }
 
   // Initial state from the URL; each part that fails is reported and left at its default.
-  if (!guarded('method', `Unknown reflection method "${state.method}" in the URL (available: ${view.methods.join(', ')})`, () => view.setMethod(state.method))) {
+  const methodProblem = view.methods.includes(state.method)
+    ? `The method "${state.method}" in the URL cannot draw this scene`
+    : `Unknown reflection method "${state.method}" in the URL (available: ${view.methods.join(', ')})`;
+  if (!guarded('method', methodProblem, () => view.setMethod(state.method))) {
     state.method = view.method;
   }
   if (state.refl !== DEFAULTS.refl && !guarded('reflectivity', 'refl in the URL', () => view.setReflectivity(state.refl))) state.refl = view.reflectivity;
@@ -763,7 +767,7 @@ async function main() {
       hide: togglePanel,
     },
   });
-  panel.set({ method: view.method, view: state.view, reflectivity: state.refl, roughness: state.rough, glossyEstimate: state.est, fresnelF0: state.f0, resolution: state.res, complexity: view.vertexBudget, scene: state.scene, sceneLabel: state.scene, sceneOwnVertices: Boolean(state.scene) });
+  panel.set({ method: view.method, declined: view.declinedMethods, view: state.view, reflectivity: state.refl, roughness: state.rough, glossyEstimate: state.est, fresnelF0: state.f0, resolution: state.res, complexity: view.vertexBudget, scene: state.scene, sceneLabel: state.scene, sceneOwnVertices: Boolean(state.scene) });
   updateVideo();
   mountBenchmarkSection();
 

@@ -172,7 +172,6 @@ export async function loadModule(wasmUrl, backend) {
   return current;
 }
 
-/** The reflection methods' names, in their panel order (needs the module loaded). */
 /** The bytes of an ArrayBuffer, a typed array or a Blob, else null. */
 async function bytesOf(source) {
   if (source instanceof ArrayBuffer) return new Uint8Array(source);
@@ -211,6 +210,7 @@ function gltfUris(bytes) {
   return [...new Set(uris.filter((u) => typeof u === 'string' && !u.startsWith('data:')))];
 }
 
+/** The reflection methods' names, in their panel order (needs the module loaded). */
 export async function methods() {
   return methodInfo((current ?? (await loadModule())).App).map((m) => m.name);
 }
@@ -828,10 +828,16 @@ export class VideoReflection extends EventTarget {
             // camera and the floor's settings of the JSON.
             if (state.sceneFile) app.loadSceneGltf(state.sceneFile.bytes, state.scene, state.sceneFile.files);
             else app.setScene(state.scene);
-            app.setMethod(state.method);
-            app.setGlossyEstimate(state.glossyEstimate);
           } catch {
-            // the new app's defaults
+            // the new app's default scene
+          }
+          // Apart from the scene: a scene that failed again keeps the method and the estimate.
+          for (const restore of [() => app.setMethod(state.method), () => app.setGlossyEstimate(state.glossyEstimate)]) {
+            try {
+              restore();
+            } catch {
+              // the new app's default
+            }
           }
         }
         this.#applySize();
@@ -984,8 +990,10 @@ export class VideoReflection extends EventTarget {
   }
 
   /**
-   * Replaces the scene by a glTF 2.0 file: a .glb (or a .gltf whose buffers are inside it),
-   * as an address (string or URL), an ArrayBuffer, a typed array, a Blob or a File. Its
+   * Replaces the scene by a glTF 2.0 file: a .glb, or a .gltf with the buffers it names, as
+   * an address (string or URL; a .gltf's buffers are then fetched from beside it), an
+   * ArrayBuffer, a typed array, a Blob or a File (its buffers in `files`, `{ uri: bytes }`),
+   * or a list of files (the .gltf or .glb among them is the scene, the others its files). Its
    * screen plays the video; its mirror reflects it; its light and camera are used. Resolves
    * with `{ screens, mirrors, vertices, notes }`: the names of the screen and mirror drawn,
    * the vertices, what was left out. Rejects, the previous scene kept, with kind 'input' and a
@@ -997,7 +1005,9 @@ export class VideoReflection extends EventTarget {
     // the others the files it names.
     if (Array.isArray(source) || (typeof FileList !== 'undefined' && source instanceof FileList)) {
       const all = [...source];
-      const scene = all.find((f) => /\.(gltf|glb)$/i.test(f?.name ?? ''));
+      const notFile = all.find((f) => typeof Blob === 'undefined' || !(f instanceof Blob) || typeof f.name !== 'string');
+      if (notFile !== undefined) throw inputError(`loadScene's list of files holds ${shown(notFile)}, not a File`);
+      const scene = all.find((f) => /\.(gltf|glb)$/i.test(f.name) || ['model/gltf-binary', 'model/gltf+json'].includes(f.type));
       if (!scene) throw inputError(`loadScene was given ${all.length} files and none is a .gltf or a .glb: ${all.map((f) => shown(f?.name)).join(', ')}`);
       files = { ...Object.fromEntries(all.filter((f) => f !== scene).map((f) => [f.name, f])), ...(files ?? {}) };
       source = scene;
@@ -1018,12 +1028,20 @@ export class VideoReflection extends EventTarget {
     for (const [uri, contents] of Object.entries(files ?? {})) {
       const got = await bytesOf(contents);
       if (!got) throw inputError(`loadScene's file ${shown(uri)} is not bytes (an ArrayBuffer, a typed array or a Blob)`);
-      named[uri] = got;
+      // A copy: kept for a rebuild after a loss, whatever the caller does with its buffer.
+      named[uri] = got.slice();
     }
     // A .gltf fetched from an address: the buffers it names by relative URI, from beside it.
     if (base && !isGlb(bytes)) {
       for (const uri of gltfUris(bytes)) {
-        if (!(uri in named)) named[uri] = await fetchBytes(new URL(uri, base).href, `the scene's file ${shown(uri)}`);
+        if (uri in named) continue;
+        let address;
+        try {
+          address = new URL(uri, base).href;
+        } catch {
+          throw inputError(`the scene names the file ${shown(uri)}, which is no address`);
+        }
+        named[uri] = await fetchBytes(address, `the scene's file ${shown(uri)}`);
       }
     }
     // Checked again after the wait: destroyed meanwhile, nothing is drawn.

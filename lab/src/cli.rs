@@ -38,7 +38,9 @@ pub fn read_gltf_scene(
         let uris = document["buffers"].as_array().into_iter().flatten();
         for uri in uris.filter_map(|b| b["uri"].as_str()) {
             if !uri.starts_with("data:") {
-                files.insert(uri.to_string(), read(&folder.join(uri))?);
+                // As exporters write it: `My%20Scene.bin` is the file "My Scene.bin".
+                let decoded = percent_encoding::percent_decode_str(uri).decode_utf8_lossy();
+                files.insert(uri.to_string(), read(&folder.join(decoded.as_ref()))?);
             }
         }
     }

@@ -38,6 +38,11 @@ use crate::scene::{
 /// show as another shape.
 pub const SHAPE_TOLERANCE: f32 = 1e-3;
 
+/// Triangle corners a scene may have per vertex of [`MAX_VERTEX_BUDGET`]: four triangles a
+/// vertex, twice what a closed mesh has, so that a small mesh instanced by many nodes cannot
+/// fill the memory with its indices either.
+const INDICES_PER_VERTEX: usize = 12;
+
 /// glTF's primitive mode for a triangle list.
 const TRIANGLES: u64 = 4;
 
@@ -360,6 +365,9 @@ pub enum ImportError {
     /// More vertices than a scene may have.
     #[error("the scene has at least {vertices} vertices, more than the {limit} a scene may have")]
     TooLarge { vertices: usize, limit: usize },
+    /// More triangle corners than a scene of the largest vertex count may have.
+    #[error("the scene has at least {indices} triangle corners (indices), more than the {limit} a scene may have")]
+    TooManyIndices { indices: usize, limit: usize },
     /// Nothing is marked or named as a screen.
     #[error("no screen found: name one (ImportOptions::screens), mark it with extras {{\"video\": true}}, or call it \"screen\"")]
     NoScreen,
@@ -449,7 +457,7 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
         .collect();
     let mut notes = Vec::new();
     let mut parts = Vec::new();
-    let (mut vertices, limit) = (0_usize, MAX_VERTEX_BUDGET as usize);
+    let (mut vertices, mut indices, limit) = (0_usize, 0_usize, MAX_VERTEX_BUDGET as usize);
     let mut light_direction = None;
     let mut camera = None;
     // Depth first, in the file's order (a stack, so each level is pushed reversed); a node met
@@ -526,10 +534,18 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
             // Counted before the primitive is read, so that a file claiming more vertices
             // than a scene may have (or one mesh instanced by many nodes) is refused before
             // its triangles fill the memory.
-            vertices =
-                vertices.saturating_add(primitive.position.map_or(0, |a| file.accessor_count(a)));
+            let own = primitive.position.map_or(0, |a| file.accessor_count(a));
+            vertices = vertices.saturating_add(own);
+            indices =
+                indices.saturating_add(primitive.indices.map_or(own, |a| file.accessor_count(a)));
             if vertices > limit {
                 return Err(ImportError::TooLarge { vertices, limit });
+            }
+            if indices > INDICES_PER_VERTEX * limit {
+                return Err(ImportError::TooManyIndices {
+                    indices,
+                    limit: INDICES_PER_VERTEX * limit,
+                });
             }
             parts.push(Part {
                 mesh: read_primitive(&file, primitive, world, name)?,

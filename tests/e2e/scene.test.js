@@ -226,6 +226,17 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.equal(await page.isDisabled('#method-geometric-paper'), false);
     assert.deepEqual(await page.evaluate(() => window.videoReflection.view.declinedMethods), {});
     assert.deepEqual(await errors(), []);
+
+    // The same scene and that method from the address: the method refused with its reason,
+    // its radio disabled from the start.
+    const folder = path.join(ROOT, 'target/e2e/gltf');
+    mkdirSync(folder, { recursive: true });
+    writeFileSync(path.join(folder, 'wall-mirror.glb'), Buffer.from(showroomWithAWallMirror()));
+    const linked = await openDemo(browser(), `${server.url}/index.html?scene=target/e2e/gltf/wall-mirror.glb&method=geometric-paper`);
+    keepPage(linked.page);
+    assert.match((await messages(linked.page)).join(' | '), /The method "geometric-paper" in the URL cannot draw this scene: geometric-paper cannot draw this scene: the paper's equations are for a floor/);
+    assert.equal(await linked.page.evaluate(() => window.videoReflection.view.method), 'geometric');
+    assert.equal(await linked.page.isDisabled('#method-geometric-paper'), true);
   });
 
   test('a .gltf with its .bin: from its address (the .bin fetched from beside it), given to loadScene, dropped together; without its .bin, refused by name', T, async () => {

@@ -66,6 +66,21 @@ pub(super) struct Material<'a> {
     pub video_texture: bool,
 }
 
+/// The file a URI names among those given: by the URI as written, else as decoded
+/// (`My%20Scene.bin` is the file "My Scene.bin"), else by its last part (a file dropped or
+/// chosen has a name but no folder: `buffers/room.bin` is "room.bin").
+fn given_file<'f>(files: &'f HashMap<String, Vec<u8>>, uri: &str) -> Option<&'f [u8]> {
+    let decoded: String = percent_encoding::percent_decode_str(uri)
+        .decode_utf8_lossy()
+        .into_owned();
+    let last = decoded.rsplit('/').next().unwrap_or_default();
+    let found = files
+        .get(uri)
+        .or_else(|| files.get(decoded.as_str()))
+        .or_else(|| files.get(last));
+    found.map(Vec::as_slice)
+}
+
 fn parse_error(what: impl Into<String>) -> ImportError {
     ImportError::Parse(what.into())
 }
@@ -114,22 +129,19 @@ impl<'a> GltfFile<'a> {
         }
         let mut buffers = Vec::new();
         for (i, buffer) in doc["buffers"].as_array().into_iter().flatten().enumerate() {
-            let data =
-                match buffer["uri"].as_str() {
-                    None => bin.ok_or_else(|| ImportError::MissingBuffer {
-                        index: i,
-                        uri: "the .glb's binary chunk".to_string(),
-                    })?,
-                    Some(uri) if uri.starts_with("data:") => {
-                        return Err(ImportError::DataUri { index: i })
-                    }
-                    Some(uri) => files.get(uri).map(Vec::as_slice).ok_or_else(|| {
-                        ImportError::MissingBuffer {
-                            index: i,
-                            uri: uri.to_string(),
-                        }
-                    })?,
-                };
+            let data = match buffer["uri"].as_str() {
+                None => bin.ok_or_else(|| ImportError::MissingBuffer {
+                    index: i,
+                    uri: "the .glb's binary chunk".to_string(),
+                })?,
+                Some(uri) if uri.starts_with("data:") => {
+                    return Err(ImportError::DataUri { index: i })
+                }
+                Some(uri) => given_file(files, uri).ok_or_else(|| ImportError::MissingBuffer {
+                    index: i,
+                    uri: uri.to_string(),
+                })?,
+            };
             let length = buffer["byteLength"].as_u64().unwrap_or(0) as usize;
             if data.len() < length {
                 return Err(parse_error(format!(
