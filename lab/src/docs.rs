@@ -14,6 +14,8 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use video_reflection::Method;
 
+use crate::bench::Cell;
+
 /// A generated part could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum DocsError {
@@ -300,34 +302,16 @@ const FULL_GLOSSY: &str = "docs/bench/glossy/results.json";
 /// `make bench-scene`'s run in the showroom, as `make bench` writes it.
 const SHOWROOM: &str = "docs/bench/showroom/results.json";
 
-/// A benchmark run's cells, the parts the docs quote.
+/// A benchmark run's cells (the benchmark's own [`Cell`]), and the adapter they ran on.
 #[derive(Deserialize)]
 struct BenchResults {
     machine: BenchMachine,
-    cells: Vec<BenchCell>,
+    cells: Vec<Cell>,
 }
 
 #[derive(Deserialize)]
 struct BenchMachine {
     adapter: String,
-}
-
-#[derive(Deserialize)]
-struct BenchCell {
-    method: String,
-    frame_time_over_none: Option<PairedRatio>,
-    accuracy: BenchAccuracy,
-}
-
-#[derive(Deserialize)]
-struct PairedRatio {
-    median: f64,
-    ci95: [f64; 2],
-}
-
-#[derive(Deserialize)]
-struct BenchAccuracy {
-    flip_reflection: Option<f64>,
 }
 
 /// Each method's frame time over `none` (median and 95% interval of the paired rounds) and
