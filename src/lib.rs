@@ -19,6 +19,6 @@ pub mod headless;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
 
-pub use method::{Method, UnknownMethod};
+pub use method::{Declined, Method, UnknownMethod};
 pub use render::{RenderError, Renderer};
 pub use scene::{Scene, SceneError};

@@ -9,6 +9,14 @@ use crate::render::registry::{MethodSpec, PlacedCorners, Variant, METHODS};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Method(&'static str);
 
+/// A method asked to draw a scene it declines ([`Method::declines`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("{method} cannot draw this scene: {why}")]
+pub struct Declined {
+    pub method: Method,
+    pub why: &'static str,
+}
+
 /// The name given is none of [`Method::all`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("unknown reflection method {:?}: expected one of {}", .0, Method::names().join(", "))]
@@ -94,6 +102,14 @@ impl Method {
     /// Why it cannot draw `scene`, if it cannot (the registry's `declines`).
     pub fn declines(self, scene: &crate::Scene) -> Option<&'static str> {
         (self.spec().declines)(scene)
+    }
+
+    /// `Ok` when it can draw `scene`; else the refusal the API and the CLI give.
+    pub fn draws(self, scene: &crate::Scene) -> Result<(), Declined> {
+        match self.declines(scene) {
+            Some(why) => Err(Declined { method: self, why }),
+            None => Ok(()),
+        }
     }
 
     /// The family it is a variant of (`texture` for every `texture@…`), if any.

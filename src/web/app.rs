@@ -231,9 +231,7 @@ impl App {
     #[wasm_bindgen(js_name = setMethod)]
     pub fn set_method(&mut self, name: &str) -> Result<(), JsValue> {
         let method: Method = name.parse().map_err(js_error)?;
-        if let Some(why) = method.declines(self.renderer.scene()) {
-            return Err(js_error(format!("{method} cannot draw this scene: {why}")));
-        }
+        method.draws(self.renderer.scene()).map_err(js_error)?;
         self.renderer.set_method(method);
         Ok(())
     }

@@ -130,8 +130,8 @@ fn run(args: Args) -> Result<(), String> {
         _ => unreachable!("clap requires them without --dump-scene"),
     };
     // The ground truth draws any scene; a method that declines one says why.
-    if let Some(why) = method.declines(&scene).filter(|_| !args.ground_truth) {
-        return Err(format!("{method} cannot draw this scene: {why}"));
+    if !args.ground_truth {
+        method.draws(&scene).map_err(|e| e.to_string())?;
     }
     let gpu = Gpu::new().map_err(|e| e.to_string())?;
     let mut renderer = Renderer::new(
