@@ -126,10 +126,7 @@ impl<'a> ReferenceScene<'a> {
         // objects, which the renderer draws in their place.
         let mut shapes = Vec::new();
         let mut objects = 0..;
-        let triangles = scene
-            .imported
-            .as_ref()
-            .map(|solids| Triangles::new(solids, 0));
+        let triangles = scene.imported.as_deref().map(Triangles::new);
         if triangles.is_none() {
             for wall in scene.room.walls() {
                 let object = objects.next();

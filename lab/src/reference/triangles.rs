@@ -41,11 +41,11 @@ pub(super) struct Triangles {
 }
 
 impl Triangles {
-    /// Every triangle of the objects that have any, numbered from `first_object` in order.
-    pub fn new(solids: &ImportedSolids, first_object: usize) -> Self {
+    /// Every triangle of the objects that have any, numbered in order from 0.
+    pub fn new(solids: &ImportedSolids) -> Self {
         let mut triangles = Vec::new();
         let drawn = solids.objects.iter().filter(|o| !o.indices.is_empty());
-        for (object, solid) in (first_object..).zip(drawn) {
+        for (object, solid) in drawn.enumerate() {
             for corner in solid.indices.chunks_exact(3) {
                 let vertex = |k: usize| solid.vertices[corner[k] as usize];
                 let position = |k: usize| Vec3::from(vertex(k).position);
@@ -89,20 +89,20 @@ impl Triangles {
         {
             let bvh = self.bvh.as_ref()?;
             let ray = obvhs::ray::Ray::new(origin.into(), direction.into(), range.0, range.1);
-            let mut hit = obvhs::ray::RayHit::none();
-            let found = bvh.ray_traverse(ray, &mut hit, |ray, id| {
+            // The traversal keeps a hit only when it is nearer than every one before (`ray.tmax`
+            // shrinks to it), so the last one kept here is the nearest.
+            let mut nearest: Option<(f32, Vec3, &Triangle)> = None;
+            bvh.ray_traverse(ray, &mut obvhs::ray::RayHit::none(), |ray, id| {
                 let triangle = &self.triangles[bvh.primitive_indices[id] as usize];
-                intersect(triangle, origin, direction)
-                    .filter(|&(t, _)| t > ray.tmin && t < ray.tmax)
-                    .map_or(f32::INFINITY, |(t, _)| t)
+                match intersect(triangle, origin, direction) {
+                    Some((t, weights)) if t > ray.tmin && t < ray.tmax => {
+                        nearest = Some((t, weights, triangle));
+                        t
+                    }
+                    _ => f32::INFINITY,
+                }
             });
-            found.then(|| {
-                let triangle =
-                    &self.triangles[bvh.primitive_indices[hit.primitive_id as usize] as usize];
-                let (distance, weights) = intersect(triangle, origin, direction)
-                    .expect("the triangle the traversal hit is hit again");
-                surface(triangle, distance, weights)
-            })
+            nearest.map(|(t, weights, triangle)| surface(triangle, t, weights))
         }
         #[cfg(target_arch = "wasm32")]
         {
