@@ -14,7 +14,7 @@
 // document.body.dataset.ready = "1" once the first frame is drawn; a fatal error sets
 // document.body.dataset.error.
 
-import { createVideoReflection, errorText, loadModule, paperViews, setVideoSource } from './video-reflection.js';
+import { createVideoReflection, errorText, isGltfFile, loadModule, paperViews, setVideoSource } from './video-reflection.js';
 import { buildPanel } from './panel.js';
 import { attachOrbit } from './orbit.js';
 
@@ -390,16 +390,10 @@ function setScene(key) {
   showScene();
 }
 
-/** A scene from files: a .glb, or a .gltf with the files it names (its .bin). */
+/** A scene from files (a list): a .glb, or a .gltf with the files it names (its .bin). */
 function useSceneFile(files) {
-  const list = [...(files?.length !== undefined ? files : [files])].filter(Boolean);
-  const scene = list.find(isSceneFile);
-  if (scene) loadScene(list, `"${scene.name}"`, true);
-}
-
-/** A file for the scene rather than the video: glTF, binary or JSON. */
-function isSceneFile(file) {
-  return /\.(glb|gltf)$/i.test(file?.name || '') || ['model/gltf-binary', 'model/gltf+json'].includes(file?.type);
+  const scene = files.find(isGltfFile);
+  if (scene) loadScene(files, `"${scene.name}"`, true);
 }
 
 // --- video sources ------------------------------------------------------------------
@@ -600,7 +594,7 @@ function watchDrops() {
     document.body.classList.remove('dragging');
     // A scene may come with its files (a .gltf and its .bin); a video comes alone.
     const files = [...e.dataTransfer.files];
-    if (files.some(isSceneFile)) useSceneFile(files);
+    if (files.some(isGltfFile)) useSceneFile(files);
     else useFile(files[0]);
   });
 }

@@ -318,3 +318,7 @@ export declare function setVideoSource(video: HTMLVideoElement, src: string): vo
 
 /** An error's message (with its name unless plain `Error`), or any value's text; never throws. */
 export declare function errorText(error: unknown): string;
+
+/** Whether a file is a glTF scene (.glb or .gltf, by name or type): the one loadScene takes
+ * as the scene among a list of files. */
+export declare function isGltfFile(file: Blob | null | undefined): boolean;

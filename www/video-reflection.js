@@ -192,6 +192,12 @@ async function fetchBytes(address, what) {
   return new Uint8Array(await response.arrayBuffer());
 }
 
+/** Whether `file` (a File) is a glTF scene, binary or JSON, by its name or its type: what
+ * loadScene takes as the scene among a list of files, and the page routes to loadScene. */
+export function isGltfFile(file) {
+  return /\.(glb|gltf)$/i.test(file?.name ?? '') || ['model/gltf-binary', 'model/gltf+json'].includes(file?.type);
+}
+
 /** Whether `bytes` start as a .glb does. */
 function isGlb(bytes) {
   return bytes.length >= 4 && String.fromCharCode(...bytes.subarray(0, 4)) === 'glTF';
@@ -1007,7 +1013,7 @@ export class VideoReflection extends EventTarget {
       const all = [...source];
       const notFile = all.find((f) => typeof Blob === 'undefined' || !(f instanceof Blob) || typeof f.name !== 'string');
       if (notFile !== undefined) throw inputError(`loadScene's list of files holds ${shown(notFile)}, not a File`);
-      const scene = all.find((f) => /\.(gltf|glb)$/i.test(f.name) || ['model/gltf-binary', 'model/gltf+json'].includes(f.type));
+      const scene = all.find(isGltfFile);
       if (!scene) throw inputError(`loadScene was given ${all.length} files and none is a .gltf or a .glb: ${all.map((f) => shown(f?.name)).join(', ')}`);
       files = { ...Object.fromEntries(all.filter((f) => f !== scene).map((f) => [f.name, f])), ...(files ?? {}) };
       source = scene;

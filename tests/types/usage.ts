@@ -8,6 +8,7 @@ import {
   createVideoReflection,
   errorText,
   explainVideoFailure,
+  isGltfFile,
   loadModule,
   methods,
   paperViews,
@@ -111,7 +112,8 @@ export async function embed(canvas: HTMLCanvasElement, clip: HTMLVideoElement): 
   await a.loadScene(new Blob([new ArrayBuffer(8)]));
   // A .gltf with its buffer, given by the URI it names it with, or both as a list of files.
   await a.loadScene(new Blob(['{}']), { 'room.bin': new ArrayBuffer(8) });
-  await a.loadScene([new File(['{}'], 'room.gltf'), new File([new ArrayBuffer(8)], 'room.bin')]);
+  const dropped = [new File(['{}'], 'room.gltf'), new File([new ArrayBuffer(8)], 'room.bin')];
+  if (dropped.some(isGltfFile)) await a.loadScene(dropped);
   a.setSize([800, 600]);
   a.setSize('fit');
   a.resize(1280, 720);
