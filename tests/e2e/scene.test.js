@@ -49,35 +49,49 @@ async function messages(page) {
   return page.$$eval('#messages .message', (items) => items.map((i) => i.firstChild.textContent));
 }
 
-/** The showroom with its floor's mirror mark taken off, so that its wall mirror, which does
- * not face up, is the mirror drawn (as lab/src/showroom.rs's showroom_with_a_wall_mirror):
- * the .glb's bytes, its JSON chunk edited. */
-function showroomWithAWallMirror() {
+/** The committed showroom's two chunks: its glTF JSON, parsed, and its binary chunk. */
+function showroomChunks() {
   const glb = readFileSync(path.join(ROOT, 'www/scenes/showroom.glb'));
   const jsonLength = glb.readUInt32LE(12);
-  const document = JSON.parse(glb.subarray(20, 20 + jsonLength).toString('utf8'));
-  for (const node of document.nodes) if (node.name === 'floor') delete node.extras;
-  const text = Buffer.from(JSON.stringify(document), 'utf8');
-  const json = Buffer.concat([text, Buffer.alloc((4 - (text.length % 4)) % 4, 0x20)]);
-  const bin = glb.subarray(20 + jsonLength);
-  const header = Buffer.alloc(20);
+  const binStart = 20 + jsonLength;
+  return {
+    document: JSON.parse(glb.subarray(20, binStart).toString('utf8')),
+    // After the binary chunk's own header: its length and its type.
+    bin: glb.subarray(binStart + 8, binStart + 8 + glb.readUInt32LE(binStart)),
+  };
+}
+
+/** A .glb of `document` and `bin`, each chunk padded to 4 bytes as the format requires. */
+function glbOf(document, bin) {
+  const chunk = (data, type, pad) => {
+    const padded = Buffer.concat([data, Buffer.alloc((4 - (data.length % 4)) % 4, pad)]);
+    const header = Buffer.alloc(8);
+    header.writeUInt32LE(padded.length, 0);
+    header.write(type, 4, 'latin1');
+    return Buffer.concat([header, padded]);
+  };
+  const body = Buffer.concat([chunk(Buffer.from(JSON.stringify(document), 'utf8'), 'JSON', 0x20), chunk(bin, 'BIN\0', 0)]);
+  const header = Buffer.alloc(12);
   header.write('glTF', 0, 'latin1');
   header.writeUInt32LE(2, 4);
-  header.writeUInt32LE(20 + json.length + bin.length, 8);
-  header.writeUInt32LE(json.length, 12);
-  header.write('JSON', 16, 'latin1');
-  return [...Buffer.concat([header, json, bin])];
+  header.writeUInt32LE(12 + body.length, 8);
+  return Buffer.concat([header, body]);
+}
+
+/** The showroom with its floor's mirror mark taken off, so that its wall mirror, which does
+ * not face up, is the mirror drawn (as lab/src/showroom.rs's showroom_with_a_wall_mirror):
+ * the .glb's bytes, as a list. */
+function showroomWithAWallMirror() {
+  const { document, bin } = showroomChunks();
+  for (const node of document.nodes) if (node.name === 'floor') delete node.extras;
+  return [...glbOf(document, bin)];
 }
 
 /** The showroom as a .gltf beside its .bin, written under target/e2e/gltf/ (the test server
- * serves the repository): the .glb's JSON chunk with its buffer named by URI, and its binary
- * chunk as the file. Returns the two files' addresses and bytes. */
+ * serves the repository): the .glb's JSON with its buffer named by URI, and its binary chunk
+ * as the file. Returns the two files' bytes and the .gltf's address. */
 function showroomAsGltf() {
-  const glb = readFileSync(path.join(ROOT, 'www/scenes/showroom.glb'));
-  const jsonLength = glb.readUInt32LE(12);
-  const document = JSON.parse(glb.subarray(20, 20 + jsonLength).toString('utf8'));
-  const binLength = glb.readUInt32LE(20 + jsonLength);
-  const bin = glb.subarray(28 + jsonLength, 28 + jsonLength + binLength);
+  const { document, bin } = showroomChunks();
   document.buffers[0].uri = 'showroom.bin';
   const gltf = Buffer.from(JSON.stringify(document), 'utf8');
   const folder = path.join(ROOT, 'target/e2e/gltf');
