@@ -19,9 +19,13 @@ struct View {
 
 @group(0) @binding(0) var<uniform> view: View;
 
-// Group 1: the current video frame, shared by the screen and its reflection.
+// Group 1: the textures any draw may read (src/render/video.rs): the current video frame,
+// shared by the screen and its reflection, and the scene's base colour images, one layer
+// each (layer 0 white, for the untextured).
 @group(1) @binding(0) var video_texture: texture_2d<f32>;
 @group(1) @binding(1) var video_sampler: sampler;
+@group(1) @binding(2) var base_colour_images: texture_2d_array<f32>;
+@group(1) @binding(3) var base_colour_sampler: sampler;
 
 // albedo * (ambient + (1 - ambient) * max(n.l, 0))
 fn lit(albedo: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
@@ -38,6 +42,11 @@ fn floor_albedo(world: vec3<f32>) -> vec3<f32> {
     let tile = floor(world.x) + floor(world.z);
     let checker = tile - 2.0 * floor(tile * 0.5);
     return view.floor_color.rgb * (0.8 + 0.2 * checker);
+}
+
+// Linear RGB of a base colour image; sampled in uniform control flow (before any discard).
+fn base_colour(uv: vec2<f32>, layer: u32) -> vec3<f32> {
+    return textureSample(base_colour_images, base_colour_sampler, uv, layer).rgb;
 }
 
 fn video_colour(uv: vec2<f32>) -> vec3<f32> {

@@ -6,10 +6,12 @@
 
 @fragment
 fn fs_solid_mirrored(in: SolidOut) -> @location(0) vec4<f32> {
+    // Shaded (its image sampled) before the discard, in uniform control flow.
+    let colour = shade_solid(in);
     if floor_distance(in.world) < 0.0 {
         discard;
     }
-    return shade_solid(in);
+    return colour;
 }
 
 @fragment
@@ -49,10 +51,11 @@ fn reflected_distance(world: vec3<f32>) -> f32 {
 
 @fragment
 fn fs_solid_mirrored_distance(in: SolidOut) -> @location(0) vec4<f32> {
+    let colour = shade_solid(in);
     if floor_distance(in.world) < 0.0 {
         discard;
     }
-    return vec4<f32>(shade_solid(in).rgb, encode_reflected_distance(reflected_distance(in.world)));
+    return vec4<f32>(colour.rgb, encode_reflected_distance(reflected_distance(in.world)));
 }
 
 @fragment

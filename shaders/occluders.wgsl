@@ -16,6 +16,8 @@ struct OccluderOut {
 
 @fragment
 fn fs_solid_occluder(in: SolidOut) -> OccluderOut {
+    // Shaded (its image sampled) before the discard, in uniform control flow.
+    let solid_colour = shade_solid(in).rgb;
     let n = view.floor_plane.xyz;
     let eye = view.eye.xyz;
     let d_eye = floor_distance(eye);
@@ -30,7 +32,7 @@ fn fs_solid_occluder(in: SolidOut) -> OccluderOut {
     let mirrored = in.world - 2.0 * d_world * n;
     let on_floor = eye + (mirrored - eye) * (d_eye / (d_eye + d_world));
     let floor_colour = lit(floor_albedo(on_floor), n);
-    let colour = mix(floor_colour, shade_solid(in).rgb, view.floor_color.a);
+    let colour = mix(floor_colour, solid_colour, view.floor_color.a);
     // The mirrored view leaves floor points where they are.
     let floor_clip = view.clip_from_world * vec4<f32>(on_floor, 1.0);
     let floor_depth = clamp(floor_clip.z / floor_clip.w, 0.0, 1.0);

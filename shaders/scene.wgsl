@@ -1,9 +1,12 @@
 // The scene as it is: lit solids, the unlit video screen, and the floor.
 
+// Mirrors `MeshVertex` in src/scene/meshes.rs.
 struct SolidIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) color: vec3<f32>,
+    @location(3) uv: vec2<f32>,
+    @location(4) image: u32,
 }
 
 struct SolidOut {
@@ -11,6 +14,8 @@ struct SolidOut {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) color: vec3<f32>,
+    @location(3) uv: vec2<f32>,
+    @location(4) @interpolate(flat) image: u32,
 }
 
 @vertex
@@ -20,11 +25,14 @@ fn vs_solid(in: SolidIn) -> SolidOut {
     out.world = in.position;
     out.normal = in.normal;
     out.color = in.color;
+    out.uv = in.uv;
+    out.image = in.image;
     return out;
 }
 
+// The base colour (factor times image), lit.
 fn shade_solid(in: SolidOut) -> vec4<f32> {
-    return vec4<f32>(lit(in.color, in.normal), 1.0);
+    return vec4<f32>(lit(in.color * base_colour(in.uv, in.image), in.normal), 1.0);
 }
 
 @fragment

@@ -1,9 +1,13 @@
 //! The WGSL modules, compiled into the binary. WGSL has no includes: each module is
-//! `shaders/common.wgsl` followed by its own file(s).
+//! `shaders/common.wgsl` followed by its own file(s). The files are compiled in without their
+//! comments (`build.rs` writes them so into OUT_DIR), each line where it is in the source.
 
 macro_rules! wgsl_module {
     ($($file:literal),+) => {
-        concat!(include_str!("../shaders/common.wgsl"), $("\n", include_str!(concat!("../shaders/", $file))),+)
+        concat!(
+            include_str!(concat!(env!("OUT_DIR"), "/shaders/common.wgsl")),
+            $("\n", include_str!(concat!(env!("OUT_DIR"), "/shaders/", $file))),+
+        )
     };
 }
 
@@ -51,9 +55,9 @@ pub const TEXTURE_GLOSSY: &str = wgsl_module!(
 macro_rules! fullscreen_module {
     ($file:literal) => {
         concat!(
-            include_str!("../shaders/fullscreen.wgsl"),
+            include_str!(concat!(env!("OUT_DIR"), "/shaders/fullscreen.wgsl")),
             "\n",
-            include_str!(concat!("../shaders/", $file))
+            include_str!(concat!(env!("OUT_DIR"), "/shaders/", $file))
         )
     };
 }

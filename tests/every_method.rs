@@ -23,7 +23,7 @@ use video_reflection::geometry::Camera;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
 use video_reflection::{Method, Scene};
-use video_reflection_lab::metrics::mean_abs_difference;
+use video_reflection_lab::metrics::{eroded, mean_abs_difference};
 use video_reflection_lab::reference::{opaque_srgb, ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
 
@@ -292,6 +292,101 @@ fn exact_methods_draw_a_gltf_scene_as_the_truth_traced_on_its_triangles() {
     );
 }
 
+/// The showroom's walls carry two base colour images of the file (soft panels, soft tiles).
+/// Where the eye sees a wall, directly (every method draws it; `none` here) or in the mirror
+/// floor (the methods that draw the full room), it is drawn as the truth samples the image:
+/// the file's colour factor times the texel, lit. The masks are the pixels showing a textured
+/// object, [`EDGE`] in from their edges. Not vacuous: the truth without the images differs
+/// there by far more than the bound. Measured 0.14-0.16 (lavapipe) and 0.16-0.18 (SwiftShader)
+/// against 11.3-11.4 without the images; the solids' shader sampling no image fails at 11.2-11.4.
+#[test]
+fn textured_walls_are_drawn_as_the_truth_samples_their_images() {
+    let (showroom, _) = sample_scene("showroom.glb");
+    let scene = mirror(showroom);
+    let solids = scene.imported.clone().expect("a glTF scene");
+    let drawn_objects: Vec<_> = solids
+        .objects
+        .iter()
+        .filter(|o| !o.indices.is_empty())
+        .collect();
+    let textured: Vec<bool> = drawn_objects
+        .iter()
+        .map(|o| o.vertices.iter().any(|v| v.image != 0))
+        .collect();
+    assert!(
+        textured.iter().filter(|&&t| t).count() >= 3 && solids.images.len() == 2,
+        "the showroom's three walls show its two images"
+    );
+    let reference = ReferenceScene::new(&scene).unwrap();
+    let on_floor = reference.regions(SIZE).floor;
+    let showing_an_image: Vec<bool> = reference
+        .objects_seen(SIZE)
+        .iter()
+        .map(|seen| seen.is_some_and(|o| textured[o]))
+        .collect();
+    let mask = |floor: bool| {
+        let wanted: Vec<bool> = showing_an_image
+            .iter()
+            .zip(&on_floor)
+            .map(|(&image, &f)| image && f == floor)
+            .collect();
+        eroded(&wanted, SIZE, EDGE)
+    };
+    let (direct, reflected) = (mask(false), mask(true));
+    let expected = truth(&scene, SIZE);
+    let mut untextured = scene.clone();
+    untextured.imported = Some(std::sync::Arc::new(
+        video_reflection::scene::ImportedSolids {
+            objects: solids
+                .objects
+                .iter()
+                .map(|o| video_reflection::scene::ImportedObject {
+                    vertices: o
+                        .vertices
+                        .iter()
+                        .map(|v| video_reflection::scene::MeshVertex { image: 0, ..*v })
+                        .collect(),
+                    ..o.clone()
+                })
+                .collect(),
+            images: Vec::new(),
+        },
+    ));
+    let plain = truth(&untextured, SIZE);
+    let mut failures = Vec::new();
+    let full_room = methods_claiming(|c| c == Claim::Exact { full_room: true });
+    let cases = std::iter::once((Method::NONE, "seen directly", &direct)).chain(
+        full_room
+            .iter()
+            .filter(|(m, _)| *m != Method::GEOMETRIC_OCCLUDERS)
+            .map(|&(m, _)| (m, "in the floor", &reflected)),
+    );
+    for (method, where_, mask) in cases {
+        let inside = pixels_in(mask);
+        assert!(inside > 2000, "{where_}: only {inside} px show an image");
+        let without_images = mean_abs_difference(&expected, &plain, mask);
+        assert!(
+            without_images > WRONG_AT_LEAST,
+            "{where_}: the images change only {without_images:.2}"
+        );
+        let drawn = draw(&scene, method, SIZE);
+        let error = mean_abs_difference(&expected, &drawn, mask);
+        println!("{method} {where_}: mean |truth - drawn| = {error:.3} over {inside} px (without the images: {without_images:.2})");
+        if error > EXACT_BOUND {
+            save_failure(
+                &format!("textured-{}", method.name().replace('@', "")),
+                SIZE,
+                &[("truth", &expected), ("drawn", &drawn)],
+            );
+            failures.push(format!("{method} {where_}: {error:.3} > {EXACT_BOUND}"));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "the textured walls (images in target/test-output/): {failures:#?}"
+    );
+}
+
 #[test]
 fn level_only_methods_are_exact_when_level_and_wrong_when_pitched() {
     for (method, _) in methods_claiming(|c| c == Claim::ExactOnlyWhenLevel) {
@@ -552,14 +647,11 @@ fn affine_methods_draw_the_papers_mapping_and_miss_the_truth_by_its_error() {
 /// SwiftShader.
 #[test]
 fn a_wall_mirror_is_drawn_as_the_truth_and_declined_by_the_floor_only_method() {
-    use std::collections::HashMap;
-    use video_reflection::scene::gltf::{import_gltf, ImportOptions};
     let bytes = video_reflection_lab::glb::write_glb(
         &video_reflection_lab::showroom::showroom_with_a_wall_mirror(),
     );
-    let (scene, _) = import_gltf(&bytes, &HashMap::new(), &ImportOptions::default())
-        .and_then(|imported| imported.to_scene())
-        .unwrap();
+    let (scene, _) =
+        video_reflection_lab::scene_file::scene_from_gltf(&bytes, &Default::default()).unwrap();
     assert!(
         scene.floor.normal.y.abs() < 1e-3,
         "the mirror is a wall: {:?}",

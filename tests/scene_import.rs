@@ -183,6 +183,7 @@ fn metal(roughness: f32) -> GlbMaterial {
         base_color: [0.9, 0.9, 0.9, 1.0],
         metallic: 1.0,
         roughness,
+        base_color_image: None,
     }
 }
 
@@ -622,7 +623,11 @@ fn gltf_with(extra: serde_json::Value) -> (Vec<u8>, HashMap<String, Vec<u8>>) {
     for (key, value) in extra.as_object().unwrap() {
         document[key] = value.clone();
     }
-    let files = HashMap::from([("panel.bin".to_string(), bin)]);
+    // The screen's poster, which the screen does not draw: bytes, never decoded.
+    let files = HashMap::from([
+        ("panel.bin".to_string(), bin),
+        ("poster.png".to_string(), b"a poster".to_vec()),
+    ]);
     (serde_json::to_vec(&document).unwrap(), files)
 }
 
@@ -796,6 +801,11 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
         meshes: vec![wall_quad("screen", -2.0)],
         ..GlbScene::default()
     };
+    let (no_poster, mut files_p) = gltf_with(json!({}));
+    files_p.remove("poster.png");
+    let (no_image, files_n) = gltf_with(json!({ "images": [] }));
+    let (image_outside, files_o) =
+        gltf_with(json!({ "images": [{ "bufferView": 7, "mimeType": "image/png" }] }));
     let mut not_a_number = mirror_only.clone();
     not_a_number.meshes.push(wall_quad("screen", -2.0));
     not_a_number.meshes[1].positions[2].x = f32::NAN;
@@ -857,6 +867,24 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
             "at least 48000003 triangle corners (indices), more than the 48000000",
         ),
         (
+            "a missing image",
+            no_poster,
+            &files_p,
+            "image 0 (poster.png) is not among the files given",
+        ),
+        (
+            "a texture of no image",
+            no_image,
+            &files_n,
+            "image 0: a material's base colour texture names it, and the file has no such image",
+        ),
+        (
+            "an image outside the buffers",
+            image_outside,
+            &files_o,
+            "image 0: buffer view 7 names no buffer of the file",
+        ),
+        (
             "no screen",
             write_glb(&mirror_only),
             &none,
@@ -889,4 +917,169 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
             "{what}: {error:?} does not say {expected:?}"
         );
     }
+}
+
+/// The showroom's walls carry two PNG images of the file. They are listed without the meshes
+/// being read (`read_images`, what a page decodes before it imports), with the bytes the
+/// `gltf` crate finds for them; decoded by the lab's decoder, they are the scene's base colour
+/// images, each wall's vertices naming its own with the file's texture coordinates. An image
+/// the platform cannot decode is named in the notes and its walls show their colour factor.
+#[test]
+fn base_colour_images_are_read_decoded_and_named_by_the_walls() {
+    use video_reflection::scene::gltf::read_images;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/www/scenes/showroom.glb");
+    let bytes = std::fs::read(path).unwrap();
+    let none = HashMap::new();
+    let listed = read_images(&bytes, &none).unwrap();
+    let gltf = gltf::Gltf::from_slice(&bytes).unwrap();
+    let blob = gltf.blob.as_deref().unwrap();
+    let judged: Vec<&[u8]> = gltf
+        .images()
+        .map(|image| match image.source() {
+            gltf::image::Source::View { view, .. } => {
+                &blob[view.offset()..view.offset() + view.length()]
+            }
+            gltf::image::Source::Uri { .. } => panic!("the showroom embeds its images"),
+        })
+        .collect();
+    assert_eq!(listed.len(), 2);
+    for (image, expected) in listed.iter().zip(&judged) {
+        assert_eq!(image.mime_type.as_deref(), Some("image/png"));
+        assert!(
+            image.bytes == *expected,
+            "image {}: the gltf crate's bytes",
+            image.index
+        );
+    }
+
+    let (scene, notes) = video_reflection_lab::scene_file::scene_from_gltf(&bytes, &none).unwrap();
+    assert!(notes.iter().all(|n| !n.contains("image")), "{notes:?}");
+    let solids = scene.imported.clone().unwrap();
+    let sides: Vec<(u32, u32)> = solids.images.iter().map(|i| (i.width, i.height)).collect();
+    let layer = |name: &str| {
+        let object = solids.objects.iter().find(|o| o.name == name).unwrap();
+        let layer = object.vertices[0].image;
+        assert!(
+            object.vertices.iter().all(|v| v.image == layer),
+            "{name}: one image"
+        );
+        (layer, object)
+    };
+    let (back, _) = layer("back wall");
+    let (left, left_wall) = layer("left wall");
+    assert_eq!(
+        layer("right wall").0,
+        left,
+        "the side walls share their image"
+    );
+    assert_eq!(layer("stand 1").0, 0, "a stand has no image");
+    assert_eq!(sides[back as usize - 1], (32, 32), "the back wall's tiles");
+    assert_eq!(sides[left as usize - 1], (64, 64), "the side walls' panels");
+    // The left wall, 8 m by 3.5 m, one copy of its image a metre.
+    let most = left_wall
+        .vertices
+        .iter()
+        .fold(Vec2::ZERO, |m, v| m.max(Vec2::from(v.uv)));
+    assert!(most.abs_diff_eq(Vec2::new(8.0, 3.5), 1e-5), "{most}");
+
+    // What of a texture is not applied is said: its transform, a second set of coordinates.
+    for (texture, said) in [
+        (
+            json!({ "index": 0, "extensions": { "KHR_texture_transform": { "scale": [2.0, 2.0] } } }),
+            "material `display`: its KHR_texture_transform is not applied",
+        ),
+        (
+            json!({ "index": 0, "texCoord": 1 }),
+            "material `display`: it reads a second set of texture coordinates; the first is used",
+        ),
+    ] {
+        let (file, files) = gltf_with(
+            json!({ "materials": [{ "name": "display", "pbrMetallicRoughness": { "baseColorTexture": texture } }] }),
+        );
+        let imported = import_gltf(&file, &files, &ImportOptions::default()).unwrap();
+        assert!(
+            imported.notes.iter().any(|n| n == said),
+            "{:?}",
+            imported.notes
+        );
+    }
+
+    let mut imported = import_gltf(&bytes, &none, &ImportOptions::default()).unwrap();
+    imported.decode_images(|_| Err("refused by the test".to_string()));
+    let (scene, notes) = imported.to_scene().unwrap();
+    let named: Vec<&String> = notes
+        .iter()
+        .filter(|n| n.contains("refused by the test"))
+        .collect();
+    assert_eq!(named.len(), 2, "{notes:?}");
+    assert!(named[0].starts_with("image `image 0` is not drawn (refused by the test): its materials show their base colour factor"));
+    let solids = scene.imported.unwrap();
+    assert!(solids.images.is_empty());
+    assert!(solids
+        .objects
+        .iter()
+        .all(|o| o.vertices.iter().all(|v| v.image == 0)));
+}
+
+/// The layers every base colour image becomes: one square side for all (the largest image's,
+/// rounded up to a power of two, at most `MAX_LAYER_SIDE`, halved until all fit in
+/// `MAX_LAYER_BYTES`), layer 0 white, every mip level; an image shrunk is averaged (no
+/// aliasing), an image grown is blended; sampled repeating.
+#[test]
+fn base_colour_layers_share_one_side_with_white_first_and_every_level() {
+    use video_reflection::scene::{
+        srgb_to_linear, BaseColourLayers, Rgba8Image, MAX_LAYER_BYTES, MAX_LAYER_SIDE,
+    };
+    let red = Rgba8Image::new(3, 5, [200, 0, 0, 255].repeat(15)).unwrap();
+    let wide = Rgba8Image::new(300, 100, vec![90; 300 * 100 * 4]).unwrap();
+    let layers = BaseColourLayers::new(&[red, wide]);
+    assert_eq!((layers.side, layers.layer_count), (512, 3));
+    assert_eq!(layers.levels.len(), 10, "512 down to 1");
+    for (level, texels) in layers.levels.iter().enumerate() {
+        let side = 512 >> level;
+        assert_eq!(texels.len(), 4 * side * side * 3, "level {level}");
+        let layer = |i: usize| &texels[i * 4 * side * side..(i + 1) * 4 * side * side];
+        assert!(
+            layer(0).iter().all(|&b| b == 255),
+            "level {level}: layer 0 white"
+        );
+        assert!(
+            layer(1).chunks_exact(4).all(|t| t == [200, 0, 0, 255]),
+            "level {level}: a uniform image stays itself"
+        );
+    }
+    for uv in [
+        Vec2::new(0.3, 0.6),
+        Vec2::new(-0.3, 7.25),
+        Vec2::new(1.0, 0.0),
+    ] {
+        let sampled = layers.sample(1, uv);
+        assert!(
+            (sampled.x - srgb_to_linear(200)).abs() < 1e-6 && sampled.y == 0.0,
+            "{uv}: {sampled}"
+        );
+    }
+    assert!(
+        Rgba8Image::new(2, 2, vec![0; 15]).is_none() && Rgba8Image::new(0, 1, vec![]).is_none(),
+        "pixels that do not fill the size are refused"
+    );
+
+    // Black and white columns, shrunk from 2048 to the largest side: each texel the mean of
+    // two columns in linear light (sRGB 188), where sampling one column would alias to 0 or 255.
+    let columns: Vec<u8> = (0..2048 * 2048)
+        .flat_map(|i| if i % 2 == 0 { [0, 0, 0, 255] } else { [255; 4] })
+        .collect();
+    let shrunk = BaseColourLayers::new(&[Rgba8Image::new(2048, 2048, columns).unwrap()]);
+    assert_eq!(shrunk.side, MAX_LAYER_SIDE);
+    let first = &shrunk.levels[0][4 * (MAX_LAYER_SIDE * MAX_LAYER_SIDE) as usize..];
+    assert!(
+        first.chunks_exact(4).all(|t| t[..3] == [188, 188, 188]),
+        "averaged, not aliased"
+    );
+
+    // Sixteen 1024 x 1024 images and the white layer are 68 MiB, over the 64: the side halves.
+    let grey = Rgba8Image::new(1024, 1024, vec![128; 1024 * 1024 * 4]).unwrap();
+    let many = BaseColourLayers::new(&vec![grey; 16]);
+    assert_eq!(many.side, MAX_LAYER_SIDE / 2);
+    assert!(many.levels[0].len() <= MAX_LAYER_BYTES);
 }

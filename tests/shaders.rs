@@ -16,16 +16,34 @@ fn every_wgsl_module_validates() {
     }
 }
 
+/// Every file of `shaders/` is compiled into some module, as `build.rs` wrote it: every line
+/// kept (a compiler's line numbers point into the source), no comment left, no code lost.
 #[test]
-fn every_shader_file_is_in_a_module() {
+fn every_shader_file_is_in_a_module_without_its_comments() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let built = std::path::Path::new(env!("OUT_DIR")).join("shaders");
     for entry in std::fs::read_dir(dir).unwrap() {
-        let text = std::fs::read_to_string(entry.unwrap().path()).unwrap();
+        let path = entry.unwrap().path();
+        let source = std::fs::read_to_string(&path).unwrap();
+        let shipped = std::fs::read_to_string(built.join(path.file_name().unwrap())).unwrap();
+        let name = path.display();
+        assert_eq!(
+            source.lines().count(),
+            shipped.lines().count(),
+            "{name}: its lines kept"
+        );
+        for (line, kept) in source.lines().zip(shipped.lines()) {
+            let code = line.split("//").next().unwrap().trim_end();
+            assert_eq!(
+                kept, code,
+                "{name}: the code of {line:?}, without its comment"
+            );
+        }
         assert!(
             video_reflection::shaders::ALL
                 .iter()
-                .any(|(_, source)| source.contains(&text)),
-            "a .wgsl file is in no module"
+                .any(|(_, module)| module.contains(&shipped)),
+            "{name} is in no module"
         );
     }
 }

@@ -212,8 +212,48 @@ function gltfUris(bytes) {
   } catch {
     return [];
   }
-  const uris = (Array.isArray(document?.buffers) ? document.buffers : []).map((b) => b?.uri);
+  const listed = (key) => (Array.isArray(document?.[key]) ? document[key] : []).map((b) => b?.uri);
+  const uris = [...listed('buffers'), ...listed('images')];
   return [...new Set(uris.filter((u) => typeof u === 'string' && !u.startsWith('data:')))];
+}
+
+// The largest side an image is decoded at: the renderer's layers are at most this (see
+// src/scene/images.rs), so a larger photograph is shrunk by the browser as it decodes.
+const MAX_IMAGE_SIDE = 1024;
+
+/**
+ * The base colour images of a glTF file, decoded by the browser as the renderer takes them:
+ * `[{ index, width, height, pixels }]` (sRGB RGBA8, no colour conversion, alpha not
+ * premultiplied), or `{ index, error }` for an image the browser cannot decode (its
+ * materials then show their colour factor, and the summary's notes say so).
+ */
+async function decodeImages(App, bytes, files) {
+  const listed = App.gltfImages(bytes, files);
+  return Promise.all(listed.map(async ({ index, mimeType, bytes: encoded }) => {
+    try {
+      const blob = new Blob([encoded], mimeType ? { type: mimeType } : {});
+      const options = { colorSpaceConversion: 'none', premultiplyAlpha: 'none', imageOrientation: 'none' };
+      let bitmap = await createImageBitmap(blob, options);
+      const scale = Math.min(1, MAX_IMAGE_SIDE / Math.max(bitmap.width, bitmap.height));
+      if (scale < 1) {
+        const resized = await createImageBitmap(bitmap, {
+          ...options,
+          resizeWidth: Math.max(1, Math.round(bitmap.width * scale)),
+          resizeHeight: Math.max(1, Math.round(bitmap.height * scale)),
+          resizeQuality: 'high',
+        });
+        bitmap.close();
+        bitmap = resized;
+      }
+      const { width, height } = bitmap;
+      const context = new OffscreenCanvas(width, height).getContext('2d', { willReadFrequently: true });
+      context.drawImage(bitmap, 0, 0);
+      bitmap.close();
+      return { index, width, height, pixels: context.getImageData(0, 0, width, height).data };
+    } catch (err) {
+      return { index, error: `the browser cannot decode it: ${errorText(err)}` };
+    }
+  }));
 }
 
 /** The reflection methods' names, in their panel order (needs the module loaded). */
@@ -832,7 +872,8 @@ export class VideoReflection extends EventTarget {
           try {
             // A glTF scene has no JSON of its triangles: read again from its bytes, with the
             // camera and the floor's settings of the JSON.
-            if (state.sceneFile) app.loadSceneGltf(state.sceneFile.bytes, state.scene, state.sceneFile.files);
+            const file = state.sceneFile;
+            if (file) app.loadSceneGltf(file.bytes, state.scene, file.files, file.images);
             else app.setScene(state.scene);
           } catch {
             // the new app's default scene
@@ -1050,10 +1091,11 @@ export class VideoReflection extends EventTarget {
         named[uri] = await fetchBytes(address, `the scene's file ${shown(uri)}`);
       }
     }
-    // Checked again after the wait: destroyed meanwhile, nothing is drawn.
+    const images = await decodeImages(this.#App, bytes, named);
+    // Checked again after the waits: destroyed meanwhile, nothing is drawn.
     const app = this.#alive();
-    const summary = app.loadSceneGltf(bytes, undefined, named);
-    this.#sceneFile = { bytes: bytes.slice(), files: named };
+    const summary = app.loadSceneGltf(bytes, undefined, named, images);
+    this.#sceneFile = { bytes: bytes.slice(), files: named, images };
     return summary;
   }
 

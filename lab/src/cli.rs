@@ -19,7 +19,7 @@ pub fn is_gltf(path: &std::path::Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("glb") || e.eq_ignore_ascii_case("gltf"))
 }
 
-/// A glTF file made a scene, its external buffers read from beside it; what it leaves out
+/// A glTF file made a scene, its external buffers and images read from beside it; what it leaves out
 /// printed to stderr after `program`'s name.
 pub fn read_gltf_scene(
     program: &str,
@@ -35,8 +35,9 @@ pub fn read_gltf_scene(
         let document: serde_json::Value = serde_json::from_slice(&bytes)
             .map_err(|e| format!("{}: not glTF JSON: {e}", path.display()))?;
         let folder = path.parent().unwrap_or(std::path::Path::new("."));
-        let uris = document["buffers"].as_array().into_iter().flatten();
-        for uri in uris.filter_map(|b| b["uri"].as_str()) {
+        let buffers = document["buffers"].as_array().into_iter().flatten();
+        let images = document["images"].as_array().into_iter().flatten();
+        for uri in buffers.chain(images).filter_map(|b| b["uri"].as_str()) {
             if !uri.starts_with("data:") {
                 // As exporters write it: `My%20Scene.bin` is the file "My Scene.bin".
                 let decoded = percent_encoding::percent_decode_str(uri).decode_utf8_lossy();
@@ -44,14 +45,7 @@ pub fn read_gltf_scene(
             }
         }
     }
-    let imported = video_reflection::scene::gltf::import_gltf(
-        &bytes,
-        &files,
-        &video_reflection::scene::gltf::ImportOptions::default(),
-    )
-    .map_err(|e| format!("{}: {e}", path.display()))?;
-    let (scene, notes) = imported
-        .to_scene()
+    let (scene, notes) = crate::scene_file::scene_from_gltf(&bytes, &files)
         .map_err(|e| format!("{}: {e}", path.display()))?;
     for note in notes {
         eprintln!("{program}: {}: {note}", path.display());

@@ -21,12 +21,14 @@ pub struct GlbMesh {
     pub extras: Option<Value>,
 }
 
-/// A metallic-roughness material of a constant base colour.
-#[derive(Debug, Clone)]
+/// A metallic-roughness material: a base colour, and an image that multiplies it.
+#[derive(Debug, Clone, Default)]
 pub struct GlbMaterial {
     pub name: String,
     /// Linear RGBA.
     pub base_color: [f32; 4],
+    /// Into [`GlbScene::images`], through a texture of glTF's default (repeating) sampler.
+    pub base_color_image: Option<usize>,
     pub metallic: f32,
     pub roughness: f32,
 }
@@ -46,6 +48,8 @@ pub struct GlbCamera {
 pub struct GlbScene {
     pub meshes: Vec<GlbMesh>,
     pub materials: Vec<GlbMaterial>,
+    /// PNG files, embedded in the binary chunk.
+    pub images: Vec<Vec<u8>>,
     /// Towards a directional light (`KHR_lights_punctual`), if any.
     pub light_direction: Option<Vec3>,
     pub camera: Option<GlbCamera>,
@@ -167,10 +171,21 @@ pub fn write_glb(scene: &GlbScene) -> Vec<u8> {
         .materials
         .iter()
         .map(|m| {
-            json!({
-                "name": m.name,
-                "pbrMetallicRoughness": { "baseColorFactor": m.base_color, "metallicFactor": m.metallic, "roughnessFactor": m.roughness },
-            })
+            let mut pbr = json!({ "baseColorFactor": m.base_color, "metallicFactor": m.metallic, "roughnessFactor": m.roughness });
+            if let Some(image) = m.base_color_image {
+                pbr["baseColorTexture"] = json!({ "index": image });
+            }
+            json!({ "name": m.name, "pbrMetallicRoughness": pbr })
+        })
+        .collect();
+    // Texture i shows image i.
+    let images: Vec<Value> = scene
+        .images
+        .iter()
+        .map(|png| {
+            let offset = push_aligned(&mut bin, png);
+            views.push(json!({ "buffer": 0, "byteOffset": offset, "byteLength": png.len() }));
+            json!({ "bufferView": views.len() - 1, "mimeType": "image/png" })
         })
         .collect();
     while bin.len() % 4 != 0 {
@@ -193,6 +208,16 @@ pub fn write_glb(scene: &GlbScene) -> Vec<u8> {
     });
     if !materials.is_empty() {
         document["materials"] = json!(materials);
+    }
+    if !images.is_empty() {
+        const LINEAR: u32 = 9729;
+        const LINEAR_MIPMAP_LINEAR: u32 = 9987;
+        const REPEAT: u32 = 10497;
+        document["textures"] = json!((0..images.len())
+            .map(|i| json!({ "source": i, "sampler": 0 }))
+            .collect::<Vec<_>>());
+        document["samplers"] = json!([{ "magFilter": LINEAR, "minFilter": LINEAR_MIPMAP_LINEAR, "wrapS": REPEAT, "wrapT": REPEAT }]);
+        document["images"] = json!(images);
     }
     if !cameras.is_empty() {
         document["cameras"] = json!(cameras);
@@ -251,6 +276,7 @@ pub fn from_scene(scene: &video_reflection::Scene) -> GlbScene {
             base_color: [color[0], color[1], color[2], 1.0],
             metallic: 0.0,
             roughness: 1.0,
+            base_color_image: None,
         });
         out.meshes.push(GlbMesh {
             name: format!("{kind} {i}"),
@@ -273,6 +299,7 @@ pub fn from_scene(scene: &video_reflection::Scene) -> GlbScene {
         base_color: [1.0; 4],
         metallic: 0.0,
         roughness: 1.0,
+        base_color_image: None,
     });
     out.meshes.push(GlbMesh {
         name: "screen".to_string(),
@@ -295,6 +322,7 @@ pub fn from_scene(scene: &video_reflection::Scene) -> GlbScene {
         base_color: [floor.color.x, floor.color.y, floor.color.z, 1.0],
         metallic: 0.0,
         roughness: 1.0,
+        base_color_image: None,
     });
     out.meshes.push(GlbMesh {
         name: "floor".to_string(),

@@ -17,7 +17,10 @@ pub mod metrics;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod png_file;
 pub mod reference;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod scene_file;
 /// The showroom, a sample scene the built-in room cannot describe (make scenes).
+#[cfg(not(target_arch = "wasm32"))]
 pub mod showroom;
 pub mod test_pattern;
 

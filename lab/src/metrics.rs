@@ -171,3 +171,20 @@ pub fn edge_widths(profile: &[Option<f32>]) -> (f32, f32) {
     let lower = crossing(&mut (0..rows).rev(), 0.2) - crossing(&mut (0..rows).rev(), 0.8);
     (upper, lower)
 }
+
+/// The pixels of `mask` (rows top first) at least `edge` pixels from any pixel outside it and
+/// from the image's border: a square of side `2 edge + 1` around each lies inside it, where a
+/// ray through a pixel centre and a rasterised edge cannot disagree.
+pub fn eroded(mask: &[bool], (width, height): (u32, u32), edge: usize) -> Vec<bool> {
+    let (w, h) = (width as usize, height as usize);
+    (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            x >= edge
+                && y >= edge
+                && x + edge < w
+                && y + edge < h
+                && (y - edge..=y + edge).all(|yy| (x - edge..=x + edge).all(|xx| mask[yy * w + xx]))
+        })
+        .collect()
+}

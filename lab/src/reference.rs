@@ -49,24 +49,8 @@ impl VideoFrame<'_> {
     }
 }
 
-pub fn srgb_to_linear(c: u8) -> f32 {
-    let c = f32::from(c) / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
-pub fn linear_to_srgb(l: f32) -> u8 {
-    let l = l.clamp(0.0, 1.0);
-    let s = if l <= 0.003_130_8 {
-        l * 12.92
-    } else {
-        1.055 * l.powf(1.0 / 2.4) - 0.055
-    };
-    (s * 255.0).round() as u8
-}
+/// sRGB's transfer functions, the renderer's own (its base colour images use them).
+pub use video_reflection::scene::{linear_to_srgb, srgb_to_linear};
 
 /// What a ray can hit: one-sided (front faces only, as the GPU culls back faces).
 #[derive(Debug, Clone, Copy)]
@@ -320,19 +304,7 @@ impl<'a> ReferenceScene<'a> {
     /// of side `2 edge + 1` around each lies inside it): where a ray through a pixel centre and
     /// a rasterised edge cannot disagree.
     pub fn inner_reflection(&self, size: (u32, u32), edge: usize) -> Vec<bool> {
-        let region = self.regions(size).reflection;
-        let (w, h) = (size.0 as usize, size.1 as usize);
-        (0..w * h)
-            .map(|i| {
-                let (x, y) = (i % w, i / w);
-                x >= edge
-                    && y >= edge
-                    && x + edge < w
-                    && y + edge < h
-                    && (y - edge..=y + edge)
-                        .all(|yy| (x - edge..=x + edge).all(|xx| region[yy * w + xx]))
-            })
-            .collect()
+        crate::metrics::eroded(&self.regions(size).reflection, size, edge)
     }
 
     /// The objects (numbered as `SceneMeshes::objects`) whose mirror images hide part of the
@@ -357,6 +329,22 @@ impl<'a> ReferenceScene<'a> {
             }
         });
         hiding
+    }
+
+    /// Per pixel, the object (numbered as `SceneMeshes::objects`) the eye sees there: the one
+    /// hit directly, or where the floor is seen, the one its mirror direction meets; `None`
+    /// for the screen, the floor's own colour, or nothing.
+    pub fn objects_seen(&self, size: (u32, u32)) -> Vec<Option<usize>> {
+        let n = self.floor.plane().normal();
+        let mut seen = Vec::new();
+        self.for_each_ray(size, |origin, direction, near, far| {
+            let hit = match self.first_seen(origin, direction, (near, far)) {
+                Ok(point) => self.nearest(point, mirrored(direction, n), (1e-4, far)),
+                Err(object) => object,
+            };
+            seen.push(hit.and_then(|h| h.object));
+        });
+        seen
     }
 
     /// Calls `f(origin, direction, near, far)` for each pixel centre's ray, rows top first.

@@ -5,7 +5,9 @@
 //! stand (curved triangles, smooth normals); a second, smaller screen on the left wall and a
 //! mirror on the right wall, both marked in the file as glTF lets a user mark them (drawn
 //! once several screens and mirrors are, issue 25; until then the summary says so and the
-//! wall mirror is drawn as the metal it is).
+//! wall mirror is drawn as the metal it is). The walls are textured: two base colour images
+//! of our own (soft panels on the side walls, soft tiles on the back wall), smooth enough
+//! that a texel is never the only thing a test compares.
 //!
 //! Metres, +y up, the back wall at z = -4; counter-clockwise front faces, as glTF has them.
 
@@ -42,9 +44,17 @@ pub fn showroom() -> GlbScene {
                 base_color: [colour[0], colour[1], colour[2], 1.0],
                 metallic,
                 roughness,
+                base_color_image: None,
             });
             Some(scene.materials.len() - 1)
         };
+    let textured = |scene: &mut GlbScene, material: Option<usize>, image: Vec<u8>| {
+        scene.images.push(image);
+        if let Some(m) = material {
+            scene.materials[m].base_color_image = Some(scene.images.len() - 1);
+        }
+        material
+    };
 
     // The mirror first: of the mirrors a file marks, the first is the one drawn for now.
     let floor = material(&mut scene, "polished floor", [0.18, 0.19, 0.22], 0.0, 0.1);
@@ -58,10 +68,12 @@ pub fn showroom() -> GlbScene {
     floor_mesh.extras = Some(json!({ "mirror": { "roughness": 0.0, "reflectivity": 0.6 } }));
     scene.meshes.push(floor_mesh);
 
-    let wall = material(&mut scene, "walls", [0.55, 0.52, 0.48], 0.0, 0.9);
-    let back = material(&mut scene, "back wall", [0.30, 0.34, 0.42], 0.0, 0.9);
+    let wall = material(&mut scene, "walls", [0.60, 0.57, 0.52], 0.0, 0.9);
+    let wall = textured(&mut scene, wall, panels());
+    let back = material(&mut scene, "back wall", [0.34, 0.38, 0.46], 0.0, 0.9);
+    let back = textured(&mut scene, back, tiles());
     let (h, top) = (HALF_WIDTH, HEIGHT);
-    scene.meshes.push(quad(
+    scene.meshes.push(wall_quad(
         "back wall",
         [
             Vec3::new(-h, 0.0, -h),
@@ -70,8 +82,9 @@ pub fn showroom() -> GlbScene {
             Vec3::new(-h, top, -h),
         ],
         back,
+        TILE_REPEAT,
     ));
-    scene.meshes.push(quad(
+    scene.meshes.push(wall_quad(
         "left wall",
         [
             Vec3::new(-h, 0.0, h),
@@ -80,8 +93,9 @@ pub fn showroom() -> GlbScene {
             Vec3::new(-h, top, h),
         ],
         wall,
+        PANEL_REPEAT,
     ));
-    scene.meshes.push(quad(
+    scene.meshes.push(wall_quad(
         "right wall",
         [
             Vec3::new(h, 0.0, -h),
@@ -90,6 +104,7 @@ pub fn showroom() -> GlbScene {
             Vec3::new(h, top, -h),
         ],
         wall,
+        PANEL_REPEAT,
     ));
 
     let screen = material(&mut scene, "screen", [1.0, 1.0, 1.0], 0.0, 1.0);
@@ -170,6 +185,59 @@ pub fn showroom_with_a_wall_mirror() -> GlbScene {
         far: 60.0,
     });
     scene
+}
+
+/// How many metres one copy of a wall's image covers.
+const PANEL_REPEAT: f32 = 1.0;
+const TILE_REPEAT: f32 = 0.8;
+
+/// The side walls' image: soft vertical panels, 64 x 64, greyscale about 0.7 to 1 (the
+/// material's colour tints it).
+fn panels() -> Vec<u8> {
+    image(64, |x, _| {
+        let across = (std::f32::consts::TAU * x).cos();
+        [0.85 + 0.15 * across; 3]
+    })
+}
+
+/// The back wall's image: soft square tiles, 32 x 32, slightly warmer at their centres.
+fn tiles() -> Vec<u8> {
+    image(32, |x, y| {
+        let bump = (std::f32::consts::PI * x).sin() * (std::f32::consts::PI * y).sin();
+        [0.72 + 0.28 * bump, 0.72 + 0.24 * bump, 0.72 + 0.2 * bump]
+    })
+}
+
+/// A `side` x `side` PNG of linear RGB `colour(x, y)`, x and y in [0, 1) across it.
+fn image(side: u32, colour: impl Fn(f32, f32) -> [f32; 3]) -> Vec<u8> {
+    let mut rgba = Vec::with_capacity(4 * (side * side) as usize);
+    for y in 0..side {
+        for x in 0..side {
+            let linear = colour(
+                (x as f32 + 0.5) / side as f32,
+                (y as f32 + 0.5) / side as f32,
+            );
+            rgba.extend(linear.map(crate::reference::linear_to_srgb));
+            rgba.push(255);
+        }
+    }
+    crate::png_file::encode_rgba((side, side), &rgba).expect("a PNG encodes into memory")
+}
+
+/// A wall's quad (corners bottom-left, bottom-right, top-right, top-left seen from its
+/// front), its image repeated every `repeat` metres, glTF's (0, 0) the image's top-left.
+fn wall_quad(name: &str, corners: [Vec3; 4], material: Option<usize>, repeat: f32) -> GlbMesh {
+    let width = corners[0].distance(corners[1]) / repeat;
+    let height = corners[0].distance(corners[3]) / repeat;
+    GlbMesh {
+        uvs: vec![
+            Vec2::new(0.0, height),
+            Vec2::new(width, height),
+            Vec2::new(width, 0.0),
+            Vec2::new(0.0, 0.0),
+        ],
+        ..quad(name, corners, material)
+    }
 }
 
 /// A flat quad, `corners` counter-clockwise seen from its front.

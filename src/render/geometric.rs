@@ -178,7 +178,7 @@ impl GeometricReflection {
             GlossyPolygon::new(
                 frame.device,
                 frame.draw.pipelines,
-                frame.video.bind_group_layout(),
+                frame.video.source_layout(),
                 self.target_format,
             )
         });

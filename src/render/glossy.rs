@@ -387,7 +387,7 @@ impl GlossyPolygon {
         {
             let mut pass = chain.levels.begin_level_pass(encoder, 0);
             pass.set_pipeline(&self.first_level);
-            pass.set_bind_group(0, frame.video.bind_group(), &[]);
+            pass.set_bind_group(0, frame.video.source_bind_group(), &[]);
             pass.draw(0..3, 0..1);
         }
         chain.levels.encode_next_levels(encoder, &self.next_level);

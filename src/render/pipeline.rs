@@ -170,7 +170,7 @@ pub(crate) fn texture_sampler_group(
 }
 
 /// A bind group of `resources` at bindings 0, 1, 2, … in the order given.
-fn group_in_binding_order<'a>(
+pub(crate) fn group_in_binding_order<'a>(
     device: &wgpu::Device,
     label: &str,
     layout: &wgpu::BindGroupLayout,

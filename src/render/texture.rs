@@ -199,7 +199,7 @@ impl GlossyPipelines {
             ["fs_solid_mirrored_distance", "fs_screen_mirrored_distance"],
             wgpu::ColorWrites::ALL,
         );
-        let source_layout = frame.video.bind_group_layout().clone();
+        let source_layout = frame.video.source_layout().clone();
         // Group 3, the coarse estimate: a texture and a sampler, as the video's group.
         let floor_layout = shared.layout_with(
             device,

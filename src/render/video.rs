@@ -1,5 +1,13 @@
 //! The video texture: one texture holding the current video frame, sampled by the screen and
 //! by its reflection in the same rendered frame. It is written once per new video frame.
+//!
+//! Its bind group is group 1 of every scene pipeline: the textures any draw may read, the
+//! video frame (bindings 0 and 1) and the scene's base colour images (2 and 3, one texture
+//! array, see [`crate::scene::BaseColourLayers`]); they share a group because WebGPU
+//! promises four groups and the glossy methods use the other two. A pass that reads the
+//! frame alone (a prefilter) binds [`VideoTexture::source_bind_group`].
+
+use crate::scene::BaseColourLayers;
 
 /// sRGB-encoded: the sampler decodes to linear, the sRGB target encodes back, so an unlit
 /// screen shows the video's own sRGB values.
@@ -33,9 +41,13 @@ pub enum VideoError {
 
 pub struct VideoTexture {
     layout: wgpu::BindGroupLayout,
+    source_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
     texture: wgpu::Texture,
+    base_colours: wgpu::Texture,
+    base_colour_sampler: wgpu::Sampler,
     bind_group: wgpu::BindGroup,
+    source_bind_group: wgpu::BindGroup,
     uploads: u64,
 }
 
@@ -43,30 +55,45 @@ pub struct VideoTexture {
 impl Drop for VideoTexture {
     fn drop(&mut self) {
         self.texture.destroy();
+        self.base_colours.destroy();
     }
 }
 
+/// sRGB-encoded, as glTF's base colour images are: the sampler filters in linear light.
+const BASE_COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
 impl VideoTexture {
     pub(crate) fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
+        let texture_entry = |binding, view_dimension| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                view_dimension,
+                multisampled: false,
+            },
+            count: None,
+        };
+        let sampler_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+            count: None,
+        };
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("textures: video and base colours"),
+            entries: &[
+                texture_entry(0, wgpu::TextureViewDimension::D2),
+                sampler_entry(1),
+                texture_entry(2, wgpu::TextureViewDimension::D2Array),
+                sampler_entry(3),
+            ],
+        });
+        let source_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("video"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                texture_entry(0, wgpu::TextureViewDimension::D2),
+                sampler_entry(1),
             ],
         });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
@@ -75,19 +102,113 @@ impl VideoTexture {
             min_filter: wgpu::FilterMode::Linear,
             ..Default::default()
         });
+        // glTF's default sampler: repeating, filtered between texels and between levels.
+        let base_colour_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("base colours"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            mipmap_filter: wgpu::MipmapFilterMode::Linear,
+            ..Default::default()
+        });
         let texture = Self::create_texture(device, 1, 1);
-        let bind_group = Self::create_bind_group(device, &layout, &sampler, &texture);
+        let none = BaseColourLayers::new(&[]);
+        let base_colours = Self::create_base_colours(device, queue, &none);
+        let (bind_group, source_bind_group) = Self::create_bind_groups(
+            device,
+            [&layout, &source_layout],
+            [&sampler, &base_colour_sampler],
+            &texture,
+            &base_colours,
+        );
         let mut video = Self {
             layout,
+            source_layout,
             sampler,
             texture,
+            base_colours,
+            base_colour_sampler,
             bind_group,
+            source_bind_group,
             uploads: 0,
         };
         // A dark grey placeholder until the first frame arrives.
         video.write(queue, 1, 1, &[40, 40, 44, 255]);
         video.uploads = 0;
         video
+    }
+
+    /// The texture array of `layers`, every level written. Two layers at least: WebGL2 makes a
+    /// texture of one layer a plain 2D texture, which an array view cannot read.
+    fn create_base_colours(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layers: &BaseColourLayers,
+    ) -> wgpu::Texture {
+        let side = layers.side;
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("base colours"),
+            size: wgpu::Extent3d {
+                width: side,
+                height: side,
+                depth_or_array_layers: layers.layer_count.max(2),
+            },
+            mip_level_count: layers.levels.len() as u32,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: BASE_COLOUR_FORMAT,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        for (level, texels) in layers.levels.iter().enumerate() {
+            let level_side = (side >> level).max(1);
+            queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &texture,
+                    mip_level: level as u32,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                texels,
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(4 * level_side),
+                    rows_per_image: Some(level_side),
+                },
+                wgpu::Extent3d {
+                    width: level_side,
+                    height: level_side,
+                    depth_or_array_layers: layers.layer_count,
+                },
+            );
+        }
+        texture
+    }
+
+    /// Replaces the scene's base colour images.
+    pub(crate) fn set_base_colours(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layers: &BaseColourLayers,
+    ) {
+        let old = std::mem::replace(
+            &mut self.base_colours,
+            Self::create_base_colours(device, queue, layers),
+        );
+        self.rebuild_bind_groups(device);
+        old.destroy();
+    }
+
+    fn rebuild_bind_groups(&mut self, device: &wgpu::Device) {
+        (self.bind_group, self.source_bind_group) = Self::create_bind_groups(
+            device,
+            [&self.layout, &self.source_layout],
+            [&self.sampler, &self.base_colour_sampler],
+            &self.texture,
+            &self.base_colours,
+        );
     }
 
     fn create_texture(device: &wgpu::Device, width: u32, height: u32) -> wgpu::Texture {
@@ -110,22 +231,52 @@ impl VideoTexture {
         })
     }
 
-    fn create_bind_group(
+    /// The scene pipelines' group 1, and the video frame's own group.
+    fn create_bind_groups(
         device: &wgpu::Device,
-        layout: &wgpu::BindGroupLayout,
-        sampler: &wgpu::Sampler,
+        [layout, source_layout]: [&wgpu::BindGroupLayout; 2],
+        [sampler, base_colour_sampler]: [&wgpu::Sampler; 2],
         texture: &wgpu::Texture,
-    ) -> wgpu::BindGroup {
+        base_colours: &wgpu::Texture,
+    ) -> (wgpu::BindGroup, wgpu::BindGroup) {
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        super::pipeline::texture_sampler_group(device, "video", layout, &view, sampler)
+        let base_colours = base_colours.create_view(&wgpu::TextureViewDescriptor {
+            dimension: Some(wgpu::TextureViewDimension::D2Array),
+            ..Default::default()
+        });
+        let textures = super::pipeline::group_in_binding_order(
+            device,
+            "textures: video and base colours",
+            layout,
+            [
+                wgpu::BindingResource::TextureView(&view),
+                wgpu::BindingResource::Sampler(sampler),
+                wgpu::BindingResource::TextureView(&base_colours),
+                wgpu::BindingResource::Sampler(base_colour_sampler),
+            ],
+        );
+        let source =
+            super::pipeline::texture_sampler_group(device, "video", source_layout, &view, sampler);
+        (textures, source)
     }
 
+    /// Group 1 of the scene pipelines: the frame and the base colour images.
     pub(crate) fn bind_group_layout(&self) -> &wgpu::BindGroupLayout {
         &self.layout
     }
 
     pub(crate) fn bind_group(&self) -> &wgpu::BindGroup {
         &self.bind_group
+    }
+
+    /// The frame alone, a texture and a sampler: what a pass that reads it as its source
+    /// binds, and the layout of any such pair.
+    pub(crate) fn source_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.source_layout
+    }
+
+    pub(crate) fn source_bind_group(&self) -> &wgpu::BindGroup {
+        &self.source_bind_group
     }
 
     pub fn texture(&self) -> &wgpu::Texture {
@@ -148,8 +299,7 @@ impl VideoTexture {
                 &mut self.texture,
                 Self::create_texture(device, width, height),
             );
-            self.bind_group =
-                Self::create_bind_group(device, &self.layout, &self.sampler, &self.texture);
+            self.rebuild_bind_groups(device);
             // Freed now rather than when JavaScript collects it (WebGPU).
             old.destroy();
         }

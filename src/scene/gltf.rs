@@ -24,13 +24,17 @@ use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 mod file;
 
-use file::GltfFile;
+use file::{GltfFile, ImageBytes};
 
 use crate::geometry::{Camera, Plane, Rect3};
 use crate::scene::{
-    Floor, ImportedObject, ImportedSolids, Light, MeshVertex, Scene, Screen, MAX_COORDINATE,
-    MAX_VERTEX_BUDGET,
+    Floor, ImportedObject, ImportedSolids, Light, MeshVertex, Rgba8Image, Scene, Screen,
+    MAX_COORDINATE, MAX_IMAGES, MAX_VERTEX_BUDGET,
 };
+
+/// The most bytes a file's base colour images may take encoded, all together: eight
+/// 4096 x 4096 photographs as JPEG, more than any scene for a web page needs.
+pub const MAX_IMAGE_FILE_BYTES: usize = 256 << 20;
 
 /// How far a screen or a mirror may stray from its plane, and a screen's fourth corner from
 /// a parallelogram's, as a fraction of its size (the diagonal of its bounds): a millimetre on
@@ -110,6 +114,22 @@ pub struct ImportedMaterial {
     pub roughness: f32,
 }
 
+/// A base colour image of the file, encoded, for the platform to decode
+/// ([`ImportedScene::decode_images`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedImage {
+    /// Its index among the file's images, which [`ImportedMaterial::base_color_image`] gives.
+    pub index: usize,
+    /// Its name, else its URI, else "image N".
+    pub name: String,
+    /// As the file states it ("image/png", "image/jpeg"), if it does.
+    pub mime_type: Option<String>,
+    /// PNG or JPEG bytes; empty where the file embeds it as a data: URI, which is not read.
+    pub bytes: Vec<u8>,
+    /// Its pixels, once the platform decoded them.
+    pub decoded: Option<Rgba8Image>,
+}
+
 /// A video screen: corners top-left, top-right, bottom-right, bottom-left, as the video is
 /// seen unmirrored (from its texture coordinates, else with world +y up, seen from the side
 /// its triangles face).
@@ -159,6 +179,8 @@ pub struct ImportedScene {
     /// Every triangle primitive but the screens'.
     pub meshes: Vec<ImportedMesh>,
     pub materials: Vec<ImportedMaterial>,
+    /// The images the materials use as base colour, in the file's order.
+    pub images: Vec<ImportedImage>,
     pub screens: Vec<ImportedScreen>,
     pub mirrors: Vec<ImportedMirror>,
     /// Towards the first `KHR_lights_punctual` directional light (its node's +z), if any.
@@ -171,6 +193,27 @@ pub struct ImportedScene {
 impl ImportedScene {
     pub fn vertex_count(&self) -> usize {
         self.meshes.iter().map(|m| m.positions.len()).sum()
+    }
+
+    /// Decodes every base colour image not decoded yet with `decode` (the platform's
+    /// decoder); one that fails is noted, and its materials draw their colour factor alone.
+    pub fn decode_images(
+        &mut self,
+        mut decode: impl FnMut(&ImportedImage) -> Result<Rgba8Image, String>,
+    ) {
+        for image in self
+            .images
+            .iter_mut()
+            .filter(|i| i.decoded.is_none() && !i.bytes.is_empty())
+        {
+            match decode(image) {
+                Ok(pixels) => image.decoded = Some(pixels),
+                Err(why) => self.notes.push(format!(
+                    "image `{}` is not drawn ({why}): its materials show their base colour factor",
+                    image.name
+                )),
+            }
+        }
     }
 
     /// The scene the renderer draws, and notes on what it leaves out: the first screen and
@@ -195,10 +238,45 @@ impl ImportedScene {
             ));
         }
         let floor = mirror_rect(mirror)?;
-        let colour_of = |mesh: &ImportedMesh| {
-            mesh.material
-                .and_then(|i| self.materials.get(i))
-                .map_or(Vec3::ONE, |m| m.base_color.truncate())
+        let material_of = |mesh: &ImportedMesh| mesh.material.and_then(|i| self.materials.get(i));
+        let colour_of =
+            |mesh: &ImportedMesh| material_of(mesh).map_or(Vec3::ONE, |m| m.base_color.truncate());
+        // The decoded images the drawn meshes use, each once, numbered from layer 1.
+        let mut images: Vec<Rgba8Image> = Vec::new();
+        // (glTF image, layer): a handful, searched in turn.
+        let mut layer_of_image: Vec<(usize, u32)> = Vec::new();
+        let mut layer_of = |mesh: &ImportedMesh, notes: &mut Vec<String>| -> u32 {
+            let Some(wanted) = material_of(mesh).and_then(|m| m.base_color_image) else {
+                return 0;
+            };
+            if let Some(&(_, layer)) = layer_of_image.iter().find(|(i, _)| *i == wanted) {
+                return layer;
+            }
+            let image = self.images.iter().find(|i| i.index == wanted);
+            let layer = match image.and_then(|i| i.decoded.as_ref()) {
+                Some(pixels) if images.len() < MAX_IMAGES => {
+                    images.push(pixels.clone());
+                    images.len() as u32
+                }
+                Some(_) => {
+                    notes.push(format!(
+                        "image `{}`: more than {MAX_IMAGES} base colour images; its materials show their base colour factor",
+                        image.map_or("?", |i| i.name.as_str())
+                    ));
+                    0
+                }
+                None if image.is_some_and(|i| i.bytes.is_empty()) => {
+                    notes.push(format!(
+                        "image `{}` is embedded as a data: URI, which is not read: its materials show their base colour factor (export a .glb)",
+                        image.map_or("?", |i| i.name.as_str())
+                    ));
+                    0
+                }
+                // Not decoded: `decode_images` noted why, or was not called.
+                None => 0,
+            };
+            layer_of_image.push((wanted, layer));
+            layer
         };
         let floor_colour = self
             .meshes
@@ -212,16 +290,20 @@ impl ImportedScene {
             .filter(|&(i, m)| i != mirror.mesh && !m.indices.is_empty())
             .map(|(_, mesh)| {
                 let colour = colour_of(mesh).to_array();
+                let image = layer_of(mesh, &mut notes);
                 ImportedObject {
                     name: mesh.name.clone(),
                     vertices: mesh
                         .positions
                         .iter()
                         .zip(&mesh.normals)
-                        .map(|(p, n)| MeshVertex {
+                        .zip(&mesh.uvs)
+                        .map(|((p, n), uv)| MeshVertex {
                             position: p.to_array(),
                             normal: n.to_array(),
                             color: colour,
+                            uv: uv.to_array(),
+                            image,
                         })
                         .collect(),
                     indices: mesh.indices.clone(),
@@ -275,7 +357,7 @@ impl ImportedScene {
             },
             camera,
             vertex_budget: (vertices as u32).clamp(1, MAX_VERTEX_BUDGET),
-            imported: Some(std::sync::Arc::new(ImportedSolids { objects })),
+            imported: Some(std::sync::Arc::new(ImportedSolids { objects, images })),
             ..defaults
         };
         scene
@@ -350,6 +432,19 @@ pub enum ImportError {
         "buffer {index} ({uri}) is not among the files given: give the .gltf with its .bin files"
     )]
     MissingBuffer { index: usize, uri: String },
+    /// An image the .gltf names is not among the files given.
+    #[error(
+        "image {index} ({uri}) is not among the files given: give the .gltf with its image files"
+    )]
+    MissingImage { index: usize, uri: String },
+    /// An image whose bytes the file does not hold where it says.
+    #[error("image {index}: {why}")]
+    BadImage { index: usize, why: String },
+    /// More encoded image bytes than a scene may have.
+    #[error(
+        "the file's base colour images take {bytes} bytes, more than the {limit} a scene may have"
+    )]
+    ImagesTooLarge { bytes: usize, limit: usize },
     /// A buffer embedded as a data: URI (base64 text), which is not read.
     #[error("buffer {index} is embedded as a data: URI, which this loader does not read: export a .glb (glTF binary) instead")]
     DataUri { index: usize },
@@ -404,11 +499,14 @@ pub fn import_gltf(
     let FileParts {
         parts,
         materials,
+        images,
         light_direction,
         camera,
         notes,
     } = read_file(bytes, files)?;
-    classify(parts, materials, light_direction, camera, notes, options)
+    let mut scene = classify(parts, materials, light_direction, camera, notes, options)?;
+    scene.images = images;
+    Ok(scene)
 }
 
 /// Every triangle primitive of the file's scene in world space, in the file's order (depth
@@ -428,12 +526,27 @@ pub fn read_triangles(
 struct FileParts {
     parts: Vec<Part>,
     materials: Vec<ImportedMaterial>,
+    images: Vec<ImportedImage>,
     light_direction: Option<Vec3>,
     camera: Option<ImportedCamera>,
     notes: Vec<String>,
 }
 
-fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts, ImportError> {
+/// The base colour images of a file, encoded, without reading its meshes: what a page
+/// decodes before it imports the file ([`ImportedScene::decode_images`]).
+pub fn read_images(
+    bytes: &[u8],
+    files: &HashMap<String, Vec<u8>>,
+) -> Result<Vec<ImportedImage>, ImportError> {
+    let file = readable_file(bytes, files)?;
+    base_colour_images(&file, &imported_materials(&file))
+}
+
+/// The file parsed, unless it requires an extension that is not read.
+fn readable_file<'a>(
+    bytes: &'a [u8],
+    files: &'a HashMap<String, Vec<u8>>,
+) -> Result<GltfFile<'a>, ImportError> {
     let file = GltfFile::parse(bytes, files)?;
     if let Some(required) = file
         .extensions_required()
@@ -441,8 +554,11 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
     {
         return Err(ImportError::RequiredExtension(required.to_string()));
     }
-    let file_materials = file.materials();
-    let materials: Vec<ImportedMaterial> = file_materials
+    Ok(file)
+}
+
+fn imported_materials(file: &GltfFile<'_>) -> Vec<ImportedMaterial> {
+    file.materials()
         .iter()
         .enumerate()
         .map(|(i, m)| ImportedMaterial {
@@ -454,8 +570,22 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
             metallic: m.metallic,
             roughness: m.roughness,
         })
+        .collect()
+}
+
+fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts, ImportError> {
+    let file = readable_file(bytes, files)?;
+    let file_materials = file.materials();
+    let materials = imported_materials(&file);
+    let images = base_colour_images(&file, &materials)?;
+    let mut notes: Vec<String> = file_materials
+        .iter()
+        .zip(&materials)
+        .filter_map(|(m, imported)| {
+            let why = m.texture_unread?;
+            Some(format!("material `{}`: {why}", imported.name))
+        })
         .collect();
-    let mut notes = Vec::new();
     let mut parts = Vec::new();
     let (mut vertices, mut indices, limit) = (0_usize, 0_usize, MAX_VERTEX_BUDGET as usize);
     let mut light_direction = None;
@@ -560,10 +690,57 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
     Ok(FileParts {
         parts,
         materials,
+        images,
         light_direction,
         camera,
         notes,
     })
+}
+
+/// The images `materials` use as base colour (a file's other images, normal maps and the
+/// like, are not drawn), their bytes out of the file or the files given.
+fn base_colour_images(
+    file: &GltfFile<'_>,
+    materials: &[ImportedMaterial],
+) -> Result<Vec<ImportedImage>, ImportError> {
+    let named = || materials.iter().filter_map(|m| m.base_color_image);
+    let mut images: Vec<ImportedImage> = Vec::new();
+    let mut total = 0_usize;
+    for (index, image) in file.images().into_iter().enumerate() {
+        if !named().any(|i| i == index) {
+            continue;
+        }
+        let bytes = match image.bytes {
+            ImageBytes::Found(bytes) => bytes.to_vec(),
+            ImageBytes::DataUri => Vec::new(),
+            ImageBytes::Missing(uri) => return Err(ImportError::MissingImage { index, uri }),
+            ImageBytes::Broken(why) => return Err(ImportError::BadImage { index, why }),
+        };
+        total += bytes.len();
+        if total > MAX_IMAGE_FILE_BYTES {
+            return Err(ImportError::ImagesTooLarge {
+                bytes: total,
+                limit: MAX_IMAGE_FILE_BYTES,
+            });
+        }
+        images.push(ImportedImage {
+            index,
+            name: image
+                .name
+                .or(image.uri)
+                .map_or_else(|| format!("image {index}"), str::to_string),
+            mime_type: image.mime_type.map(str::to_string),
+            bytes,
+            decoded: None,
+        });
+    }
+    if let Some(missing) = named().find(|&i| !images.iter().any(|image| image.index == i)) {
+        return Err(ImportError::BadImage {
+            index: missing,
+            why: "a material's base colour texture names it, and the file has no such image".into(),
+        });
+    }
+    Ok(images)
 }
 
 /// The screens and mirrors among `parts`, by the first convention that finds any of each.
@@ -653,6 +830,7 @@ fn classify(
     Ok(ImportedScene {
         meshes,
         materials,
+        images: Vec::new(),
         screens,
         mirrors,
         light_direction,

@@ -16,7 +16,12 @@ use crate::geometry::Aabb;
 pub struct MeshVertex {
     pub position: [f32; 3],
     pub normal: [f32; 3],
+    /// Linear RGB: the base colour factor, which the image multiplies.
     pub color: [f32; 3],
+    /// Into the base colour image, glTF's (0, 0) its top-left.
+    pub uv: [f32; 2],
+    /// The base colour image: a layer of [`super::BaseColourLayers`], 0 (white) for none.
+    pub image: u32,
 }
 
 /// An indexed triangle list, counter-clockwise front faces.
@@ -33,6 +38,8 @@ impl Mesh {
             position: position.to_array(),
             normal: normal.to_array(),
             color: color.to_array(),
+            uv: [0.0; 2],
+            image: 0,
         });
         index
     }

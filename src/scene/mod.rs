@@ -13,9 +13,14 @@ use crate::geometry::{reflection_corners, Camera, PlaneError, Rect3};
 use crate::glossy::GlossyMaterial;
 
 pub mod gltf;
+mod images;
 mod meshes;
 mod room;
 
+pub use images::{
+    linear_to_srgb, srgb_to_linear, BaseColourLayers, Rgba8Image, MAX_IMAGES, MAX_LAYER_BYTES,
+    MAX_LAYER_SIDE,
+};
 pub use meshes::{Mesh, MeshVertex, SceneMeshes, SceneObject};
 pub use room::{Bench, Pillar, Room};
 
@@ -100,6 +105,16 @@ pub struct Scene {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImportedSolids {
     pub objects: Vec<ImportedObject>,
+    /// The base colour images the objects' vertices name (`MeshVertex::image` `i + 1` is
+    /// image `i`).
+    pub images: Vec<Rgba8Image>,
+}
+
+impl ImportedSolids {
+    /// The layers the renderer uploads and the ground truth samples.
+    pub fn base_colour_layers(&self) -> BaseColourLayers {
+        BaseColourLayers::new(&self.images)
+    }
 }
 
 /// One object of a user's scene: at least one triangle, counter-clockwise front faces.

@@ -403,38 +403,33 @@ impl App {
     /// reflectivity, roughness and Fresnel in place of the file's: a rebuild after a lost GPU
     /// keeps what the user had set. `files`, for a .gltf, holds the files it names by their
     /// URI, `{ uri: Uint8Array }` (a missing one is refused by name).
+    ///
+    /// `images` are the base colour images [`App::gltf_images`] listed, as the page decoded
+    /// them: `[{ index, width, height, pixels }]` (sRGB RGBA8), or `{ index, error }` for one
+    /// the browser could not decode; an image not given draws its materials' colour factor.
     #[wasm_bindgen(js_name = loadSceneGltf)]
     pub fn load_scene_gltf(
         &mut self,
         bytes: &[u8],
         settings: Option<String>,
         files: Option<js_sys::Object>,
+        images: Option<js_sys::Array>,
     ) -> Result<JsValue, JsValue> {
-        let mut named = std::collections::HashMap::new();
-        for entry in files
-            .map(|f| js_sys::Object::entries(&f))
-            .into_iter()
-            .flatten()
-        {
-            let entry: js_sys::Array = entry.unchecked_into();
-            let uri = entry.get(0).as_string().unwrap_or_default();
-            let contents = entry.get(1);
-            if !contents.is_instance_of::<js_sys::Uint8Array>() {
-                return Err(js_error(format!(
-                    "the file {uri:?} is not bytes (a Uint8Array)"
-                )));
-            }
-            named.insert(
-                uri,
-                contents.unchecked_into::<js_sys::Uint8Array>().to_vec(),
-            );
-        }
-        let imported = crate::scene::gltf::import_gltf(
+        let named = given_files(files)?;
+        let mut imported = crate::scene::gltf::import_gltf(
             bytes,
             &named,
             &crate::scene::gltf::ImportOptions::default(),
         )
         .map_err(js_error)?;
+        let mut decoded = decoded_images(images);
+        imported.decode_images(|image| {
+            let given = decoded.iter().position(|(index, _)| *index == image.index);
+            match given {
+                Some(at) => decoded.swap_remove(at).1,
+                None => Err("the page gave no pixels for it".to_string()),
+            }
+        });
         let (mut scene, notes) = imported.to_scene().map_err(js_error)?;
         if let Some(settings) = settings {
             let kept = Scene::from_json(&settings).map_err(js_error)?;
@@ -485,6 +480,40 @@ impl App {
             names(notes.iter().map(String::as_str).collect()),
         );
         Ok(summary.into())
+    }
+
+    /// The base colour images of a glTF file (`bytes`, with `files` as `loadSceneGltf` takes
+    /// them), for the page to decode: `[{ index, name, mimeType, bytes }]`, `mimeType` null
+    /// where the file states none. An error names what is wrong with the file.
+    #[wasm_bindgen(js_name = gltfImages)]
+    pub fn gltf_images(
+        bytes: &[u8],
+        files: Option<js_sys::Object>,
+    ) -> Result<js_sys::Array, JsValue> {
+        let named = given_files(files)?;
+        let images = crate::scene::gltf::read_images(bytes, &named).map_err(js_error)?;
+        Ok(images
+            .iter()
+            .map(|image| {
+                let entry = js_sys::Object::new();
+                set_field(&entry, "index", image.index as f64);
+                set_field(&entry, "name", image.name.as_str());
+                set_field(
+                    &entry,
+                    "mimeType",
+                    image
+                        .mime_type
+                        .as_deref()
+                        .map_or(JsValue::NULL, JsValue::from),
+                );
+                set_field(
+                    &entry,
+                    "bytes",
+                    js_sys::Uint8Array::from(image.bytes.as_slice()),
+                );
+                JsValue::from(entry)
+            })
+            .collect())
     }
 
     /// Feeds the screen from another `<video>` element (its next frame is uploaded).
@@ -696,4 +725,70 @@ impl App {
             }
         }
     }
+}
+
+/// The files a .gltf names, `{ uri: Uint8Array }`, by URI.
+fn given_files(
+    files: Option<js_sys::Object>,
+) -> Result<std::collections::HashMap<String, Vec<u8>>, JsValue> {
+    let mut named = std::collections::HashMap::new();
+    for entry in files
+        .map(|f| js_sys::Object::entries(&f))
+        .into_iter()
+        .flatten()
+    {
+        let entry: js_sys::Array = entry.unchecked_into();
+        let uri = entry.get(0).as_string().unwrap_or_default();
+        let contents = entry.get(1);
+        if !contents.is_instance_of::<js_sys::Uint8Array>() {
+            return Err(js_error(format!(
+                "the file {uri:?} is not bytes (a Uint8Array)"
+            )));
+        }
+        named.insert(
+            uri,
+            contents.unchecked_into::<js_sys::Uint8Array>().to_vec(),
+        );
+    }
+    Ok(named)
+}
+
+/// The page's decoded images with their index in the file: the pixels, or why there are none.
+fn decoded_images(
+    images: Option<js_sys::Array>,
+) -> Vec<(usize, Result<crate::scene::Rgba8Image, String>)> {
+    let number = |entry: &JsValue, key: &str| {
+        js_sys::Reflect::get(entry, &key.into())
+            .ok()
+            .and_then(|v| v.as_f64())
+    };
+    let mut decoded = Vec::new();
+    for entry in images.iter().flat_map(js_sys::Array::iter) {
+        let Some(index) = number(&entry, "index") else {
+            continue;
+        };
+        let error = js_sys::Reflect::get(&entry, &"error".into())
+            .ok()
+            .and_then(|e| e.as_string());
+        let pixels = js_sys::Reflect::get(&entry, &"pixels".into()).ok();
+        let image = match (error, pixels) {
+            (Some(why), _) => Err(why),
+            (None, Some(pixels))
+                if pixels.is_instance_of::<js_sys::Uint8ClampedArray>()
+                    || pixels.is_instance_of::<js_sys::Uint8Array>() =>
+            {
+                let bytes = js_sys::Uint8Array::new(&pixels).to_vec();
+                let (width, height) = (number(&entry, "width"), number(&entry, "height"));
+                crate::scene::Rgba8Image::new(
+                    width.unwrap_or(0.0) as u32,
+                    height.unwrap_or(0.0) as u32,
+                    bytes,
+                )
+                .ok_or_else(|| "its pixels do not fill its width and height".to_string())
+            }
+            _ => Err("the page gave no pixels for it".to_string()),
+        };
+        decoded.push((index as usize, image));
+    }
+    decoded
 }

@@ -151,11 +151,6 @@ pub fn sample_scene(name: &str) -> (Scene, Vec<String>) {
     let path = format!("{}/www/scenes/{name}", env!("CARGO_MANIFEST_DIR"));
     let bytes =
         std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e} (make scenes writes it)"));
-    video_reflection::scene::gltf::import_gltf(
-        &bytes,
-        &std::collections::HashMap::new(),
-        &video_reflection::scene::gltf::ImportOptions::default(),
-    )
-    .and_then(|imported| imported.to_scene())
-    .unwrap_or_else(|e| panic!("{path}: {e}"))
+    video_reflection_lab::scene_file::scene_from_gltf(&bytes, &std::collections::HashMap::new())
+        .unwrap_or_else(|e| panic!("{path}: {e}"))
 }

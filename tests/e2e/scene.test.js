@@ -289,6 +289,41 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.deepEqual((await errors()).filter((e) => !/status of 404 \(Not Found\)/.test(e)), []);
   });
 
+  test('the showroom\'s textured walls: its images drawn; without them, or with one the browser cannot decode (named in the notes), the walls show their colour factor', T, async () => {
+    const { page, errors } = await open(browser());
+    const load = (bytes) => page.evaluate(async (list) => {
+      const summary = await window.videoReflection.view.loadScene(new Uint8Array(list));
+      return summary.notes;
+    }, bytes);
+    const { document, bin } = showroomChunks();
+    assert.equal(document.images.length, 2, 'the showroom has two images');
+    assert.deepEqual((await load([...glbOf(document, bin)])).filter((n) => /image/.test(n)), [], 'both images drawn');
+    await waitFrames(page, 3);
+    const textured = await canvasPixels(page, `${backend}-scene-showroom-textured.png`);
+
+    const untextured = structuredClone(document);
+    for (const material of untextured.materials) delete material.pbrMetallicRoughness.baseColorTexture;
+    await load([...glbOf(untextured, bin)]);
+    await waitFrames(page, 3);
+    const plain = await canvasPixels(page, `${backend}-scene-showroom-untextured.png`);
+    const images = meanDiff(textured, plain);
+    console.log(`# ${backend}: the showroom with its images against without them: ${images.toFixed(3)} of 255`);
+    // Natively the images change the walls' pixels by 11 on average, about half the view.
+    assert.ok(images > 2, `the images show (mean difference ${images.toFixed(3)})`);
+
+    // The first image's bytes zeroed: not a PNG any more.
+    const broken = Buffer.from(bin);
+    const view = document.bufferViews[document.images[0].bufferView];
+    broken.fill(0, view.byteOffset ?? 0, (view.byteOffset ?? 0) + view.byteLength);
+    const notes = await load([...glbOf(document, broken)]);
+    assert.ok(notes.some((n) => /^image `image 0` is not drawn \(the browser cannot decode it/.test(n)), `the notes name the image: ${JSON.stringify(notes)}`);
+    await waitFrames(page, 3);
+    const withBroken = await canvasPixels(page, `${backend}-scene-showroom-broken-image.png`);
+    // The other image still drawn (the back wall), the broken one's walls in their colour.
+    assert.ok(meanDiff(withBroken, plain) > 0.3 && meanDiff(withBroken, textured) > 0.3, 'one image drawn, not the other');
+    assert.deepEqual(await errors(), []);
+  });
+
   test('<video-reflection scene>: the attribute draws a glTF scene; a file that fails is an error event, the scene kept; without it, the built-in room; switched while the video plays', T, async () => {
     const page = await browser().newPage({ viewport: { width: 640, height: 400 } });
     keepPage(page);

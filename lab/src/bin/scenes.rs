@@ -6,13 +6,18 @@
 //! `make test` validates every file there with the Khronos validator
 //! (tests/scenes/validate.test.js) and reads them back (tests/scene_import.rs).
 
-use std::path::Path;
+// Native only: the showroom's images are PNG files the lab encodes natively.
+#[cfg(target_arch = "wasm32")]
+fn main() {}
 
-use video_reflection::Scene;
-use video_reflection_lab::glb::{from_scene, write_glb};
-use video_reflection_lab::showroom::showroom;
-
+#[cfg(not(target_arch = "wasm32"))]
 fn main() {
+    use std::path::Path;
+
+    use video_reflection::Scene;
+    use video_reflection_lab::glb::{from_scene, write_glb};
+    use video_reflection_lab::showroom::showroom;
+
     let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("../www/scenes");
     let scenes = [
         ("paper-room.glb", from_scene(&Scene::default())),

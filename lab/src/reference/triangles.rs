@@ -1,5 +1,7 @@
 //! A user's triangles (a glTF scene's, `Scene::imported`) for the ray tracer: the nearest
-//! front face along a ray, with the normal and colour the GPU interpolates there.
+//! front face along a ray, with the normal and colour the GPU interpolates there, the colour
+//! times its base colour image's texel (the layers the GPU samples, filtered bilinearly at
+//! their first level: exact where a texel covers a pixel or more).
 //!
 //! Natively a BVH finds it (obvhs's BVH2, built once per scene: a million triangles trace in
 //! about the time a hundred did by a loop). In wasm every triangle is tried in turn: obvhs's
@@ -7,9 +9,9 @@
 //! in-page benchmark traces only the built-in room, which has no imported triangles. Both
 //! paths call the same intersection and keep the nearest hit, so they find the same one.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
-use video_reflection::scene::ImportedSolids;
+use video_reflection::scene::{BaseColourLayers, ImportedSolids};
 
 /// One triangle, its vertices counter-clockwise seen from its front.
 #[derive(Debug, Clone, Copy)]
@@ -19,6 +21,9 @@ struct Triangle {
     ac: Vec3,
     normals: [Vec3; 3],
     colours: [Vec3; 3],
+    uvs: [Vec2; 3],
+    /// Its base colour image: a layer of `Triangles::images`.
+    image: u32,
     /// Numbered as `SceneMeshes::objects` numbers the imported objects.
     object: usize,
 }
@@ -36,6 +41,7 @@ pub(super) struct TriangleHit {
 
 pub(super) struct Triangles {
     triangles: Vec<Triangle>,
+    images: BaseColourLayers,
     #[cfg(not(target_arch = "wasm32"))]
     bvh: Option<obvhs::bvh2::Bvh2>,
 }
@@ -56,6 +62,8 @@ impl Triangles {
                     ac: position(2) - a,
                     normals: [0, 1, 2].map(|k| Vec3::from(vertex(k).normal)),
                     colours: [0, 1, 2].map(|k| Vec3::from(vertex(k).color)),
+                    uvs: [0, 1, 2].map(|k| Vec2::from(vertex(k).uv)),
+                    image: vertex(0).image,
                     object,
                 });
             }
@@ -77,10 +85,17 @@ impl Triangles {
                     &mut std::time::Duration::default(),
                 )
             });
-            Triangles { triangles, bvh }
+            Triangles {
+                triangles,
+                images: solids.base_colour_layers(),
+                bvh,
+            }
         }
         #[cfg(target_arch = "wasm32")]
-        Triangles { triangles }
+        Triangles {
+            triangles,
+            images: solids.base_colour_layers(),
+        }
     }
 
     /// The nearest front face hit at a ray distance strictly within `range`.
@@ -102,7 +117,7 @@ impl Triangles {
                     _ => f32::INFINITY,
                 }
             });
-            nearest.map(|(t, weights, triangle)| surface(triangle, t, weights))
+            nearest.map(|(t, weights, triangle)| self.surface(triangle, t, weights))
         }
         #[cfg(target_arch = "wasm32")]
         {
@@ -114,18 +129,24 @@ impl Triangles {
                     }
                 }
             }
-            best.map(|(t, weights, triangle)| surface(triangle, t, weights))
+            best.map(|(t, weights, triangle)| self.surface(triangle, t, weights))
         }
     }
-}
-
-fn surface(triangle: &Triangle, distance: f32, weights: Vec3) -> TriangleHit {
-    let mix = |v: [Vec3; 3]| v[0] * weights.x + v[1] * weights.y + v[2] * weights.z;
-    TriangleHit {
-        distance,
-        normal: mix(triangle.normals),
-        albedo: mix(triangle.colours),
-        object: triangle.object,
+    fn surface(&self, triangle: &Triangle, distance: f32, weights: Vec3) -> TriangleHit {
+        let mix = |v: [Vec3; 3]| v[0] * weights.x + v[1] * weights.y + v[2] * weights.z;
+        let [a, b, c] = triangle.uvs;
+        let uv = a * weights.x + b * weights.y + c * weights.z;
+        let image = if triangle.image == 0 {
+            Vec3::ONE
+        } else {
+            self.images.sample(triangle.image, uv)
+        };
+        TriangleHit {
+            distance,
+            normal: mix(triangle.normals),
+            albedo: mix(triangle.colours) * image,
+            object: triangle.object,
+        }
     }
 }
 

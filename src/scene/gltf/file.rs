@@ -23,6 +23,27 @@ const CHUNK_BIN: u32 = 0x004E_4942;
 pub(super) struct GltfFile<'a> {
     doc: Value,
     buffers: Vec<&'a [u8]>,
+    files: &'a HashMap<String, Vec<u8>>,
+}
+
+/// An image's encoded bytes, where the file keeps them.
+pub(super) enum ImageBytes<'a> {
+    /// In a buffer view, or in a given file.
+    Found(&'a [u8]),
+    /// Embedded as a data: URI (base64 text), which is not read.
+    DataUri,
+    /// Named by a URI that is not among the files given.
+    Missing(String),
+    /// Neither a buffer view nor a URI, or a view outside its buffer.
+    Broken(String),
+}
+
+/// One entry of the file's `images`.
+pub(super) struct Image<'a> {
+    pub name: Option<&'a str>,
+    pub uri: Option<&'a str>,
+    pub mime_type: Option<&'a str>,
+    pub bytes: ImageBytes<'a>,
 }
 
 /// What a node holds, as the file says it.
@@ -64,6 +85,9 @@ pub(super) struct Material<'a> {
     /// The base colour texture's image, and whether that texture carries a video extension.
     pub base_color_image: Option<usize>,
     pub video_texture: bool,
+    /// What of its base colour texture is not applied, in words: a `KHR_texture_transform`,
+    /// a second set of texture coordinates.
+    pub texture_unread: Option<&'static str>,
 }
 
 /// The file a URI names among those given: by the URI as written, else as decoded
@@ -151,7 +175,53 @@ impl<'a> GltfFile<'a> {
             }
             buffers.push(data);
         }
-        Ok(Self { doc, buffers })
+        Ok(Self {
+            doc,
+            buffers,
+            files,
+        })
+    }
+
+    /// The file's images, in its order.
+    pub fn images(&self) -> Vec<Image<'_>> {
+        let images = self.doc["images"].as_array().into_iter().flatten();
+        images
+            .map(|image| {
+                let bytes = match (index(&image["bufferView"]), image["uri"].as_str()) {
+                    (Some(view), _) => self
+                        .buffer_view(view)
+                        .map_or_else(ImageBytes::Broken, ImageBytes::Found),
+                    (None, Some(uri)) if uri.starts_with("data:") => ImageBytes::DataUri,
+                    (None, Some(uri)) => given_file(self.files, uri)
+                        .map_or_else(|| ImageBytes::Missing(uri.to_string()), ImageBytes::Found),
+                    (None, None) => ImageBytes::Broken("neither a buffer view nor a URI".into()),
+                };
+                Image {
+                    name: image["name"].as_str(),
+                    uri: image["uri"].as_str().filter(|u| !u.starts_with("data:")),
+                    mime_type: image["mimeType"].as_str(),
+                    bytes,
+                }
+            })
+            .collect()
+    }
+
+    /// A buffer view's bytes, checked against its buffer.
+    fn buffer_view(&self, view_index: usize) -> Result<&'a [u8], String> {
+        let view = &self.doc["bufferViews"][view_index];
+        let buffer = index(&view["buffer"])
+            .and_then(|b| self.buffers.get(b))
+            .ok_or_else(|| format!("buffer view {view_index} names no buffer of the file"))?;
+        let offset = view["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let length = view["byteLength"].as_u64().unwrap_or(0) as usize;
+        buffer
+            .get(offset..offset.saturating_add(length))
+            .ok_or_else(|| {
+                format!(
+                    "buffer view {view_index} ({length} bytes from {offset}) runs past its buffer's {} bytes",
+                    buffer.len()
+                )
+            })
     }
 
     pub fn extensions_required(&self) -> impl Iterator<Item = &str> {
@@ -249,6 +319,19 @@ impl<'a> GltfFile<'a> {
                     video_texture: extensions.is_some_and(|e| {
                         e.get("KHR_texture_video").is_some() || e.get("EXT_texture_video").is_some()
                     }),
+                    texture_unread: if pbr["baseColorTexture"]["extensions"]
+                        .get("KHR_texture_transform")
+                        .is_some()
+                    {
+                        Some("its KHR_texture_transform is not applied")
+                    } else if pbr["baseColorTexture"]["texCoord"]
+                        .as_u64()
+                        .is_some_and(|t| t != 0)
+                    {
+                        Some("it reads a second set of texture coordinates; the first is used")
+                    } else {
+                        None
+                    },
                 }
             })
             .collect()
