@@ -99,8 +99,12 @@ impl Method {
         self.spec().rough_floor
     }
 
-    /// Why it cannot draw `scene`, if it cannot (the registry's `declines`).
+    /// Why it cannot draw `scene`, if it cannot (the registry's `declines`); a scene without
+    /// a mirror only `none` draws.
     pub fn declines(self, scene: &crate::Scene) -> Option<&'static str> {
+        if scene.mirror_absent && self != Method::NONE {
+            return Some("the scene has no mirror, so there is no reflection to draw");
+        }
         (self.spec().declines)(scene)
     }
 

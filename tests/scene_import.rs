@@ -737,8 +737,9 @@ fn our_reader_reads_transforms_strides_and_packed_data_as_the_gltf_crate_does() 
 /// (meshopt, KTX2), a position that is not a number, coordinates too large to draw, more
 /// vertices than a scene may have (claimed by one accessor, or reached by one mesh instanced
 /// by two nodes: refused from the accessors' counts, before those triangles are read), more
-/// indices than that many vertices may have, no
-/// screen, no mirror. (A .gltf without its buffer, Draco and data: URIs: the test above.)
+/// indices than that many vertices may have, no screen, a .gltf without its image, a texture
+/// naming no image, an image outside the buffers. (A .gltf without its buffer, Draco and data:
+/// URIs: the test above. A file without a mirror is drawn: its own test.)
 #[test]
 fn every_bad_input_is_refused_by_name_and_nothing_panics() {
     let refusal = |bytes: &[u8], files: &HashMap<String, Vec<u8>>| {
@@ -795,10 +796,6 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
     let mirror_only = GlbScene {
         meshes: vec![floor.clone()],
         materials: vec![metal(0.0)],
-        ..GlbScene::default()
-    };
-    let screen_only = GlbScene {
-        meshes: vec![wall_quad("screen", -2.0)],
         ..GlbScene::default()
     };
     let (no_poster, mut files_p) = gltf_with(json!({}));
@@ -889,12 +886,6 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
             write_glb(&mirror_only),
             &none,
             "no screen found",
-        ),
-        (
-            "no mirror",
-            write_glb(&screen_only),
-            &none,
-            "no mirror found",
         ),
         (
             "NaN",
@@ -1082,4 +1073,77 @@ fn base_colour_layers_share_one_side_with_white_first_and_every_level() {
     let many = BaseColourLayers::new(&vec![grey; 16]);
     assert_eq!(many.side, MAX_LAYER_SIDE / 2);
     assert!(many.levels[0].len() <= MAX_LAYER_BYTES);
+}
+
+/// A file without a mirror (a screen and a wall behind it, on no floor) is drawn without a
+/// reflection, as the issue asks, not refused: the notes say how to mark one, only `none`
+/// draws it (every other method declines, saying why), and the floor the renderer needs is a
+/// placeholder neither drawn nor traced: `none` draws the truth of the file's own triangles.
+/// Measured 0.006 of 255 over the frame; with the placeholder drawn (a metre below the wall,
+/// seen under it) it is 5.4.
+#[test]
+fn a_file_without_a_mirror_is_drawn_without_a_reflection() {
+    let grey = GlbMaterial {
+        name: "plain".to_string(),
+        base_color: [0.5, 0.5, 0.5, 1.0],
+        roughness: 1.0,
+        ..GlbMaterial::default()
+    };
+    let mut back = quad(
+        "back wall",
+        [
+            Vec3::new(-3.0, 0.0, -2.5),
+            Vec3::new(3.0, 0.0, -2.5),
+            Vec3::new(3.0, 3.0, -2.5),
+            Vec3::new(-3.0, 3.0, -2.5),
+        ],
+        Vec::new(),
+        Some(0),
+    );
+    back.name = "back wall".to_string();
+    let file = GlbScene {
+        meshes: vec![wall_quad("screen", -2.0), back],
+        materials: vec![grey],
+        ..GlbScene::default()
+    };
+    let imported = import(&file).unwrap();
+    assert!(imported.mirrors.is_empty());
+    let (mut scene, notes) = imported.to_scene().unwrap();
+    assert!(scene.mirror_absent);
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.starts_with("no mirror found: the scene is drawn without a reflection")),
+        "{notes:?}"
+    );
+    let solids = scene.imported.as_ref().unwrap();
+    assert_eq!(solids.objects.len(), 1, "the wall is the one solid");
+    for method in Method::all() {
+        let declines = method.declines(&scene);
+        assert_eq!(
+            declines.is_none(),
+            method == Method::NONE,
+            "{method}: {declines:?}"
+        );
+    }
+    scene.camera.eye = Vec3::new(0.5, 1.6, 4.0);
+    scene.camera.look_at = Vec3::new(0.0, 0.8, -2.0);
+    let size = (320, 200);
+    let pattern = test_pattern::frame_rgba(37, common::PATTERN.0, common::PATTERN.1);
+    let video = VideoFrame {
+        width: common::PATTERN.0,
+        height: common::PATTERN.1,
+        rgba: &pattern,
+    };
+    let truth = ReferenceScene::new(&scene).unwrap().render(size, &video);
+    let mut renderer = common::pattern_renderer(scene.clone());
+    renderer.set_method(Method::NONE);
+    let drawn = render_to_rgba(&mut renderer, size).unwrap();
+    let everywhere = vec![true; (size.0 * size.1) as usize];
+    let difference = mean_abs_difference(&truth, &drawn, &everywhere);
+    println!("no mirror: none against the truth, {difference:.3} of 255 over the frame");
+    assert!(
+        difference <= 1.0,
+        "none draws the file as it is: {difference:.3}"
+    );
 }

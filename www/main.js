@@ -365,7 +365,8 @@ async function loadScene(source, label, isFile) {
     state.camera = { eye: view.camera.eye, lookAt: view.camera.lookAt };
     clearMessage('scene');
     const notes = summary.notes.length ? ` Left out: ${summary.notes.join('; ')}.` : '';
-    showMessage('scene', `Scene ${label}: the video plays on "${summary.screens[0]}", reflected in "${summary.mirrors[0]}"; ${summary.vertices.toLocaleString('en-US')} vertices.${notes}`, 'info');
+    const reflected = summary.mirrors.length ? `reflected in "${summary.mirrors[0]}"` : 'with no mirror to reflect it';
+    showMessage('scene', `Scene ${label}: the video plays on "${summary.screens[0]}", ${reflected}; ${summary.vertices.toLocaleString('en-US')} vertices.${notes}`, 'info');
     showScene(label);
     return true;
   } catch (err) {

@@ -190,11 +190,13 @@ export interface StartupProfile {
 export interface SceneSummary {
   /** The name of the screen drawn (a node's, else its mesh's). */
   screens: string[];
-  /** The name of the mirror drawn, the floor the reflection lies on. */
+  /** The name of the mirror drawn, the floor the reflection lies on; empty for a file without
+   * a mirror, drawn without a reflection (only `none` draws it; the notes say how to mark one). */
   mirrors: string[];
   /** The vertices drawn once per view. */
   vertices: number;
-  /** What was read but left out, and why (other screens and mirrors, lines, a camera roll). */
+  /** What was read but left out, and why (other screens and mirrors, lines, a camera roll, a
+   * base colour image the browser could not decode, a texture transform). */
   notes: string[];
 }
 

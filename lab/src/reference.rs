@@ -223,8 +223,12 @@ impl<'a> ReferenceScene<'a> {
         }
     }
 
-    /// The floor hit along a ray, if the floor's front is in front of everything else.
+    /// The floor hit along a ray, if the floor's front is in front of everything else; a
+    /// scene without a mirror has no floor to hit (its floor is a placeholder).
     fn floor_hit(&self, origin: Vec3, direction: Vec3) -> Option<(f32, Vec3)> {
+        if self.scene.mirror_absent {
+            return None;
+        }
         let plane = self.floor.plane();
         let facing = direction.dot(plane.normal());
         if facing >= 0.0 {

@@ -220,24 +220,31 @@ impl ImportedScene {
     /// the first mirror (one of each is drawn for now), the mirror as the floor (its material's
     /// colour, its roughness and reflectivity), the file's light and camera (else the default
     /// light, and a view of the screen from its front), every other mesh as the scene's solids
-    /// in its base colour.
+    /// in its base colour. Without a mirror the scene is drawn without a reflection
+    /// ([`Scene::mirror_absent`]), and a note says how to mark one.
     pub fn to_scene(&self) -> Result<(Scene, Vec<String>), ImportError> {
         let mut notes = self.notes.clone();
         let screen = self.screens.first().ok_or(ImportError::NoScreen)?;
-        let mirror = self.mirrors.first().ok_or(ImportError::NoMirror)?;
+        let mirror = self.mirrors.first();
+        if mirror.is_none() {
+            notes.push(NO_MIRROR.to_string());
+        }
         for other in &self.screens[1..] {
             notes.push(format!(
                 "screen `{}`: one screen is drawn for now, `{}`",
                 other.name, screen.name
             ));
         }
-        for other in &self.mirrors[1..] {
+        for (first, other) in mirror.iter().zip(self.mirrors.iter().skip(1)) {
             notes.push(format!(
                 "mirror `{}`: one mirror is drawn for now, `{}`",
-                other.name, mirror.name
+                other.name, first.name
             ));
         }
-        let floor = mirror_rect(mirror)?;
+        let floor = match mirror {
+            Some(mirror) => mirror_rect(mirror)?,
+            None => self.placeholder_floor(&screen.corners)?,
+        };
         let material_of = |mesh: &ImportedMesh| mesh.material.and_then(|i| self.materials.get(i));
         let colour_of =
             |mesh: &ImportedMesh| material_of(mesh).map_or(Vec3::ONE, |m| m.base_color.truncate());
@@ -278,16 +285,16 @@ impl ImportedScene {
             layer_of_image.push((wanted, layer));
             layer
         };
-        let floor_colour = self
-            .meshes
-            .get(mirror.mesh)
+        let mirror_mesh = mirror.map(|m| m.mesh);
+        let floor_colour = mirror_mesh
+            .and_then(|i| self.meshes.get(i))
             .map_or(Vec3::splat(0.8), colour_of);
         // The mirror is the floor the renderer draws: not a solid as well.
         let objects: Vec<ImportedObject> = self
             .meshes
             .iter()
             .enumerate()
-            .filter(|&(i, m)| i != mirror.mesh && !m.indices.is_empty())
+            .filter(|&(i, m)| Some(i) != mirror_mesh && !m.indices.is_empty())
             .map(|(_, mesh)| {
                 let colour = colour_of(mesh).to_array();
                 let image = layer_of(mesh, &mut notes);
@@ -341,9 +348,9 @@ impl ImportedScene {
                 point: floor.plane().point(),
                 normal: floor.plane().normal(),
                 size: floor.half_size() * 2.0,
-                reflectivity: mirror.reflectivity,
+                reflectivity: mirror.map_or(0.0, |m| m.reflectivity),
                 color: floor_colour,
-                roughness: mirror.roughness,
+                roughness: mirror.map_or(0.0, |m| m.roughness),
                 fresnel_f0: None,
             },
             screen: Screen {
@@ -358,12 +365,35 @@ impl ImportedScene {
             camera,
             vertex_budget: (vertices as u32).clamp(1, MAX_VERTEX_BUDGET),
             imported: Some(std::sync::Arc::new(ImportedSolids { objects, images })),
+            mirror_absent: mirror.is_none(),
             ..defaults
         };
         scene
             .validate()
             .map_err(|e| ImportError::Scene(e.to_string()))?;
         Ok((scene, notes))
+    }
+}
+
+/// What the summary says of a file without a mirror.
+const NO_MIRROR: &str = "no mirror found: the scene is drawn without a reflection; name one (ImportOptions::mirrors), mark it with extras {\"mirror\": {}}, or give it a metallic material (metallic >= 0.9, roughness <= 0.5)";
+
+impl ImportedScene {
+    /// The floor of a scene without a mirror, which nothing draws: a level rectangle a metre
+    /// below everything, as wide as the scene, so that the renderer's frame is as for any.
+    fn placeholder_floor(&self, screen: &[Vec3; 4]) -> Result<Rect3, ImportError> {
+        let points = self
+            .meshes
+            .iter()
+            .flat_map(|m| m.positions.iter())
+            .chain(screen);
+        let (low, high) = points.fold(
+            (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+            |(l, h), &p| (l.min(p), h.max(p)),
+        );
+        let centre = Vec3::new((low.x + high.x) / 2.0, low.y - 1.0, (low.z + high.z) / 2.0);
+        let size = Vec2::new(high.x - low.x, high.z - low.z).max(Vec2::ONE);
+        Rect3::new(centre, Vec3::Y, size).map_err(|e| ImportError::Scene(e.to_string()))
     }
 }
 
@@ -466,9 +496,6 @@ pub enum ImportError {
     /// Nothing is marked or named as a screen.
     #[error("no screen found: name one (ImportOptions::screens), mark it with extras {{\"video\": true}}, or call it \"screen\"")]
     NoScreen,
-    /// Nothing is marked, named or made as a mirror.
-    #[error("no mirror found: name one (ImportOptions::mirrors), mark it with extras {{\"mirror\": {{}}}}, or give it a metallic material (metallic >= 0.9, roughness <= 0.5)")]
-    NoMirror,
     /// What was found makes no scene the renderer can draw (the scene's own check, which
     /// names the field).
     #[error("the scene made of the file is refused: {0}")]

@@ -173,10 +173,12 @@ impl Scene {
     pub fn meshes(&self) -> SceneMeshes {
         let mut solids = Mesh::default();
         let mut objects = Vec::new();
-        let floor = self
-            .floor_rect()
-            .map(|r| r.corners())
-            .unwrap_or([Vec3::ZERO; 4]);
+        // Without a mirror the placeholder floor is four corners at one point: no pixel.
+        let floor = match self.floor_rect() {
+            Ok(_) if self.mirror_absent => [self.floor.point; 4],
+            Ok(rect) => rect.corners(),
+            Err(_) => [Vec3::ZERO; 4],
+        };
         if let Some(imported) = &self.imported {
             for object in imported.objects.iter().filter(|o| !o.indices.is_empty()) {
                 objects.push(solids.push_object(|m| m.push_imported(object)));

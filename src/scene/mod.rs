@@ -99,6 +99,11 @@ pub struct Scene {
     /// anything). Never part of the JSON description: a scene read from JSON is the room.
     #[serde(skip)]
     pub imported: Option<std::sync::Arc<ImportedSolids>>,
+    /// A glTF file with no mirror: the scene is drawn without a reflection, `floor` is only a
+    /// placeholder (never drawn, nor traced), and every method but `none` declines the scene.
+    /// Never part of the JSON description, whose scenes always have their floor.
+    #[serde(skip)]
+    pub mirror_absent: bool,
 }
 
 /// A user's triangles in world space, one object per glTF primitive, lit by its base colour.
@@ -400,6 +405,7 @@ impl Scene {
             (a, b) => a.is_none() && b.is_none(),
         };
         same_import
+            && self.mirror_absent == other.mirror_absent
             && self.room == other.room
             && self.benches == other.benches
             && self.pillars == other.pillars

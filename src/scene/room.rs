@@ -162,6 +162,7 @@ impl Default for Scene {
             },
             vertex_budget: PAPER_VERTEX_COUNT,
             imported: None,
+            mirror_absent: false,
         }
     }
 }

@@ -249,15 +249,19 @@ impl App {
         declined
     }
 
-    /// After a new scene: a method that declines it gives way to `geometric`, and the note
-    /// says so.
+    /// After a new scene: a method that declines it gives way to `geometric`, or to `none`
+    /// where that declines it too (a scene without a mirror), and the note says so.
     fn keep_a_method_that_draws(&mut self, notes: &mut Vec<String>) {
         let method = self.renderer.method();
-        if let Some(why) = method.declines(self.renderer.scene()) {
-            self.renderer.set_method(Method::GEOMETRIC);
+        let scene = self.renderer.scene();
+        if let Some(why) = method.declines(scene) {
+            let instead = [Method::GEOMETRIC, Method::NONE]
+                .into_iter()
+                .find(|m| m.declines(scene).is_none())
+                .unwrap_or(Method::NONE);
+            self.renderer.set_method(instead);
             notes.push(format!(
-                "{method} cannot draw this scene ({why}): {} draws it",
-                Method::GEOMETRIC
+                "{method} cannot draw this scene ({why}): {instead} draws it"
             ));
         }
     }

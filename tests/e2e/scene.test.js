@@ -87,6 +87,15 @@ function showroomWithAWallMirror() {
   return [...glbOf(document, bin)];
 }
 
+/** The showroom with no mirror: both marks taken off and the wall mirror's metal made
+ * plain, so that no convention finds one. The .glb's bytes, as a list. */
+function showroomWithoutAMirror() {
+  const { document, bin } = showroomChunks();
+  for (const node of document.nodes) delete node.extras?.mirror;
+  for (const material of document.materials) material.pbrMetallicRoughness.metallicFactor = 0;
+  return [...glbOf(document, bin)];
+}
+
 /** The showroom as a .gltf beside its .bin, written under target/e2e/gltf/ (the test server
  * serves the repository): the .glb's JSON with its buffer named by URI, and its binary chunk
  * as the file. Returns the two files' bytes and the .gltf's address. */
@@ -321,6 +330,30 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     const withBroken = await canvasPixels(page, `${backend}-scene-showroom-broken-image.png`);
     // The other image still drawn (the back wall), the broken one's walls in their colour.
     assert.ok(meanDiff(withBroken, plain) > 0.3 && meanDiff(withBroken, textured) > 0.3, 'one image drawn, not the other');
+    assert.deepEqual(await errors(), []);
+  });
+
+  test('a scene without a mirror: drawn without a reflection, only none offered, the message saying how to mark one; back in the built-in room every method is', T, async () => {
+    const { page, errors } = await open(browser());
+    await drop(page, 'no-mirror.glb', showroomWithoutAMirror());
+    await page.waitForFunction(() => /Scene "no-mirror\.glb"/.test(document.getElementById('messages').textContent));
+    const said = (await messages(page)).join(' | ');
+    assert.match(said, /the video plays on "Screen main", with no mirror to reflect it;.*no mirror found: the scene is drawn without a reflection/);
+    assert.match(said, /geometric cannot draw this scene \(the scene has no mirror, so there is no reflection to draw\): none draws it/);
+    assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'none');
+    assert.equal(await page.isChecked('#method-none'), true);
+    for (const method of ['stencil', 'geometric', 'geometric-occluders']) {
+      assert.equal(await page.isDisabled(`#method-${method}`), true, `${method} is not offered`);
+    }
+    const declined = await page.evaluate(() => window.videoReflection.view.declinedMethods);
+    assert.deepEqual(new Set(Object.values(declined)), new Set(['the scene has no mirror, so there is no reflection to draw']));
+    assert.equal('none' in declined, false);
+    const drawn = await canvasPixels(page, `${backend}-scene-no-mirror.png`);
+    assert.ok(brightness(drawn).std > 20, 'the scene is drawn');
+    await page.selectOption('#scene-choice', '');
+    await page.waitForFunction(() => !/[?&]scene=/.test(location.search));
+    assert.deepEqual(await page.evaluate(() => window.videoReflection.view.declinedMethods), {});
+    assert.equal(await page.isDisabled('#method-geometric'), false);
     assert.deepEqual(await errors(), []);
   });
 
