@@ -798,14 +798,19 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
         materials: vec![metal(0.0)],
         ..GlbScene::default()
     };
-    let (no_poster, mut files_p) = gltf_with(json!({}));
-    files_p.remove("poster.png");
-    let (no_image, files_n) = gltf_with(json!({ "images": [] }));
+    let (no_image_file, files_p) = with_a_textured_wall(json!({ "uri": "wall.png" }), 1);
+    let (no_image, files_n) = with_a_textured_wall(json!({ "uri": "wall.png" }), 5);
     let (image_outside, files_o) =
-        gltf_with(json!({ "images": [{ "bufferView": 7, "mimeType": "image/png" }] }));
+        with_a_textured_wall(json!({ "bufferView": 7, "mimeType": "image/png" }), 1);
     let mut not_a_number = mirror_only.clone();
     not_a_number.meshes.push(wall_quad("screen", -2.0));
     not_a_number.meshes[1].positions[2].x = f32::NAN;
+    let mut bad_uv = not_a_number.clone();
+    bad_uv.meshes[1].positions[2].x = 1.0;
+    bad_uv.meshes.push(GlbMesh {
+        uvs: vec![Vec2::new(f32::NAN, 0.0); 4],
+        ..wall_quad("wall", -3.0)
+    });
     let mut far_away = mirror_only.clone();
     far_away.meshes.push(wall_quad("screen", -2.0));
     // The screen a million kilometres off: each number finite, too large to draw in f32.
@@ -865,21 +870,21 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
         ),
         (
             "a missing image",
-            no_poster,
+            no_image_file,
             &files_p,
-            "image 0 (poster.png) is not among the files given",
+            "image 1 (wall.png) is not among the files given",
         ),
         (
             "a texture of no image",
             no_image,
             &files_n,
-            "image 0: a material's base colour texture names it, and the file has no such image",
+            "image 5: a material's base colour texture names it, and the file has no such image",
         ),
         (
             "an image outside the buffers",
             image_outside,
             &files_o,
-            "image 0: buffer view 7 names no buffer of the file",
+            "image 1: buffer view 7 names no buffer of the file",
         ),
         (
             "no screen",
@@ -892,6 +897,12 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
             write_glb(&not_a_number),
             &none,
             "mesh `screen`: a position is not a finite number",
+        ),
+        (
+            "NaN texture coordinate",
+            write_glb(&bad_uv),
+            &none,
+            "mesh `wall`: a texture coordinate is not a finite number",
         ),
         (
             "far away",
@@ -908,6 +919,32 @@ fn every_bad_input_is_refused_by_name_and_nothing_panics() {
             "{what}: {error:?} does not say {expected:?}"
         );
     }
+}
+
+/// `gltf_with`'s screen and, a metre behind it, a wall whose base colour texture shows image
+/// `source` of `[the screen's poster, image]`: a drawn solid's image, which the import needs
+/// (the files hold the poster and the buffer, not `wall.png`).
+fn with_a_textured_wall(
+    image: serde_json::Value,
+    source: u64,
+) -> (Vec<u8>, HashMap<String, Vec<u8>>) {
+    gltf_with(json!({
+        "scenes": [{ "nodes": [0, 1] }],
+        "nodes": [{ "name": "panel", "mesh": 0 }, { "name": "wall", "mesh": 1, "translation": [0.0, 0.0, -1.0] }],
+        "meshes": [
+            { "primitives": [{ "attributes": { "POSITION": 0 }, "indices": 1, "material": 0 }] },
+            { "primitives": [{ "attributes": { "POSITION": 0 }, "indices": 1, "material": 1 }] },
+        ],
+        "materials": [
+            { "name": "display", "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } },
+            { "name": "plaster", "pbrMetallicRoughness": { "baseColorTexture": { "index": 1 } } },
+        ],
+        "textures": [
+            { "source": 0, "extensions": { "KHR_texture_video": { "source": 0 } } },
+            { "source": source },
+        ],
+        "images": [{ "uri": "poster.png" }, image],
+    }))
 }
 
 /// The showroom's walls carry two PNG images of the file. They are listed without the meshes
@@ -973,6 +1010,22 @@ fn base_colour_images_are_read_decoded_and_named_by_the_walls() {
         .fold(Vec2::ZERO, |m, v| m.max(Vec2::from(v.uv)));
     assert!(most.abs_diff_eq(Vec2::new(8.0, 3.5), 1e-5), "{most}");
 
+    // The images of what is not drawn are not needed: the screen's poster may be missing.
+    let (file, mut files) = gltf_with(json!({}));
+    files.remove("poster.png");
+    let imported = import_gltf(&file, &files, &ImportOptions::default()).unwrap();
+    assert!(
+        imported.images.is_empty(),
+        "the screen's poster is not drawn"
+    );
+    let (file, files) = with_a_textured_wall(json!({ "uri": "wall.png" }), 1);
+    let listed = read_images(&file, &files).unwrap();
+    assert_eq!(
+        listed.len(),
+        1,
+        "the page is given what is found, the poster"
+    );
+
     // What of a texture is not applied is said: its transform, a second set of coordinates.
     for (texture, said) in [
         (
@@ -994,6 +1047,17 @@ fn base_colour_images_are_read_decoded_and_named_by_the_walls() {
             imported.notes
         );
     }
+    let (file, files) = gltf_with(json!({
+        "samplers": [{ "wrapS": 33071 }],
+        "textures": [{ "source": 0, "sampler": 0 }],
+    }));
+    let imported = import_gltf(&file, &files, &ImportOptions::default()).unwrap();
+    let said = "material `display`: its sampler's clamped or mirrored wrapping, or nearest filtering, is not applied: it repeats, filtered linearly";
+    assert!(
+        imported.notes.iter().any(|n| n == said),
+        "{:?}",
+        imported.notes
+    );
 
     let mut imported = import_gltf(&bytes, &none, &ImportOptions::default()).unwrap();
     imported.decode_images(|_| Err("refused by the test".to_string()));

@@ -203,8 +203,8 @@ function isGlb(bytes) {
   return bytes.length >= 4 && String.fromCharCode(...bytes.subarray(0, 4)) === 'glTF';
 }
 
-/** The buffers a .gltf's JSON names by URI, data: URIs left out (images are not drawn yet,
- * so not fetched); nothing when it is not JSON (the renderer then says what is wrong). */
+/** The buffers and the images a .gltf's JSON names by URI, `{ buffers, images }`, data: URIs
+ * left out; nothing when it is not JSON (the renderer then says what is wrong). */
 function gltfUris(bytes) {
   let document;
   try {
@@ -212,48 +212,51 @@ function gltfUris(bytes) {
   } catch {
     return [];
   }
-  const listed = (key) => (Array.isArray(document?.[key]) ? document[key] : []).map((b) => b?.uri);
-  const uris = [...listed('buffers'), ...listed('images')];
-  return [...new Set(uris.filter((u) => typeof u === 'string' && !u.startsWith('data:')))];
+  const listed = (key) => {
+    const uris = (Array.isArray(document?.[key]) ? document[key] : []).map((b) => b?.uri);
+    return [...new Set(uris.filter((u) => typeof u === 'string' && !u.startsWith('data:')))];
+  };
+  return { buffers: listed('buffers'), images: listed('images') };
 }
 
-// The largest side an image is decoded at: the renderer's layers are at most this (see
-// src/scene/images.rs), so a larger photograph is shrunk by the browser as it decodes.
-const MAX_IMAGE_SIDE = 1024;
+// The renderer's layers (src/scene/images.rs): at most this side, and all of them together at
+// most this many bytes, the side halved until they fit.
+const MAX_LAYER_SIDE = 1024;
+const MAX_LAYER_BYTES = 64 << 20;
 
 /**
  * The base colour images of a glTF file, decoded by the browser as the renderer takes them:
- * `[{ index, width, height, pixels }]` (sRGB RGBA8, no colour conversion, alpha not
- * premultiplied), or `{ index, error }` for an image the browser cannot decode (its
- * materials then show their colour factor, and the summary's notes say so).
+ * `[{ index, width, height, pixels }]` (sRGB RGBA8, no colour conversion), or
+ * `{ index, error }` for an image the browser cannot decode (its materials then show their
+ * colour factor, and the summary's notes say so). One at a time, each shrunk as it is drawn
+ * to the largest side the layers can have for this many images, so that the pixels kept
+ * stay within the layers' budget however large the files' images are. Alpha is not drawn;
+ * a 2D canvas keeps colour premultiplied, so a texel of alpha 0 reads black.
  */
 async function decodeImages(App, bytes, files) {
   const listed = App.gltfImages(bytes, files);
-  return Promise.all(listed.map(async ({ index, mimeType, bytes: encoded }) => {
+  let side = MAX_LAYER_SIDE;
+  while (side > 1 && (listed.length + 1) * side * side * 4 > MAX_LAYER_BYTES) side /= 2;
+  const decoded = [];
+  for (const { index, mimeType, bytes: encoded } of listed) {
+    let bitmap;
     try {
       const blob = new Blob([encoded], mimeType ? { type: mimeType } : {});
-      const options = { colorSpaceConversion: 'none', premultiplyAlpha: 'none', imageOrientation: 'none' };
-      let bitmap = await createImageBitmap(blob, options);
-      const scale = Math.min(1, MAX_IMAGE_SIDE / Math.max(bitmap.width, bitmap.height));
-      if (scale < 1) {
-        const resized = await createImageBitmap(bitmap, {
-          ...options,
-          resizeWidth: Math.max(1, Math.round(bitmap.width * scale)),
-          resizeHeight: Math.max(1, Math.round(bitmap.height * scale)),
-          resizeQuality: 'high',
-        });
-        bitmap.close();
-        bitmap = resized;
-      }
-      const { width, height } = bitmap;
+      bitmap = await createImageBitmap(blob, { colorSpaceConversion: 'none', premultiplyAlpha: 'none', imageOrientation: 'none' });
+      const scale = Math.min(1, side / Math.max(bitmap.width, bitmap.height));
+      const width = Math.max(1, Math.round(bitmap.width * scale));
+      const height = Math.max(1, Math.round(bitmap.height * scale));
       const context = new OffscreenCanvas(width, height).getContext('2d', { willReadFrequently: true });
-      context.drawImage(bitmap, 0, 0);
-      bitmap.close();
-      return { index, width, height, pixels: context.getImageData(0, 0, width, height).data };
+      context.imageSmoothingQuality = 'high';
+      context.drawImage(bitmap, 0, 0, width, height);
+      decoded.push({ index, width, height, pixels: context.getImageData(0, 0, width, height).data });
     } catch (err) {
-      return { index, error: `the browser cannot decode it: ${errorText(err)}` };
+      decoded.push({ index, error: `the browser cannot decode it: ${errorText(err)}` });
+    } finally {
+      bitmap?.close();
     }
-  }));
+  }
+  return decoded;
 }
 
 /** The reflection methods' names, in their panel order (needs the module loaded). */
@@ -1078,9 +1081,12 @@ export class VideoReflection extends EventTarget {
       // A copy: kept for a rebuild after a loss, whatever the caller does with its buffer.
       named[uri] = got.slice();
     }
-    // A .gltf fetched from an address: the buffers it names by relative URI, from beside it.
+    // A .gltf fetched from an address: the files it names by relative URI, from beside it.
+    // A buffer that fails fails the scene; an image that fails is left out (a normal map, or
+    // the screen's poster, is not drawn; the import refuses by name a drawn one it lacks).
     if (base && !isGlb(bytes)) {
-      for (const uri of gltfUris(bytes)) {
+      const uris = gltfUris(bytes);
+      for (const uri of [...uris.buffers, ...uris.images]) {
         if (uri in named) continue;
         let address;
         try {
@@ -1088,7 +1094,11 @@ export class VideoReflection extends EventTarget {
         } catch {
           throw inputError(`the scene names the file ${shown(uri)}, which is no address`);
         }
-        named[uri] = await fetchBytes(address, `the scene's file ${shown(uri)}`);
+        try {
+          named[uri] = await fetchBytes(address, `the scene's file ${shown(uri)}`);
+        } catch (err) {
+          if (uris.buffers.includes(uri)) throw err;
+        }
       }
     }
     const images = await decodeImages(this.#App, bytes, named);

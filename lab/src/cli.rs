@@ -35,13 +35,29 @@ pub fn read_gltf_scene(
         let document: serde_json::Value = serde_json::from_slice(&bytes)
             .map_err(|e| format!("{}: not glTF JSON: {e}", path.display()))?;
         let folder = path.parent().unwrap_or(std::path::Path::new("."));
-        let buffers = document["buffers"].as_array().into_iter().flatten();
-        let images = document["images"].as_array().into_iter().flatten();
-        for uri in buffers.chain(images).filter_map(|b| b["uri"].as_str()) {
-            if !uri.starts_with("data:") {
-                // As exporters write it: `My%20Scene.bin` is the file "My Scene.bin".
-                let decoded = percent_encoding::percent_decode_str(uri).decode_utf8_lossy();
-                files.insert(uri.to_string(), read(&folder.join(decoded.as_ref()))?);
+        let uris = |key: &str| {
+            let entries = document[key].as_array().into_iter().flatten();
+            let uris = entries.filter_map(|b| b["uri"].as_str());
+            uris.filter(|uri| !uri.starts_with("data:"))
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+        };
+        // As exporters write it: `My%20Scene.bin` is the file "My Scene.bin".
+        let beside = |uri: &str| {
+            folder.join(
+                percent_encoding::percent_decode_str(uri)
+                    .decode_utf8_lossy()
+                    .as_ref(),
+            )
+        };
+        for uri in uris("buffers") {
+            files.insert(uri.clone(), read(&beside(&uri))?);
+        }
+        // An image that cannot be read is left out: a normal map, or the screen's poster, is
+        // not drawn, and the import refuses by name a drawn one it lacks.
+        for uri in uris("images") {
+            if let Ok(bytes) = std::fs::read(beside(&uri)) {
+                files.insert(uri, bytes);
             }
         }
     }

@@ -139,8 +139,7 @@ impl VideoTexture {
         video
     }
 
-    /// The texture array of `layers`, every level written. Two layers at least: WebGL2 makes a
-    /// texture of one layer a plain 2D texture, which an array view cannot read.
+    /// The texture array of `layers`, every level written, in [`allocated_layers`] layers.
     fn create_base_colours(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -152,7 +151,7 @@ impl VideoTexture {
             size: wgpu::Extent3d {
                 width: side,
                 height: side,
-                depth_or_array_layers: layers.layer_count.max(2),
+                depth_or_array_layers: allocated_layers(layers.layer_count),
             },
             mip_level_count: layers.levels.len() as u32,
             sample_count: 1,
@@ -373,5 +372,36 @@ impl VideoTexture {
         );
         self.uploads += 1;
         Ok(())
+    }
+}
+
+/// The layers a texture array of `wanted` layers is made with on every backend. The GL
+/// backend (WebGL2) decides a texture's kind from its shape: one layer makes a plain 2D
+/// texture and a square of a multiple of six layers a cube map (or a cube array), which an
+/// array view cannot read. So at least two, and one more where six would divide them (at
+/// most 256 + 1 is never needed: 256 is not a multiple of six).
+pub(crate) fn allocated_layers(wanted: u32) -> u32 {
+    let layers = wanted.max(2);
+    if layers % 6 == 0 {
+        layers + 1
+    } else {
+        layers
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::allocated_layers;
+
+    #[test]
+    fn no_layer_count_is_one_the_gl_backend_makes_another_kind_of() {
+        for wanted in 1..=256 {
+            let layers = allocated_layers(wanted);
+            assert!(
+                layers >= wanted && layers >= 2 && layers % 6 != 0,
+                "{wanted}: {layers}"
+            );
+            assert!(layers <= 256, "{wanted}: {layers}, past WebGL2's 256");
+        }
     }
 }

@@ -124,7 +124,8 @@ pub struct ImportedImage {
     pub name: String,
     /// As the file states it ("image/png", "image/jpeg"), if it does.
     pub mime_type: Option<String>,
-    /// PNG or JPEG bytes; empty where the file embeds it as a data: URI, which is not read.
+    /// PNG or JPEG bytes; empty only where the file embeds it as a data: URI, which is not
+    /// read (an empty image is refused).
     pub bytes: Vec<u8>,
     /// Its pixels, once the platform decoded them.
     pub decoded: Option<Rgba8Image>,
@@ -523,17 +524,33 @@ pub fn import_gltf(
     files: &HashMap<String, Vec<u8>>,
     options: &ImportOptions,
 ) -> Result<ImportedScene, ImportError> {
+    let file = readable_file(bytes, files)?;
     let FileParts {
         parts,
         materials,
-        images,
         light_direction,
         camera,
         notes,
-    } = read_file(bytes, files)?;
+    } = read_file(&file)?;
     let mut scene = classify(parts, materials, light_direction, camera, notes, options)?;
-    scene.images = images;
+    // The images of what is drawn: the solids (not the screens, whose video covers their
+    // material, nor the mirror drawn as the floor). A missing one is refused; the images
+    // of what is not drawn are not needed, present or not.
+    let floor = scene.mirrors.first().map(|m| m.mesh);
+    let drawn: Vec<usize> = (scene.meshes.iter().enumerate())
+        .filter(|&(i, _)| Some(i) != floor)
+        .filter_map(|(_, mesh)| mesh.material)
+        .filter_map(|m| scene.materials.get(m)?.base_color_image)
+        .collect();
+    scene.images = base_colour_images(&file, &drawn, Missing::Refused)?;
     Ok(scene)
+}
+
+/// What [`base_colour_images`] does with an image it cannot find.
+#[derive(PartialEq)]
+enum Missing {
+    Refused,
+    Skipped,
 }
 
 /// Every triangle primitive of the file's scene in world space, in the file's order (depth
@@ -542,7 +559,7 @@ pub fn read_triangles(
     bytes: &[u8],
     files: &HashMap<String, Vec<u8>>,
 ) -> Result<Vec<ImportedMesh>, ImportError> {
-    Ok(read_file(bytes, files)?
+    Ok(read_file(&readable_file(bytes, files)?)?
         .parts
         .into_iter()
         .map(|p| p.mesh)
@@ -553,20 +570,24 @@ pub fn read_triangles(
 struct FileParts {
     parts: Vec<Part>,
     materials: Vec<ImportedMaterial>,
-    images: Vec<ImportedImage>,
     light_direction: Option<Vec3>,
     camera: Option<ImportedCamera>,
     notes: Vec<String>,
 }
 
-/// The base colour images of a file, encoded, without reading its meshes: what a page
-/// decodes before it imports the file ([`ImportedScene::decode_images`]).
+/// The base colour images of a file's materials, encoded, without reading its meshes: what a
+/// page decodes before it imports the file ([`ImportedScene::decode_images`]). One that is
+/// missing is left out here: the import refuses it by name if it is drawn.
 pub fn read_images(
     bytes: &[u8],
     files: &HashMap<String, Vec<u8>>,
 ) -> Result<Vec<ImportedImage>, ImportError> {
     let file = readable_file(bytes, files)?;
-    base_colour_images(&file, &imported_materials(&file))
+    let named: Vec<usize> = imported_materials(&file)
+        .iter()
+        .filter_map(|m| m.base_color_image)
+        .collect();
+    base_colour_images(&file, &named, Missing::Skipped)
 }
 
 /// The file parsed, unless it requires an extension that is not read.
@@ -600,11 +621,9 @@ fn imported_materials(file: &GltfFile<'_>) -> Vec<ImportedMaterial> {
         .collect()
 }
 
-fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts, ImportError> {
-    let file = readable_file(bytes, files)?;
+fn read_file(file: &GltfFile<'_>) -> Result<FileParts, ImportError> {
     let file_materials = file.materials();
-    let materials = imported_materials(&file);
-    let images = base_colour_images(&file, &materials)?;
+    let materials = imported_materials(file);
     let mut notes: Vec<String> = file_materials
         .iter()
         .zip(&materials)
@@ -705,7 +724,7 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
                 });
             }
             parts.push(Part {
-                mesh: read_primitive(&file, primitive, world, name)?,
+                mesh: read_primitive(file, primitive, world, name)?,
                 names,
                 extras_video,
                 extras_mirror,
@@ -717,31 +736,40 @@ fn read_file(bytes: &[u8], files: &HashMap<String, Vec<u8>>) -> Result<FileParts
     Ok(FileParts {
         parts,
         materials,
-        images,
         light_direction,
         camera,
         notes,
     })
 }
 
-/// The images `materials` use as base colour (a file's other images, normal maps and the
-/// like, are not drawn), their bytes out of the file or the files given.
+/// The images of `wanted` (indices into the file's images: base colour images; a file's
+/// other images, normal maps and the like, are not drawn), their bytes out of the file or
+/// the files given, in the file's order. One not found is refused by name, or left out.
 fn base_colour_images(
     file: &GltfFile<'_>,
-    materials: &[ImportedMaterial],
+    wanted: &[usize],
+    missing: Missing,
 ) -> Result<Vec<ImportedImage>, ImportError> {
-    let named = || materials.iter().filter_map(|m| m.base_color_image);
     let mut images: Vec<ImportedImage> = Vec::new();
     let mut total = 0_usize;
     for (index, image) in file.images().into_iter().enumerate() {
-        if !named().any(|i| i == index) {
+        if !wanted.contains(&index) {
             continue;
         }
-        let bytes = match image.bytes {
-            ImageBytes::Found(bytes) => bytes.to_vec(),
-            ImageBytes::DataUri => Vec::new(),
-            ImageBytes::Missing(uri) => return Err(ImportError::MissingImage { index, uri }),
-            ImageBytes::Broken(why) => return Err(ImportError::BadImage { index, why }),
+        let found = match image.bytes {
+            ImageBytes::Found([]) => Err(ImportError::BadImage {
+                index,
+                why: "its bytes are empty".into(),
+            }),
+            ImageBytes::Found(bytes) => Ok(bytes.to_vec()),
+            ImageBytes::DataUri => Ok(Vec::new()),
+            ImageBytes::Missing(uri) => Err(ImportError::MissingImage { index, uri }),
+            ImageBytes::Broken(why) => Err(ImportError::BadImage { index, why }),
+        };
+        let bytes = match (found, &missing) {
+            (Ok(bytes), _) => bytes,
+            (Err(error), Missing::Refused) => return Err(error),
+            (Err(_), Missing::Skipped) => continue,
         };
         total += bytes.len();
         if total > MAX_IMAGE_FILE_BYTES {
@@ -761,9 +789,12 @@ fn base_colour_images(
             decoded: None,
         });
     }
-    if let Some(missing) = named().find(|&i| !images.iter().any(|image| image.index == i)) {
+    let absent = wanted
+        .iter()
+        .find(|&&i| !images.iter().any(|image| image.index == i));
+    if let (Some(&index), Missing::Refused) = (absent, missing) {
         return Err(ImportError::BadImage {
-            index: missing,
+            index,
             why: "a material's base colour texture names it, and the file has no such image".into(),
         });
     }
@@ -992,6 +1023,9 @@ fn read_primitive(
             .collect(),
         None => vec![Vec2::ZERO; positions.len()],
     };
+    if uvs.iter().any(|uv| !uv.is_finite()) {
+        return Err(bad("a texture coordinate is not a finite number"));
+    }
     if normals.len() != positions.len() || uvs.len() != positions.len() {
         return Err(bad(
             "its normals or texture coordinates are not one per vertex",

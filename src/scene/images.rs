@@ -34,7 +34,10 @@ impl std::fmt::Debug for Rgba8Image {
 impl Rgba8Image {
     /// `None` unless `pixels` holds `width * height` RGBA texels and neither side is zero.
     pub fn new(width: u32, height: u32, pixels: Vec<u8>) -> Option<Self> {
-        let fits = width > 0 && height > 0 && pixels.len() == 4 * width as usize * height as usize;
+        let needed = (width as usize)
+            .checked_mul(height as usize)
+            .and_then(|texels| texels.checked_mul(4));
+        let fits = width > 0 && height > 0 && needed == Some(pixels.len());
         fits.then_some(Self {
             width,
             height,
@@ -111,7 +114,8 @@ impl BaseColourLayers {
                 srgb_to_linear(t[2]),
             )
         };
-        let p = uv * side as f32 - 0.5;
+        // Repeating: only the fraction matters, and a large coordinate stays in range.
+        let p = (uv - uv.floor()) * side as f32 - 0.5;
         let base = p.floor();
         let f = p - base;
         let (x, y) = (base.x as i64, base.y as i64);

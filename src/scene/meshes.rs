@@ -10,7 +10,7 @@ use glam::Vec3;
 use super::{Bench, ImportedObject, Pillar, Scene};
 use crate::geometry::Aabb;
 
-/// A vertex of the lit meshes; mirrors `MeshVertex` in `shaders/common.wgsl`.
+/// A vertex of the lit meshes; mirrors `SolidIn` in `shaders/scene.wgsl`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct MeshVertex {

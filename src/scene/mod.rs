@@ -419,9 +419,12 @@ impl Scene {
 impl Scene {
     /// The four reflection points R_i of the screen's corners (unclipped, in the corners'
     /// order) projected into a `size` pixel image (x right, y down, origin top-left); `None`
-    /// when there is no reflection (the eye on or below the floor, a corner below it) or a
+    /// when there is no reflection (no mirror, the eye on or below the floor, a corner below it) or a
     /// point lies behind the eye.
     pub fn reflection_corners_px(&self, size: Vec2) -> Option<[Vec2; 4]> {
+        if self.mirror_absent {
+            return None;
+        }
         let floor = self.floor_rect().ok()?;
         let corners = reflection_corners(floor.plane(), self.camera.eye, &self.screen.corners)?;
         let px = corners.map(|r| self.camera.project_to_pixels(r, size));

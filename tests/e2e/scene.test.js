@@ -320,6 +320,21 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     // Natively the images change the walls' pixels by 11 on average, about half the view.
     assert.ok(images > 2, `the images show (mean difference ${images.toFixed(3)})`);
 
+    // Five images, six layers with the white one: a square texture of six layers is a cube
+    // map to WebGL2 unless the renderer makes it otherwise (src/render/video.rs).
+    const five = structuredClone(document);
+    for (const material of five.materials.filter((m) => /stands|ball|bench/.test(m.name))) {
+      five.images.push({ ...five.images[1] });
+      five.textures.push({ source: five.images.length - 1, sampler: 0 });
+      material.pbrMetallicRoughness.baseColorTexture = { index: five.textures.length - 1 };
+    }
+    assert.equal(five.images.length, 5);
+    assert.deepEqual((await load([...glbOf(five, bin)])).filter((n) => /image/.test(n)), [], 'five images drawn');
+    await waitFrames(page, 3);
+    const withFive = await canvasPixels(page, `${backend}-scene-showroom-five-images.png`);
+    assert.ok(meanDiff(withFive, textured) > 0.3, 'the stands, ball and bench show the tiles');
+    assert.ok(meanDiff(withFive, plain) > images, 'and the walls their images still');
+
     // The first image's bytes zeroed: not a PNG any more.
     const broken = Buffer.from(bin);
     const view = document.bufferViews[document.images[0].bufferView];

@@ -329,12 +329,28 @@ impl<'a> GltfFile<'a> {
                         .is_some_and(|t| t != 0)
                     {
                         Some("it reads a second set of texture coordinates; the first is used")
+                    } else if texture.is_some_and(|t| self.sampler_is_not_ours(&t["sampler"])) {
+                        Some("its sampler's clamped or mirrored wrapping, or nearest filtering, is not applied: it repeats, filtered linearly")
                     } else {
                         None
                     },
                 }
             })
             .collect()
+    }
+
+    /// Whether the texture sampler `sampler` (an index, or none: glTF's default) wraps other
+    /// than by repeating or magnifies to the nearest texel, which the renderer does not.
+    fn sampler_is_not_ours(&self, sampler: &Value) -> bool {
+        const REPEAT: u64 = 10497;
+        const NEAREST: u64 = 9728;
+        let Some(s) = index(sampler).map(|s| &self.doc["samplers"][s]) else {
+            return false;
+        };
+        let wraps_otherwise = |w: &Value| w.as_u64().is_some_and(|w| w != REPEAT);
+        wraps_otherwise(&s["wrapS"])
+            || wraps_otherwise(&s["wrapT"])
+            || s["magFilter"].as_u64() == Some(NEAREST)
     }
 
     /// A perspective camera's `(yfov, znear, zfar)`; `None` for an orthographic one.
