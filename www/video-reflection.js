@@ -226,37 +226,98 @@ const MAX_LAYER_BYTES = 64 << 20;
 
 /**
  * The base colour images of a glTF file, decoded by the browser as the renderer takes them:
- * `[{ index, width, height, pixels }]` (sRGB RGBA8, no colour conversion), or
- * `{ index, error }` for an image the browser cannot decode (its materials then show their
- * colour factor, and the summary's notes say so). One at a time, each shrunk as it is drawn
- * to the largest side the layers can have for this many images, so that the pixels kept
- * stay within the layers' budget however large the files' images are. Alpha is not drawn;
- * a 2D canvas keeps colour premultiplied, so a texel of alpha 0 reads black.
+ * `[{ index, width, height, pixels }]` (sRGB RGBA8, no colour conversion, the colour of every
+ * texel as the file has it whatever its alpha), or `{ index, error }` for an image the browser
+ * cannot decode (its materials then show their colour factor, and the summary's notes say
+ * so). One at a time, each shrunk as it is decoded to the largest side the layers can have
+ * for this many images, so that the pixels kept stay within the layers' budget however large
+ * the files' images are.
  */
 async function decodeImages(App, bytes, files) {
   const listed = App.gltfImages(bytes, files);
   let side = MAX_LAYER_SIDE;
   while (side > 1 && (listed.length + 1) * side * side * 4 > MAX_LAYER_BYTES) side /= 2;
+  const reader = texelReader();
   const decoded = [];
-  for (const { index, mimeType, bytes: encoded } of listed) {
-    let bitmap;
-    try {
-      const blob = new Blob([encoded], mimeType ? { type: mimeType } : {});
-      bitmap = await createImageBitmap(blob, { colorSpaceConversion: 'none', premultiplyAlpha: 'none', imageOrientation: 'none' });
-      const scale = Math.min(1, side / Math.max(bitmap.width, bitmap.height));
-      const width = Math.max(1, Math.round(bitmap.width * scale));
-      const height = Math.max(1, Math.round(bitmap.height * scale));
-      const context = new OffscreenCanvas(width, height).getContext('2d', { willReadFrequently: true });
-      context.imageSmoothingQuality = 'high';
-      context.drawImage(bitmap, 0, 0, width, height);
-      decoded.push({ index, width, height, pixels: context.getImageData(0, 0, width, height).data });
-    } catch (err) {
-      decoded.push({ index, error: `the browser cannot decode it: ${errorText(err)}` });
-    } finally {
-      bitmap?.close();
+  const options = { colorSpaceConversion: 'none', premultiplyAlpha: 'none', imageOrientation: 'none' };
+  try {
+    for (const { index, mimeType, bytes: encoded } of listed) {
+      let bitmap;
+      try {
+        bitmap = await createImageBitmap(new Blob([encoded], mimeType ? { type: mimeType } : {}), options);
+        const scale = side / Math.max(bitmap.width, bitmap.height);
+        if (scale < 1) {
+          const full = bitmap;
+          bitmap = await createImageBitmap(full, {
+            ...options,
+            resizeWidth: Math.max(1, Math.round(full.width * scale)),
+            resizeHeight: Math.max(1, Math.round(full.height * scale)),
+            resizeQuality: 'high',
+          });
+          full.close();
+        }
+        decoded.push({ index, width: bitmap.width, height: bitmap.height, pixels: reader.read(bitmap) });
+      } catch (err) {
+        decoded.push({ index, error: `the browser cannot decode it: ${errorText(err)}` });
+      } finally {
+        bitmap?.close();
+      }
     }
+  } finally {
+    reader.close();
   }
   return decoded;
+}
+
+/**
+ * Reads a bitmap's texels, rows top first. Through a WebGL2 texture read back, which keeps
+ * the colour of a texel whose alpha is 0 (the renderer draws no alpha, so such a texel shows
+ * its colour, as natively); a 2D canvas, where WebGL2 is missing, keeps its colour
+ * premultiplied and would give it black.
+ */
+function texelReader() {
+  let gl = null;
+  try {
+    gl = new OffscreenCanvas(1, 1).getContext('webgl2');
+  } catch {
+    // no WebGL2: the canvas below
+  }
+  const viaWebGl = (bitmap) => {
+    const { width, height } = bitmap;
+    const texture = gl.createTexture();
+    const framebuffer = gl.createFramebuffer();
+    try {
+      gl.bindTexture(gl.TEXTURE_2D, texture);
+      gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
+      gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
+      gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+      gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, gl.RGBA, gl.UNSIGNED_BYTE, bitmap);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
+      if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE) return null;
+      // The texture's first row (the image's top) is the framebuffer's row 0, read first.
+      const pixels = new Uint8Array(width * height * 4);
+      gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+      return gl.getError() === gl.NO_ERROR ? pixels : null;
+    } finally {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      gl.deleteFramebuffer(framebuffer);
+      gl.deleteTexture(texture);
+    }
+  };
+  return {
+    read(bitmap) {
+      const pixels = gl && !gl.isContextLost() ? viaWebGl(bitmap) : null;
+      if (pixels) return pixels;
+      const { width, height } = bitmap;
+      const context = new OffscreenCanvas(width, height).getContext('2d', { willReadFrequently: true });
+      context.drawImage(bitmap, 0, 0);
+      return context.getImageData(0, 0, width, height).data;
+    },
+    close() {
+      gl?.getExtension('WEBGL_lose_context')?.loseContext();
+    },
+  };
 }
 
 /** The reflection methods' names, in their panel order (needs the module loaded). */

@@ -7,6 +7,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { crc32, deflateSync } from 'node:zlib';
 import path from 'node:path';
 import { brightness, canvasPixels, meanDiff, openDemo, ROOT, waitFrames } from './browser.js';
 import { closePagesAfterEach, describeEachBackend, serveRepository } from './suite.js';
@@ -85,6 +86,42 @@ function showroomWithAWallMirror() {
   const { document, bin } = showroomChunks();
   for (const node of document.nodes) if (node.name === 'floor') delete node.extras;
   return [...glbOf(document, bin)];
+}
+
+/** A PNG file of `width` x `height` RGBA8 `rgba` (rows top first), as an encoder writes one. */
+function pngOf(width, height, rgba) {
+  const chunk = (type, data) => {
+    const out = Buffer.alloc(12 + data.length);
+    out.writeUInt32BE(data.length, 0);
+    out.write(type, 4, 'latin1');
+    data.copy(out, 8);
+    out.writeUInt32BE(crc32(out.subarray(4, 8 + data.length)), 8 + data.length);
+    return out;
+  };
+  const header = Buffer.alloc(13);
+  header.writeUInt32BE(width, 0);
+  header.writeUInt32BE(height, 4);
+  header.set([8, 6, 0, 0, 0], 8); // 8 bits, RGBA, deflate, no filter choice, no interlace
+  const rows = [];
+  for (let y = 0; y < height; y += 1) rows.push(Buffer.from([0]), Buffer.from(rgba.subarray(4 * width * y, 4 * width * (y + 1))));
+  return Buffer.concat([
+    Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]),
+    chunk('IHDR', header),
+    chunk('IDAT', deflateSync(Buffer.concat(rows))),
+    chunk('IEND', Buffer.alloc(0)),
+  ]);
+}
+
+/** The showroom with its side walls' image replaced by `png`, appended to the binary chunk:
+ * the .glb's bytes, as a list. */
+function showroomWithWallImage(png) {
+  const { document, bin } = showroomChunks();
+  const offset = Math.ceil(bin.length / 4) * 4;
+  const grown = Buffer.concat([bin, Buffer.alloc(offset - bin.length), png]);
+  document.bufferViews.push({ buffer: 0, byteOffset: offset, byteLength: png.length });
+  document.images[0] = { bufferView: document.bufferViews.length - 1, mimeType: 'image/png' };
+  document.buffers[0].byteLength = grown.length;
+  return [...glbOf(document, grown)];
 }
 
 /** The showroom with no mirror: both marks taken off and the wall mirror's metal made
@@ -334,6 +371,19 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     const withFive = await canvasPixels(page, `${backend}-scene-showroom-five-images.png`);
     assert.ok(meanDiff(withFive, textured) > 0.3, 'the stands, ball and bench show the tiles');
     assert.ok(meanDiff(withFive, plain) > images, 'and the walls their images still');
+
+    // Alpha is not drawn: the side walls' image of orange above teal texels, transparent or
+    // opaque, draws the same (a 2D canvas would have read the transparent ones black). Its
+    // two rows tell its top from its bottom.
+    const texels = (alpha) => new Uint8Array([230, 120, 40, alpha, 230, 120, 40, alpha, 30, 140, 150, alpha, 30, 140, 150, alpha]);
+    await load(showroomWithWallImage(pngOf(2, 2, texels(255))));
+    await waitFrames(page, 3);
+    const opaque = await canvasPixels(page, `${backend}-scene-showroom-opaque-texels.png`);
+    await load(showroomWithWallImage(pngOf(2, 2, texels(0))));
+    await waitFrames(page, 3);
+    const transparent = await canvasPixels(page, `${backend}-scene-showroom-transparent-texels.png`);
+    assert.ok(meanDiff(opaque, textured) > 1, 'the new image shows');
+    assert.ok(meanDiff(opaque, transparent) <= SAME_PICTURE, `transparent texels keep their colour (${meanDiff(opaque, transparent).toFixed(3)})`);
 
     // The first image's bytes zeroed: not a PNG any more.
     const broken = Buffer.from(bin);
