@@ -438,8 +438,8 @@ impl Renderer {
         scene.validate()?;
         let floor = scene.floor_rect()?;
         let mut video = VideoTexture::new(device, queue);
-        if let Some(imported) = &scene.imported {
-            video.set_base_colours(device, queue, &imported.base_colour_layers());
+        if scene.imported.is_some() {
+            video.set_base_colours(device, queue, &scene.base_colour_layers());
         }
         let pipelines = ScenePipelines::new(device, target_format, video.bind_group_layout());
         let origin = render_origin(&scene);
@@ -503,12 +503,8 @@ impl Renderer {
             self.buffers = SceneBuffers::new(&self.device, &meshes);
             self.vertex_count = meshes.vertex_count();
             self.objects = meshes.objects;
-            let layers = scene.imported.as_ref().map_or_else(
-                || crate::scene::BaseColourLayers::new(&[]),
-                |imported| imported.base_colour_layers(),
-            );
             self.video
-                .set_base_colours(&self.device, &self.queue, &layers);
+                .set_base_colours(&self.device, &self.queue, &scene.base_colour_layers());
         }
         self.floor = floor;
         self.scene = scene;

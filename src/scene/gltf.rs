@@ -547,7 +547,6 @@ pub fn import_gltf(
 }
 
 /// What [`base_colour_images`] does with an image it cannot find.
-#[derive(PartialEq)]
 enum Missing {
     Refused,
     Skipped,
@@ -583,7 +582,8 @@ pub fn read_images(
     files: &HashMap<String, Vec<u8>>,
 ) -> Result<Vec<ImportedImage>, ImportError> {
     let file = readable_file(bytes, files)?;
-    let named: Vec<usize> = imported_materials(&file)
+    let named: Vec<usize> = file
+        .materials()
         .iter()
         .filter_map(|m| m.base_color_image)
         .collect();
@@ -605,8 +605,8 @@ fn readable_file<'a>(
     Ok(file)
 }
 
-fn imported_materials(file: &GltfFile<'_>) -> Vec<ImportedMaterial> {
-    file.materials()
+fn imported_materials(file_materials: &[file::Material<'_>]) -> Vec<ImportedMaterial> {
+    file_materials
         .iter()
         .enumerate()
         .map(|(i, m)| ImportedMaterial {
@@ -623,7 +623,7 @@ fn imported_materials(file: &GltfFile<'_>) -> Vec<ImportedMaterial> {
 
 fn read_file(file: &GltfFile<'_>) -> Result<FileParts, ImportError> {
     let file_materials = file.materials();
-    let materials = imported_materials(file);
+    let materials = imported_materials(&file_materials);
     let mut notes: Vec<String> = file_materials
         .iter()
         .zip(&materials)

@@ -122,6 +122,17 @@ impl ImportedSolids {
     }
 }
 
+impl Scene {
+    /// The layers of its base colour images: a user's, else the white layer alone (the
+    /// built-in room has none).
+    pub fn base_colour_layers(&self) -> BaseColourLayers {
+        self.imported.as_ref().map_or_else(
+            || BaseColourLayers::new(&[]),
+            |imported| imported.base_colour_layers(),
+        )
+    }
+}
+
 /// One object of a user's scene: at least one triangle, counter-clockwise front faces.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImportedObject {

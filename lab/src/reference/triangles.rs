@@ -50,6 +50,7 @@ impl Triangles {
     /// Every triangle of the objects that have any, numbered in order from 0.
     pub fn new(solids: &ImportedSolids) -> Self {
         let mut triangles = Vec::new();
+        let images = solids.base_colour_layers();
         let drawn = solids.objects.iter().filter(|o| !o.indices.is_empty());
         for (object, solid) in drawn.enumerate() {
             for corner in solid.indices.chunks_exact(3) {
@@ -87,15 +88,12 @@ impl Triangles {
             });
             Triangles {
                 triangles,
-                images: solids.base_colour_layers(),
+                images,
                 bvh,
             }
         }
         #[cfg(target_arch = "wasm32")]
-        Triangles {
-            triangles,
-            images: solids.base_colour_layers(),
-        }
+        Triangles { triangles, images }
     }
 
     /// The nearest front face hit at a ray distance strictly within `range`.

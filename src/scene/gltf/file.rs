@@ -472,13 +472,8 @@ impl<'a> GltfFile<'a> {
                 "accessor {accessor} has no buffer view (all zeros), which is not read"
             ));
         };
-        let view = &self.doc["bufferViews"][view_index];
-        let buffer = index(&view["buffer"])
-            .and_then(|b| self.buffers.get(b))
-            .ok_or_else(|| format!("buffer view {view_index} names no buffer of the file"))?;
-        let view_offset = view["byteOffset"].as_u64().unwrap_or(0) as usize;
-        let view_length = view["byteLength"].as_u64().unwrap_or(0) as usize;
-        let stride = view["byteStride"]
+        let view_bytes = self.buffer_view(view_index)?;
+        let stride = self.doc["bufferViews"][view_index]["byteStride"]
             .as_u64()
             .map_or(element, |s| s as usize)
             .max(element);
@@ -488,14 +483,15 @@ impl<'a> GltfFile<'a> {
         } else {
             offset + stride * (count - 1) + element
         };
-        if view_offset + view_length > buffer.len() || needed > view_length {
+        if needed > view_bytes.len() {
             return Err(format!(
-                "accessor {accessor}: its {count} elements need {needed} bytes of buffer view {view_index}, which has {view_length} (in a buffer of {})",
-                buffer.len()
+                "accessor {accessor}: its {count} elements need {needed} bytes of buffer view {view_index}, which has {}",
+                view_bytes.len()
             ));
         }
         Ok(AccessorView {
-            bytes: &buffer[view_offset + offset..view_offset + view_length],
+            // An accessor of no elements may start anywhere: it reads nothing.
+            bytes: view_bytes.get(offset..).unwrap_or_default(),
             count,
             stride,
             element,
