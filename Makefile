@@ -39,7 +39,7 @@ export WASM_BINDGEN_TEST_TIMEOUT ?= 180
 # (PROPTEST_RNG_SEED unset); a case it finds goes into the test as a case of its own.
 export PROPTEST_RNG_SEED ?= 20261221
 
-.PHONY: demo test setup setup-test setup-npm setup-e2e wasm-modules web web-lab package lint test-native test-native-swiftshader test-web test-types test-scenes scenes ltc test-e2e test-soak soak screenshots bench startup bench-quick bench-scene bench-glossy wasm-size failure-table mutants docs test-times
+.PHONY: demo test setup setup-test setup-npm setup-e2e wasm-modules web web-lab package lint test-native test-native-swiftshader test-web test-types test-scenes scenes ltc test-e2e test-soak soak screenshots bench startup bench-quick bench-scene bench-sweeps bench-glossy wasm-size failure-table mutants docs test-times
 
 ## demo: set up, build the page, serve it on http://127.0.0.1:$(PORT)
 demo: web web-lab
@@ -210,8 +210,8 @@ screenshots: setup-test
 ## bench: the full matrix (methods x resolutions x complexity x views) on the native software
 ## adapter, written to docs/bench/ (results.json, results.csv, chart.svg, table.md,
 ## methods.md), the crowded room (docs/bench/crowded/), the showroom (docs/bench/showroom/,
-## as make bench-scene), the rough floor (docs/bench/glossy/: results.json, glossy.md); the
-## release wasm's size; then in
+## as make bench-scene), the rough floor (docs/bench/glossy/: results.json, glossy.md), the
+## sweeps (as make bench-sweeps); the release wasm's size; then in
 ## headless Chromium on each backend the start-up step by step (docs/bench/startup.*), the
 ## quick matrix (docs/bench/browser.json), and three.js side by side (docs/bench/three.*). BROWSER_FRAMES:
 ## timed frames per method and browser cell (SwiftShader needs about a second per frame at
@@ -225,6 +225,7 @@ bench: setup-e2e wasm-size web-lab
 	cargo run --release -p video-reflection-lab --bin bench -- --frames $(BENCH_FRAMES) --out-dir docs/bench
 	cargo run --release -p video-reflection-lab --bin bench -- --crowded --frames $(BENCH_FRAMES) --out-dir docs/bench/crowded
 	$(MAKE) --no-print-directory bench-scene SCENE_OUT=docs/bench/showroom
+	$(MAKE) --no-print-directory bench-sweeps
 	cargo run --release -p video-reflection-lab --bin bench -- --glossy --frames $(GLOSSY_FRAMES) --out-dir docs/bench/glossy
 	node tests/e2e/startup.mjs --out docs/bench
 	node tests/e2e/bench.mjs --frames $(BROWSER_FRAMES) --out docs/bench
@@ -238,6 +239,13 @@ startup: setup-e2e web
 ## bench-quick: a few cells at 1280x1024; the last line is a JSON summary
 bench-quick: setup-test
 	cargo run --release -p video-reflection-lab --bin bench -- --quick --out-dir target/bench-quick
+
+## bench-sweeps: frame time over none's as one thing grows (1280x1024, view (b)): the scene's
+## vertices, 10,494 to 1,000,000 (docs/bench/sweep-vertices/), and its screens, 1 to 16
+## (docs/bench/sweep-screens/): results.json, table.md, chart.svg each
+bench-sweeps: setup-test
+	cargo run --release -p video-reflection-lab --bin bench -- --sweep vertices --frames $(BENCH_FRAMES) --out-dir docs/bench/sweep-vertices
+	cargo run --release -p video-reflection-lab --bin bench -- --sweep screens --frames $(BENCH_FRAMES) --out-dir docs/bench/sweep-screens
 
 ## bench-scene: every method timed and scored against the ground truth in a glTF scene of
 ## yours, `make bench-scene SCENE=their.glb` (default: the showroom), from its camera at

@@ -7,6 +7,14 @@
 // through its mirror image X'. Below the floor it would be mirrored above it; beyond the
 // screen's plane (seen from the eye's mirror image) the screen hides it: both are cut away,
 // which leaves only what stands between the screen and the floor along the line of sight.
+// The plane of the screen whose reflection this draw's occluders can hide: (n, -n.C), as
+// `View::screen_plane` has the first screen's.
+struct OccludedScreen {
+    plane: vec4<f32>,
+}
+
+@group(2) @binding(0) var<uniform> occluded_screen: OccludedScreen;
+
 struct OccluderOut {
     @location(0) colour: vec4<f32>,
     // This fragment's depth times that of the floor point it is seen in: below the floor's
@@ -23,8 +31,8 @@ fn fs_solid_occluder(in: SolidOut) -> OccluderOut {
     let d_eye = floor_distance(eye);
     let d_world = floor_distance(in.world);
     let mirrored_eye = eye - 2.0 * d_eye * n;
-    let screen_side = dot(view.screen_plane, vec4<f32>(mirrored_eye, 1.0));
-    let side = dot(view.screen_plane, vec4<f32>(in.world, 1.0));
+    let screen_side = dot(occluded_screen.plane, vec4<f32>(mirrored_eye, 1.0));
+    let side = dot(occluded_screen.plane, vec4<f32>(in.world, 1.0));
     if d_world < 0.0 || side * screen_side < 0.0 {
         discard;
     }

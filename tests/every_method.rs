@@ -253,9 +253,9 @@ const SHOWROOM_POSES: [Option<([f32; 3], [f32; 3])>; 2] =
 /// alone draw it over the stands' mirror images, and miss by more than a wrong method must
 /// (so the test sees what the stands hide). Measured 0.17-0.18 on lavapipe and 0.24-0.42 on
 /// SwiftShader for `stencil`,
-/// `texture@1` and `geometric-occluders` (bound [`EXACT_BOUND`]), 17-26 for `geometric` and
-/// `geometric-floor` (at least [`WRONG_AT_LEAST`]); the truth traced with back faces for front
-/// ones puts the exact methods at 7.8.
+/// `texture@1` and `geometric-occluders` (bound [`EXACT_BOUND`]), 17-26 for `geometric`
+/// (at least [`WRONG_AT_LEAST`]); the truth traced with back faces for front ones puts the
+/// exact methods at 7.8. `geometric-floor` declines the showroom's two screens.
 #[test]
 fn exact_methods_draw_a_gltf_scene_as_the_truth_traced_on_its_triangles() {
     let (showroom, _) = sample_scene("showroom.glb");
@@ -274,6 +274,11 @@ fn exact_methods_draw_a_gltf_scene_as_the_truth_traced_on_its_triangles() {
             .objects_hiding_the_reflection(SIZE);
         assert!(!hiding.is_empty(), "pose {i}: nothing hides the reflection");
         for (method, claim) in methods_claiming(|c| matches!(c, Claim::Exact { .. })) {
+            // The showroom has two screens, which the floor's shader cannot map.
+            if let Some(why) = method.declines(&scene) {
+                assert_eq!(method, Method::GEOMETRIC_FLOOR, "{method} declines: {why}");
+                continue;
+            }
             let (error, _) = error_against_truth(&scene, method, &format!("showroom-pose{i}"));
             if claim == (Claim::Exact { full_room: true }) {
                 if error > EXACT_BOUND {
@@ -665,10 +670,12 @@ fn a_wall_mirror_is_drawn_as_the_truth_and_declined_by_the_floor_only_method() {
             None,
             "{method}: the built-in room"
         );
+        // The paper's equations need a floor; the floor's shader maps one screen, and the
+        // showroom has two.
         let declines = method.declines(&scene);
         assert_eq!(
             declines.is_some(),
-            method == Method::GEOMETRIC_PAPER,
+            [Method::GEOMETRIC_PAPER, Method::GEOMETRIC_FLOOR].contains(&method),
             "{method} declines a wall mirror: {declines:?}"
         );
     }
@@ -681,5 +688,74 @@ fn a_wall_mirror_is_drawn_as_the_truth_and_declined_by_the_floor_only_method() {
     assert!(
         failures.is_empty(),
         "a wall mirror (images in target/test-output/): {failures:#?}"
+    );
+}
+
+/// The bare room with two more screens: a small one standing before the back wall's, low
+/// enough that their reflections overlap on the floor (where the eye sees the nearer, and
+/// the back screen's own image is hidden by it), and one on the left wall, facing across the
+/// room. The scene the several-screens claims are tested in.
+fn with_two_more_screens(mut scene: Scene) -> Scene {
+    use video_reflection::scene::Screen;
+    let standing = |x: (f32, f32), y: (f32, f32), z: f32| Screen {
+        corners: [
+            Vec3::new(x.0, y.1, z),
+            Vec3::new(x.1, y.1, z),
+            Vec3::new(x.1, y.0, z),
+            Vec3::new(x.0, y.0, z),
+        ],
+    };
+    // Seen from +x, its right is -z.
+    let (x, top, bottom) = (-scene.room.width / 2.0 + 0.02, 2.5, 1.0);
+    let side = Screen {
+        corners: [
+            Vec3::new(x, top, -2.0),
+            Vec3::new(x, top, -5.0),
+            Vec3::new(x, bottom, -5.0),
+            Vec3::new(x, bottom, -2.0),
+        ],
+    };
+    scene.other_screens = vec![standing((-1.0, 1.5), (0.4, 1.6), -4.0), side];
+    scene
+}
+
+/// Several screens: every method that claims the exact mirror draws each screen's reflection
+/// as the truth does, the nearer screen's where two overlap, in the bare room (and the full
+/// room for those that claim it); the floor's shader declines the scene. Measured in
+/// docs/tests.md; the bound is [`EXACT_BOUND`]. Not vacuous: the back screen's reflection
+/// drawn over the small screen's where they overlap (the polygons drawn farthest first) is
+/// far above it (`make mutants`, `screens-far-first`).
+#[test]
+fn exact_methods_draw_several_screens_the_nearer_in_front_where_reflections_overlap() {
+    let mut failures = Vec::new();
+    for (method, claim) in methods_claiming(|c| matches!(c, Claim::Exact { .. })) {
+        let full_room = claim == Claim::Exact { full_room: true };
+        for (i, &(eye, look_at)) in POSES[..2].iter().enumerate() {
+            let mut rooms = vec![(
+                "bare",
+                mirror(with_two_more_screens(bare_room(eye, look_at))),
+            )];
+            if full_room {
+                rooms.push((
+                    "full",
+                    mirror(with_two_more_screens(scene_at(eye, look_at))),
+                ));
+            }
+            for (room, scene) in rooms {
+                if let Some(why) = method.declines(&scene) {
+                    assert_eq!(method, Method::GEOMETRIC_FLOOR, "{method} declines: {why}");
+                    continue;
+                }
+                let name = format!("screens-{room}-pose{i}");
+                let (error, _) = error_against_truth(&scene, method, &name);
+                if error > EXACT_BOUND {
+                    failures.push(format!("{method}, {room} room, pose {i}: {error:.3}"));
+                }
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "several screens, over {EXACT_BOUND} from the truth (images in target/test-output/): {failures:#?}"
     );
 }

@@ -272,6 +272,96 @@ fn a_screen_that_is_no_parallelogram_is_refused() {
     let mut rounded = Scene::default();
     rounded.screen.corners[2] += Vec3::new(2e-3, -1e-3, 1e-3);
     rounded.validate().unwrap();
+    // Another screen is held to the same, under its own name.
+    let mut two = Scene::default();
+    let mut other = two.screen.translated(Vec3::new(0.0, 0.0, 2.0));
+    other.corners[2].x += 0.5;
+    two.other_screens = vec![two.screen.clone(), other];
+    let error = two.validate().unwrap_err().to_string();
+    assert!(error.contains("other_screens[1].corners[2]"), "{error}");
+    two.other_screens[1].corners[2].x -= 0.5;
+    two.validate().unwrap();
+    two.other_screens[0].corners[1].x = f32::NAN;
+    let error = two.validate().unwrap_err().to_string();
+    assert!(error.contains("other_screens[0].corners[1]"), "{error}");
+}
+
+/// A scene of more screens than the geometric method's 8-bit stencil marks can tell apart
+/// is refused by name; one fewer is taken, and its JSON round-trips.
+#[test]
+fn at_most_255_screens() {
+    let mut scene = Scene::default();
+    scene.other_screens = (1..video_reflection::scene::MAX_SCREENS)
+        .map(|i| {
+            scene
+                .screen
+                .translated(Vec3::new(0.0, 0.0, 0.01 * i as f32))
+        })
+        .collect();
+    scene.validate().unwrap();
+    let back = Scene::from_json(&scene.to_json_pretty()).unwrap();
+    assert_eq!(back.other_screens, scene.other_screens);
+    scene.other_screens.push(scene.screen.clone());
+    let error = scene.validate().unwrap_err().to_string();
+    assert!(
+        error.contains("other_screens") && error.contains("255"),
+        "{error}"
+    );
+    // One screen writes no `other_screens` field: the JSON of every scene before them.
+    assert!(!Scene::default().to_json_pretty().contains("other_screens"));
+}
+
+/// The order the geometric method draws several screens' polygons in, nearest first as seen
+/// from a point: a screen wholly before another's plane comes first whatever their centroids
+/// say; side by side, the nearer centroid; crossing screens, which have no order, the nearer
+/// centroid too.
+#[test]
+fn screens_are_ordered_nearest_first_by_their_planes() {
+    use video_reflection::geometry::front_to_back;
+    let eye = Vec3::new(0.0, 1.0, 5.0);
+    // A rectangle facing +z at depth z, `half` wide, centred on x.
+    let facing = |x: f32, z: f32, half: f32| {
+        [
+            Vec3::new(x - half, 2.0, z),
+            Vec3::new(x + half, 2.0, z),
+            Vec3::new(x + half, 0.0, z),
+            Vec3::new(x - half, 0.0, z),
+        ]
+    };
+    let near_small = facing(0.0, 0.0, 0.5);
+    let far_wide = facing(0.0, -3.0, 8.0);
+    assert_eq!(front_to_back(eye, &[far_wide, near_small]), vec![1, 0]);
+    assert_eq!(front_to_back(eye, &[near_small, far_wide]), vec![0, 1]);
+    // Seen from the side, a screen wholly beyond the small one's plane whose centroid is
+    // nearer the eye than the small one's: the planes decide, not the centroids.
+    let side_eye = Vec3::new(4.0, 1.0, 5.0);
+    let beyond_but_near = facing(4.0, -0.1, 1.0);
+    let centroid = |p: &[Vec3; 4]| (p.iter().sum::<Vec3>() / 4.0).distance(side_eye);
+    assert!(centroid(&beyond_but_near) < centroid(&near_small));
+    assert_eq!(
+        front_to_back(side_eye, &[beyond_but_near, near_small]),
+        vec![1, 0]
+    );
+    // Side by side in one plane: nothing hides anything, the nearer centroid first.
+    assert_eq!(
+        front_to_back(eye, &[facing(3.0, 0.0, 0.5), facing(0.5, 0.0, 0.5)]),
+        vec![1, 0]
+    );
+    // Two screens crossing in an X: no order exists; the nearer centroid first.
+    let crossing = |tilt: f32, z: f32| {
+        [
+            Vec3::new(-1.0, 2.0, z - tilt),
+            Vec3::new(1.0, 2.0, z + tilt),
+            Vec3::new(1.0, 0.0, z + tilt),
+            Vec3::new(-1.0, 0.0, z - tilt),
+        ]
+    };
+    assert_eq!(
+        front_to_back(eye, &[crossing(1.0, -0.1), crossing(-1.0, 0.0)]),
+        vec![1, 0]
+    );
+    assert_eq!(front_to_back(eye, &[]), Vec::<usize>::new());
+    assert_eq!(front_to_back(eye, &[near_small]), vec![0]);
 }
 
 /// The floor's material is optional in the JSON: a scene written before it existed reads as a

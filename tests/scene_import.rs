@@ -342,10 +342,14 @@ fn the_showroom_has_its_screens_mirrors_and_stands() {
         .all(|s| s.found_by == FoundBy::Extras));
     let (scene, notes) = imported.to_scene().unwrap();
     let notes = notes.join("; ");
+    // Both screens are drawn; the second mirror is not yet.
     assert!(
-        notes.contains("screen `Screen side`") && notes.contains("mirror `wall mirror`"),
+        !notes.contains("screen `Screen side`") && notes.contains("mirror `wall mirror`"),
         "{notes}"
     );
+    assert_eq!(scene.screen.corners, imported.screens[0].corners);
+    assert_eq!(scene.other_screens.len(), 1);
+    assert_eq!(scene.other_screens[0].corners, imported.screens[1].corners);
     near(scene.floor.normal, Vec3::Y, "the floor mirror");
     assert!((scene.floor.reflectivity - 0.6).abs() < 1e-6);
     let solids: Vec<&str> = scene

@@ -352,6 +352,12 @@ function showScene(label) {
   writeUrl();
 }
 
+/** Names quoted and listed as a sentence does: `"a"`, `"a" and "b"`, `"a", "b" and "c"`. */
+function inWords(names) {
+  const quoted = names.map((name) => `"${name}"`);
+  return quoted.length > 1 ? `${quoted.slice(0, -1).join(', ')} and ${quoted.at(-1)}` : quoted.join('');
+}
+
 /** Draws the glTF scene `source` (an address or a File), named `label`; on failure says why and
  * keeps the scene drawn. Resolves to whether it was drawn. */
 async function loadScene(source, label, isFile) {
@@ -366,7 +372,7 @@ async function loadScene(source, label, isFile) {
     clearMessage('scene');
     const notes = summary.notes.length ? ` Left out: ${summary.notes.join('; ')}.` : '';
     const reflected = summary.mirrors.length ? `reflected in "${summary.mirrors[0]}"` : 'with no mirror to reflect it';
-    showMessage('scene', `Scene ${label}: the video plays on "${summary.screens[0]}", ${reflected}; ${summary.vertices.toLocaleString('en-US')} vertices.${notes}`, 'info');
+    showMessage('scene', `Scene ${label}: the video plays on ${inWords(summary.screens)}, ${reflected}; ${summary.vertices.toLocaleString('en-US')} vertices.${notes}`, 'info');
     showScene(label);
     return true;
   } catch (err) {

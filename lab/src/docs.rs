@@ -64,6 +64,16 @@ const PARTS: &[Part] = &[
     },
     Part {
         file: "README.md",
+        name: "sweep-vertices",
+        write: |root| Ok(sweep_table(&read_json(&root.join(SWEEP_VERTICES))?)),
+    },
+    Part {
+        file: "README.md",
+        name: "sweep-screens",
+        write: |root| Ok(sweep_table(&read_json(&root.join(SWEEP_SCREENS))?)),
+    },
+    Part {
+        file: "README.md",
         name: "glossy-cost",
         write: |root| glossy_cost_table(&glossy_results(root, QUICK_GLOSSY)?),
     },
@@ -280,7 +290,7 @@ fn wasm_size_table(size: &WasmSizes) -> String {
 }
 
 /// `n` with commas between thousands, as the tables write vertex counts ("10,494").
-fn thousands(n: impl Into<u64>) -> String {
+pub(crate) fn thousands(n: impl Into<u64>) -> String {
     let digits = n.into().to_string();
     let mut out = String::new();
     for (i, digit) in digits.chars().enumerate() {
@@ -301,6 +311,23 @@ const FULL_GLOSSY: &str = "docs/bench/glossy/results.json";
 
 /// `make bench-scene`'s run in the showroom, as `make bench` writes it.
 const SHOWROOM: &str = "docs/bench/showroom/results.json";
+
+/// `make bench`'s sweeps (`bench --sweep`).
+const SWEEP_VERTICES: &str = "docs/bench/sweep-vertices/results.json";
+const SWEEP_SCREENS: &str = "docs/bench/sweep-screens/results.json";
+
+/// A sweep's table, under a line saying where it ran.
+fn sweep_table(sweep: &crate::bench::sweep::Sweep) -> String {
+    format!(
+        "Frame time over `none` at each step (median of the paired rounds, 95% interval), {} on {} cores, {}x{}, view ({}):\n\n{}",
+        sweep.adapter,
+        sweep.cpus,
+        sweep.width,
+        sweep.height,
+        sweep.view,
+        sweep.table()
+    )
+}
 
 /// A benchmark run's cells (the benchmark's own [`Cell`]), and the adapter they ran on.
 #[derive(Deserialize)]

@@ -292,8 +292,6 @@ pub fn from_scene(scene: &video_reflection::Scene) -> GlbScene {
         });
         first_vertex += object.vertex_count;
     }
-    let [tl, tr, br, bl] = meshes_of_scene.screen;
-    let facing = (bl - tl).cross(tr - tl).normalize();
     out.materials.push(GlbMaterial {
         name: "screen".to_string(),
         base_color: [1.0; 4],
@@ -301,21 +299,30 @@ pub fn from_scene(scene: &video_reflection::Scene) -> GlbScene {
         roughness: 1.0,
         base_color_image: None,
     });
-    out.meshes.push(GlbMesh {
-        name: "screen".to_string(),
-        positions: vec![tl, tr, br, bl],
-        normals: vec![facing; 4],
-        uvs: vec![
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(1.0, 1.0),
-            Vec2::new(0.0, 1.0),
-        ],
-        // Counter-clockwise seen from the front.
-        indices: vec![0, 3, 2, 0, 2, 1],
-        material: Some(out.materials.len() - 1),
-        extras: Some(json!({ "video": true })),
-    });
+    let screen_material = out.materials.len() - 1;
+    for (i, &[tl, tr, br, bl]) in meshes_of_scene.screens.iter().enumerate() {
+        let facing = (bl - tl).cross(tr - tl).normalize();
+        out.meshes.push(GlbMesh {
+            // The first keeps the name it always had.
+            name: if i == 0 {
+                "screen".to_string()
+            } else {
+                format!("screen {i}")
+            },
+            positions: vec![tl, tr, br, bl],
+            normals: vec![facing; 4],
+            uvs: vec![
+                Vec2::new(0.0, 0.0),
+                Vec2::new(1.0, 0.0),
+                Vec2::new(1.0, 1.0),
+                Vec2::new(0.0, 1.0),
+            ],
+            // Counter-clockwise seen from the front.
+            indices: vec![0, 3, 2, 0, 2, 1],
+            material: Some(screen_material),
+            extras: Some(json!({ "video": true })),
+        });
+    }
     let floor = &scene.floor;
     out.materials.push(GlbMaterial {
         name: "floor".to_string(),

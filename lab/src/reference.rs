@@ -74,7 +74,8 @@ enum Shape {
 #[derive(Debug, Clone, Copy)]
 enum Surface {
     Lit(Vec3),
-    Screen,
+    /// The screen of that index in [`Scene::screens`]' order.
+    Screen(usize),
 }
 
 struct Hit {
@@ -94,6 +95,8 @@ pub struct ReferenceScene<'a> {
     shapes: Vec<(Shape, Surface, Option<usize>)>,
     /// A glTF scene's triangles, drawn instead of the room's walls, benches and pillars.
     triangles: Option<Triangles>,
+    /// Every screen's shape, in [`Scene::screens`]' order (also among `shapes`).
+    screens: Vec<Shape>,
     light: Vec3,
 }
 
@@ -138,28 +141,37 @@ impl<'a> ReferenceScene<'a> {
             }
         }
         // Top-left, bottom-left, top-right: the front (u x v) faces the viewer.
-        let [tl, tr, _, bl] = scene.screen.corners;
-        shapes.push((
-            Shape::Quad {
-                corner: tl,
-                edge_u: bl - tl,
-                edge_v: tr - tl,
-            },
-            Surface::Screen,
-            None,
-        ));
+        let screens: Vec<Shape> = scene
+            .screens()
+            .map(|screen| {
+                let [tl, tr, _, bl] = screen.corners;
+                Shape::Quad {
+                    corner: tl,
+                    edge_u: bl - tl,
+                    edge_v: tr - tl,
+                }
+            })
+            .collect();
+        for (i, &screen) in screens.iter().enumerate() {
+            shapes.push((screen, Surface::Screen(i), None));
+        }
         Ok(Self {
             scene,
             floor,
             shapes,
             triangles,
+            screens,
             light: scene.light.direction.normalize_or(Vec3::Y),
         })
     }
 
-    /// The screen: always the last shape.
-    fn screen_shape(&self) -> Shape {
-        self.shapes.last().expect("the screen is always there").0
+    /// The nearest screen a ray meets, as (distance, its index), whatever else is in the way.
+    fn screen_hit(&self, origin: Vec3, direction: Vec3) -> Option<(f32, usize)> {
+        self.screens
+            .iter()
+            .enumerate()
+            .filter_map(|(i, &screen)| intersect(screen, origin, direction).map(|(d, _)| (d, i)))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
     }
 
     fn lit(&self, albedo: Vec3, normal: Vec3) -> Vec3 {
@@ -173,8 +185,10 @@ impl<'a> ReferenceScene<'a> {
         self.scene.floor.color * (0.8 + 0.2 * checker)
     }
 
-    fn screen_uv(&self, point: Vec3) -> Vec2 {
-        let [tl, tr, _, bl] = self.scene.screen.corners;
+    /// Where `point` is on screen `screen`'s video.
+    fn screen_uv(&self, screen: usize, point: Vec3) -> Vec2 {
+        let corners = self.scene.screens().nth(screen).map(|s| s.corners);
+        let [tl, tr, _, bl] = corners.expect("a screen of the scene");
         let (across, down) = (tr - tl, bl - tl);
         Vec2::new(
             (point - tl).dot(across) / across.length_squared(),
@@ -219,7 +233,7 @@ impl<'a> ReferenceScene<'a> {
     fn shade(&self, hit: &Hit, video: &VideoFrame) -> Vec3 {
         match hit.surface {
             Surface::Lit(albedo) => self.lit(albedo, hit.normal),
-            Surface::Screen => video.sample(self.screen_uv(hit.point)),
+            Surface::Screen(screen) => video.sample(self.screen_uv(screen, hit.point)),
         }
     }
 
@@ -288,15 +302,14 @@ impl<'a> ReferenceScene<'a> {
     }
 
     /// Per pixel: whether the floor is what the eye sees there, and whether the floor's
-    /// mirror direction there meets the screen (the screen's reflection, occluders ignored).
+    /// mirror direction there meets a screen (the screens' reflection, occluders ignored).
     pub fn regions(&self, size: (u32, u32)) -> Regions {
         let mut regions = Regions::default();
-        let screen = self.screen_shape();
         self.for_each_ray(size, |origin, direction, near, far| {
             let floor = self.first_seen(origin, direction, (near, far)).ok();
             let reflects_screen = floor.is_some_and(|point| {
                 let n = self.floor.plane().normal();
-                intersect(screen, point, mirrored(direction, n)).is_some()
+                self.screen_hit(point, mirrored(direction, n)).is_some()
             });
             regions.floor.push(floor.is_some());
             regions.reflection.push(reflects_screen);
@@ -312,21 +325,20 @@ impl<'a> ReferenceScene<'a> {
     }
 
     /// The objects (numbered as `SceneMeshes::objects`) whose mirror images hide part of the
-    /// screen's reflection in a `size` pixel image: at some pixel of the reflection region
+    /// screens' reflection in a `size` pixel image: at some pixel of the reflection region
     /// (see [`ReferenceScene::regions`]), the mirrored line of sight meets them before the
     /// screen.
     pub fn objects_hiding_the_reflection(
         &self,
         size: (u32, u32),
     ) -> std::collections::BTreeSet<usize> {
-        let screen = self.screen_shape();
         let n = self.floor.plane().normal();
         let mut hiding = std::collections::BTreeSet::new();
         self.for_each_ray(size, |origin, direction, near, far| {
             let floor = self.first_seen(origin, direction, (near, far)).ok();
             if let Some(point) = floor {
                 let reflected = mirrored(direction, n);
-                if intersect(screen, point, reflected).is_some() {
+                if self.screen_hit(point, reflected).is_some() {
                     let first = self.nearest(point, reflected, (1e-4, far));
                     hiding.extend(first.and_then(|hit| hit.object));
                 }
@@ -461,7 +473,6 @@ impl ReferenceScene<'_> {
         let mirror = ggx.alpha == 0.0;
         let count = if mirror { 1 } else { sampling.samples.max(1) };
         let reflectivity = self.scene.floor.reflectivity;
-        let screen = self.screen_shape();
         let (mut weight, mut light) = (0.0, Vec3::ZERO);
         let (mut screen_weight, mut screen_light) = (0.0, Vec3::ZERO);
         for i in 0..count {
@@ -483,8 +494,8 @@ impl ReferenceScene<'_> {
                 .map_or(BACKGROUND, |hit| self.shade(&hit, video));
             weight += w;
             light += seen * w;
-            if let Some((distance, _)) = intersect(screen, point, world) {
-                let on_screen = video.sample(self.screen_uv(point + world * distance));
+            if let Some((distance, screen)) = self.screen_hit(point, world) {
+                let on_screen = video.sample(self.screen_uv(screen, point + world * distance));
                 screen_weight += w;
                 screen_light += on_screen * w;
             }
@@ -502,8 +513,8 @@ impl ReferenceScene<'_> {
 pub struct GlossyImages {
     /// The scene as it is.
     pub full: Vec<u8>,
-    /// The floor reflecting the screen alone, as if the room held nothing else (so nothing
-    /// hides it either): a sample whose ray misses the screen leaves the floor its own colour.
+    /// The floor reflecting the screens alone, as if the room held nothing else (so nothing
+    /// but a nearer screen hides one): a sample whose ray misses the screen leaves the floor its own colour.
     /// This is the geometric method's model, which reflects the video and nothing else.
     pub screen_only: Vec<u8>,
 }

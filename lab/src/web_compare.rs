@@ -125,7 +125,8 @@ pub fn compare_scene(vertex_budget: u32, view: &str) -> Result<JsValue, JsError>
     set_field(&floor, "reflectivity", scene.floor.reflectivity);
     set_field(&out, "floor", floor);
 
-    let screen: js_sys::Array = meshes.screen.iter().map(|&c| triple(c)).collect();
+    // The peer draws the built-in room, whose one screen is the first.
+    let screen: js_sys::Array = meshes.screens[0].iter().map(|&c| triple(c)).collect();
     set_field(&out, "screen", screen);
     set_field(
         &out,

@@ -11,6 +11,7 @@ mod occluders;
 mod paper;
 mod plane;
 mod reflection;
+mod visibility;
 
 pub use camera::Camera;
 pub use clip::{clip_polygon, Clippable};
@@ -25,3 +26,4 @@ pub use reflection::{
     clip_to_floor, reflection_corners, reflection_point, reflection_polygon, ReflectionPolygon,
     ReflectionVertex, ScreenVertex, CORNER_UVS, MAX_REFLECTION_VERTICES,
 };
+pub use visibility::front_to_back;

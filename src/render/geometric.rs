@@ -1,7 +1,13 @@
-//! `geometric`: Lee & Lee's method. Each frame, the reflection polygon of the screen is
+//! `geometric`: Lee & Lee's method. Each frame, the reflection polygon of every screen is
 //! computed on the CPU (see `geometry::reflection_polygon`) and the current video frame is
 //! drawn on it with projective texture coordinates, blended with the floor's reflectivity.
-//! No second scene render, no stencil.
+//! No second scene render.
+//!
+//! Where two screens' reflections overlap, the eye sees the screen nearer to its own mirror
+//! image. The polygons are drawn nearest first (`geometry::front_to_back`), each marking the
+//! stencil with a value that falls from one polygon to the next, and each drawn only where
+//! the stencil holds less than its own: over the floor and the farther screens' marks, never
+//! over a nearer one's. So each pixel blends one screen's video, as the truth shows it.
 //!
 //! On a rough floor (`floor.roughness` or `floor.fresnel_f0` set) `geometric` draws the glossy
 //! reflection instead ([`super::glossy`]): the screen grown by the blur's reach, reflected, and
@@ -12,10 +18,11 @@ use bytemuck::{Pod, Zeroable};
 
 use super::glossy::GlossyPolygon;
 use super::method_spec::MethodBuild;
-use super::pipeline::{PipelineSpec, ALPHA_BLEND};
+use super::pipeline::{stencil_test, PipelineSpec, ALPHA_BLEND};
 use super::{Frame, ReflectionMethod};
 use crate::geometry::{
-    paper_reflection_polygon, reflection_polygon, ReflectionPolygon, MAX_REFLECTION_VERTICES,
+    front_to_back, paper_reflection_polygon, reflection_polygon, ReflectionPolygon,
+    MAX_REFLECTION_VERTICES,
 };
 
 /// Mirrors `ReflectionIn` in `shaders/geometric.wgsl`.
@@ -54,12 +61,24 @@ pub(crate) enum CornerSolver {
     PrintedEquations,
 }
 
+/// One screen's reflection polygon, as this frame uploaded it.
+pub(super) struct DrawnPolygon {
+    /// Which screen it reflects, in [`crate::Scene::screens`]' order.
+    pub screen: usize,
+    pub polygon: ReflectionPolygon,
+    /// The stencil value it marks, and draws over only what holds less: the nearest
+    /// polygon's is the highest.
+    pub mark: u32,
+    vertices: std::ops::Range<u32>,
+}
+
 pub(crate) struct GeometricReflection {
     corners: CornerSolver,
     mapping: TextureMapping,
     pipeline: wgpu::RenderPipeline,
     vertices: wgpu::Buffer,
-    vertex_count: u32,
+    /// This frame's polygons, nearest first, with their ranges of `vertices`.
+    polygons: Vec<DrawnPolygon>,
     target_format: wgpu::TextureFormat,
     /// Built by the first frame on a rough floor; only the exact method has one.
     glossy: Option<GlossyPolygon>,
@@ -87,17 +106,13 @@ impl GeometricReflection {
         // origin (the scene 1e5 units away in `docs/failure-cases.md`).
         spec.depth_write = false;
         spec.depth_compare = wgpu::CompareFunction::Always;
+        spec.stencil = polygon_stencil();
         Self {
             corners,
             mapping,
             pipeline: spec.build(device, shared.layout(), target_format),
-            vertices: device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("geometric: reflection polygon"),
-                size: (MAX_TRIANGLE_VERTICES * std::mem::size_of::<ReflectionVertex>()) as u64,
-                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            }),
-            vertex_count: 0,
+            vertices: polygon_buffer(device, 1),
+            polygons: Vec::new(),
             target_format,
             glossy: None,
         }
@@ -108,57 +123,87 @@ impl GeometricReflection {
         (self.corners, self.mapping) == (CornerSolver::ClosedForm, TextureMapping::Projective)
     }
 
-    /// The polygon on the CPU, uploaded before the pass; `None` when there is none.
-    pub(super) fn prepare(
-        &mut self,
-        queue: &wgpu::Queue,
-        frame: &Frame<'_>,
-    ) -> Option<ReflectionPolygon> {
-        let (camera, corners) = (&frame.scene.camera, &frame.scene.screen.corners);
-        let polygon = match self.corners {
-            CornerSolver::ClosedForm => reflection_polygon(frame.floor, camera.eye, corners),
-            CornerSolver::PrintedEquations => {
-                paper_reflection_polygon(frame.floor, camera.eye, camera.up(), corners)
-                    .ok()
-                    .flatten()
-            }
-        };
-        self.upload(queue, polygon.as_ref());
-        polygon
-    }
-
-    /// `polygon`'s triangles into the vertex buffer, mapped as this variant maps.
-    fn upload(&mut self, queue: &wgpu::Queue, polygon: Option<&ReflectionPolygon>) {
-        let triangles: Vec<ReflectionVertex> = polygon
-            .iter()
-            .flat_map(|p| p.triangles())
-            .flatten()
-            .map(|v| ReflectionVertex {
-                position: v.position.to_array(),
-                projective_uv: match self.mapping {
-                    TextureMapping::Projective => v.projective_uv,
-                    TextureMapping::Affine => v.uv().extend(1.0),
-                }
-                .to_array(),
+    /// Every screen's polygon on the CPU, uploaded before the pass, nearest first; a screen
+    /// that has none (wholly below the floor, behind the eye) is left out.
+    pub(super) fn prepare(&mut self, frame: &Frame<'_>) -> &[DrawnPolygon] {
+        let (camera, floor) = (&frame.scene.camera, frame.floor);
+        let screens: Vec<[glam::Vec3; 4]> = frame.scene.screens().map(|s| s.corners).collect();
+        let mirrored_eye = floor.plane().mirror_point(camera.eye);
+        let polygons = front_to_back(mirrored_eye, &screens)
+            .into_iter()
+            .filter_map(|screen| {
+                let corners = &screens[screen];
+                let polygon = match self.corners {
+                    CornerSolver::ClosedForm => reflection_polygon(floor, camera.eye, corners),
+                    CornerSolver::PrintedEquations => {
+                        paper_reflection_polygon(floor, camera.eye, camera.up(), corners)
+                            .ok()
+                            .flatten()
+                    }
+                };
+                polygon.map(|polygon| (screen, polygon))
             })
             .collect();
-        self.vertex_count = triangles.len() as u32;
-        if !triangles.is_empty() {
-            queue.write_buffer(&self.vertices, 0, bytemuck::cast_slice(&triangles));
-        }
+        self.upload(frame, polygons);
+        &self.polygons
     }
 
-    /// The polygon [`GeometricReflection::prepare`] uploaded, drawn by `pipeline` (one whose
-    /// vertex stage is `vs_reflection`).
+    /// The polygons the last [`GeometricReflection::prepare`] uploaded, nearest first.
+    pub(super) fn polygons(&self) -> &[DrawnPolygon] {
+        &self.polygons
+    }
+
+    /// `polygons`' triangles into the vertex buffer, mapped as this variant maps, each given
+    /// its mark: the first (the nearest) the highest.
+    fn upload(&mut self, frame: &Frame<'_>, polygons: Vec<(usize, ReflectionPolygon)>) {
+        let mut triangles: Vec<ReflectionVertex> = Vec::new();
+        self.polygons.clear();
+        let count = polygons.len() as u32;
+        for (drawn, (screen, polygon)) in polygons.into_iter().enumerate() {
+            let first = triangles.len() as u32;
+            triangles.extend(polygon.triangles().flatten().map(|v| {
+                ReflectionVertex {
+                    position: v.position.to_array(),
+                    projective_uv: match self.mapping {
+                        TextureMapping::Projective => v.projective_uv,
+                        TextureMapping::Affine => v.uv().extend(1.0),
+                    }
+                    .to_array(),
+                }
+            }));
+            self.polygons.push(DrawnPolygon {
+                screen,
+                polygon,
+                mark: count - drawn as u32,
+                vertices: first..triangles.len() as u32,
+            });
+        }
+        if triangles.is_empty() {
+            return;
+        }
+        let bytes: &[u8] = bytemuck::cast_slice(&triangles);
+        if self.vertices.size() < bytes.len() as u64 {
+            self.vertices = polygon_buffer(frame.device, self.polygons.len());
+        }
+        frame.queue.write_buffer(&self.vertices, 0, bytes);
+    }
+
+    /// The polygons [`GeometricReflection::prepare`] uploaded, nearest first, drawn by
+    /// `pipeline` (one whose vertex stage is `vs_reflection`), each with its mark as the
+    /// stencil reference.
     pub(super) fn draw_polygon(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         pipeline: &wgpu::RenderPipeline,
     ) {
-        if self.vertex_count > 0 {
-            pass.set_pipeline(pipeline);
-            pass.set_vertex_buffer(0, self.vertices.slice(..));
-            pass.draw(0..self.vertex_count, 0..1);
+        if self.polygons.is_empty() {
+            return;
+        }
+        pass.set_pipeline(pipeline);
+        pass.set_vertex_buffer(0, self.vertices.slice(..));
+        for polygon in &self.polygons {
+            pass.set_stencil_reference(polygon.mark);
+            pass.draw(polygon.vertices.clone(), 0..1);
         }
     }
 
@@ -185,7 +230,8 @@ impl GeometricReflection {
         let margin = glossy.prepare(frame, encoder);
         let grown = grown_screen(&frame.scene.screen.corners, margin);
         let polygon = reflection_polygon(frame.floor, frame.scene.camera.eye, &grown);
-        self.upload(frame.queue, polygon.as_ref());
+        // The registry keeps rough floors to scenes of one screen (the first).
+        self.upload(frame, polygon.into_iter().map(|p| (0, p)).collect());
         let glossy = self.glossy.as_ref().expect("made above");
         if frame.coarse_glossy {
             let (mut pass, coarse) = glossy.begin_coarse_pass(frame, encoder);
@@ -202,6 +248,27 @@ impl GeometricReflection {
     pub(super) fn prefilters(&self) -> u64 {
         self.glossy.as_ref().map_or(0, GlossyPolygon::prefilters)
     }
+}
+
+/// How a reflection polygon meets the stencil: drawn where the stencil holds less than its
+/// mark (the floor's 0, a farther screen's mark), and marking it there.
+pub(super) fn polygon_stencil() -> wgpu::StencilState {
+    // Passes where the reference (the mark) is greater than the stencil's value.
+    stencil_test(
+        wgpu::CompareFunction::Greater,
+        wgpu::StencilOperation::Replace,
+    )
+}
+
+/// A vertex buffer for the polygons of `screens` screens.
+fn polygon_buffer(device: &wgpu::Device, screens: usize) -> wgpu::Buffer {
+    let vertices = MAX_TRIANGLE_VERTICES * screens.max(1);
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("geometric: reflection polygons"),
+        size: (vertices * std::mem::size_of::<ReflectionVertex>()) as u64,
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
 }
 
 /// The screen's corners moved out by `margin` of its width and height each side, in its own
@@ -232,7 +299,7 @@ impl ReflectionMethod for GeometricReflection {
         if self.draws_gloss() && !frame.scene.floor.is_mirror() {
             self.encode_glossy(frame, encoder);
         } else {
-            self.prepare(frame.queue, frame);
+            self.prepare(frame);
             self.encode_prepared(frame, encoder);
         }
     }

@@ -127,7 +127,7 @@ impl ViewUniforms {
 
 /// (n, -n.C) of the screen's plane, n its front's normal (unit, or zero for a screen of no
 /// area, which the scene's validation refuses).
-fn screen_plane(corners: &[Vec3; 4]) -> glam::Vec4 {
+pub(crate) fn screen_plane(corners: &[Vec3; 4]) -> glam::Vec4 {
     let [top_left, top_right, _, bottom_left] = *corners;
     let normal = (bottom_left - top_left)
         .cross(top_right - top_left)
@@ -276,7 +276,7 @@ fn render_origin(scene: &Scene) -> Vec3 {
     (scene.floor.point / 2.0).round() * 2.0
 }
 
-/// The camera, the screen and the floor (what the uniforms and the methods read) relative to
+/// The camera, the screens and the floor (what the uniforms and the methods read) relative to
 /// `origin`; borrowed as they are when it is zero (the usual case: no copy per frame).
 fn relative_frame<'a>(scene: &'a Scene, floor: &Rect3, origin: Vec3) -> (Cow<'a, Scene>, Rect3) {
     if origin == Vec3::ZERO {
@@ -285,7 +285,10 @@ fn relative_frame<'a>(scene: &'a Scene, floor: &Rect3, origin: Vec3) -> (Cow<'a,
     let mut scene = scene.clone();
     scene.camera.eye -= origin;
     scene.camera.look_at -= origin;
-    scene.screen.corners = scene.screen.corners.map(|c| c - origin);
+    scene.screen = scene.screen.translated(-origin);
+    for screen in &mut scene.other_screens {
+        *screen = screen.translated(-origin);
+    }
     scene.floor.point -= origin;
     let floor = scene
         .floor_rect()

@@ -1,17 +1,18 @@
 //! `geometric-occluders`: the geometric method, plus the mirror images of just those objects
-//! that can hide part of the screen's reflection, drawn only inside the reflection polygon.
-//! Which objects: decided on the CPU each frame from their bounding boxes
-//! ([`crate::geometry::OccluderVolume`]); the rest of the scene is never drawn mirrored, so
-//! the cost grows with what the reflection shows, not with the scene.
+//! that can hide part of a screen's reflection, drawn only inside that screen's reflection
+//! polygon. Which objects: decided on the CPU each frame from their bounding boxes, per
+//! screen ([`crate::geometry::OccluderVolume`]); the rest of the scene is never drawn
+//! mirrored, so the cost grows with what the reflections show, not with the scene.
 //!
 //! When no object is selected the frame is the geometric method's, pass for pass. Otherwise,
 //! in the same one pass:
-//! 1. the geometric method's drawing, its polygon marking the stencil and the scene drawn
-//!    after it clearing the mark wherever it covers the floor: the mark is left on the pixels
-//!    that show the reflection;
-//! 2. the selected objects, mirrored, where the mark is, cut at the floor and at the screen's
-//!    plane. Each fragment's colour is complete, the floor it is seen in blended in
-//!    (`shaders/occluders.wgsl`), so nothing has to be drawn after them.
+//! 1. the geometric method's drawing, each screen's polygon marking the stencil with its own
+//!    mark, and the scene drawn after them clearing the marks wherever it covers the floor:
+//!    the marks are left on the pixels that show each screen's reflection;
+//! 2. per screen, its selected objects, mirrored, where its mark is, cut at the floor and at
+//!    that screen's plane (a uniform per screen, at a dynamic offset). Each fragment's colour
+//!    is complete, the floor it is seen in blended in (`shaders/occluders.wgsl`), so nothing
+//!    has to be drawn after them.
 //!
 //! Step 2 cannot test depth against what step 1 left (the floor, nearer than any mirror
 //! image), yet the occluders must hide one another. So each occluder fragment writes its
@@ -22,6 +23,8 @@
 //! `bench --quick --methods geometric-occluders`). Step 2 costs the occluders' own pixels,
 //! nothing in proportion to the floor or the polygon.
 
+use bytemuck::{Pod, Zeroable};
+
 use super::geometric::{self, CornerSolver, GeometricReflection, TextureMapping};
 use super::method_spec::MethodBuild;
 use super::pipeline::{stencil_test, PipelineSpec, ALPHA_BLEND};
@@ -29,7 +32,107 @@ use super::scene_draw::{SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{Frame, ReflectionMethod};
 use crate::geometry::OccluderVolume;
 
-const REFLECTION_MARK: u32 = 1;
+/// Mirrors `OccludedScreen` in `shaders/occluders.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct OccludedScreen {
+    /// (n, -n.C) of the screen's plane, as `View::screen_plane`.
+    plane: [f32; 4],
+}
+
+/// Each screen's plane, one uniform block each at its own dynamic offset.
+struct ScreenPlanes {
+    layout: wgpu::BindGroupLayout,
+    buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    /// Bytes from one block to the next: the device's uniform offset alignment.
+    stride: u64,
+}
+
+impl ScreenPlanes {
+    /// The group's layout, and the bytes from one screen's block to the next.
+    fn layout(device: &wgpu::Device) -> (wgpu::BindGroupLayout, u64) {
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("geometric-occluders: screen planes"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: true,
+                    min_binding_size: wgpu::BufferSize::new(
+                        std::mem::size_of::<OccludedScreen>() as u64
+                    ),
+                },
+                count: None,
+            }],
+        });
+        let alignment = device.limits().min_uniform_buffer_offset_alignment as u64;
+        let stride = (std::mem::size_of::<OccludedScreen>() as u64).next_multiple_of(alignment);
+        (layout, stride)
+    }
+
+    /// Room for `screens` planes, bound to `layout`.
+    fn with_room(
+        device: &wgpu::Device,
+        layout: wgpu::BindGroupLayout,
+        stride: u64,
+        screens: usize,
+    ) -> Self {
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("geometric-occluders: screen planes"),
+            size: stride * screens.max(1) as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("geometric-occluders: screen planes"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(std::mem::size_of::<OccludedScreen>() as u64),
+                }),
+            }],
+        });
+        Self {
+            layout,
+            buffer,
+            bind_group,
+            stride,
+        }
+    }
+
+    /// Every screen's plane written, in [`crate::Scene::screens`]' order, room made first.
+    fn write(&mut self, frame: &Frame<'_>) {
+        let screens: Vec<_> = frame.scene.screens().collect();
+        if self.buffer.size() < self.stride * screens.len() as u64 {
+            *self = Self::with_room(
+                frame.device,
+                self.layout.clone(),
+                self.stride,
+                screens.len(),
+            );
+        }
+        let mut bytes = vec![0u8; (self.stride as usize) * screens.len()];
+        for (i, screen) in screens.iter().enumerate() {
+            let block = OccludedScreen {
+                plane: super::screen_plane(&screen.corners).to_array(),
+            };
+            let start = i * self.stride as usize;
+            bytes[start..start + std::mem::size_of::<OccludedScreen>()]
+                .copy_from_slice(bytemuck::bytes_of(&block));
+        }
+        frame.queue.write_buffer(&self.buffer, 0, &bytes);
+    }
+
+    /// The dynamic offset of screen `screen`'s plane.
+    fn offset(&self, screen: usize) -> u32 {
+        (self.stride * screen as u64) as u32
+    }
+}
 
 pub(crate) struct OccluderReflection {
     geometric: GeometricReflection,
@@ -39,9 +142,10 @@ pub(crate) struct OccluderReflection {
     solid_unmarking: wgpu::RenderPipeline,
     screen_unmarking: wgpu::RenderPipeline,
     solid_occluder: wgpu::RenderPipeline,
-    /// This frame's selected objects (indices into the frame's objects), kept to reuse the
-    /// allocation.
-    selected: Vec<usize>,
+    screen_planes: ScreenPlanes,
+    /// This frame's selected objects per drawn polygon (indices into the frame's objects),
+    /// kept to reuse the allocations.
+    selected: Vec<Vec<usize>>,
 }
 
 impl OccluderReflection {
@@ -51,9 +155,14 @@ impl OccluderReflection {
             label: Some("geometric-occluders: occluders.wgsl"),
             source: wgpu::ShaderSource::Wgsl(crate::shaders::OCCLUDERS.into()),
         });
-        let pipeline = |spec: PipelineSpec| spec.build(device, shared.layout(), target_format);
+        // Every pipeline of a module takes the groups it declares (the GL backend wants them
+        // all in the layout): the screen planes are group 2.
+        let (planes_layout, stride) = ScreenPlanes::layout(device);
+        let layout = shared.layout_with(device, "geometric-occluders", &[&planes_layout]);
+        let pipeline = |spec: PipelineSpec| spec.build(device, &layout, target_format);
 
-        // As `geometric.rs` draws it (no depth test), marking where it draws.
+        // As `geometric.rs` draws it (no depth test), marking where it draws, each screen's
+        // polygon with its own mark.
         let mut marked_reflection = PipelineSpec::opaque(
             "geometric-occluders: reflection",
             &module,
@@ -64,10 +173,7 @@ impl OccluderReflection {
         marked_reflection.blend = Some(ALPHA_BLEND);
         marked_reflection.depth_write = false;
         marked_reflection.depth_compare = wgpu::CompareFunction::Always;
-        marked_reflection.stencil = stencil_test(
-            wgpu::CompareFunction::Always,
-            wgpu::StencilOperation::Replace,
-        );
+        marked_reflection.stencil = geometric::polygon_stencil();
 
         let unmarking = |label, vertex_entry, fragment_entry, layout| {
             let mut spec =
@@ -108,52 +214,71 @@ impl OccluderReflection {
                 SCREEN_LAYOUT,
             ),
             solid_occluder: pipeline(solid_occluder),
+            screen_planes: ScreenPlanes::with_room(device, planes_layout, stride, 1),
             selected: Vec::new(),
         }
     }
+}
 
-    /// The objects that can hide part of the reflection, into `self.selected`.
-    fn select(&mut self, frame: &Frame<'_>, polygon: &crate::geometry::ReflectionPolygon) {
-        let (eye, corners) = (frame.scene.camera.eye, &frame.scene.screen.corners);
-        let volume = OccluderVolume::new(frame.floor.plane(), eye, corners, polygon);
-        let objects = frame.draw.objects.iter().enumerate();
-        self.selected.clear();
-        self.selected.extend(
-            objects
+/// The objects that can hide part of each drawn polygon's reflection, into `selected`, one
+/// list per polygon; whether any was selected.
+fn select(
+    frame: &Frame<'_>,
+    polygons: &[geometric::DrawnPolygon],
+    selected: &mut Vec<Vec<usize>>,
+) -> bool {
+    let eye = frame.scene.camera.eye;
+    let screens: Vec<_> = frame.scene.screens().collect();
+    selected.resize_with(polygons.len(), Vec::new);
+    for (drawn, chosen) in polygons.iter().zip(selected.iter_mut()) {
+        let corners = &screens[drawn.screen].corners;
+        let volume = OccluderVolume::new(frame.floor.plane(), eye, corners, &drawn.polygon);
+        chosen.clear();
+        chosen.extend(
+            frame
+                .draw
+                .objects
+                .iter()
+                .enumerate()
                 .filter(|(_, o)| volume.may_hold(&o.bounds))
                 .map(|(i, _)| i),
         );
     }
+    selected[..polygons.len()]
+        .iter()
+        .any(|chosen| !chosen.is_empty())
 }
 
 impl ReflectionMethod for OccluderReflection {
     fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
-        let polygon = self.geometric.prepare(frame.queue, frame);
-        match &polygon {
-            Some(polygon) => self.select(frame, polygon),
-            None => self.selected.clear(),
-        }
-        if self.selected.is_empty() {
+        let polygons = self.geometric.prepare(frame);
+        if !select(frame, polygons, &mut self.selected) {
             self.geometric.encode_prepared(frame, encoder);
             return;
         }
+        self.screen_planes.write(frame);
         let scene = &frame.draw;
         let mut pass = frame.begin_main_pass(encoder, "geometric-occluders");
-        pass.set_stencil_reference(REFLECTION_MARK);
+        pass.set_bind_group(2, &self.screen_planes.bind_group, &[0]);
         scene.draw_floor_opaque(&mut pass);
         self.geometric
             .draw_polygon(&mut pass, &self.marked_reflection);
         pass.set_pipeline(&self.solid_unmarking);
         scene.draw_solids(&mut pass);
         pass.set_pipeline(&self.screen_unmarking);
-        scene.buffers.draw_screen(&mut pass);
+        scene.buffers.draw_screens(&mut pass);
 
         pass.set_bind_group(0, scene.mirrored_view, &[]);
         pass.set_pipeline(&self.solid_occluder);
-        let ranges = self
-            .selected
-            .iter()
-            .map(|&i| scene.objects[i].indices.clone());
-        scene.buffers.draw_solid_objects(&mut pass, ranges);
+        for (drawn, chosen) in self.geometric.polygons().iter().zip(&self.selected) {
+            if chosen.is_empty() {
+                continue;
+            }
+            let offset = self.screen_planes.offset(drawn.screen);
+            pass.set_bind_group(2, &self.screen_planes.bind_group, &[offset]);
+            pass.set_stencil_reference(drawn.mark);
+            let ranges = chosen.iter().map(|&i| scene.objects[i].indices.clone());
+            scene.buffers.draw_solid_objects(&mut pass, ranges);
+        }
     }
 }

@@ -14,9 +14,23 @@ use crate::scene::Scene;
 use geometric::{CornerSolver, GeometricReflection, TextureMapping};
 use texture::{RoughBlur, TargetSize, TextureReflection};
 
-/// A method that draws any scene of one screen and one planar mirror.
+/// A method that draws any scene of one planar mirror, with any number of screens.
 fn draws_any(_: &Scene) -> Option<&'static str> {
     None
+}
+
+/// The glossy polygon (a rough floor's) is the first screen's alone: its blur and its
+/// closed form take one screen's plane and corners.
+fn rough_floor_needs_one_screen(scene: &Scene) -> Option<&'static str> {
+    (scene.has_other_screens() && !scene.floor.is_mirror())
+        .then_some("on a rough floor it reflects one screen, and this scene has several")
+}
+
+/// The floor's fragment stage maps floor points to one screen's video coordinates.
+fn needs_one_screen(scene: &Scene) -> Option<&'static str> {
+    scene
+        .has_other_screens()
+        .then_some("it maps the floor to one screen's video, and this scene has several")
 }
 
 /// The printed equations take the plane of incidence to be the one the view's up vector
@@ -82,7 +96,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: draws_any,
+        declines: rough_floor_needs_one_screen,
         variant: None,
         build: |b| geometric(b, CornerSolver::ClosedForm, TextureMapping::Projective),
     },
@@ -94,7 +108,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: false,
-        declines: draws_any,
+        declines: needs_one_screen,
         variant: None,
         build: |b| Box::new(floor_mapped::FloorMappedReflection::new(b)),
     },

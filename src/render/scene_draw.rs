@@ -133,7 +133,9 @@ impl ScenePipelines {
 pub(crate) struct SceneBuffers {
     solid_vertices: wgpu::Buffer,
     solid_indices: wgpu::Buffer,
-    screen: wgpu::Buffer,
+    /// Every screen's two triangles.
+    screens: wgpu::Buffer,
+    screen_vertex_count: u32,
     floor: wgpu::Buffer,
 }
 
@@ -154,10 +156,16 @@ impl SceneBuffers {
             })
         };
         let uvs = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
-        let screen = SCREEN_QUAD.map(|i| ScreenVertex {
-            position: meshes.screen[i].to_array(),
-            uv: uvs[i],
-        });
+        let screens: Vec<ScreenVertex> = meshes
+            .screens
+            .iter()
+            .flat_map(|corners| {
+                SCREEN_QUAD.map(|i| ScreenVertex {
+                    position: corners[i].to_array(),
+                    uv: uvs[i],
+                })
+            })
+            .collect();
         let floor = QUAD.map(|i| meshes.floor[i].to_array());
         Self {
             solid_vertices: buffer(
@@ -170,9 +178,10 @@ impl SceneBuffers {
                 bytemuck::cast_slice(&meshes.solids.indices),
                 wgpu::BufferUsages::INDEX,
             ),
-            screen: buffer(
-                "screen",
-                bytemuck::cast_slice(&screen),
+            screen_vertex_count: screens.len() as u32,
+            screens: buffer(
+                "screens",
+                bytemuck::cast_slice(&screens),
                 wgpu::BufferUsages::VERTEX,
             ),
             floor: buffer(
@@ -196,9 +205,9 @@ impl SceneBuffers {
         }
     }
 
-    pub fn draw_screen(&self, pass: &mut wgpu::RenderPass<'_>) {
-        pass.set_vertex_buffer(0, self.screen.slice(..));
-        pass.draw(0..SCREEN_QUAD.len() as u32, 0..1);
+    pub fn draw_screens(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_vertex_buffer(0, self.screens.slice(..));
+        pass.draw(0..self.screen_vertex_count, 0..1);
     }
 
     pub fn draw_floor(&self, pass: &mut wgpu::RenderPass<'_>) {
@@ -225,12 +234,12 @@ pub(crate) struct SceneDraw<'a> {
 }
 
 impl SceneDraw<'_> {
-    /// The solids and the video screen as they are, seen through the real view.
+    /// The solids and the video screens as they are, seen through the real view.
     pub fn draw_objects(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_pipeline(&self.pipelines.solid);
         self.draw_solids(pass);
         pass.set_pipeline(&self.pipelines.screen);
-        self.buffers.draw_screen(pass);
+        self.buffers.draw_screens(pass);
     }
 
     /// The solids the real view may see, with the pipeline set.

@@ -91,7 +91,7 @@ impl ReflectionMethod for StencilReflection {
         pass.set_pipeline(&self.solid_mirrored);
         scene.draw_solids_mirrored(pass);
         pass.set_pipeline(&self.screen_mirrored);
-        scene.buffers.draw_screen(pass);
+        scene.buffers.draw_screens(pass);
 
         pass.set_bind_group(0, scene.real_view, &[]);
         pass.set_pipeline(&self.blend_floor);

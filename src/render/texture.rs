@@ -382,7 +382,7 @@ impl TextureReflection {
             .buffers
             .draw_solid_objects(&mut pass, reflection.solids.iter().cloned());
         pass.set_pipeline(screen);
-        frame.draw.buffers.draw_screen(&mut pass);
+        frame.draw.buffers.draw_screens(&mut pass);
     }
 }
 

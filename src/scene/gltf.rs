@@ -217,8 +217,9 @@ impl ImportedScene {
         }
     }
 
-    /// The scene the renderer draws, and notes on what it leaves out: the first screen and
-    /// the first mirror (one of each is drawn for now), the mirror as the floor (its material's
+    /// The scene the renderer draws, and notes on what it leaves out: every screen (the first
+    /// as [`Scene::screen`], which the default camera frames), the first mirror (one is drawn
+    /// for now) as the floor (its material's
     /// colour, its roughness and reflectivity), the file's light and camera (else the default
     /// light, and a view of the screen from its front), every other mesh as the scene's solids
     /// in its base colour. Without a mirror the scene is drawn without a reflection
@@ -230,12 +231,6 @@ impl ImportedScene {
         if mirror.is_none() {
             notes.push(NO_MIRROR.to_string());
         }
-        for other in &self.screens[1..] {
-            notes.push(format!(
-                "screen `{}`: one screen is drawn for now, `{}`",
-                other.name, screen.name
-            ));
-        }
         for (first, other) in mirror.iter().zip(self.mirrors.iter().skip(1)) {
             notes.push(format!(
                 "mirror `{}`: one mirror is drawn for now, `{}`",
@@ -244,7 +239,7 @@ impl ImportedScene {
         }
         let floor = match mirror {
             Some(mirror) => mirror_rect(mirror)?,
-            None => self.placeholder_floor(&screen.corners)?,
+            None => self.placeholder_floor()?,
         };
         let material_of = |mesh: &ImportedMesh| mesh.material.and_then(|i| self.materials.get(i));
         let colour_of =
@@ -357,6 +352,10 @@ impl ImportedScene {
             screen: Screen {
                 corners: screen.corners,
             },
+            other_screens: self.screens[1..]
+                .iter()
+                .map(|s| Screen { corners: s.corners })
+                .collect(),
             pillars: Vec::new(),
             benches: Vec::new(),
             light: Light {
@@ -382,12 +381,12 @@ const NO_MIRROR: &str = "no mirror found: the scene is drawn without a reflectio
 impl ImportedScene {
     /// The floor of a scene without a mirror, which nothing draws: a level rectangle a metre
     /// below everything, as wide as the scene, so that the renderer's frame is as for any.
-    fn placeholder_floor(&self, screen: &[Vec3; 4]) -> Result<Rect3, ImportError> {
+    fn placeholder_floor(&self) -> Result<Rect3, ImportError> {
         let points = self
             .meshes
             .iter()
             .flat_map(|m| m.positions.iter())
-            .chain(screen);
+            .chain(self.screens.iter().flat_map(|s| &s.corners));
         let (low, high) = points.fold(
             (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
             |(l, h), &p| (l.min(p), h.max(p)),

@@ -138,8 +138,9 @@ pub struct SceneMeshes {
     pub objects: Vec<SceneObject>,
     /// The floor rectangle's corners, counter-clockwise seen from above.
     pub floor: [Vec3; 4],
-    /// The screen's corners, as in [`Screen::corners`].
-    pub screen: [Vec3; 4],
+    /// Every screen's corners, as in [`super::Screen::corners`], in [`Scene::screens`]'s
+    /// order.
+    pub screens: Vec<[Vec3; 4]>,
 }
 
 impl SceneMeshes {
@@ -155,14 +156,16 @@ impl SceneMeshes {
                 object.bounds = object.bounds.translated(-origin);
             }
             self.floor = self.floor.map(|c| c - origin);
-            self.screen = self.screen.map(|c| c - origin);
+            for screen in &mut self.screens {
+                *screen = screen.map(|c| c - origin);
+            }
         }
         self
     }
 
     /// Every vertex drawn once per view: the scene's complexity.
     pub fn vertex_count(&self) -> usize {
-        self.solids.vertices.len() + self.floor.len() + self.screen.len()
+        self.solids.vertices.len() + self.floor.len() + 4 * self.screens.len()
     }
 }
 
@@ -187,7 +190,7 @@ impl Scene {
                 solids,
                 objects,
                 floor,
-                screen: self.screen.corners,
+                screens: self.screen_corners(),
             };
         }
         for wall in self.room.walls() {
@@ -208,8 +211,14 @@ impl Scene {
             solids,
             objects,
             floor,
-            screen: self.screen.corners,
+            screens: self.screen_corners(),
         }
+    }
+}
+
+impl Scene {
+    fn screen_corners(&self) -> Vec<[Vec3; 4]> {
+        self.screens().map(|s| s.corners).collect()
     }
 }
 

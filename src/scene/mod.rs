@@ -30,6 +30,9 @@ pub const PAPER_VERTEX_COUNT: u32 = 10_494;
 pub const BACKGROUND: Vec3 = Vec3::new(0.02, 0.022, 0.03);
 /// The largest magnitude of any number in a scene.
 pub const MAX_COORDINATE: f32 = 1e7;
+/// The most screens a scene may have: the geometric method tells their reflections apart by
+/// an 8-bit stencil mark each.
+pub const MAX_SCREENS: usize = 255;
 /// The largest `vertex_budget` accepted.
 pub const MAX_VERTEX_BUDGET: u32 = 4_000_000;
 
@@ -60,8 +63,13 @@ pub enum SceneError {
     /// The screen's bottom-right corner is not where the other three put it: every method
     /// maps the video onto a parallelogram (the fourth corner is top right + bottom left -
     /// top left), so any other quadrilateral would be drawn as another shape by each.
-    #[error("scene field `screen.corners[2]` (bottom right) is {off} from where the other three corners put a parallelogram's fourth ({expected:?})")]
-    ScreenNotParallelogram { off: f32, expected: [f32; 3] },
+    #[error("scene field `{screen}.corners[2]` (bottom right) is {off} from where the other three corners put a parallelogram's fourth ({expected:?})")]
+    ScreenNotParallelogram {
+        /// `screen` or `other_screens[i]`.
+        screen: String,
+        off: f32,
+        expected: [f32; 3],
+    },
     /// A plane or rectangle has no direction or no area.
     #[error("scene field `{field}`: {source}")]
     Degenerate {
@@ -85,6 +93,11 @@ pub struct Scene {
     pub room: Room,
     pub floor: Floor,
     pub screen: Screen,
+    /// More screens showing the same video (a video wall, an exhibition's stands), each drawn
+    /// and reflected as `screen` is by every method that does not decline them. `screen` stays
+    /// the first: the one a glTF file's camera frames and the page's corner readouts follow.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub other_screens: Vec<Screen>,
     #[serde(default)]
     pub pillars: Vec<Pillar>,
     #[serde(default)]
@@ -123,6 +136,16 @@ impl ImportedSolids {
 }
 
 impl Scene {
+    /// Every screen: `screen`, then `other_screens`.
+    pub fn screens(&self) -> impl Iterator<Item = &Screen> {
+        std::iter::once(&self.screen).chain(&self.other_screens)
+    }
+
+    /// Whether it has more than one screen.
+    pub fn has_other_screens(&self) -> bool {
+        !self.other_screens.is_empty()
+    }
+
     /// The layers of its base colour images: a user's, else the white layer alone (the
     /// built-in room has none).
     pub fn base_colour_layers(&self) -> BaseColourLayers {
@@ -191,6 +214,42 @@ impl Floor {
 #[serde(deny_unknown_fields)]
 pub struct Screen {
     pub corners: [Vec3; 4],
+}
+
+impl Screen {
+    /// Checks its shape (its numbers are checked with the scene's): a parallelogram of
+    /// positive area; `name` is its field in the scene (`screen`, `other_screens[1]`).
+    fn validate(&self, name: &str) -> Result<(), SceneError> {
+        let [tl, tr, br, bl] = self.corners;
+        let area = (tr - tl).cross(bl - tl).length();
+        if area <= 1e-8 {
+            return Err(SceneError::OutOfRange {
+                field: format!("{name}.corners"),
+                value: area.into(),
+                range: "a rectangle of positive area",
+            });
+        }
+        // A thousandth of the screen's size (a millimetre on a metre-wide screen): room for
+        // corners written with a few decimals, far below what would show as another shape.
+        let expected = tr + bl - tl;
+        let off = br.distance(expected);
+        let size = (tr - tl).length().max((bl - tl).length());
+        if off > 1e-3 * size {
+            return Err(SceneError::ScreenNotParallelogram {
+                screen: name.to_owned(),
+                off,
+                expected: expected.to_array(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The same screen moved by `offset`.
+    pub fn translated(&self, offset: Vec3) -> Self {
+        Self {
+            corners: self.corners.map(|c| c + offset),
+        }
+    }
 }
 
 /// One directional light and an ambient term: colour = albedo (ambient + (1 - ambient) n.l).
@@ -264,8 +323,10 @@ impl Scene {
             ("camera.far".into(), vec![self.camera.far]),
             ("camera.roll_deg".into(), vec![self.camera.roll_deg]),
         ];
-        for (i, c) in self.screen.corners.iter().enumerate() {
-            vectors.push((format!("screen.corners[{i}]"), c.to_array().into()));
+        for (name, screen) in self.named_screens() {
+            for (i, c) in screen.corners.iter().enumerate() {
+                vectors.push((format!("{name}.corners[{i}]"), c.to_array().into()));
+            }
         }
         for (i, p) in self.pillars.iter().enumerate() {
             vectors.push((format!("pillars[{i}].base"), p.base.to_array().into()));
@@ -378,26 +439,24 @@ impl Scene {
             "[1, 4000000]",
         )?;
         self.floor_rect()?;
-        let [tl, tr, br, bl] = self.screen.corners;
-        let area = (tr - tl).cross(bl - tl).length();
+        let screens = self.other_screens.len() + 1;
         in_range(
-            "screen.corners",
-            area,
-            area > 1e-8,
-            "a rectangle of positive area",
+            "other_screens",
+            screens as f32,
+            screens <= MAX_SCREENS,
+            "at most 254 other screens (255 in all)",
         )?;
-        // A thousandth of the screen's size (a millimetre on a metre-wide screen): room for
-        // corners written with a few decimals, far below what would show as another shape.
-        let expected = tr + bl - tl;
-        let off = br.distance(expected);
-        let size = (tr - tl).length().max((bl - tl).length());
-        if off > 1e-3 * size {
-            return Err(SceneError::ScreenNotParallelogram {
-                off,
-                expected: expected.to_array(),
-            });
+        for (name, screen) in self.named_screens() {
+            screen.validate(&name)?;
         }
         Ok(())
+    }
+
+    /// Every screen with the name its fields are reported under.
+    fn named_screens(&self) -> impl Iterator<Item = (String, &Screen)> {
+        let others = self.other_screens.iter().enumerate();
+        std::iter::once(("screen".to_owned(), &self.screen))
+            .chain(others.map(|(i, s)| (format!("other_screens[{i}]"), s)))
     }
 
     /// The same room without its pillars and benches: the screen, the floor and the walls,
@@ -422,6 +481,7 @@ impl Scene {
             && self.pillars == other.pillars
             && self.vertex_budget == other.vertex_budget
             && self.screen == other.screen
+            && self.other_screens == other.other_screens
             && (self.floor.point, self.floor.normal, self.floor.size)
                 == (other.floor.point, other.floor.normal, other.floor.size)
     }

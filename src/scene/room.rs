@@ -137,6 +137,7 @@ impl Default for Scene {
                     Vec3::new(-half_w, bottom, wall_z),
                 ],
             },
+            other_screens: Vec::new(),
             pillars: vec![
                 pillar(-4.5, -5.0),
                 pillar(4.5, -5.0),

@@ -249,14 +249,16 @@ impl App {
         declined
     }
 
-    /// After a new scene: a method that declines it gives way to `geometric`, or to `none`
-    /// where that declines it too (a scene without a mirror), and the note says so.
+    /// After a new scene: a method that declines it gives way to `geometric`, else to the
+    /// first in the panel's order that draws it, else to `none` (a scene without a mirror),
+    /// and the note says so.
     fn keep_a_method_that_draws(&mut self, notes: &mut Vec<String>) {
         let method = self.renderer.method();
         let scene = self.renderer.scene();
         if let Some(why) = method.declines(scene) {
-            let instead = [Method::GEOMETRIC, Method::NONE]
-                .into_iter()
+            let others = Method::all().filter(|&m| m != Method::NONE);
+            let instead = std::iter::once(Method::GEOMETRIC)
+                .chain(others)
                 .find(|m| m.declines(scene).is_none())
                 .unwrap_or(Method::NONE);
             self.renderer.set_method(instead);

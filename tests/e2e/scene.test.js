@@ -233,7 +233,7 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     // The showroom from the panel: what it draws for now, and what it leaves out, said.
     await page.selectOption('#scene-choice', 'www/scenes/showroom.glb');
     await page.waitForFunction(() => /Scene www\/scenes\/showroom\.glb/.test(document.getElementById('messages').textContent));
-    assert.match(await said(), /the video plays on "Screen main", reflected in "floor"; [\d,]+ vertices\. Left out: screen `Screen side`: one screen is drawn for now.*mirror `wall mirror`: one mirror is drawn for now/);
+    assert.match(await said(), /the video plays on "Screen main" and "Screen side", reflected in "floor"; [\d,]+ vertices\. Left out: mirror `wall mirror`: one mirror is drawn for now/);
     await page.waitForFunction(() => /[?&]scene=www%2Fscenes%2Fshowroom\.glb(&|$)/.test(location.search));
     const showroom = await canvasPixels(page, `${backend}-scene-showroom.png`);
     assert.ok(brightness(showroom).std > 20, 'the showroom is drawn');
@@ -277,6 +277,7 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.equal(refused?.kind, 'input');
     assert.match(refused.message, /geometric-paper cannot draw this scene: the paper's equations are for a floor/);
     assert.deepEqual(await page.evaluate(() => window.videoReflection.view.declinedMethods), {
+      'geometric-floor': "it maps the floor to one screen's video, and this scene has several",
       'geometric-paper': "the paper's equations are for a floor, and this scene's mirror does not face up",
     });
     const wall = await canvasPixels(page, `${backend}-scene-wall-mirror.png`);

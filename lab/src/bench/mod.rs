@@ -4,6 +4,7 @@
 
 pub mod chart;
 pub mod paired;
+pub mod sweep;
 
 pub use paired::{Ratio, Verdict};
 
@@ -64,17 +65,19 @@ pub struct Mirrored {
 }
 
 impl Mirrored {
-    /// What `geometric-occluders` mirrors in `scene`: the objects its selection keeps
-    /// (`geometry::OccluderVolume`, the same test the method runs each frame).
+    /// What `geometric-occluders` mirrors in `scene`: the objects its selection keeps for
+    /// some screen (`geometry::OccluderVolume`, the same test the method runs each frame).
     pub fn by_occluders(scene: &Scene) -> Self {
         let meshes = scene.meshes();
         let floor = scene.floor_rect().expect("a benchmark scene is valid");
-        let volume =
-            OccluderVolume::for_reflection(&floor, scene.camera.eye, &scene.screen.corners);
+        let volumes: Vec<_> = scene
+            .screens()
+            .filter_map(|s| OccluderVolume::for_reflection(&floor, scene.camera.eye, &s.corners))
+            .collect();
         let kept: Vec<_> = meshes
             .objects
             .iter()
-            .filter(|o| volume.as_ref().is_some_and(|v| v.may_hold(&o.bounds)))
+            .filter(|o| volumes.iter().any(|v| v.may_hold(&o.bounds)))
             .collect();
         Self {
             objects: kept.len(),

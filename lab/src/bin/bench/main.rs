@@ -5,6 +5,8 @@
 mod glossy;
 #[cfg(not(target_arch = "wasm32"))]
 mod run;
+#[cfg(not(target_arch = "wasm32"))]
+mod sweep;
 
 #[cfg(not(target_arch = "wasm32"))]
 use run::{bench_target, FrameLoop, View};

@@ -49,6 +49,11 @@ struct Args {
     /// A file has no bare variant, so `flip_reflection_bare` is the scene as it is.
     #[arg(long, conflicts_with_all = ["crowded", "glossy", "redraw"])]
     scene: Option<PathBuf>,
+    /// One sweep (`bench::sweep`): `vertices` (the paper's axis, one screen) or `screens`
+    /// (1 to 16, at the paper's vertex count), each step timed at 1280x1024 in view (b);
+    /// writes results.json, table.md and chart.svg.
+    #[arg(long, conflicts_with_all = ["quick", "crowded", "glossy", "scene"])]
+    sweep: Option<video_reflection_lab::bench::sweep::Axis>,
     /// Draw the chart and the tables again from `OUT_DIR/results.json`, measuring nothing.
     #[arg(long)]
     redraw: bool,
@@ -251,6 +256,14 @@ fn accuracy(
 
 fn run(args: &Args) -> Result<(), String> {
     let gpu = Gpu::new().map_err(|e| e.to_string())?;
+    if let (true, Some(_)) = (args.redraw, args.sweep) {
+        let path = args.out_dir.join("results.json");
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let sweep = serde_json::from_str(&text)
+            .map_err(|e| format!("{} is not a sweep's results: {e}", path.display()))?;
+        return crate::sweep::write(&sweep, &args.out_dir);
+    }
     if args.redraw {
         let path = args.out_dir.join("results.json");
         let text = std::fs::read_to_string(&path)
@@ -260,6 +273,9 @@ fn run(args: &Args) -> Result<(), String> {
         let cells: Vec<Cell> = serde_json::from_value(json["cells"].clone())
             .map_err(|e| format!("{}: cells: {e}", path.display()))?;
         return write_outputs(args, &gpu, &cells, &summarise(&cells));
+    }
+    if let Some(axis) = args.sweep {
+        return crate::sweep::run(&gpu, axis, args.frames, args.warmup, &args.out_dir);
     }
     if args.glossy {
         return crate::glossy::run(&gpu, args.quick, args.frames, args.warmup, &args.out_dir);
