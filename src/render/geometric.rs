@@ -3,6 +3,12 @@
 //! drawn on it with projective texture coordinates, blended with the floor's reflectivity.
 //! No second scene render.
 //!
+//! Each floor pixel is shaded once. The polygons are drawn first, before the floor, their
+//! shading the floor's own colour mixed with the video's (`fs_reflection_on_floor`); the
+//! floor is then drawn where the stencil holds no polygon's mark, so its fragments there are
+//! rejected before they are shaded. (The paper's drawing, the floor whole and the polygon
+//! blended over it, shades the polygon's pixels twice.)
+//!
 //! Where two screens' reflections overlap, the eye sees the screen nearer to its own mirror
 //! image. The polygons are drawn nearest first (`geometry::front_to_back`), each marking the
 //! stencil with a value that falls from one polygon to the next, and each drawn only where
@@ -18,7 +24,7 @@ use bytemuck::{Pod, Zeroable};
 
 use super::glossy::GlossyPolygon;
 use super::method_spec::MethodBuild;
-use super::pipeline::{stencil_test, PipelineSpec, ALPHA_BLEND};
+use super::pipeline::{stencil_test, PipelineSpec};
 use super::{Frame, ReflectionMethod};
 use crate::geometry::{
     front_to_back, paper_reflection_polygon, reflection_polygon, ReflectionPolygon,
@@ -75,7 +81,10 @@ pub(super) struct DrawnPolygon {
 pub(crate) struct GeometricReflection {
     corners: CornerSolver,
     mapping: TextureMapping,
+    /// The polygons, the floor's own colour folded into their shading.
     pipeline: wgpu::RenderPipeline,
+    /// The floor around the polygons: drawn where the stencil holds 0.
+    unmarked_floor: wgpu::RenderPipeline,
     vertices: wgpu::Buffer,
     /// This frame's polygons, nearest first, with their ranges of `vertices`.
     polygons: Vec<DrawnPolygon>,
@@ -95,22 +104,30 @@ impl GeometricReflection {
             "geometric: reflection",
             &module,
             "vs_reflection",
-            "fs_reflection",
+            "fs_reflection_on_floor",
             LAYOUT,
         );
-        spec.blend = Some(ALPHA_BLEND);
-        // The polygon lies on the floor, clipped to its rectangle, and is drawn right after
-        // the floor and before everything else: it needs no depth test at all, and the
-        // objects drawn after it cover it where they stand in front. A depth test against the
-        // coplanar floor would need a bias, and would still lose to rounding far from the
-        // origin (the scene 1e5 units away in `docs/failure-cases.md`).
-        spec.depth_write = false;
+        // The polygon lies on the floor, clipped to its rectangle, and is drawn before
+        // everything else but the floor: it needs no depth test at all, and the objects drawn
+        // after it cover it where they stand in front. A depth test against the coplanar
+        // floor would need a bias, and would still lose to rounding far from the origin (the
+        // scene 1e5 units away in `docs/failure-cases.md`). Drawn first, it writes the
+        // floor's depth itself.
         spec.depth_compare = wgpu::CompareFunction::Always;
         spec.stencil = polygon_stencil();
+        let mut floor = PipelineSpec::opaque(
+            "geometric: floor around the polygons",
+            &module,
+            "vs_floor",
+            "fs_floor",
+            super::scene_draw::FLOOR_LAYOUT,
+        );
+        floor.stencil = stencil_test(wgpu::CompareFunction::Equal, wgpu::StencilOperation::Keep);
         Self {
             corners,
             mapping,
             pipeline: spec.build(device, shared.layout(), target_format),
+            unmarked_floor: floor.build(device, shared.layout(), target_format),
             vertices: polygon_buffer(device, 1),
             polygons: Vec::new(),
             target_format,
@@ -210,9 +227,22 @@ impl GeometricReflection {
     /// The frame as this method draws it, [`GeometricReflection::prepare`] done.
     pub(super) fn encode_prepared(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let mut pass = frame.begin_main_pass(encoder, "geometric");
-        frame.draw.draw_floor_opaque(&mut pass);
         self.draw_polygon(&mut pass, &self.pipeline);
+        self.draw_floor_around_polygons(&mut pass, &frame.draw);
         frame.draw.draw_objects(&mut pass);
+    }
+
+    /// The floor where no polygon marked the stencil, after [`GeometricReflection::draw_polygon`].
+    /// Where one did, the early stencil test rejects the floor's fragments before they are
+    /// shaded: the polygon's shading has the floor's colour in it already.
+    pub(super) fn draw_floor_around_polygons(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        draw: &super::scene_draw::SceneDraw<'_>,
+    ) {
+        pass.set_stencil_reference(0);
+        pass.set_pipeline(&self.unmarked_floor);
+        draw.buffers.draw_floor(pass);
     }
 
     /// The frame on a rough floor: the chain and uniforms brought up to date, the screen grown

@@ -6,9 +6,10 @@
 //!
 //! When no object is selected the frame is the geometric method's, pass for pass. Otherwise,
 //! in the same one pass:
-//! 1. the geometric method's drawing, each screen's polygon marking the stencil with its own
-//!    mark, and the scene drawn after them clearing the marks wherever it covers the floor:
-//!    the marks are left on the pixels that show each screen's reflection;
+//! 1. the geometric method's drawing, each screen's polygon (drawn first, the floor folded
+//!    in) marking the stencil with its own mark, the floor drawn around them, and the scene
+//!    drawn after them clearing the marks wherever it covers the floor: the marks are left on
+//!    the pixels that show each screen's reflection;
 //! 2. per screen, its selected objects, mirrored, where its mark is, cut at the floor and at
 //!    that screen's plane (a uniform per screen, at a dynamic offset). Each fragment's colour
 //!    is complete, the floor it is seen in blended in (`shaders/occluders.wgsl`), so nothing
@@ -27,7 +28,7 @@ use bytemuck::{Pod, Zeroable};
 
 use super::geometric::{self, CornerSolver, GeometricReflection, TextureMapping};
 use super::method_spec::MethodBuild;
-use super::pipeline::{stencil_test, PipelineSpec, ALPHA_BLEND};
+use super::pipeline::{stencil_test, PipelineSpec};
 use super::scene_draw::{SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{Frame, ReflectionMethod};
 use crate::geometry::OccluderVolume;
@@ -161,17 +162,15 @@ impl OccluderReflection {
         let layout = shared.layout_with(device, "geometric-occluders", &[&planes_layout]);
         let pipeline = |spec: PipelineSpec| spec.build(device, &layout, target_format);
 
-        // As `geometric.rs` draws it (no depth test), marking where it draws, each screen's
-        // polygon with its own mark.
+        // As `geometric.rs` draws it (first, the floor folded in, no depth test), each
+        // screen's polygon marking the stencil with its own mark.
         let mut marked_reflection = PipelineSpec::opaque(
             "geometric-occluders: reflection",
             &module,
             "vs_reflection",
-            "fs_reflection",
+            "fs_reflection_on_floor",
             geometric::LAYOUT,
         );
-        marked_reflection.blend = Some(ALPHA_BLEND);
-        marked_reflection.depth_write = false;
         marked_reflection.depth_compare = wgpu::CompareFunction::Always;
         marked_reflection.stencil = geometric::polygon_stencil();
 
@@ -260,9 +259,9 @@ impl ReflectionMethod for OccluderReflection {
         let scene = &frame.draw;
         let mut pass = frame.begin_main_pass(encoder, "geometric-occluders");
         pass.set_bind_group(2, &self.screen_planes.bind_group, &[0]);
-        scene.draw_floor_opaque(&mut pass);
         self.geometric
             .draw_polygon(&mut pass, &self.marked_reflection);
+        self.geometric.draw_floor_around_polygons(&mut pass, scene);
         pass.set_pipeline(&self.solid_unmarking);
         scene.draw_solids(&mut pass);
         pass.set_pipeline(&self.screen_unmarking);
