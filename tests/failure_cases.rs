@@ -749,6 +749,20 @@ fn flat_screen(facing_down: bool) -> Scene {
     scene
 }
 
+/// A screen of 16:9, `width` wide, standing upright on `centre`, its top edge along `right`
+/// (seen from its front, `right` points to the right).
+fn upright_screen(centre: Vec3, right: Vec3, width: f32) -> video_reflection::scene::Screen {
+    let (across, up) = (right * width / 2.0, Vec3::Y * width * 9.0 / 32.0);
+    video_reflection::scene::Screen {
+        corners: [
+            centre - across + up,
+            centre + across + up,
+            centre + across - up,
+            centre - across - up,
+        ],
+    }
+}
+
 fn cases() -> Vec<Case> {
     use std::f32::consts::FRAC_PI_6;
     use Kind::{Correct, Declines, Degraded, Refused, Wrong};
@@ -830,6 +844,20 @@ fn cases() -> Vec<Case> {
     zero_area.screen.corners = [centre; 4];
     let mut no_floor = view(-10.0, 0.0);
     no_floor.floor.normal = Vec3::ZERO;
+    // A small screen standing before the back wall's, low enough that their reflections
+    // overlap: the eye sees the nearer one there.
+    let mut overlapping = view(-10.0, 0.0);
+    overlapping.other_screens = vec![upright_screen(Vec3::new(0.0, 1.0, -4.0), Vec3::X, 2.4)];
+    // The exhibition of the benchmark's screens sweep: sixteen screens on three walls.
+    let sixteen = video_reflection_lab::bench::sweep::with_screens(view(-10.0, 0.0), 16);
+    // Two screens crossing in an X before the back wall: no order draws them, since each is
+    // partly in front of the other.
+    let mut crossing = view(-10.0, 0.0);
+    let turned = |angle: f32| Vec3::new(angle.cos(), 0.0, angle.sin());
+    crossing.other_screens = vec![
+        upright_screen(Vec3::new(0.0, 1.0, -4.0), turned(0.5), 2.4),
+        upright_screen(Vec3::new(0.0, 1.0, -4.0), turned(-0.5), 2.4),
+    ];
     vec![
         case(
             "level camera over a horizontal floor",
@@ -1168,6 +1196,42 @@ fn cases() -> Vec<Case> {
                 (OCCLUDERS, Declines),
                 (AFFINE, Declines),
                 (PAPER, Declines),
+            ],
+        ),
+        case(
+            "two screens whose reflections overlap",
+            overlapping,
+            [Correct, Degraded],
+            &[
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
+            ],
+        ),
+        case(
+            "16 screens in one mirror",
+            sixteen,
+            [Correct, Degraded],
+            &[
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
+            ],
+        ),
+        case(
+            "two screens crossing each other",
+            crossing,
+            [Correct, Degraded],
+            &[
+                (STENCIL, Correct),
+                (GEOMETRIC, Degraded),
+                (OCCLUDERS, Degraded),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
             ],
         ),
         case(

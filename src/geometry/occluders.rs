@@ -44,6 +44,18 @@ impl Aabb {
         }
     }
 
+    /// Whether the whole box lies strictly on the side of `plane` that `point` is on (false
+    /// for a point on the plane).
+    pub fn lies_on_side_of(&self, plane: &Plane, point: Vec3) -> bool {
+        let side = plane.signed_distance(point);
+        if side == 0.0 {
+            return false;
+        }
+        // The corner nearest the plane, seen from the point's side.
+        let towards_plane = -plane.normal() * side.signum();
+        side.signum() * plane.signed_distance(self.farthest_along(towards_plane)) > 0.0
+    }
+
     /// The corner farthest along `direction`: if it is behind a plane facing `direction`,
     /// the whole box is.
     pub(super) fn farthest_along(&self, direction: Vec3) -> Vec3 {

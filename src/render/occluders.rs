@@ -10,10 +10,14 @@
 //!    in) marking the stencil with its own mark, the floor drawn around them, and the scene
 //!    drawn after them clearing the marks wherever it covers the floor: the marks are left on
 //!    the pixels that show each screen's reflection;
-//! 2. per screen, its selected objects, mirrored, where its mark is, cut at the floor and at
-//!    that screen's plane (a uniform per screen, at a dynamic offset). Each fragment's colour
-//!    is complete, the floor it is seen in blended in (`shaders/occluders.wgsl`), so nothing
-//!    has to be drawn after them.
+//! 2. the selected objects, mirrored, where a mark is, cut at the floor and at the screen's
+//!    plane (a uniform per screen, at a dynamic offset). Each fragment's colour is complete,
+//!    the floor it is seen in blended in (`shaders/occluders.wgsl`), so nothing has to be
+//!    drawn after them. An object wholly before every screen's plane (seen from the eye's
+//!    mirror image: a pillar in a room of wall screens) has no plane to be cut at, and is
+//!    drawn once over every screen's mark; the others once per screen that selects them,
+//!    where that screen's mark is, cut at its plane. So with many screens an object is not
+//!    drawn once per screen for nothing.
 //!
 //! Step 2 cannot test depth against what step 1 left (the floor, nearer than any mirror
 //! image), yet the occluders must hide one another. So each occluder fragment writes its
@@ -31,7 +35,7 @@ use super::method_spec::MethodBuild;
 use super::pipeline::{stencil_test, PipelineSpec};
 use super::scene_draw::{SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{Frame, ReflectionMethod};
-use crate::geometry::OccluderVolume;
+use crate::geometry::{OccluderVolume, Plane};
 
 /// Mirrors `OccludedScreen` in `shaders/occluders.wgsl`.
 #[repr(C)]
@@ -106,21 +110,22 @@ impl ScreenPlanes {
         }
     }
 
-    /// Every screen's plane written, in [`crate::Scene::screens`]' order, room made first.
+    /// Every screen's plane written, in [`crate::Scene::screens`]' order, then [`NO_PLANE`],
+    /// room made first.
     fn write(&mut self, frame: &Frame<'_>) {
-        let screens: Vec<_> = frame.scene.screens().collect();
-        if self.buffer.size() < self.stride * screens.len() as u64 {
-            *self = Self::with_room(
-                frame.device,
-                self.layout.clone(),
-                self.stride,
-                screens.len(),
-            );
+        let planes: Vec<glam::Vec4> = frame
+            .scene
+            .screens()
+            .map(|s| super::screen_plane(&s.corners))
+            .chain([NO_PLANE])
+            .collect();
+        if self.buffer.size() < self.stride * planes.len() as u64 {
+            *self = Self::with_room(frame.device, self.layout.clone(), self.stride, planes.len());
         }
-        let mut bytes = vec![0u8; (self.stride as usize) * screens.len()];
-        for (i, screen) in screens.iter().enumerate() {
+        let mut bytes = vec![0u8; (self.stride as usize) * planes.len()];
+        for (i, plane) in planes.iter().enumerate() {
             let block = OccludedScreen {
-                plane: super::screen_plane(&screen.corners).to_array(),
+                plane: plane.to_array(),
             };
             let start = i * self.stride as usize;
             bytes[start..start + std::mem::size_of::<OccludedScreen>()]
@@ -129,11 +134,15 @@ impl ScreenPlanes {
         frame.queue.write_buffer(&self.buffer, 0, &bytes);
     }
 
-    /// The dynamic offset of screen `screen`'s plane.
+    /// The dynamic offset of screen `screen`'s plane; `screens` (their count) gives
+    /// [`NO_PLANE`]'s.
     fn offset(&self, screen: usize) -> u32 {
         (self.stride * screen as u64) as u32
     }
 }
+
+/// A plane every point is in front of (0 x + 1 > 0): nothing is cut at it.
+const NO_PLANE: glam::Vec4 = glam::Vec4::W;
 
 pub(crate) struct OccluderReflection {
     geometric: GeometricReflection,
@@ -142,11 +151,22 @@ pub(crate) struct OccluderReflection {
     /// The scene as it is, clearing the mark where it is drawn.
     solid_unmarking: wgpu::RenderPipeline,
     screen_unmarking: wgpu::RenderPipeline,
+    /// Drawn where one screen's mark is (the stencil reference).
     solid_occluder: wgpu::RenderPipeline,
+    /// Drawn where any screen's mark is.
+    solid_occluder_any_mark: wgpu::RenderPipeline,
     screen_planes: ScreenPlanes,
-    /// This frame's selected objects per drawn polygon (indices into the frame's objects),
-    /// kept to reuse the allocations.
-    selected: Vec<Vec<usize>>,
+    selected: Selected,
+}
+
+/// This frame's selected objects (indices into the frame's objects), kept to reuse the
+/// allocations.
+#[derive(Default)]
+struct Selected {
+    /// Those wholly before every screen's plane, drawn once over every mark.
+    uncut: Vec<usize>,
+    /// The others, per drawn polygon: drawn over its mark, cut at its screen's plane.
+    per_polygon: Vec<Vec<usize>>,
 }
 
 impl OccluderReflection {
@@ -192,6 +212,13 @@ impl OccluderReflection {
         solid_occluder.front_face = wgpu::FrontFace::Cw;
         solid_occluder.stencil =
             stencil_test(wgpu::CompareFunction::Equal, wgpu::StencilOperation::Keep);
+        let mut any_mark = solid_occluder.clone();
+        any_mark.label = "geometric-occluders: occluders mirrored, over every mark";
+        // Passes where the stencil is not the reference 0: any mark.
+        any_mark.stencil = stencil_test(
+            wgpu::CompareFunction::NotEqual,
+            wgpu::StencilOperation::Keep,
+        );
 
         Self {
             geometric: GeometricReflection::new(
@@ -213,39 +240,63 @@ impl OccluderReflection {
                 SCREEN_LAYOUT,
             ),
             solid_occluder: pipeline(solid_occluder),
-            screen_planes: ScreenPlanes::with_room(device, planes_layout, stride, 1),
-            selected: Vec::new(),
+            solid_occluder_any_mark: pipeline(any_mark),
+            screen_planes: ScreenPlanes::with_room(device, planes_layout, stride, 2),
+            selected: Selected::default(),
         }
     }
 }
 
-/// The objects that can hide part of each drawn polygon's reflection, into `selected`, one
-/// list per polygon; whether any was selected.
+/// The objects that can hide part of each drawn polygon's reflection, into `selected`;
+/// whether any was selected.
 fn select(
     frame: &Frame<'_>,
     polygons: &[geometric::DrawnPolygon],
-    selected: &mut Vec<Vec<usize>>,
+    selected: &mut Selected,
 ) -> bool {
     let eye = frame.scene.camera.eye;
+    let mirrored_eye = frame.floor.plane().mirror_point(eye);
     let screens: Vec<_> = frame.scene.screens().collect();
-    selected.resize_with(polygons.len(), Vec::new);
-    for (drawn, chosen) in polygons.iter().zip(selected.iter_mut()) {
+    let planes: Vec<Option<Plane>> = screens
+        .iter()
+        .map(|s| {
+            let plane = super::screen_plane(&s.corners);
+            let normal = plane.truncate();
+            Plane::new(-normal * plane.w, normal).ok()
+        })
+        .collect();
+    // Wholly on the eye's mirror image's side of every screen's plane: never cut.
+    let uncut = |bounds: &crate::geometry::Aabb| {
+        planes
+            .iter()
+            .all(|p| p.is_some_and(|p| bounds.lies_on_side_of(&p, mirrored_eye)))
+    };
+    let objects = frame.draw.objects;
+    selected.uncut.clear();
+    selected.per_polygon.resize_with(polygons.len(), Vec::new);
+    let mut chosen_uncut = vec![false; objects.len()];
+    for (drawn, chosen) in polygons.iter().zip(selected.per_polygon.iter_mut()) {
         let corners = &screens[drawn.screen].corners;
         let volume = OccluderVolume::new(frame.floor.plane(), eye, corners, &drawn.polygon);
         chosen.clear();
-        chosen.extend(
-            frame
-                .draw
-                .objects
-                .iter()
-                .enumerate()
-                .filter(|(_, o)| volume.may_hold(&o.bounds))
-                .map(|(i, _)| i),
-        );
+        for (i, object) in objects.iter().enumerate() {
+            if !volume.may_hold(&object.bounds) {
+                continue;
+            }
+            if uncut(&object.bounds) {
+                chosen_uncut[i] = true;
+            } else {
+                chosen.push(i);
+            }
+        }
     }
-    selected[..polygons.len()]
-        .iter()
-        .any(|chosen| !chosen.is_empty())
+    selected
+        .uncut
+        .extend((0..objects.len()).filter(|&i| chosen_uncut[i]));
+    !selected.uncut.is_empty()
+        || selected.per_polygon[..polygons.len()]
+            .iter()
+            .any(|chosen| !chosen.is_empty())
 }
 
 impl ReflectionMethod for OccluderReflection {
@@ -268,16 +319,32 @@ impl ReflectionMethod for OccluderReflection {
         scene.buffers.draw_screens(&mut pass);
 
         pass.set_bind_group(0, scene.mirrored_view, &[]);
+        let ranges = |chosen: &[usize]| {
+            let objects = scene.objects;
+            chosen
+                .iter()
+                .map(move |&i| objects[i].indices.clone())
+                .collect::<Vec<_>>()
+        };
+        if !self.selected.uncut.is_empty() {
+            let no_plane = self.screen_planes.offset(frame.scene.screens().count());
+            pass.set_bind_group(2, &self.screen_planes.bind_group, &[no_plane]);
+            pass.set_stencil_reference(0);
+            pass.set_pipeline(&self.solid_occluder_any_mark);
+            scene
+                .buffers
+                .draw_solid_objects(&mut pass, ranges(&self.selected.uncut));
+        }
         pass.set_pipeline(&self.solid_occluder);
-        for (drawn, chosen) in self.geometric.polygons().iter().zip(&self.selected) {
+        let polygons = self.geometric.polygons();
+        for (drawn, chosen) in polygons.iter().zip(&self.selected.per_polygon) {
             if chosen.is_empty() {
                 continue;
             }
             let offset = self.screen_planes.offset(drawn.screen);
             pass.set_bind_group(2, &self.screen_planes.bind_group, &[offset]);
             pass.set_stencil_reference(drawn.mark);
-            let ranges = chosen.iter().map(|&i| scene.objects[i].indices.clone());
-            scene.buffers.draw_solid_objects(&mut pass, ranges);
+            scene.buffers.draw_solid_objects(&mut pass, ranges(chosen));
         }
     }
 }

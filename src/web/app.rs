@@ -450,19 +450,12 @@ impl App {
                 .map(JsValue::from)
                 .collect::<js_sys::Array>()
         };
-        // What is drawn: the first of each (one screen and one mirror for now; the notes say so).
+        // What is drawn: every screen, and the first mirror (one for now; the notes say so).
         let summary = js_sys::Object::new();
         set_field(
             &summary,
             "screens",
-            names(
-                imported
-                    .screens
-                    .iter()
-                    .take(1)
-                    .map(|s| s.name.as_str())
-                    .collect(),
-            ),
+            names(imported.screens.iter().map(|s| s.name.as_str()).collect()),
         );
         set_field(
             &summary,

@@ -124,6 +124,14 @@ function showroomWithWallImage(png) {
   return [...glbOf(document, grown)];
 }
 
+/** The showroom with its side screen's mark taken off: a white panel on the wall, a solid like
+ * any other, and the scene has one screen. The .glb's bytes, as a list. */
+function showroomWithOneScreen() {
+  const { document, bin } = showroomChunks();
+  for (const node of document.nodes) if (node.name === 'Screen side') delete node.extras;
+  return [...glbOf(document, bin)];
+}
+
 /** The showroom with no mirror: both marks taken off and the wall mirror's metal made
  * plain, so that no convention finds one. The .glb's bytes, as a list. */
 function showroomWithoutAMirror() {
@@ -300,6 +308,53 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.equal(await linked.page.isDisabled('#method-geometric-paper'), true);
   });
 
+  test('several screens: the showroom\'s second screen and its reflection, drawn by every method that claims them as stencil draws them', T, async () => {
+    const { page, errors } = await open(browser());
+    // Seen from the right, so that the side screen and its reflection fill much of the frame.
+    const drawEach = async (bytes, methods) => {
+      const summary = await page.evaluate(async (b) => {
+        const view = window.videoReflection.view;
+        const s = await view.loadScene(new Uint8Array(b));
+        view.setCamera([2.2, 1.5, 3.2], [-3.6, 0.7, -1.2]);
+        return s;
+      }, bytes);
+      const images = {};
+      for (const method of methods) {
+        await page.evaluate((m) => window.videoReflection.view.setMethod(m), method);
+        await waitFrames(page, 3);
+        images[method] = await canvasPixels(page, `${backend}-screens-${summary.screens.length}-${method.replace('@', '')}.png`);
+      }
+      return { summary, images };
+    };
+    const methods = ['stencil', 'texture@1', 'geometric-occluders', 'geometric'];
+    const two = await drawEach([...readFileSync(path.join(ROOT, 'www/scenes/showroom.glb'))], methods);
+    assert.deepEqual(two.summary.screens, ['Screen main', 'Screen side']);
+    assert.deepEqual(await page.evaluate(() => window.videoReflection.view.declinedMethods), {
+      'geometric-floor': "it maps the floor to one screen's video, and this scene has several",
+    });
+    const one = await drawEach(showroomWithOneScreen(), ['stencil', 'geometric-occluders']);
+    assert.deepEqual(one.summary.screens, ['Screen main']);
+    // Where the side screen shows, directly or in the floor: the pixels stencil draws apart
+    // from the same room with a white panel there, by more than rounding.
+    const width = two.images.stencil.width;
+    const a = two.images.stencil.data;
+    const b = one.images.stencil.data;
+    const second = Array.from({ length: a.length / 4 }, (_, i) => Math.max(...[0, 1, 2].map((c) => Math.abs(a[4 * i + c] - b[4 * i + c]))) > 40);
+    const mask = (x, y) => second[y * width + x];
+    const shown = second.filter(Boolean).length;
+    assert.ok(shown > 2000, `the side screen and its reflection cover ${shown} px of the ${width}-wide frame`);
+    const d = (x, y) => meanDiff(x, y, mask);
+    // Every method draws the second screen there as stencil does (rounding, and the texture
+    // method's resampling), far nearer than the one-screen room is.
+    const away = d(two.images.stencil, one.images['geometric-occluders']);
+    assert.ok(away > 20, `the one-screen room differs there by ${away.toFixed(2)}`);
+    for (const method of methods.slice(1)) {
+      const near = d(two.images.stencil, two.images[method]);
+      assert.ok(near < 3, `${method} draws the second screen as stencil does (${near.toFixed(2)}; the one-screen room ${away.toFixed(2)})`);
+    }
+    assert.deepEqual(await errors(), []);
+  });
+
   test('a .gltf with its .bin: from its address (the .bin fetched from beside it), given to loadScene, dropped together; without its .bin, refused by name', T, async () => {
     const gltf = showroomAsGltf();
     const { page, errors } = await open(browser());
@@ -316,7 +371,7 @@ describeEachBackend('a glTF scene', (backend, browser) => {
       const c = await view.loadScene([new File([new Uint8Array(b)], 'showroom.bin'), new File([new Uint8Array(g)], 'showroom.gltf')]);
       return [a.screens.join(), c.screens.join()];
     }, [gltf.gltf, gltf.bin]);
-    assert.deepEqual(given, ['Screen main', 'Screen main']);
+    assert.deepEqual(given, ['Screen main,Screen side', 'Screen main,Screen side']);
     await waitFrames(page, 2);
     assert.ok(meanDiff(fromAddress, await canvasPixels(page)) <= SAME_PICTURE, 'the same scene from its bytes and files');
     // Without its .bin: the buffer named, the scene kept.

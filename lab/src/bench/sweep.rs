@@ -202,14 +202,11 @@ impl Sweep {
     /// 95% interval.
     pub fn table(&self) -> String {
         let values: Vec<u32> = self.axis.steps().to_vec();
-        let mut out = format!("| method | {} |\n", self.axis.label());
-        out.push_str(&format!(
-            "|---|{}\n",
-            values
-                .iter()
-                .map(|v| format!(" {} |", thousands(*v)))
-                .collect::<String>()
-        ));
+        let mut out = format!("| method, by {} |", self.axis.label());
+        for value in &values {
+            out.push_str(&format!(" {} |", thousands(*value)));
+        }
+        out.push_str(&format!("\n|---|{}\n", "---|".repeat(values.len())));
         for method in self.methods() {
             out.push_str(&format!("| `{method}` |"));
             for &value in &values {
