@@ -248,14 +248,14 @@ const SHOWROOM_POSES: [Option<([f32; 3], [f32; 3])>; 2] =
     [None, Some(([-1.8, 1.1, 3.6], [0.4, 0.6, -3.0]))];
 
 /// A glTF scene of ours, read as a user's file is: the showroom (www/scenes/showroom.glb),
-/// whose three stands hide parts of the screen's reflection. The methods that claim the full
-/// room draw it as the truth traced on the file's own triangles; those that reflect the screen
-/// alone draw it over the stands' mirror images, and miss by more than a wrong method must
-/// (so the test sees what the stands hide). Measured 0.17-0.18 on lavapipe and 0.24-0.42 on
-/// SwiftShader for `stencil`,
-/// `texture@1` and `geometric-occluders` (bound [`EXACT_BOUND`]), 17-26 for `geometric`
-/// (at least [`WRONG_AT_LEAST`]); the truth traced with back faces for front ones puts the
-/// exact methods at 7.8. `geometric-floor` declines the showroom's two screens.
+/// whose three stands hide parts of the main screen's reflection (it has a second screen on
+/// the left wall). The methods that claim the full room draw it as the truth traced on the
+/// file's own triangles; those that reflect the screens alone draw them over the stands'
+/// mirror images, and miss by more than a wrong method must (so the test sees what the stands
+/// hide). Measured 0.15-0.16 on lavapipe and 0.31-0.40 on SwiftShader for `stencil`,
+/// `texture@1` and `geometric-occluders` (bound [`EXACT_BOUND`]), 26-29 for `geometric` (at
+/// least [`WRONG_AT_LEAST`]); the truth traced with back faces for front ones puts the exact
+/// methods at 7.8. `geometric-floor` declines the showroom's two screens.
 #[test]
 fn exact_methods_draw_a_gltf_scene_as_the_truth_traced_on_its_triangles() {
     let (showroom, _) = sample_scene("showroom.glb");
@@ -721,10 +721,10 @@ fn with_two_more_screens(mut scene: Scene) -> Scene {
 
 /// Several screens: every method that claims the exact mirror draws each screen's reflection
 /// as the truth does, the nearer screen's where two overlap, in the bare room (and the full
-/// room for those that claim it); the floor's shader declines the scene. Measured in
-/// docs/tests.md; the bound is [`EXACT_BOUND`]. Not vacuous: the back screen's reflection
-/// drawn over the small screen's where they overlap (the polygons drawn farthest first) is
-/// far above it (`make mutants`, `screens-far-first`).
+/// room for those that claim it); the floor's shader declines the scene. Measured 0.16-0.19
+/// on lavapipe and 0.43-0.83 on SwiftShader; the bound is [`EXACT_BOUND`]. Not vacuous: the
+/// back screen's reflection drawn over the small screen's where they overlap (the polygons
+/// drawn farthest first) gives 13-17 (`make mutants`, `screens-far-first`).
 #[test]
 fn exact_methods_draw_several_screens_the_nearer_in_front_where_reflections_overlap() {
     let mut failures = Vec::new();

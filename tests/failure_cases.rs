@@ -850,14 +850,12 @@ fn cases() -> Vec<Case> {
     overlapping.other_screens = vec![upright_screen(Vec3::new(0.0, 1.0, -4.0), Vec3::X, 2.4)];
     // The exhibition of the benchmark's screens sweep: sixteen screens on three walls.
     let sixteen = video_reflection_lab::bench::sweep::with_screens(view(-10.0, 0.0), 16);
-    // Two screens crossing in an X before the back wall: no order draws them, since each is
-    // partly in front of the other.
+    // Two screens crossing in an X before the back wall (the room's own screen taken away):
+    // no order draws them, since each is partly in front of the other.
     let mut crossing = view(-10.0, 0.0);
     let turned = |angle: f32| Vec3::new(angle.cos(), 0.0, angle.sin());
-    crossing.other_screens = vec![
-        upright_screen(Vec3::new(0.0, 1.0, -4.0), turned(0.5), 2.4),
-        upright_screen(Vec3::new(0.0, 1.0, -4.0), turned(-0.5), 2.4),
-    ];
+    crossing.screen = upright_screen(Vec3::new(0.0, 1.4, -4.0), turned(0.7), 3.2);
+    crossing.other_screens = vec![upright_screen(Vec3::new(0.0, 1.4, -4.0), turned(-0.7), 3.2)];
     vec![
         case(
             "level camera over a horizontal floor",

@@ -459,7 +459,7 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     await drop(page, 'no-mirror.glb', showroomWithoutAMirror());
     await page.waitForFunction(() => /Scene "no-mirror\.glb"/.test(document.getElementById('messages').textContent));
     const said = (await messages(page)).join(' | ');
-    assert.match(said, /the video plays on "Screen main", with no mirror to reflect it;.*no mirror found: the scene is drawn without a reflection/);
+    assert.match(said, /the video plays on "Screen main" and "Screen side", with no mirror to reflect it;.*no mirror found: the scene is drawn without a reflection/);
     assert.match(said, /geometric cannot draw this scene \(the scene has no mirror, so there is no reflection to draw\): none draws it/);
     assert.equal(await page.evaluate(() => window.videoReflection.view.method), 'none');
     assert.equal(await page.isChecked('#method-none'), true);
