@@ -719,6 +719,31 @@ fn with_two_more_screens(mut scene: Scene) -> Scene {
     scene
 }
 
+/// The bare room with a small screen standing before the back wall's, listed first, and a tall
+/// bench between the two, to the side: its mirror image hides part of the back screen's
+/// reflection, and it stands beyond the small screen's plane, so it must be cut at the back
+/// screen's plane, not the small one's (where it would be cut away whole).
+fn with_a_bench_behind_a_screen(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
+    let mut scene = bare_room(eye, look_at);
+    let back = scene.screen.clone();
+    let (y, z) = ((0.6, 1.95), -3.0);
+    scene.screen = video_reflection::scene::Screen {
+        corners: [
+            Vec3::new(-1.2, y.1, z),
+            Vec3::new(1.2, y.1, z),
+            Vec3::new(1.2, y.0, z),
+            Vec3::new(-1.2, y.0, z),
+        ],
+    };
+    scene.other_screens = vec![back];
+    scene.benches = vec![Bench {
+        center: Vec3::new(2.0, 0.0, -5.0),
+        size: Vec3::new(2.4, 1.2, 0.6),
+        color: Vec3::new(0.45, 0.25, 0.12),
+    }];
+    scene
+}
+
 /// Several screens: every method that claims the exact mirror draws each screen's reflection
 /// as the truth does, the nearer screen's where two overlap, in the bare room (and the full
 /// room for those that claim it); the floor's shader declines the scene. Measured 0.16-0.19
@@ -740,6 +765,7 @@ fn exact_methods_draw_several_screens_the_nearer_in_front_where_reflections_over
                     "full",
                     mirror(with_two_more_screens(scene_at(eye, look_at))),
                 ));
+                rooms.push(("behind", mirror(with_a_bench_behind_a_screen(eye, look_at))));
             }
             for (room, scene) in rooms {
                 if let Some(why) = method.declines(&scene) {
