@@ -12,8 +12,8 @@ struct View {
     floor_plane: vec4<f32>,
     // rgb: linear albedo of the floor tiles; a: the floor's reflectivity.
     floor_color: vec4<f32>,
-    // (n, -n.C): dot(screen_plane, vec4(x, 1.0)) is the signed distance to the screen's
-    // plane, positive in front of it.
+    // (n, -n.C): dot(screen_plane, vec4(x, 1.0)) is the signed distance to the first
+    // screen's plane, positive in front of it (the glossy polygon's; it reflects one screen).
     screen_plane: vec4<f32>,
 }
 

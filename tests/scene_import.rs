@@ -1215,3 +1215,37 @@ fn a_file_without_a_mirror_is_drawn_without_a_reflection() {
         "none draws the file as it is: {difference:.3}"
     );
 }
+
+/// A file of more screens than a scene may have (255: the geometric method's 8-bit stencil
+/// marks) is refused by name, saying how many it found; one of 255 is drawn with them all.
+#[test]
+fn a_file_of_more_than_255_screens_is_refused_by_name() {
+    // The showroom's two screens and `count - 2` copies of its main one.
+    let with_screens = |count: usize| {
+        let mut scene = showroom();
+        let main = scene
+            .meshes
+            .iter()
+            .find(|m| m.name == "Screen main")
+            .expect("the showroom's screen")
+            .clone();
+        // Copies a centimetre apart, towards the room: each a screen of its own.
+        for i in 1..count - 1 {
+            let mut copy = main.clone();
+            copy.name = format!("Screen {i}");
+            for p in &mut copy.positions {
+                p.z += 0.01 * i as f32 / count as f32;
+            }
+            scene.meshes.push(copy);
+        }
+        import(&scene).unwrap()
+    };
+    let imported = with_screens(256);
+    let error = imported.to_scene().unwrap_err().to_string();
+    assert!(
+        error.contains("256 screens found") && error.contains("255"),
+        "{error}"
+    );
+    let (scene, _) = with_screens(255).to_scene().unwrap();
+    assert_eq!(scene.screens().count(), 255);
+}

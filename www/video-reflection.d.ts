@@ -238,7 +238,8 @@ export declare class VideoReflection extends EventTarget {
   setCamera(eye: Vec3, lookAt: Vec3, fovYDeg?: number): void;
   setReflectivity(value: number): void;
   /** In [0, 1]; only the methods with `roughFloor` draw a rough floor. Outside [0, 1] or NaN throws
-   * ("roughness is 1.5, outside [0, 1]") and changes nothing. */
+   * ("roughness is 1.5, outside [0, 1]") and changes nothing; so does a rough floor the method
+   * shown declines (`geometric` under several screens: choose a texture method first). */
   setRoughness(value: number): void;
   /** 'area-light' or 'sampled-lobe'; anything else throws and changes nothing. */
   setGlossyEstimate(name: GlossyEstimate): void;
@@ -251,7 +252,7 @@ export declare class VideoReflection extends EventTarget {
   sceneJson(): string;
   /** Errors name the field at fault, e.g. "floor.reflectivity is 3, outside [0, 1]". */
   setScene(scene: string | object): void;
-  /** A glTF 2.0 scene: its screen plays the video, its mirror reflects it, its light and
+  /** A glTF 2.0 scene: its screens play the video, its mirror reflects them, its light and
    * camera are used. A .glb, or a .gltf with its buffers: from an address (they are fetched
    * from beside it), or given in `files` by the URI it names them with, or as a list of files
    * (a .gltf dropped with its .bin: the .gltf or .glb among them is the scene, the others its

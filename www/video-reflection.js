@@ -1036,7 +1036,8 @@ export class VideoReflection extends EventTarget {
   /** The floor's GGX roughness, in [0, 1]: 0 is a mirror. Only the methods whose
    * MethodInfo.roughFloor is set (`geometric` and every `texture@…`) draw it rough; the others
    * keep a mirror floor. Only uniforms change (no meshes are rebuilt). A value that is not a
-   * number, NaN or outside [0, 1] throws (kind 'input') and changes nothing. */
+   * number, NaN or outside [0, 1] throws (kind 'input') and changes nothing, and so does a
+   * rough floor the method shown declines (`geometric` under several screens). */
   setRoughness(value) {
     const app = this.#alive();
     app.setRoughness(numberArg('roughness', value));
@@ -1105,7 +1106,7 @@ export class VideoReflection extends EventTarget {
    * an address (string or URL; a .gltf's buffers are then fetched from beside it), an
    * ArrayBuffer, a typed array, a Blob or a File (its buffers in `files`, `{ uri: bytes }`),
    * or a list of files (the .gltf or .glb among them is the scene, the others its files). Its
-   * screen plays the video; its mirror reflects it; its light and camera are used. Resolves
+   * screens play the video; its mirror reflects them; its light and camera are used. Resolves
    * with `{ screens, mirrors, vertices, notes }`: the names of the screen and mirror drawn,
    * the vertices, what was left out. Rejects, the previous scene kept, with kind 'input' and a
    * message naming what is wrong (the address that failed, the part of the file at fault).

@@ -4,7 +4,8 @@
 //! to the affine map from a floor point to its projective texture coordinate; each floor
 //! pixel applies it, tests that it lands on the screen's part above the floor, and blends in
 //! the video there (`shaders/floor_mapped.wgsl`). The floor is drawn once and nothing is
-//! blended over it, where `geometric` fills the polygon a second time with blending.
+//! drawn over it; `geometric` shades each floor pixel once too, but only the polygon's pay
+//! for the video. It maps one screen, so it declines a scene of several.
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec4;

@@ -144,12 +144,12 @@ impl GeometricReflection {
     /// that has none (wholly below the floor, behind the eye) is left out.
     pub(super) fn prepare(&mut self, frame: &Frame<'_>) -> &[DrawnPolygon] {
         let (camera, floor) = (&frame.scene.camera, frame.floor);
-        let screens: Vec<[glam::Vec3; 4]> = frame.scene.screens().map(|s| s.corners).collect();
-        let mirrored_eye = floor.plane().mirror_point(camera.eye);
-        let polygons = front_to_back(mirrored_eye, &screens)
-            .into_iter()
-            .filter_map(|screen| {
-                let corners = &screens[screen];
+        let mut visible: Vec<(usize, [glam::Vec3; 4], Option<ReflectionPolygon>)> = frame
+            .scene
+            .screens()
+            .enumerate()
+            .filter_map(|(screen, s)| {
+                let corners = &s.corners;
                 let polygon = match self.corners {
                     CornerSolver::ClosedForm => reflection_polygon(floor, camera.eye, corners),
                     CornerSolver::PrintedEquations => {
@@ -158,7 +158,17 @@ impl GeometricReflection {
                             .flatten()
                     }
                 };
-                polygon.map(|polygon| (screen, polygon))
+                polygon.map(|p| (screen, *corners, Some(p)))
+            })
+            .collect();
+        // Only the screens that have a polygon are ordered.
+        let corners: Vec<[glam::Vec3; 4]> = visible.iter().map(|v| v.1).collect();
+        let mirrored_eye = floor.plane().mirror_point(camera.eye);
+        let polygons = front_to_back(mirrored_eye, &corners)
+            .into_iter()
+            .map(|i| {
+                let (screen, _, polygon) = &mut visible[i];
+                (*screen, polygon.take().expect("each is ordered once"))
             })
             .collect();
         self.upload(frame, polygons);

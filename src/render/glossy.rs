@@ -169,7 +169,8 @@ impl GlossyPolygon {
             super::geometric::LAYOUT,
         );
         spec.blend = Some(PREMULTIPLIED_BLEND);
-        // As the mirror polygon: on the floor, right after it, no depth test (see geometric.rs).
+        // On the floor, drawn right after it and blended over it, no depth test (the depth
+        // is the floor's; see geometric.rs).
         spec.depth_write = false;
         spec.depth_compare = wgpu::CompareFunction::Always;
         // Group 3, the coarse estimate: a texture and a sampler, as the video's group.

@@ -104,6 +104,8 @@ pub(crate) struct ViewUniforms {
     light: [f32; 4],
     floor_plane: [f32; 4],
     floor_color: [f32; 4],
+    /// The first screen's plane: what the glossy polygon (one screen) reads. The occluders'
+    /// planes, one per screen, are their own uniforms.
     screen_plane: [f32; 4],
 }
 

@@ -52,6 +52,8 @@ struct ScreenPlanes {
     bind_group: wgpu::BindGroup,
     /// Bytes from one block to the next: the device's uniform offset alignment.
     stride: u64,
+    /// The planes the buffer holds.
+    written: Vec<glam::Vec4>,
 }
 
 impl ScreenPlanes {
@@ -107,11 +109,12 @@ impl ScreenPlanes {
             buffer,
             bind_group,
             stride,
+            written: Vec::new(),
         }
     }
 
     /// Every screen's plane written, in [`crate::Scene::screens`]' order, then [`NO_PLANE`],
-    /// room made first.
+    /// room made first; nothing when they are what was written last.
     fn write(&mut self, frame: &Frame<'_>) {
         let planes: Vec<glam::Vec4> = frame
             .scene
@@ -119,6 +122,9 @@ impl ScreenPlanes {
             .map(|s| super::screen_plane(&s.corners))
             .chain([NO_PLANE])
             .collect();
+        if planes == self.written {
+            return;
+        }
         if self.buffer.size() < self.stride * planes.len() as u64 {
             *self = Self::with_room(frame.device, self.layout.clone(), self.stride, planes.len());
         }
@@ -132,6 +138,7 @@ impl ScreenPlanes {
                 .copy_from_slice(bytemuck::bytes_of(&block));
         }
         frame.queue.write_buffer(&self.buffer, 0, &bytes);
+        self.written = planes;
     }
 
     /// The dynamic offset of screen `screen`'s plane; `screens` (their count) gives
@@ -274,7 +281,8 @@ fn select(
     let objects = frame.draw.objects;
     selected.uncut.clear();
     selected.per_polygon.resize_with(polygons.len(), Vec::new);
-    let mut chosen_uncut = vec![false; objects.len()];
+    // Per object, once it is first kept: whether it is never cut, and whether it is listed.
+    let mut never_cut: Vec<Option<bool>> = vec![None; objects.len()];
     for (drawn, chosen) in polygons.iter().zip(selected.per_polygon.iter_mut()) {
         let corners = &screens[drawn.screen].corners;
         let volume = OccluderVolume::new(frame.floor.plane(), eye, corners, &drawn.polygon);
@@ -283,16 +291,20 @@ fn select(
             if !volume.may_hold(&object.bounds) {
                 continue;
             }
-            if uncut(&object.bounds) {
-                chosen_uncut[i] = true;
-            } else {
-                chosen.push(i);
+            match never_cut[i] {
+                Some(true) => {}
+                Some(false) => chosen.push(i),
+                None if uncut(&object.bounds) => {
+                    never_cut[i] = Some(true);
+                    selected.uncut.push(i);
+                }
+                None => {
+                    never_cut[i] = Some(false);
+                    chosen.push(i);
+                }
             }
         }
     }
-    selected
-        .uncut
-        .extend((0..objects.len()).filter(|&i| chosen_uncut[i]));
     !selected.uncut.is_empty()
         || selected.per_polygon[..polygons.len()]
             .iter()

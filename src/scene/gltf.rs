@@ -29,7 +29,7 @@ use file::{GltfFile, ImageBytes};
 use crate::geometry::{Camera, Plane, Rect3};
 use crate::scene::{
     Floor, ImportedObject, ImportedSolids, Light, MeshVertex, Rgba8Image, Scene, Screen,
-    MAX_COORDINATE, MAX_IMAGES, MAX_VERTEX_BUDGET,
+    MAX_COORDINATE, MAX_IMAGES, MAX_SCREENS, MAX_VERTEX_BUDGET,
 };
 
 /// The most bytes a file's base colour images may take encoded, all together: eight
@@ -227,6 +227,12 @@ impl ImportedScene {
     pub fn to_scene(&self) -> Result<(Scene, Vec<String>), ImportError> {
         let mut notes = self.notes.clone();
         let screen = self.screens.first().ok_or(ImportError::NoScreen)?;
+        if self.screens.len() > MAX_SCREENS {
+            return Err(ImportError::TooManyScreens {
+                found: self.screens.len(),
+                limit: MAX_SCREENS,
+            });
+        }
         let mirror = self.mirrors.first();
         if mirror.is_none() {
             notes.push(NO_MIRROR.to_string());
@@ -493,6 +499,9 @@ pub enum ImportError {
     /// More triangle corners than a scene of the largest vertex count may have.
     #[error("the scene has at least {indices} triangle corners (indices), more than the {limit} a scene may have")]
     TooManyIndices { indices: usize, limit: usize },
+    /// More screens than a scene may have ([`crate::scene::MAX_SCREENS`]).
+    #[error("{found} screens found, more than the {limit} a scene may have (the geometric method tells their reflections apart by an 8-bit stencil mark each)")]
+    TooManyScreens { found: usize, limit: usize },
     /// Nothing is marked or named as a screen.
     #[error("no screen found: name one (ImportOptions::screens), mark it with extras {{\"video\": true}}, or call it \"screen\"")]
     NoScreen,

@@ -1,4 +1,4 @@
-//! The scene model: what is drawn, whatever made it. A screen and a mirror as planar
+//! The scene model: what is drawn, whatever made it. Screens and a mirror as planar
 //! polygons, the floor's material, a light, a camera, and the solids: the built-in room's
 //! (`room.rs`, its own generator) or a user's triangles (`gltf.rs`, a glTF 2.0 file read).
 //! `meshes.rs` makes the triangles every method draws. The serde description (`from_json`,
@@ -439,12 +439,12 @@ impl Scene {
             "[1, 4000000]",
         )?;
         self.floor_rect()?;
-        let screens = self.other_screens.len() + 1;
+        let others = self.other_screens.len();
         in_range(
             "other_screens",
-            screens as f32,
-            screens <= MAX_SCREENS,
-            "at most 254 other screens (255 in all)",
+            others as f32,
+            others < MAX_SCREENS,
+            "at most 254 entries (255 screens in all)",
         )?;
         for (name, screen) in self.named_screens() {
             screen.validate(&name)?;

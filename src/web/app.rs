@@ -40,10 +40,14 @@ pub struct App {
 
 impl App {
     /// The scene changed by `change`, through the renderer's checks: on error the message
-    /// names the setter's argument and the previous scene stays.
+    /// names the setter's argument and the previous scene stays. A change the method shown
+    /// would decline (a rough floor under several screens, for `geometric`) is refused too,
+    /// saying why: the method is the user's choice, and switching it behind a slider would
+    /// leave the panel showing another.
     fn change_scene(&mut self, change: impl FnOnce(&mut Scene)) -> Result<(), JsValue> {
         let mut scene = self.renderer.scene().clone();
         change(&mut scene);
+        self.renderer.method().draws(&scene).map_err(js_error)?;
         self.renderer.set_scene(scene).map_err(in_api_names)
     }
 }
@@ -250,15 +254,19 @@ impl App {
     }
 
     /// After a new scene: a method that declines it gives way to `geometric`, else to the
-    /// first in the panel's order that draws it, else to `none` (a scene without a mirror),
-    /// and the note says so.
+    /// first in the panel's order that draws it (on a rough floor, the first that draws it
+    /// rough), else to `none` (a scene without a mirror), and the note says so.
     fn keep_a_method_that_draws(&mut self, notes: &mut Vec<String>) {
         let method = self.renderer.method();
         let scene = self.renderer.scene();
         if let Some(why) = method.declines(scene) {
+            let rough = !scene.floor.is_mirror();
             let others = Method::all().filter(|&m| m != Method::NONE);
+            let (drawing_rough, the_rest): (Vec<_>, Vec<_>) =
+                others.partition(|m| !rough || m.draws_rough_floor());
             let instead = std::iter::once(Method::GEOMETRIC)
-                .chain(others)
+                .chain(drawing_rough)
+                .chain(the_rest)
                 .find(|m| m.declines(scene).is_none())
                 .unwrap_or(Method::NONE);
             self.renderer.set_method(instead);
@@ -402,7 +410,7 @@ impl App {
     }
 
     /// Replaces the scene by a user's glTF 2.0 file, a .glb (or a .gltf whose buffers are in
-    /// it): its screen, mirror, light and camera, found as src/scene/gltf.rs says. Returns
+    /// it): its screens, mirror, light and camera, found as src/scene/gltf.rs says. Returns
     /// what was found, `{ screens, mirrors, vertices, notes }` (names, the vertex count, what
     /// was left out); an error names the part at fault and keeps the previous scene.
     /// `settings`, the JSON of a scene (`sceneJson`), gives the camera and the floor's

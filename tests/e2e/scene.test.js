@@ -345,13 +345,34 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.ok(shown > 2000, `the side screen and its reflection cover ${shown} px of the ${width}-wide frame`);
     const d = (x, y) => meanDiff(x, y, mask);
     // Every method draws the second screen there as stencil does (rounding, and the texture
-    // method's resampling), far nearer than the one-screen room is.
-    const away = d(two.images.stencil, one.images['geometric-occluders']);
-    assert.ok(away > 20, `the one-screen room differs there by ${away.toFixed(2)}`);
+    // method's resampling), far nearer than the same method does the one-screen room.
+    const away = d(two.images['geometric-occluders'], one.images['geometric-occluders']);
+    assert.ok(away > 20, `geometric-occluders draws the side screen: the one-screen room differs there by ${away.toFixed(2)}`);
     for (const method of methods.slice(1)) {
       const near = d(two.images.stencil, two.images[method]);
       assert.ok(near < 3, `${method} draws the second screen as stencil does (${near.toFixed(2)}; the one-screen room ${away.toFixed(2)})`);
     }
+    // A rough floor under two screens: geometric reflects one screen there, so the change is
+    // refused while it is shown, saying why, and the floor kept; a texture method draws it.
+    const rough = await page.evaluate(async (b) => {
+      const view = window.videoReflection.view;
+      await view.loadScene(new Uint8Array(b));
+      view.setMethod('geometric');
+      let refused = null;
+      try {
+        view.setRoughness(0.3);
+      } catch (err) {
+        refused = `${err.kind}: ${err.message}`;
+      }
+      const kept = view.roughness;
+      view.setMethod('texture@1');
+      view.setRoughness(0.3);
+      return { refused, kept, declined: view.declinedMethods, now: view.roughness };
+    }, [...readFileSync(path.join(ROOT, 'www/scenes/showroom.glb'))]);
+    assert.match(rough.refused, /^input: geometric cannot draw this scene: on a rough floor it reflects one screen, and this scene has several/);
+    assert.equal(rough.kept, 0);
+    assert.ok(Math.abs(rough.now - 0.3) < 1e-6, `the texture method takes the rough floor (${rough.now})`);
+    assert.match(rough.declined.geometric, /on a rough floor it reflects one screen/);
     assert.deepEqual(await errors(), []);
   });
 
