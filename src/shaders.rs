@@ -15,9 +15,9 @@ macro_rules! wgsl_module {
 pub const SCENE: &str = wgsl_module!("scene.wgsl");
 /// The mirrored scene, drawn by the stencil and texture methods; the scene's stages too.
 pub const MIRRORED: &str = wgsl_module!("scene.wgsl", "mirrored.wgsl");
-/// The geometric method's reflection polygon, and the scene's stages (its floor drawn around
-/// the polygon).
-pub const GEOMETRIC: &str = wgsl_module!("scene.wgsl", "geometric.wgsl");
+/// The geometric method's reflection polygon (its floor around the polygon is drawn by the
+/// scene module's stages, already compiled).
+pub const GEOMETRIC: &str = wgsl_module!("geometric.wgsl");
 
 /// The geometric method with mirrored occluders: the scene's and the polygon's stages, and
 /// its own for the occluders.

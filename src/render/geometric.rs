@@ -117,7 +117,7 @@ impl GeometricReflection {
         spec.stencil = polygon_stencil();
         let mut floor = PipelineSpec::opaque(
             "geometric: floor around the polygons",
-            &module,
+            shared.module(),
             "vs_floor",
             "fs_floor",
             super::scene_draw::FLOOR_LAYOUT,

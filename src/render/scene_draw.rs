@@ -36,6 +36,9 @@ pub(crate) const FLOOR_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexB
 /// The scene shader module, the shared pipeline layout, and the pipelines that draw the scene
 /// as it is.
 pub(crate) struct ScenePipelines {
+    /// `shaders/scene.wgsl`: a method that draws the scene's parts with a state of its own
+    /// builds its pipelines from this module instead of compiling it again.
+    module: wgpu::ShaderModule,
     view_layout: wgpu::BindGroupLayout,
     video_layout: wgpu::BindGroupLayout,
     layout: wgpu::PipelineLayout,
@@ -91,6 +94,7 @@ impl ScenePipelines {
             FLOOR_LAYOUT,
         ));
         Self {
+            module,
             view_layout,
             video_layout: video_layout.clone(),
             layout,
@@ -98,6 +102,10 @@ impl ScenePipelines {
             screen,
             floor,
         }
+    }
+
+    pub fn module(&self) -> &wgpu::ShaderModule {
+        &self.module
     }
 
     pub fn view_layout(&self) -> &wgpu::BindGroupLayout {
