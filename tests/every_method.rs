@@ -218,25 +218,46 @@ fn with_buried_block(mut scene: Scene) -> Scene {
     scene
 }
 
-#[test]
-fn exact_methods_draw_the_ray_traced_mirror() {
+/// Each method that claims the exact mirror, against the truth in the rooms `rooms_of(eye,
+/// look_at, full_room)` gives from each of `poses` (`full_room`: the method claims the full
+/// room), its images named `{prefix}{room}-pose{i}`: every case over [`EXACT_BOUND`]. Only
+/// `may_decline` may decline a room, which is then skipped; any other that declines fails.
+fn exact_failures(
+    poses: &[([f32; 3], [f32; 3])],
+    prefix: &str,
+    may_decline: Option<Method>,
+    rooms_of: impl Fn([f32; 3], [f32; 3], bool) -> Vec<(&'static str, Scene)>,
+) -> Vec<String> {
     let mut failures = Vec::new();
     for (method, claim) in methods_claiming(|c| matches!(c, Claim::Exact { .. })) {
         let full_room = claim == Claim::Exact { full_room: true };
-        for (i, &(eye, look_at)) in POSES.iter().enumerate() {
-            let mut rooms = vec![("bare", mirror(bare_room(eye, look_at)))];
-            if full_room {
-                rooms.push(("full", mirror(scene_at(eye, look_at))));
-                rooms.push(("buried", mirror(with_buried_block(bare_room(eye, look_at)))));
-            }
-            for (room, scene) in rooms {
-                let (error, _) = error_against_truth(&scene, method, &format!("{room}-pose{i}"));
+        for (i, &(eye, look_at)) in poses.iter().enumerate() {
+            for (room, scene) in rooms_of(eye, look_at, full_room) {
+                if let Some(why) = method.declines(&scene) {
+                    assert_eq!(Some(method), may_decline, "{method} declines: {why}");
+                    continue;
+                }
+                let name = format!("{prefix}{room}-pose{i}");
+                let (error, _) = error_against_truth(&scene, method, &name);
                 if error > EXACT_BOUND {
                     failures.push(format!("{method}, {room} room, pose {i}: {error:.3}"));
                 }
             }
         }
     }
+    failures
+}
+
+#[test]
+fn exact_methods_draw_the_ray_traced_mirror() {
+    let failures = exact_failures(&POSES, "", None, |eye, look_at, full_room| {
+        let mut rooms = vec![("bare", mirror(bare_room(eye, look_at)))];
+        if full_room {
+            rooms.push(("full", mirror(scene_at(eye, look_at))));
+            rooms.push(("buried", mirror(with_buried_block(bare_room(eye, look_at)))));
+        }
+        rooms
+    });
     assert!(
         failures.is_empty(),
         "over {EXACT_BOUND} from the truth (images in target/test-output/): {failures:#?}"
@@ -752,10 +773,12 @@ fn with_a_bench_behind_a_screen(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
 /// drawn farthest first) gives 13-17 (`make mutants`, `screens-far-first`).
 #[test]
 fn exact_methods_draw_several_screens_the_nearer_in_front_where_reflections_overlap() {
-    let mut failures = Vec::new();
-    for (method, claim) in methods_claiming(|c| matches!(c, Claim::Exact { .. })) {
-        let full_room = claim == Claim::Exact { full_room: true };
-        for (i, &(eye, look_at)) in POSES[..2].iter().enumerate() {
+    let two_poses = &POSES[..2];
+    let failures = exact_failures(
+        two_poses,
+        "screens-",
+        Some(Method::GEOMETRIC_FLOOR),
+        |eye, look_at, full_room| {
             let mut rooms = vec![(
                 "bare",
                 mirror(with_two_more_screens(bare_room(eye, look_at))),
@@ -767,19 +790,9 @@ fn exact_methods_draw_several_screens_the_nearer_in_front_where_reflections_over
                 ));
                 rooms.push(("behind", mirror(with_a_bench_behind_a_screen(eye, look_at))));
             }
-            for (room, scene) in rooms {
-                if let Some(why) = method.declines(&scene) {
-                    assert_eq!(method, Method::GEOMETRIC_FLOOR, "{method} declines: {why}");
-                    continue;
-                }
-                let name = format!("screens-{room}-pose{i}");
-                let (error, _) = error_against_truth(&scene, method, &name);
-                if error > EXACT_BOUND {
-                    failures.push(format!("{method}, {room} room, pose {i}: {error:.3}"));
-                }
-            }
-        }
-    }
+            rooms
+        },
+    );
     assert!(
         failures.is_empty(),
         "several screens, over {EXACT_BOUND} from the truth (images in target/test-output/): {failures:#?}"

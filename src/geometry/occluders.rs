@@ -44,18 +44,6 @@ impl Aabb {
         }
     }
 
-    /// Whether the whole box lies strictly on the side of `plane` that `point` is on (false
-    /// for a point on the plane).
-    pub fn lies_on_side_of(&self, plane: &Plane, point: Vec3) -> bool {
-        let side = plane.signed_distance(point);
-        if side == 0.0 {
-            return false;
-        }
-        // The corner nearest the plane, seen from the point's side.
-        let towards_plane = -plane.normal() * side.signum();
-        side.signum() * plane.signed_distance(self.farthest_along(towards_plane)) > 0.0
-    }
-
     /// The corner farthest along `direction`: if it is behind a plane facing `direction`,
     /// the whole box is.
     pub(super) fn farthest_along(&self, direction: Vec3) -> Vec3 {
@@ -88,12 +76,18 @@ impl HalfSpace {
         let corner = bounds.farthest_along(self.normal);
         self.distance(corner) < -tolerance * self.normal.length()
     }
+
+    /// Whether `bounds` lies wholly inside, off the plane.
+    fn holds_all_of(&self, bounds: &Aabb) -> bool {
+        self.distance(bounds.farthest_along(-self.normal)) > 0.0
+    }
 }
 
 /// The volume where an object can hide part of the reflection polygon (see the module's
 /// comment).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OccluderVolume {
+    /// The polygon's edges', the floor's, and last the screen's.
     half_spaces: Vec<HalfSpace>,
     /// How far outside a half-space a box must lie to be skipped: single precision on the
     /// planes' offsets, relative to the scene's size.
@@ -158,5 +152,14 @@ impl OccluderVolume {
             .half_spaces
             .iter()
             .any(|h| h.excludes(bounds, self.tolerance))
+    }
+
+    /// Whether `bounds` lies wholly before the screen's plane, on the side of the eye's
+    /// mirror image: nothing in it is hidden behind the screen, so no cut at that plane can
+    /// take any of it away.
+    pub fn lies_before_screen(&self, bounds: &Aabb) -> bool {
+        self.half_spaces
+            .last()
+            .is_some_and(|screen| screen.holds_all_of(bounds))
     }
 }

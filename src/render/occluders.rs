@@ -13,9 +13,9 @@
 //! 2. the selected objects, mirrored, where a mark is, cut at the floor and at the screen's
 //!    plane (a uniform per screen, at a dynamic offset). Each fragment's colour is complete,
 //!    the floor it is seen in blended in (`shaders/occluders.wgsl`), so nothing has to be
-//!    drawn after them. An object wholly before every screen's plane (seen from the eye's
-//!    mirror image: a pillar in a room of wall screens) has no plane to be cut at, and is
-//!    drawn once over every screen's mark; the others once per screen that selects them,
+//!    drawn after them. An object wholly before the plane of every screen whose polygon is
+//!    drawn (seen from the eye's mirror image: a pillar in a room of wall screens) has no
+//!    plane to be cut at, and is drawn once over every screen's mark; the others once per screen that selects them,
 //!    where that screen's mark is, cut at its plane. So with many screens an object is not
 //!    drawn once per screen for nothing.
 //!
@@ -35,7 +35,7 @@ use super::method_spec::MethodBuild;
 use super::pipeline::{stencil_test, PipelineSpec};
 use super::scene_draw::{SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{Frame, ReflectionMethod};
-use crate::geometry::{OccluderVolume, Plane};
+use crate::geometry::OccluderVolume;
 
 /// Mirrors `OccludedScreen` in `shaders/occluders.wgsl`.
 #[repr(C)]
@@ -262,30 +262,24 @@ fn select(
     selected: &mut Selected,
 ) -> bool {
     let eye = frame.scene.camera.eye;
-    let mirrored_eye = frame.floor.plane().mirror_point(eye);
     let screens: Vec<_> = frame.scene.screens().collect();
-    let planes: Vec<Option<Plane>> = screens
+    let volumes: Vec<OccluderVolume> = polygons
         .iter()
-        .map(|s| {
-            let plane = super::screen_plane(&s.corners);
-            let normal = plane.truncate();
-            Plane::new(-normal * plane.w, normal).ok()
+        .map(|drawn| {
+            let corners = &screens[drawn.screen].corners;
+            OccluderVolume::new(frame.floor.plane(), eye, corners, &drawn.polygon)
         })
         .collect();
-    // Wholly on the eye's mirror image's side of every screen's plane: never cut.
-    let uncut = |bounds: &crate::geometry::Aabb| {
-        planes
-            .iter()
-            .all(|p| p.is_some_and(|p| bounds.lies_on_side_of(&p, mirrored_eye)))
-    };
+    // Wholly before the plane of every screen that marks the stencil: never cut. (Where no
+    // screen's polygon is drawn there is no mark to draw over.)
+    let uncut =
+        |bounds: &crate::geometry::Aabb| volumes.iter().all(|v| v.lies_before_screen(bounds));
     let objects = frame.draw.objects;
     selected.uncut.clear();
     selected.per_polygon.resize_with(polygons.len(), Vec::new);
     // Per object, once it is first kept: whether it is never cut, and whether it is listed.
     let mut never_cut: Vec<Option<bool>> = vec![None; objects.len()];
-    for (drawn, chosen) in polygons.iter().zip(selected.per_polygon.iter_mut()) {
-        let corners = &screens[drawn.screen].corners;
-        let volume = OccluderVolume::new(frame.floor.plane(), eye, corners, &drawn.polygon);
+    for (volume, chosen) in volumes.iter().zip(selected.per_polygon.iter_mut()) {
         chosen.clear();
         for (i, object) in objects.iter().enumerate() {
             if !volume.may_hold(&object.bounds) {
