@@ -37,11 +37,24 @@ fn floor_distance(world: vec3<f32>) -> f32 {
     return dot(view.floor_plane, vec4<f32>(world, 1.0));
 }
 
-// One-metre tiles of two shades, by world x and z.
-fn floor_albedo(world: vec3<f32>) -> vec3<f32> {
-    let tile = floor(world.x) + floor(world.z);
+// One-metre tiles of two shades of `colour`, by the two world axes nearest the plane of
+// `normal` (x and z on a floor, y and z on a wall facing x).
+fn tile_albedo(world: vec3<f32>, normal: vec3<f32>, colour: vec3<f32>) -> vec3<f32> {
+    let n = abs(normal);
+    var along = world.xz;
+    if n.x >= n.y && n.x >= n.z {
+        along = world.yz;
+    } else if n.z > n.y {
+        along = world.xy;
+    }
+    let tile = floor(along.x) + floor(along.y);
     let checker = tile - 2.0 * floor(tile * 0.5);
-    return view.floor_color.rgb * (0.8 + 0.2 * checker);
+    return colour * (0.8 + 0.2 * checker);
+}
+
+// The tiles of the mirror the view holds.
+fn floor_albedo(world: vec3<f32>) -> vec3<f32> {
+    return tile_albedo(world, view.floor_plane.xyz, view.floor_color.rgb);
 }
 
 // Linear RGB of a base colour image; sampled in uniform control flow (before any discard).

@@ -24,6 +24,38 @@ fn fs_screen_mirrored(in: ScreenOut) -> @location(0) vec4<f32> {
     return colour;
 }
 
+// Another mirror seen in the one whose mirrored view draws: one bounce, so its own lit tiles
+// as `none` draws them, its normal and colour from its vertices (the view holds the
+// reflecting mirror's).
+struct MirrorSurfaceOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec3<f32>,
+}
+
+@vertex
+fn vs_mirror_surface(
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) color: vec3<f32>,
+) -> MirrorSurfaceOut {
+    var out: MirrorSurfaceOut;
+    out.clip = view.clip_from_world * vec4<f32>(position, 1.0);
+    out.world = position;
+    out.normal = normal;
+    out.color = color;
+    return out;
+}
+
+@fragment
+fn fs_mirror_surface_mirrored(in: MirrorSurfaceOut) -> @location(0) vec4<f32> {
+    if floor_distance(in.world) < 0.0 {
+        discard;
+    }
+    return vec4<f32>(lit(tile_albedo(in.world, in.normal, in.color), in.normal), 1.0);
+}
+
 // For a rough floor (the texture method's glossy floor, texture_glossy.wgsl) the target's alpha
 // holds how far each reflected point stands from where its ray meets the floor, the length
 // its blur grows with. Logarithmic, 8 bits: about 1.6% steps from a centimetre to 64 m; the

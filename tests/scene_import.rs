@@ -342,11 +342,15 @@ fn the_showroom_has_its_screens_mirrors_and_stands() {
         .all(|s| s.found_by == FoundBy::Extras));
     let (scene, notes) = imported.to_scene().unwrap();
     let notes = notes.join("; ");
-    // Both screens are drawn; the second mirror is not yet.
+    // Both screens and both mirrors are drawn.
     assert!(
-        !notes.contains("screen `Screen side`") && notes.contains("mirror `wall mirror`"),
+        !notes.contains("screen `Screen side`") && !notes.contains("mirror `wall mirror`"),
         "{notes}"
     );
+    assert_eq!(scene.other_mirrors.len(), 1);
+    let wall = &scene.other_mirrors[0];
+    near(wall.normal, Vec3::NEG_X, "the wall mirror");
+    assert!(wall.roughness == 0.0 && wall.color.x > 0.85, "{wall:?}");
     assert_eq!(scene.screen.corners, imported.screens[0].corners);
     assert_eq!(scene.other_screens.len(), 1);
     assert_eq!(scene.other_screens[0].corners, imported.screens[1].corners);
@@ -366,7 +370,6 @@ fn the_showroom_has_its_screens_mirrors_and_stands() {
         "stand 3",
         "ball",
         "bench",
-        "wall mirror",
         "back wall",
     ] {
         assert!(
@@ -374,10 +377,12 @@ fn the_showroom_has_its_screens_mirrors_and_stands() {
             "{expected} is not drawn: {solids:?}"
         );
     }
-    assert!(
-        !solids.contains(&"floor"),
-        "the floor is the mirror, not a solid too"
-    );
+    for mirror in ["floor", "wall mirror"] {
+        assert!(
+            !solids.contains(&mirror),
+            "{mirror} is a mirror, not a solid too"
+        );
+    }
 }
 
 fn paper_room_reads_back(bytes: &[u8]) {
@@ -1217,12 +1222,20 @@ fn a_file_without_a_mirror_is_drawn_without_a_reflection() {
 }
 
 /// A file of more screens than a scene may have (255: the geometric method's 8-bit stencil
-/// marks) is refused by name, saying how many it found; one of 255 is drawn with them all.
+/// marks) is refused by name, saying how many it found; one of 255 is drawn with them all,
+/// over its one mirror. With the wall mirror too, those 255 screens make 510 reflections, and
+/// the file is refused saying so.
 #[test]
 fn a_file_of_more_than_255_screens_is_refused_by_name() {
-    // The showroom's two screens and `count - 2` copies of its main one.
-    let with_screens = |count: usize| {
+    // The showroom's two screens and `count - 2` copies of its main one; the wall mirror
+    // unmarked (its material is metal, but the floor's extras mark the mirrors).
+    let with_screens_and = |count: usize, wall_mirror: bool| {
         let mut scene = showroom();
+        if !wall_mirror {
+            for mesh in scene.meshes.iter_mut().filter(|m| m.name == "wall mirror") {
+                mesh.extras = None;
+            }
+        }
         let main = scene
             .meshes
             .iter()
@@ -1240,6 +1253,7 @@ fn a_file_of_more_than_255_screens_is_refused_by_name() {
         }
         import(&scene).unwrap()
     };
+    let with_screens = |count: usize| with_screens_and(count, false);
     let imported = with_screens(256);
     let error = imported.to_scene().unwrap_err().to_string();
     assert!(
@@ -1248,4 +1262,10 @@ fn a_file_of_more_than_255_screens_is_refused_by_name() {
     );
     let (scene, _) = with_screens(255).to_scene().unwrap();
     assert_eq!(scene.screens().count(), 255);
+    assert!(!scene.has_other_mirrors());
+    let error = with_screens_and(255, true).to_scene().unwrap_err().to_string();
+    assert!(
+        error.contains("255 screens times 2 mirrors make 510 reflections"),
+        "{error}"
+    );
 }

@@ -323,23 +323,30 @@ pub fn from_scene(scene: &video_reflection::Scene) -> GlbScene {
             extras: Some(json!({ "video": true })),
         });
     }
-    let floor = &scene.floor;
-    out.materials.push(GlbMaterial {
-        name: "floor".to_string(),
-        base_color: [floor.color.x, floor.color.y, floor.color.z, 1.0],
-        metallic: 0.0,
-        roughness: 1.0,
-        base_color_image: None,
-    });
-    out.meshes.push(GlbMesh {
-        name: "floor".to_string(),
-        positions: meshes_of_scene.floor.to_vec(),
-        normals: vec![floor.normal.normalize(); 4],
-        uvs: Vec::new(),
-        // The corners run counter-clockwise seen from above.
-        indices: vec![0, 1, 2, 0, 2, 3],
-        material: Some(out.materials.len() - 1),
-        extras: Some(json!({ "mirror": { "roughness": floor.roughness, "reflectivity": floor.reflectivity } })),
-    });
+    for (i, (mirror, corners)) in scene.mirrors().zip(&meshes_of_scene.mirrors).enumerate() {
+        // The floor keeps the names it always had.
+        let name = if i == 0 {
+            "floor".to_string()
+        } else {
+            format!("mirror {i}")
+        };
+        out.materials.push(GlbMaterial {
+            name: name.clone(),
+            base_color: mirror.color.extend(1.0).to_array(),
+            metallic: 0.0,
+            roughness: 1.0,
+            base_color_image: None,
+        });
+        out.meshes.push(GlbMesh {
+            name,
+            positions: corners.to_vec(),
+            normals: vec![mirror.normal.normalize(); 4],
+            uvs: Vec::new(),
+            // The corners run counter-clockwise seen from the front.
+            indices: vec![0, 1, 2, 0, 2, 3],
+            material: Some(out.materials.len() - 1),
+            extras: Some(json!({ "mirror": { "roughness": mirror.roughness, "reflectivity": mirror.reflectivity } })),
+        });
+    }
     out
 }

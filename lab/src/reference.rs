@@ -90,7 +90,9 @@ struct Hit {
 /// The scene as ray-traceable shapes, built once.
 pub struct ReferenceScene<'a> {
     scene: &'a Scene,
-    floor: Rect3,
+    /// Every mirror's rectangle and material, in [`Scene::mirrors`]' order; none in a scene
+    /// without a mirror (whose floor is a placeholder).
+    mirrors: Vec<(Rect3, &'a video_reflection::scene::Floor)>,
     /// Each shape with its surface and its object (see [`Hit::object`]).
     shapes: Vec<(Shape, Surface, Option<usize>)>,
     /// A glTF scene's triangles, drawn instead of the room's walls, benches and pillars.
@@ -103,7 +105,11 @@ pub struct ReferenceScene<'a> {
 impl<'a> ReferenceScene<'a> {
     pub fn new(scene: &'a Scene) -> Result<Self, video_reflection::SceneError> {
         scene.validate()?;
-        let floor = scene.floor_rect()?;
+        let mirrors = if scene.mirror_absent {
+            Vec::new()
+        } else {
+            scene.mirror_rects()?.into_iter().zip(scene.mirrors()).collect()
+        };
         let quad = |c: [Vec3; 4]| Shape::Quad {
             corner: c[0],
             edge_u: c[1] - c[0],
@@ -157,7 +163,7 @@ impl<'a> ReferenceScene<'a> {
         }
         Ok(Self {
             scene,
-            floor,
+            mirrors,
             shapes,
             triangles,
             screens,
@@ -179,10 +185,22 @@ impl<'a> ReferenceScene<'a> {
         albedo * (ambient + (1.0 - ambient) * normal.dot(self.light).max(0.0))
     }
 
-    fn floor_albedo(&self, world: Vec3) -> Vec3 {
-        let tile = world.x.floor() + world.z.floor();
+    /// A mirror's own lit colour at `point`: one-metre tiles of two shades, by the two world
+    /// axes nearest its plane (as `tile_albedo` in `shaders/common.wgsl`).
+    fn mirror_colour(&self, mirror: usize, point: Vec3) -> Vec3 {
+        let (rect, material) = &self.mirrors[mirror];
+        let normal = rect.plane().normal();
+        let n = normal.abs();
+        let along = if n.x >= n.y && n.x >= n.z {
+            Vec2::new(point.y, point.z)
+        } else if n.z > n.y {
+            Vec2::new(point.x, point.y)
+        } else {
+            Vec2::new(point.x, point.z)
+        };
+        let tile = along.x.floor() + along.y.floor();
         let checker = tile - 2.0 * (tile * 0.5).floor();
-        self.scene.floor.color * (0.8 + 0.2 * checker)
+        self.lit(material.color * (0.8 + 0.2 * checker), normal)
     }
 
     /// Where `point` is on screen `screen`'s video.
@@ -237,42 +255,77 @@ impl<'a> ReferenceScene<'a> {
         }
     }
 
-    /// The floor hit along a ray, if the floor's front is in front of everything else; a
-    /// scene without a mirror has no floor to hit (its floor is a placeholder).
-    fn floor_hit(&self, origin: Vec3, direction: Vec3) -> Option<(f32, Vec3)> {
-        if self.scene.mirror_absent {
-            return None;
-        }
-        let plane = self.floor.plane();
-        let facing = direction.dot(plane.normal());
-        if facing >= 0.0 {
-            return None;
-        }
-        let distance = -plane.signed_distance(origin) / facing;
-        let point = origin + direction * distance;
-        let local = self.floor.local(point);
-        let half = self.floor.half_size();
-        (local.x.abs() <= half.x && local.y.abs() <= half.y).then_some((distance, point))
+    /// The nearest mirror whose front a ray meets within its rectangle, but `except`, as
+    /// (distance, point, mirror); a scene without a mirror has none.
+    fn mirror_hit(
+        &self,
+        origin: Vec3,
+        direction: Vec3,
+        except: Option<usize>,
+    ) -> Option<(f32, Vec3, usize)> {
+        let hits = self.mirrors.iter().enumerate().filter_map(|(i, (rect, _))| {
+            let plane = rect.plane();
+            let facing = direction.dot(plane.normal());
+            if Some(i) == except || facing >= 0.0 {
+                return None;
+            }
+            let distance = -plane.signed_distance(origin) / facing;
+            let point = origin + direction * distance;
+            let local = rect.local(point);
+            let half = rect.half_size();
+            (distance > 0.0 && local.x.abs() <= half.x && local.y.abs() <= half.y)
+                .then_some((distance, point, i))
+        });
+        hits.min_by(|a, b| a.0.total_cmp(&b.0))
     }
 
-    /// What a primary ray sees first within the ray distances `range`: the floor (`Ok`, the
-    /// point) or something else (`Err`, if anything).
+    /// What a primary ray sees first within the ray distances `range`: a mirror (`Ok`, the
+    /// point and which mirror) or something else (`Err`, if anything).
     fn first_seen(
         &self,
         origin: Vec3,
         direction: Vec3,
         range: (f32, f32),
-    ) -> Result<Vec3, Option<Hit>> {
+    ) -> Result<(Vec3, usize), Option<Hit>> {
         let object = self.nearest(origin, direction, range);
-        match self.floor_hit(origin, direction) {
-            Some((distance, point))
+        match self.mirror_hit(origin, direction, None) {
+            Some((distance, point, mirror))
                 if distance > range.0
                     && distance < range.1
                     && object.as_ref().is_none_or(|o| distance < o.distance) =>
             {
-                Ok(point)
+                Ok((point, mirror))
             }
             _ => Err(object),
+        }
+    }
+
+    /// The unit normal of mirror `mirror`.
+    fn mirror_normal(&self, mirror: usize) -> Vec3 {
+        self.mirrors[mirror].0.plane().normal()
+    }
+
+    /// The linear colour mirror `mirror` reflects from `point` along `direction`: the nearest
+    /// object or screen, or another mirror's own colour (one bounce), or the background.
+    fn reflected(
+        &self,
+        mirror: usize,
+        point: Vec3,
+        direction: Vec3,
+        far: f32,
+        video: &VideoFrame,
+    ) -> Vec3 {
+        let object = self.nearest(point, direction, (1e-4, far));
+        let other = self
+            .mirror_hit(point, direction, Some(mirror))
+            .filter(|&(distance, _, _)| distance > 1e-4 && distance < far);
+        match (object, other) {
+            (object, Some((distance, at, other)))
+                if object.as_ref().is_none_or(|o| distance < o.distance) =>
+            {
+                self.mirror_colour(other, at)
+            }
+            (object, _) => object.map_or(BACKGROUND, |hit| self.shade(&hit, video)),
         }
     }
 
@@ -287,14 +340,11 @@ impl<'a> ReferenceScene<'a> {
         video: &VideoFrame,
     ) -> Vec3 {
         match self.first_seen(origin, direction, (near, far)) {
-            Ok(point) => {
-                let plane = self.floor.plane();
-                let own = self.lit(self.floor_albedo(point), plane.normal());
-                let reflected_direction = mirrored(direction, plane.normal());
-                let mirrored = self
-                    .nearest(point, reflected_direction, (1e-4, far))
-                    .map_or(BACKGROUND, |hit| self.shade(&hit, video));
-                let r = self.scene.floor.reflectivity;
+            Ok((point, mirror)) => {
+                let own = self.mirror_colour(mirror, point);
+                let reflected_direction = mirrored(direction, self.mirror_normal(mirror));
+                let mirrored = self.reflected(mirror, point, reflected_direction, far, video);
+                let r = self.mirrors[mirror].1.reflectivity;
                 own * (1.0 - r) + mirrored * r
             }
             Err(object) => object.map_or(BACKGROUND, |hit| self.shade(&hit, video)),
@@ -307,8 +357,8 @@ impl<'a> ReferenceScene<'a> {
         let mut regions = Regions::default();
         self.for_each_ray(size, |origin, direction, near, far| {
             let floor = self.first_seen(origin, direction, (near, far)).ok();
-            let reflects_screen = floor.is_some_and(|point| {
-                let n = self.floor.plane().normal();
+            let reflects_screen = floor.is_some_and(|(point, mirror)| {
+                let n = self.mirror_normal(mirror);
                 self.screen_hit(point, mirrored(direction, n)).is_some()
             });
             regions.floor.push(floor.is_some());
@@ -332,12 +382,11 @@ impl<'a> ReferenceScene<'a> {
         &self,
         size: (u32, u32),
     ) -> std::collections::BTreeSet<usize> {
-        let n = self.floor.plane().normal();
         let mut hiding = std::collections::BTreeSet::new();
         self.for_each_ray(size, |origin, direction, near, far| {
             let floor = self.first_seen(origin, direction, (near, far)).ok();
-            if let Some(point) = floor {
-                let reflected = mirrored(direction, n);
+            if let Some((point, mirror)) = floor {
+                let reflected = mirrored(direction, self.mirror_normal(mirror));
                 if self.screen_hit(point, reflected).is_some() {
                     let first = self.nearest(point, reflected, (1e-4, far));
                     hiding.extend(first.and_then(|hit| hit.object));
@@ -351,11 +400,13 @@ impl<'a> ReferenceScene<'a> {
     /// hit directly, or where the floor is seen, the one its mirror direction meets; `None`
     /// for the screen, the floor's own colour, or nothing.
     pub fn objects_seen(&self, size: (u32, u32)) -> Vec<Option<usize>> {
-        let n = self.floor.plane().normal();
         let mut seen = Vec::new();
         self.for_each_ray(size, |origin, direction, near, far| {
             let hit = match self.first_seen(origin, direction, (near, far)) {
-                Ok(point) => self.nearest(point, mirrored(direction, n), (1e-4, far)),
+                Ok((point, mirror)) => {
+                    let n = self.mirror_normal(mirror);
+                    self.nearest(point, mirrored(direction, n), (1e-4, far))
+                }
                 Err(object) => object,
             };
             seen.push(hit.and_then(|h| h.object));
@@ -430,9 +481,16 @@ impl ReferenceScene<'_> {
         let seed = crate::glossy::hash(sampling.seed);
         let pixels = self.map_rays(size, |pixel, origin, direction, near, far| {
             let (full, screen_only) = match self.first_seen(origin, direction, (near, far)) {
-                Ok(point) => {
+                Ok((point, mirror)) => {
                     let shift = crate::glossy::shift_for(pixel ^ seed);
-                    self.glossy_floor(point, direction, far, video, material, sampling, shift)
+                    // Only the floor may be rough.
+                    let material = if mirror == 0 {
+                        material
+                    } else {
+                        &GlossyMaterial::MIRROR
+                    };
+                    let at = (mirror, point);
+                    self.glossy_floor(at, direction, far, video, material, sampling, shift)
                 }
                 Err(object) => {
                     let seen = object.map_or(BACKGROUND, |hit| self.shade(&hit, video));
@@ -447,15 +505,15 @@ impl ReferenceScene<'_> {
         }
     }
 
-    /// The linear colour of the floor at `point`, seen along `direction`: in the scene, and
-    /// with the screen alone reflected (see [`GlossyImages::screen_only`]).
+    /// The linear colour of mirror `at.0` at point `at.1`, seen along `direction`: in the
+    /// scene, and with the screen alone reflected (see [`GlossyImages::screen_only`]).
     #[allow(
         clippy::too_many_arguments,
         reason = "one pixel's whole context; a struct would be built per pixel for nothing"
     )]
     fn glossy_floor(
         &self,
-        point: Vec3,
+        (mirror, point): (usize, Vec3),
         direction: Vec3,
         far: f32,
         video: &VideoFrame,
@@ -463,16 +521,16 @@ impl ReferenceScene<'_> {
         sampling: GlossySampling,
         shift: Vec2,
     ) -> (Vec3, Vec3) {
-        let plane = self.floor.plane();
+        let plane = self.mirrors[mirror].0.plane();
         let n = plane.normal();
-        let own = self.lit(self.floor_albedo(point), n);
+        let own = self.mirror_colour(mirror, point);
         let (x, y) = plane.axes();
         let to_eye = -direction;
         let v = Vec3::new(to_eye.dot(x), to_eye.dot(y), to_eye.dot(n));
         let ggx = material.ggx();
-        let mirror = ggx.alpha == 0.0;
-        let count = if mirror { 1 } else { sampling.samples.max(1) };
-        let reflectivity = self.scene.floor.reflectivity;
+        let perfect = ggx.alpha == 0.0;
+        let count = if perfect { 1 } else { sampling.samples.max(1) };
+        let reflectivity = self.mirrors[mirror].1.reflectivity;
         let (mut weight, mut light) = (0.0, Vec3::ZERO);
         let (mut screen_weight, mut screen_light) = (0.0, Vec3::ZERO);
         for i in 0..count {
@@ -484,14 +542,12 @@ impl ReferenceScene<'_> {
             let w = material.reflectance(reflectivity, v.dot(h)) * ggx.masking_shadowing(v.z, l.z)
                 / ggx.masking(v.z);
             // A mirror's one ray through `mirrored`, as `trace` casts it: the two agree to the bit.
-            let world = if mirror {
+            let world = if perfect {
                 mirrored(direction, n)
             } else {
                 l.x * x + l.y * y + l.z * n
             };
-            let seen = self
-                .nearest(point, world, (1e-4, far))
-                .map_or(BACKGROUND, |hit| self.shade(&hit, video));
+            let seen = self.reflected(mirror, point, world, far, video);
             weight += w;
             light += seen * w;
             if let Some((distance, screen)) = self.screen_hit(point, world) {

@@ -15,6 +15,13 @@
 //! the stencil holds less than its own: over the floor and the farther screens' marks, never
 //! over a nearer one's. So each pixel blends one screen's video, as the truth shows it.
 //!
+//! Several mirrors: every screen's polygon in every mirror whose front the eye may see, each
+//! clipped to its mirror's rectangle and shaded with its mirror's colour. The mirrors go
+//! nearest first too, so their polygons' marks fall from one mirror to the next: a mirror's
+//! surface is drawn where the stencil holds less than its own lowest mark (its polygons',
+//! and any nearer mirror's, are higher), over the farther mirrors' polygons, never under a
+//! nearer mirror's.
+//!
 //! On a rough floor (`floor.roughness` or `floor.fresnel_f0` set) `geometric` draws the glossy
 //! reflection instead ([`super::glossy`]): the screen grown by the blur's reach, reflected, and
 //! drawn with the prefiltered video. The paper's variants (`geometric-affine`,
@@ -67,10 +74,12 @@ pub(crate) enum CornerSolver {
     PrintedEquations,
 }
 
-/// One screen's reflection polygon, as this frame uploaded it.
+/// One screen's reflection polygon in one mirror, as this frame uploaded it.
 pub(super) struct DrawnPolygon {
     /// Which screen it reflects, in [`crate::Scene::screens`]' order.
     pub screen: usize,
+    /// In which mirror, in [`crate::Scene::mirrors`]' order.
+    pub mirror: usize,
     pub polygon: ReflectionPolygon,
     /// The stencil value it marks, and draws over only what holds less: the nearest
     /// polygon's is the highest.
@@ -88,6 +97,9 @@ pub(crate) struct GeometricReflection {
     vertices: wgpu::Buffer,
     /// This frame's polygons, nearest first, with their ranges of `vertices`.
     polygons: Vec<DrawnPolygon>,
+    /// This frame's visible mirrors, nearest first, each with the lowest mark of its
+    /// polygons (one above the next mirror's highest when it has none).
+    mirror_marks: Vec<(usize, u32)>,
     target_format: wgpu::TextureFormat,
     /// Built by the first frame on a rough floor; only the exact method has one.
     glossy: Option<GlossyPolygon>,
@@ -122,7 +134,11 @@ impl GeometricReflection {
             "fs_floor",
             super::scene_draw::FLOOR_LAYOUT,
         );
-        floor.stencil = stencil_test(wgpu::CompareFunction::Equal, wgpu::StencilOperation::Keep);
+        // Drawn where the reference (the mirror's lowest mark) is greater than the stencil.
+        floor.stencil = stencil_test(
+            wgpu::CompareFunction::Greater,
+            wgpu::StencilOperation::Keep,
+        );
         Self {
             corners,
             mapping,
@@ -130,6 +146,7 @@ impl GeometricReflection {
             unmarked_floor: floor.build(device, shared.layout(), target_format),
             vertices: polygon_buffer(device, 1),
             polygons: Vec::new(),
+            mirror_marks: Vec::new(),
             target_format,
             glossy: None,
         }
@@ -140,37 +157,51 @@ impl GeometricReflection {
         (self.corners, self.mapping) == (CornerSolver::ClosedForm, TextureMapping::Projective)
     }
 
-    /// Every screen's polygon on the CPU, uploaded before the pass, nearest first; a screen
-    /// that has none (wholly below the floor, behind the eye) is left out.
+    /// Every screen's polygon in every visible mirror on the CPU, uploaded before the pass,
+    /// nearest first; a screen that has none in a mirror (wholly behind it, its reflection
+    /// outside the mirror's rectangle) is left out there.
     pub(super) fn prepare(&mut self, frame: &Frame<'_>) -> &[DrawnPolygon] {
-        let (camera, floor) = (&frame.scene.camera, frame.floor);
-        let mut visible: Vec<(usize, [glam::Vec3; 4], Option<ReflectionPolygon>)> = frame
-            .scene
-            .screens()
-            .enumerate()
-            .filter_map(|(screen, s)| {
-                let corners = &s.corners;
-                let polygon = match self.corners {
-                    CornerSolver::ClosedForm => reflection_polygon(floor, camera.eye, corners),
-                    CornerSolver::PrintedEquations => {
-                        paper_reflection_polygon(floor, camera.eye, camera.up(), corners)
-                            .ok()
-                            .flatten()
-                    }
-                };
-                polygon.map(|p| (screen, *corners, Some(p)))
-            })
-            .collect();
-        // Only the screens that have a polygon are ordered.
-        let corners: Vec<[glam::Vec3; 4]> = visible.iter().map(|v| v.1).collect();
-        let mirrored_eye = floor.plane().mirror_point(camera.eye);
-        let polygons = front_to_back(mirrored_eye, &corners)
-            .into_iter()
-            .map(|i| {
+        let camera = &frame.scene.camera;
+        let mut polygons: Vec<(usize, usize, ReflectionPolygon)> = Vec::new();
+        // (mirror, how many polygons it has), nearest mirror first.
+        let mut counts: Vec<(usize, usize)> = Vec::new();
+        for &mirror in frame.draw.visible_mirrors {
+            let floor = &frame.draw.mirrors[mirror].rect;
+            let mut visible: Vec<(usize, [glam::Vec3; 4], Option<ReflectionPolygon>)> = frame
+                .scene
+                .screens()
+                .enumerate()
+                .filter_map(|(screen, s)| {
+                    let corners = &s.corners;
+                    let polygon = match self.corners {
+                        CornerSolver::ClosedForm => {
+                            reflection_polygon(floor, camera.eye, corners)
+                        }
+                        CornerSolver::PrintedEquations => {
+                            paper_reflection_polygon(floor, camera.eye, camera.up(), corners)
+                                .ok()
+                                .flatten()
+                        }
+                    };
+                    polygon.map(|p| (screen, *corners, Some(p)))
+                })
+                .collect();
+            // Only the screens that have a polygon are ordered.
+            let corners: Vec<[glam::Vec3; 4]> = visible.iter().map(|v| v.1).collect();
+            let mirrored_eye = floor.plane().mirror_point(camera.eye);
+            for i in front_to_back(mirrored_eye, &corners) {
                 let (screen, _, polygon) = &mut visible[i];
-                (*screen, polygon.take().expect("each is ordered once"))
-            })
-            .collect();
+                let polygon = polygon.take().expect("each is ordered once");
+                polygons.push((*screen, mirror, polygon));
+            }
+            counts.push((mirror, visible.len()));
+        }
+        let mut next_mark = polygons.len() as u32;
+        self.mirror_marks.clear();
+        for (mirror, count) in counts {
+            next_mark -= count as u32;
+            self.mirror_marks.push((mirror, next_mark + 1));
+        }
         self.upload(frame, polygons);
         &self.polygons
     }
@@ -182,11 +213,11 @@ impl GeometricReflection {
 
     /// `polygons`' triangles into the vertex buffer, mapped as this variant maps, each given
     /// its mark: the first (the nearest) the highest.
-    fn upload(&mut self, frame: &Frame<'_>, polygons: Vec<(usize, ReflectionPolygon)>) {
+    fn upload(&mut self, frame: &Frame<'_>, polygons: Vec<(usize, usize, ReflectionPolygon)>) {
         let mut triangles: Vec<ReflectionVertex> = Vec::new();
         self.polygons.clear();
         let count = polygons.len() as u32;
-        for (drawn, (screen, polygon)) in polygons.into_iter().enumerate() {
+        for (drawn, (screen, mirror, polygon)) in polygons.into_iter().enumerate() {
             let first = triangles.len() as u32;
             triangles.extend(polygon.triangles().flatten().map(|v| {
                 ReflectionVertex {
@@ -200,6 +231,7 @@ impl GeometricReflection {
             }));
             self.polygons.push(DrawnPolygon {
                 screen,
+                mirror,
                 polygon,
                 mark: count - drawn as u32,
                 vertices: first..triangles.len() as u32,
@@ -217,10 +249,12 @@ impl GeometricReflection {
 
     /// The polygons [`GeometricReflection::prepare`] uploaded, nearest first, drawn by
     /// `pipeline` (one whose vertex stage is `vs_reflection`), each with its mark as the
-    /// stencil reference.
+    /// stencil reference and its mirror's real view bound (the real view of the first
+    /// mirror is bound again after).
     pub(super) fn draw_polygon(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
+        draw: &super::scene_draw::SceneDraw<'_>,
         pipeline: &wgpu::RenderPipeline,
     ) {
         if self.polygons.is_empty() {
@@ -228,31 +262,44 @@ impl GeometricReflection {
         }
         pass.set_pipeline(pipeline);
         pass.set_vertex_buffer(0, self.vertices.slice(..));
+        let mut bound = 0;
         for polygon in &self.polygons {
+            if polygon.mirror != bound {
+                bound = polygon.mirror;
+                pass.set_bind_group(0, &draw.mirrors[bound].real.bind_group, &[]);
+            }
             pass.set_stencil_reference(polygon.mark);
             pass.draw(polygon.vertices.clone(), 0..1);
+        }
+        if bound != 0 {
+            pass.set_bind_group(0, draw.real_view, &[]);
         }
     }
 
     /// The frame as this method draws it, [`GeometricReflection::prepare`] done.
     pub(super) fn encode_prepared(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let mut pass = frame.begin_main_pass(encoder, "geometric");
-        self.draw_polygon(&mut pass, &self.pipeline);
+        self.draw_polygon(&mut pass, &frame.draw, &self.pipeline);
         self.draw_floor_around_polygons(&mut pass, &frame.draw);
         frame.draw.draw_objects(&mut pass);
     }
 
-    /// The floor where no polygon marked the stencil, after [`GeometricReflection::draw_polygon`].
-    /// Where one did, the early stencil test rejects the floor's fragments before they are
-    /// shaded: the polygon's shading has the floor's colour in it already.
+    /// Each visible mirror where none of its polygons (nor a nearer mirror's) marked the
+    /// stencil, after [`GeometricReflection::draw_polygon`]. Where one did, the early stencil
+    /// test rejects the mirror's fragments before they are shaded: the polygon's shading has
+    /// the mirror's colour in it already.
     pub(super) fn draw_floor_around_polygons(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         draw: &super::scene_draw::SceneDraw<'_>,
     ) {
-        pass.set_stencil_reference(0);
         pass.set_pipeline(&self.unmarked_floor);
-        draw.buffers.draw_floor(pass);
+        for &(mirror, lowest_mark) in &self.mirror_marks {
+            pass.set_bind_group(0, &draw.mirrors[mirror].real.bind_group, &[]);
+            pass.set_stencil_reference(lowest_mark);
+            draw.buffers.draw_mirror(pass, mirror);
+        }
+        pass.set_bind_group(0, draw.real_view, &[]);
     }
 
     /// The frame on a rough floor: the chain and uniforms brought up to date, the screen grown
@@ -270,17 +317,17 @@ impl GeometricReflection {
         let margin = glossy.prepare(frame, encoder);
         let grown = grown_screen(&frame.scene.screen.corners, margin);
         let polygon = reflection_polygon(frame.floor, frame.scene.camera.eye, &grown);
-        // The registry keeps rough floors to scenes of one screen (the first).
-        self.upload(frame, polygon.into_iter().map(|p| (0, p)).collect());
+        // The registry keeps rough floors to scenes of one screen (the first) and one mirror.
+        self.upload(frame, polygon.into_iter().map(|p| (0, 0, p)).collect());
         let glossy = self.glossy.as_ref().expect("made above");
         if frame.coarse_glossy {
             let (mut pass, coarse) = glossy.begin_coarse_pass(frame, encoder);
-            self.draw_polygon(&mut pass, coarse);
+            self.draw_polygon(&mut pass, &frame.draw, coarse);
         }
         let mut pass = frame.begin_main_pass(encoder, "geometric, glossy");
         frame.draw.draw_floor_opaque(&mut pass);
         let pipeline = glossy.bind(frame, &mut pass);
-        self.draw_polygon(&mut pass, pipeline);
+        self.draw_polygon(&mut pass, &frame.draw, pipeline);
         frame.draw.draw_objects(&mut pass);
     }
 

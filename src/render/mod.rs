@@ -110,18 +110,25 @@ pub(crate) struct ViewUniforms {
 }
 
 impl ViewUniforms {
+    /// The view of the scene's floor.
     pub(crate) fn new(scene: &Scene, floor: &Rect3, clip_from_world: Mat4) -> Self {
+        Self::of_mirror(scene, &scene.floor, floor, clip_from_world)
+    }
+
+    /// The view with `mirror` (of rectangle `rect`) as the one its floor uniforms hold.
+    pub(crate) fn of_mirror(
+        scene: &Scene,
+        mirror: &crate::scene::Floor,
+        rect: &Rect3,
+        clip_from_world: Mat4,
+    ) -> Self {
         let light = scene.light.direction.normalize_or(glam::Vec3::Y);
         Self {
             clip_from_world: clip_from_world.to_cols_array_2d(),
             eye: scene.camera.eye.extend(1.0).to_array(),
             light: light.extend(scene.light.ambient).to_array(),
-            floor_plane: floor.plane().to_vec4().to_array(),
-            floor_color: scene
-                .floor
-                .color
-                .extend(scene.floor.reflectivity)
-                .to_array(),
+            floor_plane: rect.plane().to_vec4().to_array(),
+            floor_color: mirror.color.extend(mirror.reflectivity).to_array(),
             screen_plane: screen_plane(&scene.screen.corners).to_array(),
         }
     }
@@ -292,6 +299,9 @@ fn relative_frame<'a>(scene: &'a Scene, floor: &Rect3, origin: Vec3) -> (Cow<'a,
         *screen = screen.translated(-origin);
     }
     scene.floor.point -= origin;
+    for mirror in &mut scene.other_mirrors {
+        *mirror = mirror.translated(-origin);
+    }
     let floor = scene
         .floor_rect()
         .expect("the floor's normal and size are unchanged");
@@ -316,6 +326,26 @@ pub(crate) fn cull(
             _ => ranges.push(object.indices.clone()),
         }
     }
+}
+
+/// The mirrors of `rects` whose front the eye may see (it stands in front of the plane, and the
+/// rectangle meets the view's frustum), nearest first ([`crate::geometry::front_to_back`]) into
+/// `visible`: a mirror facing away or outside the view costs nothing.
+fn visible_mirrors(rects: &[Rect3], eye: Vec3, frustum: &Frustum, visible: &mut Vec<usize>) {
+    let seen: Vec<usize> = (0..rects.len())
+        .filter(|&i| {
+            let rect = &rects[i];
+            rect.plane().signed_distance(eye) > 0.0
+                && crate::geometry::Aabb::enclosing(rect.corners()).is_some_and(|b| frustum.may_hold(&b))
+        })
+        .collect();
+    let corners: Vec<[Vec3; 4]> = seen.iter().map(|&i| rects[i].corners()).collect();
+    visible.clear();
+    visible.extend(
+        crate::geometry::front_to_back(eye, &corners)
+            .into_iter()
+            .map(|i| seen[i]),
+    );
 }
 
 /// A method as the renderer holds it, with the drawing size it was last told of.
@@ -387,11 +417,13 @@ pub struct Renderer {
     coarse_glossy: bool,
     /// See [`Renderer::set_glossy_estimate`].
     glossy_estimate: GlossyEstimate,
-    /// This frame's solids (index ranges) for the real view and the mirrored one.
+    /// This frame's solids (index ranges) for the real view.
     real_solids: Vec<std::ops::Range<u32>>,
-    mirrored_solids: Vec<std::ops::Range<u32>>,
-    real_view: ViewBinding,
-    mirrored_view: ViewBinding,
+    /// Per mirror, in [`Scene::mirrors`]' order (the floor first): its views and what its
+    /// mirrored view may see. Grown to the scene's mirrors, never shrunk.
+    mirror_views: Vec<MirrorViews>,
+    /// This frame's mirrors that the eye may see the front of, nearest first.
+    visible_mirrors: Vec<usize>,
     video: VideoTexture,
     target_format: wgpu::TextureFormat,
     /// The texture method's pipelines, built by its first size and shared by the others.
@@ -401,6 +433,27 @@ pub struct Renderer {
     methods: Vec<Option<BuiltMethod>>,
     method: Method,
     depth: Option<OwnedTarget>,
+}
+
+/// One mirror's two views: the real one (its floor uniforms this mirror's) and the mirrored
+/// one, with the solids the mirrored view may see this frame.
+pub(crate) struct MirrorViews {
+    pub real: ViewBinding,
+    pub mirrored: ViewBinding,
+    pub mirrored_solids: Vec<std::ops::Range<u32>>,
+    /// Its rectangle this frame, relative to the render origin.
+    pub rect: Rect3,
+}
+
+impl MirrorViews {
+    fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, index: usize) -> Self {
+        Self {
+            real: ViewBinding::new(device, layout, &format!("view: real, mirror {index}")),
+            mirrored: ViewBinding::new(device, layout, &format!("view: mirrored, mirror {index}")),
+            mirrored_solids: Vec::new(),
+            rect: Rect3::new(Vec3::ZERO, Vec3::Y, glam::Vec2::ONE).expect("a unit square"),
+        }
+    }
 }
 
 /// A uniform buffer for one view and its bind group.
@@ -451,8 +504,8 @@ impl Renderer {
         let meshes = scene.meshes().relative_to(origin);
         let buffers = SceneBuffers::new(device, &meshes);
         Ok(Self {
-            real_view: ViewBinding::new(device, pipelines.view_layout(), "view: real"),
-            mirrored_view: ViewBinding::new(device, pipelines.view_layout(), "view: mirrored"),
+            mirror_views: vec![MirrorViews::new(device, pipelines.view_layout(), 0)],
+            visible_mirrors: Vec::new(),
             device: device.clone(),
             queue: queue.clone(),
             vertex_count: meshes.vertex_count(),
@@ -461,7 +514,6 @@ impl Renderer {
             coarse_glossy: true,
             glossy_estimate: GlossyEstimate::default(),
             real_solids: Vec::new(),
-            mirrored_solids: Vec::new(),
             scene,
             floor,
             origin,
@@ -563,7 +615,10 @@ impl Renderer {
                 })
                 .count()
         };
-        (count(&self.real_solids), count(&self.mirrored_solids))
+        (
+            count(&self.real_solids),
+            count(&self.mirror_views[0].mirrored_solids),
+        )
     }
 
     /// The vertices of the scene's meshes, drawn once per view.
@@ -622,25 +677,39 @@ impl Renderer {
         // Everything the GPU sees is relative to the render origin, like the meshes.
         let (scene, floor) = relative_frame(&self.scene, &self.floor, self.origin);
         let clip_from_world = scene.camera.clip_from_world(aspect);
-        let mirror_from_world = floor.plane().mirror_from_world();
-        let real = ViewUniforms::new(&scene, &floor, clip_from_world);
-        let mirrored = ViewUniforms::new(&scene, &floor, clip_from_world * mirror_from_world);
-        self.real_view.write(&self.queue, &real);
-        self.mirrored_view.write(&self.queue, &mirrored);
-        let mirrored_frustum =
-            Frustum::from_clip(clip_from_world * mirror_from_world).in_front_of(floor.plane());
+        let real_frustum = Frustum::from_clip(clip_from_world);
         cull(
             &self.objects,
             self.culling,
-            &Frustum::from_clip(clip_from_world),
+            &real_frustum,
             &mut self.real_solids,
         );
-        cull(
-            &self.objects,
-            self.culling,
-            &mirrored_frustum,
-            &mut self.mirrored_solids,
-        );
+        let rects = scene.mirror_rects().expect("validated with the scene");
+        while self.mirror_views.len() < rects.len() {
+            let index = self.mirror_views.len();
+            let layout = self.pipelines.view_layout();
+            self.mirror_views
+                .push(MirrorViews::new(&self.device, layout, index));
+        }
+        for ((mirror, rect), views) in scene.mirrors().zip(&rects).zip(&mut self.mirror_views) {
+            let mirror_from_world = rect.plane().mirror_from_world();
+            let mirrored_clip = clip_from_world * mirror_from_world;
+            let real = ViewUniforms::of_mirror(&scene, mirror, rect, clip_from_world);
+            let mirrored = ViewUniforms::of_mirror(&scene, mirror, rect, mirrored_clip);
+            views.real.write(&self.queue, &real);
+            views.mirrored.write(&self.queue, &mirrored);
+            let mirrored_frustum = Frustum::from_clip(mirrored_clip).in_front_of(rect.plane());
+            cull(
+                &self.objects,
+                self.culling,
+                &mirrored_frustum,
+                &mut views.mirrored_solids,
+            );
+            views.rect = *rect;
+        }
+        let colours: Vec<Vec3> = scene.mirrors().map(|m| m.color).collect();
+        self.buffers.write_mirror_colours(&self.queue, &colours);
+        visible_mirrors(&rects, scene.camera.eye, &real_frustum, &mut self.visible_mirrors);
 
         let built = self.methods[current].as_mut().expect("built above");
         if built.size != Some(size) {
@@ -661,9 +730,9 @@ impl Renderer {
                 objects: &self.objects,
                 culling: self.culling,
                 real_solids: &self.real_solids,
-                mirrored_solids: &self.mirrored_solids,
-                real_view: &self.real_view.bind_group,
-                mirrored_view: &self.mirrored_view.bind_group,
+                real_view: &self.mirror_views[0].real.bind_group,
+                mirrors: &self.mirror_views[..rects.len()],
+                visible_mirrors: &self.visible_mirrors,
             },
             video: &self.video,
             coarse_glossy: self.coarse_glossy,

@@ -19,6 +19,11 @@
 //!    where that screen's mark is, cut at its plane. So with many screens an object is not
 //!    drawn once per screen for nothing.
 //!
+//! Several mirrors: each polygon's occluders are selected in its own mirror's volume, mirrored
+//! through that mirror's view and cut at its plane. The once-over-every-mark draw is kept to
+//! polygons of one mirror (another mirror's marks would take the wrong mirror image), so with
+//! several mirrors every occluder is drawn per polygon.
+//!
 //! Step 2 cannot test depth against what step 1 left (the floor, nearer than any mirror
 //! image), yet the occluders must hide one another. So each occluder fragment writes its
 //! depth scaled by the depth of the floor point it is seen in: below that floor depth, and in
@@ -267,13 +272,16 @@ fn select(
         .iter()
         .map(|drawn| {
             let corners = &screens[drawn.screen].corners;
-            OccluderVolume::new(frame.floor.plane(), eye, corners, &drawn.polygon)
+            let mirror = frame.draw.mirrors[drawn.mirror].rect.plane();
+            OccluderVolume::new(mirror, eye, corners, &drawn.polygon)
         })
         .collect();
+    let one_mirror = polygons.windows(2).all(|p| p[0].mirror == p[1].mirror);
     // Wholly before the plane of every screen that marks the stencil: never cut. (Where no
     // screen's polygon is drawn there is no mark to draw over.)
-    let uncut =
-        |bounds: &crate::geometry::Aabb| volumes.iter().all(|v| v.lies_before_screen(bounds));
+    let uncut = |bounds: &crate::geometry::Aabb| {
+        one_mirror && volumes.iter().all(|v| v.lies_before_screen(bounds))
+    };
     let objects = frame.draw.objects;
     selected.uncut.clear();
     selected.per_polygon.resize_with(polygons.len(), Vec::new);
@@ -317,14 +325,13 @@ impl ReflectionMethod for OccluderReflection {
         let mut pass = frame.begin_main_pass(encoder, "geometric-occluders");
         pass.set_bind_group(2, &self.screen_planes.bind_group, &[0]);
         self.geometric
-            .draw_polygon(&mut pass, &self.marked_reflection);
+            .draw_polygon(&mut pass, scene, &self.marked_reflection);
         self.geometric.draw_floor_around_polygons(&mut pass, scene);
         pass.set_pipeline(&self.solid_unmarking);
         scene.draw_solids(&mut pass);
         pass.set_pipeline(&self.screen_unmarking);
         scene.buffers.draw_screens(&mut pass);
 
-        pass.set_bind_group(0, scene.mirrored_view, &[]);
         let ranges = |chosen: &[usize]| {
             let objects = scene.objects;
             chosen
@@ -332,7 +339,11 @@ impl ReflectionMethod for OccluderReflection {
                 .map(move |&i| objects[i].indices.clone())
                 .collect::<Vec<_>>()
         };
-        if !self.selected.uncut.is_empty() {
+        let polygons = self.geometric.polygons();
+        if let (false, Some(first)) = (self.selected.uncut.is_empty(), polygons.first()) {
+            // All the polygons' mirror (see `select`).
+            let views = &scene.mirrors[first.mirror];
+            pass.set_bind_group(0, &views.mirrored.bind_group, &[]);
             let no_plane = self.screen_planes.offset(frame.scene.screens().count());
             pass.set_bind_group(2, &self.screen_planes.bind_group, &[no_plane]);
             pass.set_stencil_reference(0);
@@ -342,11 +353,12 @@ impl ReflectionMethod for OccluderReflection {
                 .draw_solid_objects(&mut pass, ranges(&self.selected.uncut));
         }
         pass.set_pipeline(&self.solid_occluder);
-        let polygons = self.geometric.polygons();
         for (drawn, chosen) in polygons.iter().zip(&self.selected.per_polygon) {
             if chosen.is_empty() {
                 continue;
             }
+            let views = &scene.mirrors[drawn.mirror];
+            pass.set_bind_group(0, &views.mirrored.bind_group, &[]);
             let offset = self.screen_planes.offset(drawn.screen);
             pass.set_bind_group(2, &self.screen_planes.bind_group, &[offset]);
             pass.set_stencil_reference(drawn.mark);

@@ -14,23 +14,43 @@ use crate::scene::Scene;
 use geometric::{CornerSolver, GeometricReflection, TextureMapping};
 use texture::{RoughBlur, TargetSize, TextureReflection};
 
-/// A method that draws any scene of one planar mirror, with any number of screens.
+/// A method that draws any scene: any number of screens and mirrors.
 fn draws_any(_: &Scene) -> Option<&'static str> {
     None
 }
 
-/// The glossy polygon (a rough floor's) is the first screen's alone: its blur and its
-/// closed form take one screen's plane and corners.
+/// A method whose rough floor is the only mirror: its blur and its chain are the floor's.
+fn rough_floor_needs_one_mirror(scene: &Scene) -> Option<&'static str> {
+    (scene.has_other_mirrors() && !scene.floor.is_mirror())
+        .then_some("on a rough floor it draws one mirror, and this scene has several")
+}
+
+/// The floor's fragment stage maps the floor alone.
+fn draws_one_mirror(scene: &Scene) -> Option<&'static str> {
+    scene
+        .has_other_mirrors()
+        .then_some("it maps the floor alone, and this scene has several mirrors")
+}
+
+/// The glossy polygon (a rough floor's) is the first screen's in the floor alone: its blur
+/// and its closed form take one screen's plane and corners, one mirror's plane.
 fn rough_floor_needs_one_screen(scene: &Scene) -> Option<&'static str> {
-    (scene.has_other_screens() && !scene.floor.is_mirror())
-        .then_some("on a rough floor it reflects one screen, and this scene has several")
+    if scene.floor.is_mirror() {
+        None
+    } else if scene.has_other_screens() {
+        Some("on a rough floor it reflects one screen, and this scene has several")
+    } else {
+        rough_floor_needs_one_mirror(scene)
+    }
 }
 
 /// The floor's fragment stage maps floor points to one screen's video coordinates.
 fn needs_one_screen(scene: &Scene) -> Option<&'static str> {
-    scene
-        .has_other_screens()
-        .then_some("it maps the floor to one screen's video, and this scene has several")
+    if scene.has_other_screens() {
+        Some("it maps the floor to one screen's video, and this scene has several")
+    } else {
+        draws_one_mirror(scene)
+    }
 }
 
 /// The printed equations take the plane of incidence to be the one the view's up vector
@@ -39,9 +59,13 @@ fn needs_one_screen(scene: &Scene) -> Option<&'static str> {
 /// they have no solution, or a wrong one.
 fn paper_needs_a_floor(scene: &Scene) -> Option<&'static str> {
     let faces_up = scene.floor.normal.normalize_or_zero().y >= FLOOR_COSINE;
-    (!faces_up).then_some(
-        "the paper's equations are for a floor, and this scene's mirror does not face up",
-    )
+    if !faces_up {
+        Some("the paper's equations are for a floor, and this scene's mirror does not face up")
+    } else if scene.has_other_mirrors() {
+        Some("the paper's equations are for a floor, and this scene has other mirrors")
+    } else {
+        None
+    }
 }
 
 /// How near straight up a mirror's normal must be to count as a floor (within 2.6 degrees).
@@ -161,7 +185,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: draws_any,
+        declines: rough_floor_needs_one_mirror,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -177,7 +201,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: draws_any,
+        declines: rough_floor_needs_one_mirror,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -193,7 +217,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: draws_any,
+        declines: rough_floor_needs_one_mirror,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -209,7 +233,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: draws_any,
+        declines: rough_floor_needs_one_mirror,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -225,7 +249,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: draws_any,
+        declines: rough_floor_needs_one_mirror,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -243,7 +267,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: false,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: draws_any,
+        declines: rough_floor_needs_one_mirror,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,

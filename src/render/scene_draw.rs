@@ -27,11 +27,30 @@ pub(crate) const SCREEN_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::Vertex
     attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x2],
 };
 
+/// A mirror's vertex: where it is, and what `vs_mirror_surface` reads to draw it as another
+/// mirror's reflection shows it (the views hold one mirror's normal and colour, not every one's).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+struct MirrorVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+    color: [f32; 3],
+}
+
+/// A mirror's positions alone: the floor's stages take its normal and colour from the view.
 pub(crate) const FLOOR_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
-    array_stride: std::mem::size_of::<[f32; 3]>() as u64,
+    array_stride: std::mem::size_of::<MirrorVertex>() as u64,
     step_mode: wgpu::VertexStepMode::Vertex,
     attributes: &wgpu::vertex_attr_array![0 => Float32x3],
 };
+
+/// A mirror's vertices whole: `vs_mirror_surface`'s.
+pub(crate) const MIRROR_SURFACE_LAYOUT: wgpu::VertexBufferLayout<'static> =
+    wgpu::VertexBufferLayout {
+        array_stride: std::mem::size_of::<MirrorVertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
+    };
 
 /// The scene shader module, the shared pipeline layout, and the pipelines that draw the scene
 /// as it is.
@@ -144,7 +163,10 @@ pub(crate) struct SceneBuffers {
     /// Every screen's two triangles.
     screens: wgpu::Buffer,
     screen_vertex_count: u32,
-    floor: wgpu::Buffer,
+    /// Every mirror's two triangles, the floor's first; their colours written each frame
+    /// they change ([`SceneBuffers::write_mirror_colours`]).
+    mirrors: wgpu::Buffer,
+    mirror_vertices: Vec<MirrorVertex>,
 }
 
 /// Two triangles over four corners in order, counter-clockwise seen from the front: the
@@ -174,7 +196,21 @@ impl SceneBuffers {
                 })
             })
             .collect();
-        let floor = QUAD.map(|i| meshes.floor[i].to_array());
+        let mirror_vertices: Vec<MirrorVertex> = meshes
+            .mirrors
+            .iter()
+            .flat_map(|corners| {
+                let normal = (corners[1] - corners[0])
+                    .cross(corners[3] - corners[0])
+                    .normalize_or_zero()
+                    .to_array();
+                QUAD.map(|i| MirrorVertex {
+                    position: corners[i].to_array(),
+                    normal,
+                    color: [0.0; 3],
+                })
+            })
+            .collect();
         Self {
             solid_vertices: buffer(
                 "solids: vertices",
@@ -192,11 +228,27 @@ impl SceneBuffers {
                 bytemuck::cast_slice(&screens),
                 wgpu::BufferUsages::VERTEX,
             ),
-            floor: buffer(
-                "floor",
-                bytemuck::cast_slice(&floor),
-                wgpu::BufferUsages::VERTEX,
+            mirrors: buffer(
+                "mirrors",
+                bytemuck::cast_slice(&mirror_vertices),
+                wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
             ),
+            mirror_vertices,
+        }
+    }
+
+    /// Each mirror's colour (`colours` in [`crate::Scene::mirrors`]' order), uploaded when
+    /// one changed: a colour slider does not rebuild the meshes.
+    pub fn write_mirror_colours(&mut self, queue: &wgpu::Queue, colours: &[glam::Vec3]) {
+        let mut changed = false;
+        for (quad, colour) in self.mirror_vertices.chunks_mut(QUAD.len()).zip(colours) {
+            for vertex in quad {
+                changed |= vertex.color != colour.to_array();
+                vertex.color = colour.to_array();
+            }
+        }
+        if changed {
+            queue.write_buffer(&self.mirrors, 0, bytemuck::cast_slice(&self.mirror_vertices));
         }
     }
 
@@ -218,13 +270,23 @@ impl SceneBuffers {
         pass.draw(0..self.screen_vertex_count, 0..1);
     }
 
+    /// The floor: [`SceneBuffers::draw_mirror`] 0.
     pub fn draw_floor(&self, pass: &mut wgpu::RenderPass<'_>) {
-        pass.set_vertex_buffer(0, self.floor.slice(..));
-        pass.draw(0..QUAD.len() as u32, 0..1);
+        self.draw_mirror(pass, 0);
     }
+
+    /// The `index`th mirror of [`crate::Scene::mirrors`], for a pipeline of [`FLOOR_LAYOUT`]
+    /// or [`MIRROR_SURFACE_LAYOUT`].
+    pub fn draw_mirror(&self, pass: &mut wgpu::RenderPass<'_>, index: usize) {
+        let first = (index * QUAD.len()) as u32;
+        pass.set_vertex_buffer(0, self.mirrors.slice(..));
+        pass.draw(first..first + QUAD.len() as u32, 0..1);
+    }
+
+
 }
 
-/// What a method draws with: the shared pipelines and buffers, and the two views.
+/// What a method draws with: the shared pipelines and buffers, and the views.
 pub(crate) struct SceneDraw<'a> {
     pub pipelines: &'a ScenePipelines,
     pub buffers: &'a SceneBuffers,
@@ -233,12 +295,15 @@ pub(crate) struct SceneDraw<'a> {
     /// Whether objects outside a view are skipped (for a method that culls for a view of its
     /// own).
     pub culling: bool,
-    /// The index ranges of the solids the real view may see, and the mirrored view (culled
-    /// per object on the CPU; everything when culling is off).
+    /// The index ranges of the solids the real view may see (culled per object on the CPU;
+    /// everything when culling is off; each mirror's mirrored view has its own, in `mirrors`).
     pub real_solids: &'a [std::ops::Range<u32>],
-    pub mirrored_solids: &'a [std::ops::Range<u32>],
     pub real_view: &'a wgpu::BindGroup,
-    pub mirrored_view: &'a wgpu::BindGroup,
+    /// Every mirror's views and mirrored solids, in [`crate::Scene::mirrors`]' order:
+    /// `real_view` is the first's (the floor's).
+    pub mirrors: &'a [super::MirrorViews],
+    /// The mirrors whose front the eye may see this frame, nearest first.
+    pub visible_mirrors: &'a [usize],
 }
 
 impl SceneDraw<'_> {
@@ -256,15 +321,14 @@ impl SceneDraw<'_> {
             .draw_solid_objects(pass, self.real_solids.iter().cloned());
     }
 
-    /// The solids the mirrored view may see, with the pipeline set.
-    pub fn draw_solids_mirrored(&self, pass: &mut wgpu::RenderPass<'_>) {
-        self.buffers
-            .draw_solid_objects(pass, self.mirrored_solids.iter().cloned());
-    }
-
-    /// The floor without any reflection.
+    /// Every mirror without any reflection, each with its own view (its colour); the real
+    /// view bound again after.
     pub fn draw_floor_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {
         pass.set_pipeline(&self.pipelines.floor);
-        self.buffers.draw_floor(pass);
+        for (index, views) in self.mirrors.iter().enumerate() {
+            pass.set_bind_group(0, &views.real.bind_group, &[]);
+            self.buffers.draw_mirror(pass, index);
+        }
+        pass.set_bind_group(0, self.real_view, &[]);
     }
 }

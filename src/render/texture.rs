@@ -19,6 +19,11 @@
 //! `geometric` takes it from the screen's plane. Where that blur is wide the floor reads the
 //! estimate from a coarse pass ([`super::coarse`]), as `geometric` does.
 //!
+//! Several mirrors (on a mirror floor; a rough floor is drawn with no other mirror): one
+//! target per mirror whose front the eye may see, each drawn through that mirror's mirrored
+//! view, cut at its plane, the other mirrors in it as their own surfaces (one bounce, as the
+//! stencil method draws them); each mirror then samples its own.
+//!
 //! The target's size ([`TargetSize`]) is the method's parameter: a scale of the drawing size
 //! (`ReflectorNode`'s `resolution`), or a fixed square (`Reflector`'s 512, drei's 256). A
 //! square target is drawn with the view's own aspect, as those engines draw it, so on a wide
@@ -41,7 +46,7 @@ use super::pipeline::{
     uniform_buffer, uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
 };
 use super::scene_draw::ScenePipelines;
-use super::scene_draw::{FLOOR_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
+use super::scene_draw::{FLOOR_LAYOUT, MIRROR_SURFACE_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
 use super::{
     begin_cleared_pass, cull, Frame, OwnedTarget, ReflectionMethod, StencilUse, ViewBinding,
     ViewUniforms, DEPTH_FORMAT,
@@ -117,6 +122,9 @@ struct Reflection<'a> {
     depth: &'a wgpu::TextureView,
     view: &'a wgpu::BindGroup,
     solids: &'a [std::ops::Range<u32>],
+    /// The mirror reflecting (in [`crate::Scene::mirrors`]' order), with the pipeline that
+    /// draws the others in it, in a scene of several.
+    others: Option<(usize, &'a wgpu::RenderPipeline)>,
 }
 
 /// The reflection pass's two pipelines, the solids' and the screen's, from `module`'s
@@ -158,6 +166,8 @@ fn mirrored_pipelines(
 pub(crate) struct TexturePipelines {
     solid_mirrored: wgpu::RenderPipeline,
     screen_mirrored: wgpu::RenderPipeline,
+    /// The other mirrors, seen in the one reflecting.
+    surface_mirrored: wgpu::RenderPipeline,
     floor_reflected: wgpu::RenderPipeline,
     reflection_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
@@ -297,6 +307,16 @@ impl TexturePipelines {
             ["fs_solid_mirrored", "fs_screen_mirrored"],
             wgpu::ColorWrites::COLOR,
         );
+        let mut surface_mirrored = PipelineSpec::opaque(
+            "texture: other mirrors mirrored",
+            &mirrored_module,
+            "vs_mirror_surface",
+            "fs_mirror_surface_mirrored",
+            MIRROR_SURFACE_LAYOUT,
+        );
+        surface_mirrored.front_face = wgpu::FrontFace::Cw;
+        surface_mirrored.color_writes = wgpu::ColorWrites::COLOR;
+        let surface_mirrored = surface_mirrored.build(device, shared.layout(), REFLECTION_FORMAT);
         let reflection_layout = uniform_texture_sampler_layout(device, "texture: reflection");
         let floor_layout = shared.layout_with(device, "texture: floor", &[&reflection_layout]);
         let floor_reflected = PipelineSpec::opaque(
@@ -310,6 +330,7 @@ impl TexturePipelines {
         Self {
             solid_mirrored,
             screen_mirrored,
+            surface_mirrored,
             floor_reflected,
             reflection_layout,
             sampler: device.create_sampler(&wgpu::SamplerDescriptor {
@@ -329,7 +350,11 @@ pub(crate) struct TextureReflection {
     rough_blur: RoughBlur,
     pipelines: TexturePipelines,
     uniforms: wgpu::Buffer,
-    target: Option<ReflectionTarget>,
+    /// One per mirror of the scene, in [`crate::Scene::mirrors`]' order, made as a frame
+    /// needs them at the size of the last [`ReflectionMethod::resize`]; the floor's first.
+    targets: Vec<ReflectionTarget>,
+    /// The targets' size.
+    pixels: (u32, u32),
     /// Made by the first rough frame at the target's size.
     glossy: Option<GlossyTarget>,
     /// Made by the first rough frame at the drawing's size.
@@ -352,11 +377,43 @@ impl TextureReflection {
                 build.device,
                 "texture: reflection uniforms",
             ),
-            target: None,
+            targets: Vec::new(),
+            pixels: (1, 1),
             glossy: None,
             coarse: None,
             kawase: None,
             target_format: build.target_format,
+        }
+    }
+
+    /// A reflection target of the targets' size, with the bind group the floor reads it by.
+    fn new_target(&self, device: &wgpu::Device) -> ReflectionTarget {
+        let colour = OwnedTarget::new(
+            device,
+            "texture: reflection colour",
+            self.pixels,
+            REFLECTION_FORMAT,
+            wgpu::TextureUsages::TEXTURE_BINDING,
+        );
+        let depth = OwnedTarget::new(
+            device,
+            "texture: reflection depth",
+            self.pixels,
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::empty(),
+        );
+        let bind_group = uniform_texture_sampler_group(
+            device,
+            "texture: reflection",
+            &self.pipelines.reflection_layout,
+            &self.uniforms,
+            colour.view(),
+            &self.pipelines.sampler,
+        );
+        ReflectionTarget {
+            colour,
+            depth,
+            bind_group,
         }
     }
 
@@ -383,6 +440,12 @@ impl TextureReflection {
             .draw_solid_objects(&mut pass, reflection.solids.iter().cloned());
         pass.set_pipeline(screen);
         frame.draw.buffers.draw_screens(&mut pass);
+        if let Some((reflecting, pipeline)) = reflection.others {
+            pass.set_pipeline(pipeline);
+            for other in (0..frame.draw.mirrors.len()).filter(|&other| other != reflecting) {
+                frame.draw.buffers.draw_mirror(&mut pass, other);
+            }
+        }
     }
 }
 
@@ -460,6 +523,8 @@ impl TextureReflection {
                 depth: glossy_target.depth.view(),
                 view: &glossy_target.view.bind_group,
                 solids: &glossy_target.solids,
+                // The registry keeps a rough floor to scenes of one mirror.
+                others: None,
             },
             [&pipelines.solid_mirrored, &pipelines.screen_mirrored],
         );
@@ -487,7 +552,7 @@ impl TextureReflection {
         let kawase = Rc::clone(&self.pipelines.kawase);
         let pipelines =
             kawase.get_or_init(|| KawasePipelines::new(frame.device, REFLECTION_FORMAT));
-        let target = self.target.as_ref().expect("resize comes before encode");
+        let target = self.targets.first().expect("made before the blur");
         let blur = self.kawase.get_or_insert_with(|| {
             KawaseBlur::new(
                 frame.device,
@@ -551,63 +616,39 @@ impl GlossyTarget {
 }
 
 impl ReflectionMethod for TextureReflection {
-    fn resize(&mut self, device: &wgpu::Device, size: (u32, u32)) {
+    fn resize(&mut self, _device: &wgpu::Device, size: (u32, u32)) {
         let pixels = self.size.pixels(size);
-        if self
-            .target
-            .as_ref()
-            .is_some_and(|t| t.colour.size() == pixels)
-        {
+        if pixels == self.pixels && !self.targets.is_empty() {
             return;
         }
-        // The old target, if any, is destroyed as it is replaced (see `OwnedTarget`).
-        let colour = OwnedTarget::new(
-            device,
-            "texture: reflection colour",
-            pixels,
-            REFLECTION_FORMAT,
-            wgpu::TextureUsages::TEXTURE_BINDING,
-        );
-        let depth = OwnedTarget::new(
-            device,
-            "texture: reflection depth",
-            pixels,
-            DEPTH_FORMAT,
-            wgpu::TextureUsages::empty(),
-        );
+        // The old targets are destroyed as they are dropped (see `OwnedTarget`); the frame
+        // makes those it needs.
+        self.pixels = pixels;
+        self.targets.clear();
         self.glossy = None;
         self.kawase = None;
-        let bind_group = uniform_texture_sampler_group(
-            device,
-            "texture: reflection",
-            &self.pipelines.reflection_layout,
-            &self.uniforms,
-            colour.view(),
-            &self.pipelines.sampler,
-        );
-        self.target = Some(ReflectionTarget {
-            colour,
-            depth,
-            bind_group,
-        });
     }
 
     fn release(&mut self) {
-        self.target = None;
+        self.targets.clear();
         self.glossy = None;
         self.coarse = None;
         self.kawase = None;
     }
 
     fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
-        // From on or below the floor there is no reflection to see.
-        let reflects = frame.floor.plane().signed_distance(frame.scene.camera.eye) > 0.0;
         let rough = !frame.scene.floor.is_mirror();
-        if reflects && rough && self.rough_blur == RoughBlur::Lobe {
+        let floor_seen = frame.draw.visible_mirrors.contains(&0);
+        if floor_seen && rough && self.rough_blur == RoughBlur::Lobe {
             self.encode_glossy(frame, encoder);
             return;
         }
-        if reflects {
+        let mirrors = frame.draw.mirrors.len();
+        while self.targets.len() < mirrors {
+            let target = self.new_target(frame.device);
+            self.targets.push(target);
+        }
+        if !frame.draw.visible_mirrors.is_empty() {
             let uniforms = ReflectionUniforms {
                 target_from_pixel: [1.0 / frame.size.0 as f32, 1.0 / frame.size.1 as f32],
                 _padding: [0.0; 2],
@@ -615,32 +656,35 @@ impl ReflectionMethod for TextureReflection {
             frame
                 .queue
                 .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-            let target = self.target.as_ref().expect("resize comes before encode");
-            let pipelines = &self.pipelines;
+        }
+        let pipelines = &self.pipelines;
+        for &mirror in frame.draw.visible_mirrors {
+            let (target, views) = (&self.targets[mirror], &frame.draw.mirrors[mirror]);
             Self::draw_reflection(
                 frame,
                 encoder,
                 Reflection {
                     colour: target.colour.view(),
                     depth: target.depth.view(),
-                    view: frame.draw.mirrored_view,
-                    solids: frame.draw.mirrored_solids,
+                    view: &views.mirrored.bind_group,
+                    solids: &views.mirrored_solids,
+                    others: (mirrors > 1).then_some((mirror, &pipelines.surface_mirrored)),
                 },
                 [&pipelines.solid_mirrored, &pipelines.screen_mirrored],
             );
-            if rough {
-                self.blur_by_kawase(frame, encoder);
-            }
         }
+        if floor_seen && rough {
+            self.blur_by_kawase(frame, encoder);
+        }
+        // From on or below a mirror there is no reflection to see, nor its front.
         let mut pass = frame.begin_main_pass(encoder, "texture");
-        match (reflects, &self.target) {
-            (true, Some(target)) => {
-                pass.set_pipeline(&self.pipelines.floor_reflected);
-                pass.set_bind_group(2, &target.bind_group, &[]);
-                frame.draw.buffers.draw_floor(&mut pass);
-            }
-            _ => frame.draw.draw_floor_opaque(&mut pass),
+        pass.set_pipeline(&self.pipelines.floor_reflected);
+        for &mirror in frame.draw.visible_mirrors {
+            pass.set_bind_group(0, &frame.draw.mirrors[mirror].real.bind_group, &[]);
+            pass.set_bind_group(2, &self.targets[mirror].bind_group, &[]);
+            frame.draw.buffers.draw_mirror(&mut pass, mirror);
         }
+        pass.set_bind_group(0, frame.draw.real_view, &[]);
         frame.draw.draw_objects(&mut pass);
     }
 }

@@ -218,9 +218,9 @@ impl ImportedScene {
     }
 
     /// The scene the renderer draws, and notes on what it leaves out: every screen (the first
-    /// as [`Scene::screen`], which the default camera frames), the first mirror (one is drawn
-    /// for now) as the floor (its material's
-    /// colour, its roughness and reflectivity), the file's light and camera (else the default
+    /// as [`Scene::screen`], which the default camera frames), every mirror (the first as the
+    /// floor, with its material's colour, its roughness and reflectivity; the others perfect
+    /// mirrors, [`Scene::other_mirrors`]), the file's light and camera (else the default
     /// light, and a view of the screen from its front), every other mesh as the scene's solids
     /// in its base colour. Without a mirror the scene is drawn without a reflection
     /// ([`Scene::mirror_absent`]), and a note says how to mark one.
@@ -237,10 +237,10 @@ impl ImportedScene {
         if mirror.is_none() {
             notes.push(NO_MIRROR.to_string());
         }
-        for (first, other) in mirror.iter().zip(self.mirrors.iter().skip(1)) {
+        for other in self.mirrors.iter().skip(1).filter(|m| m.roughness > 0.0) {
             notes.push(format!(
-                "mirror `{}`: one mirror is drawn for now, `{}`",
-                other.name, first.name
+                "mirror `{}`: drawn as a perfect mirror (only the first mirror, the floor, may be rough)",
+                other.name
             ));
         }
         let floor = match mirror {
@@ -287,16 +287,32 @@ impl ImportedScene {
             layer_of_image.push((wanted, layer));
             layer
         };
-        let mirror_mesh = mirror.map(|m| m.mesh);
-        let floor_colour = mirror_mesh
-            .and_then(|i| self.meshes.get(i))
-            .map_or(Vec3::splat(0.8), colour_of);
-        // The mirror is the floor the renderer draws: not a solid as well.
+        let mirror_colour = |mirror: &ImportedMirror| {
+            self.meshes
+                .get(mirror.mesh)
+                .map_or(Vec3::splat(0.8), colour_of)
+        };
+        let floor_colour = mirror.map_or(Vec3::splat(0.8), mirror_colour);
+        let other_mirrors = self.mirrors.iter().skip(1).map(|m| {
+            let rect = mirror_rect(m)?;
+            Ok(Floor {
+                point: rect.plane().point(),
+                normal: rect.plane().normal(),
+                size: rect.half_size() * 2.0,
+                reflectivity: m.reflectivity,
+                color: mirror_colour(m),
+                roughness: 0.0,
+                fresnel_f0: None,
+            })
+        });
+        let other_mirrors = other_mirrors.collect::<Result<Vec<Floor>, ImportError>>()?;
+        // The mirrors are what the renderer draws as mirrors: not solids as well.
+        let is_mirror = |mesh: usize| self.mirrors.iter().any(|m| m.mesh == mesh);
         let objects: Vec<ImportedObject> = self
             .meshes
             .iter()
             .enumerate()
-            .filter(|&(i, m)| Some(i) != mirror_mesh && !m.indices.is_empty())
+            .filter(|&(i, m)| !is_mirror(i) && !m.indices.is_empty())
             .map(|(_, mesh)| {
                 let colour = colour_of(mesh).to_array();
                 let image = layer_of(mesh, &mut notes);
@@ -362,6 +378,7 @@ impl ImportedScene {
                 .iter()
                 .map(|s| Screen { corners: s.corners })
                 .collect(),
+            other_mirrors,
             pillars: Vec::new(),
             benches: Vec::new(),
             light: Light {
@@ -429,7 +446,7 @@ fn mirror_rect(mirror: &ImportedMirror) -> Result<Rect3, ImportError> {
             .all(|c| mirror.outline.iter().any(|p| p.distance(*c) <= tolerance));
     if !fits {
         return Err(refuse(format!(
-            "its outline ({} corners) is not a rectangle along world x (projected onto its plane): the only mirrors drawn for now",
+            "its outline ({} corners) is not a rectangle along world x (projected onto its plane, world z for a wall facing x): the only mirrors drawn for now",
             mirror.outline.len()
         )));
     }
@@ -490,7 +507,8 @@ pub enum ImportError {
     /// A part marked as a screen that is not a planar parallelogram.
     #[error("screen `{name}`: {why}")]
     BadScreen { name: String, why: String },
-    /// A part marked as a mirror (by name or extras) that is not a planar convex polygon.
+    /// A part marked as a mirror (by name or extras) that is not a planar convex polygon, or
+    /// not a rectangle along its plane's axes.
     #[error("mirror `{name}`: {why}")]
     BadMirror { name: String, why: String },
     /// More vertices than a scene may have.
@@ -542,11 +560,11 @@ pub fn import_gltf(
     } = read_file(&file)?;
     let mut scene = classify(parts, materials, light_direction, camera, notes, options)?;
     // The images of what is drawn: the solids (not the screens, whose video covers their
-    // material, nor the mirror drawn as the floor). A missing one is refused; the images
-    // of what is not drawn are not needed, present or not.
-    let floor = scene.mirrors.first().map(|m| m.mesh);
+    // material, nor the mirrors, drawn in their base colour factor). A missing one is
+    // refused; the images of what is not drawn are not needed, present or not.
+    let mirrors: Vec<usize> = scene.mirrors.iter().map(|m| m.mesh).collect();
     let drawn: Vec<usize> = (scene.meshes.iter().enumerate())
-        .filter(|&(i, _)| Some(i) != floor)
+        .filter(|(i, _)| !mirrors.contains(i))
         .filter_map(|(_, mesh)| mesh.material)
         .filter_map(|m| scene.materials.get(m)?.base_color_image)
         .collect();

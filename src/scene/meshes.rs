@@ -136,8 +136,9 @@ pub struct SceneMeshes {
     /// The solids one by one, in the order the scene lists them: the walls (as
     /// [`Room::walls`]), then [`Scene::benches`], then [`Scene::pillars`].
     pub objects: Vec<SceneObject>,
-    /// The floor rectangle's corners, counter-clockwise seen from above.
-    pub floor: [Vec3; 4],
+    /// Every mirror's corners, counter-clockwise seen from its front, in
+    /// [`Scene::mirrors`]' order (the floor first).
+    pub mirrors: Vec<[Vec3; 4]>,
     /// Every screen's corners, as in [`super::Screen::corners`], in [`Scene::screens`]'s
     /// order.
     pub screens: Vec<[Vec3; 4]>,
@@ -155,9 +156,8 @@ impl SceneMeshes {
             for object in &mut self.objects {
                 object.bounds = object.bounds.translated(-origin);
             }
-            self.floor = self.floor.map(|c| c - origin);
-            for screen in &mut self.screens {
-                *screen = screen.map(|c| c - origin);
+            for corners in self.mirrors.iter_mut().chain(&mut self.screens) {
+                *corners = corners.map(|c| c - origin);
             }
         }
         self
@@ -165,7 +165,7 @@ impl SceneMeshes {
 
     /// Every vertex drawn once per view: the scene's complexity.
     pub fn vertex_count(&self) -> usize {
-        self.solids.vertices.len() + self.floor.len() + 4 * self.screens.len()
+        self.solids.vertices.len() + 4 * (self.mirrors.len() + self.screens.len())
     }
 }
 
@@ -177,10 +177,10 @@ impl Scene {
         let mut solids = Mesh::default();
         let mut objects = Vec::new();
         // Without a mirror the placeholder floor is four corners at one point: no pixel.
-        let floor = match self.floor_rect() {
-            Ok(_) if self.mirror_absent => [self.floor.point; 4],
-            Ok(rect) => rect.corners(),
-            Err(_) => [Vec3::ZERO; 4],
+        let mirrors = match self.mirror_rects() {
+            Ok(_) if self.mirror_absent => vec![[self.floor.point; 4]],
+            Ok(rects) => rects.iter().map(|r| r.corners()).collect(),
+            Err(_) => vec![[Vec3::ZERO; 4]],
         };
         if let Some(imported) = &self.imported {
             for object in imported.objects.iter().filter(|o| !o.indices.is_empty()) {
@@ -189,7 +189,7 @@ impl Scene {
             return SceneMeshes {
                 solids,
                 objects,
-                floor,
+                mirrors,
                 screens: self.screen_corners(),
             };
         }
@@ -210,7 +210,7 @@ impl Scene {
         SceneMeshes {
             solids,
             objects,
-            floor,
+            mirrors,
             screens: self.screen_corners(),
         }
     }

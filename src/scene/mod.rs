@@ -33,6 +33,10 @@ pub const MAX_COORDINATE: f32 = 1e7;
 /// The most screens a scene may have: the geometric method tells their reflections apart by
 /// an 8-bit stencil mark each.
 pub const MAX_SCREENS: usize = 255;
+/// The most mirrors a scene may have (the floor and 15 more). Every screen's reflection in
+/// every mirror takes a stencil mark of its own too: screens times mirrors may not pass
+/// [`MAX_SCREENS`].
+pub const MAX_MIRRORS: usize = 16;
 /// The largest `vertex_budget` accepted.
 pub const MAX_VERTEX_BUDGET: u32 = 4_000_000;
 
@@ -70,6 +74,9 @@ pub enum SceneError {
         off: f32,
         expected: [f32; 3],
     },
+    /// More screens' reflections in more mirrors than the stencil's marks tell apart.
+    #[error("{screens} screens times {mirrors} mirrors make {} reflections, more than the {MAX_SCREENS} the stencil's 8-bit marks tell apart", screens * mirrors)]
+    TooManyReflections { screens: usize, mirrors: usize },
     /// A plane or rectangle has no direction or no area.
     #[error("scene field `{field}`: {source}")]
     Degenerate {
@@ -98,6 +105,11 @@ pub struct Scene {
     /// the first: the one a glTF file's camera frames and the page's corner readouts follow.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub other_screens: Vec<Screen>,
+    /// More planar mirrors (a wall mirror, a mirrored panel), any orientation, each a
+    /// perfect mirror of its own colour and reflectivity (only `floor` may be rough). Each
+    /// shows one bounce: a mirror seen in another shows its own surface, as `none` draws it.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub other_mirrors: Vec<Floor>,
     #[serde(default)]
     pub pillars: Vec<Pillar>,
     #[serde(default)]
@@ -146,6 +158,16 @@ impl Scene {
         !self.other_screens.is_empty()
     }
 
+    /// Every mirror: `floor`, then `other_mirrors`.
+    pub fn mirrors(&self) -> impl Iterator<Item = &Floor> {
+        std::iter::once(&self.floor).chain(&self.other_mirrors)
+    }
+
+    /// Whether it has more than one mirror.
+    pub fn has_other_mirrors(&self) -> bool {
+        !self.other_mirrors.is_empty()
+    }
+
     /// The layers of its base colour images: a user's, else the white layer alone (the
     /// built-in room has none).
     pub fn base_colour_layers(&self) -> BaseColourLayers {
@@ -165,7 +187,8 @@ pub struct ImportedObject {
     pub indices: Vec<u32>,
 }
 
-/// The reflecting floor: a rectangle of `size` centred on `point`, facing `normal`.
+/// A reflecting rectangle of `size` centred on `point`, facing `normal`, along its plane's
+/// axes ([`crate::geometry::Plane::axes`]): the floor, or any other mirror.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Floor {
@@ -198,6 +221,22 @@ impl Floor {
         GlossyMaterial {
             roughness: self.roughness,
             fresnel_f0: self.fresnel_f0,
+        }
+    }
+
+    /// Its rectangle; `name` is its field in the scene (`floor`, `other_mirrors[1]`).
+    fn rect(&self, name: &str) -> Result<Rect3, SceneError> {
+        Rect3::new(self.point, self.normal, self.size).map_err(|source| SceneError::Degenerate {
+            field: name.into(),
+            source,
+        })
+    }
+
+    /// The same mirror moved by `offset`.
+    pub fn translated(&self, offset: Vec3) -> Self {
+        Self {
+            point: self.point + offset,
+            ..self.clone()
         }
     }
 
@@ -280,12 +319,14 @@ impl Scene {
 
     /// The floor's rectangle.
     pub fn floor_rect(&self) -> Result<Rect3, SceneError> {
-        Rect3::new(self.floor.point, self.floor.normal, self.floor.size).map_err(|source| {
-            SceneError::Degenerate {
-                field: "floor".into(),
-                source,
-            }
-        })
+        self.floor.rect("floor")
+    }
+
+    /// Every mirror's rectangle, the floor's first.
+    pub fn mirror_rects(&self) -> Result<Vec<Rect3>, SceneError> {
+        self.named_mirrors()
+            .map(|(name, mirror)| mirror.rect(&name))
+            .collect()
     }
 
     /// Checks every number: finite, and in its range. Serde has already checked the shape.
@@ -298,16 +339,6 @@ impl Scene {
                 "room.wall_color".into(),
                 self.room.wall_color.to_array().into(),
             ),
-            ("floor.point".into(), self.floor.point.to_array().into()),
-            ("floor.normal".into(), self.floor.normal.to_array().into()),
-            ("floor.size".into(), self.floor.size.to_array().into()),
-            ("floor.reflectivity".into(), vec![self.floor.reflectivity]),
-            ("floor.roughness".into(), vec![self.floor.roughness]),
-            (
-                "floor.fresnel_f0".into(),
-                self.floor.fresnel_f0.into_iter().collect(),
-            ),
-            ("floor.color".into(), self.floor.color.to_array().into()),
             (
                 "light.direction".into(),
                 self.light.direction.to_array().into(),
@@ -323,6 +354,16 @@ impl Scene {
             ("camera.far".into(), vec![self.camera.far]),
             ("camera.roll_deg".into(), vec![self.camera.roll_deg]),
         ];
+        for (name, m) in self.named_mirrors() {
+            vectors.push((format!("{name}.point"), m.point.to_array().into()));
+            vectors.push((format!("{name}.normal"), m.normal.to_array().into()));
+            vectors.push((format!("{name}.size"), m.size.to_array().into()));
+            vectors.push((format!("{name}.reflectivity"), vec![m.reflectivity]));
+            vectors.push((format!("{name}.roughness"), vec![m.roughness]));
+            let f0 = m.fresnel_f0.into_iter().collect();
+            vectors.push((format!("{name}.fresnel_f0"), f0));
+            vectors.push((format!("{name}.color"), m.color.to_array().into()));
+        }
         for (name, screen) in self.named_screens() {
             for (i, c) in screen.corners.iter().enumerate() {
                 vectors.push((format!("{name}.corners[{i}]"), c.to_array().into()));
@@ -378,6 +419,21 @@ impl Scene {
         unit("floor.roughness", self.floor.roughness)?;
         if let Some(f0) = self.floor.fresnel_f0 {
             unit("floor.fresnel_f0", f0)?;
+        }
+        for (i, m) in self.other_mirrors.iter().enumerate() {
+            let name = format!("other_mirrors[{i}]");
+            unit(&format!("{name}.reflectivity"), m.reflectivity)?;
+            // The glossy methods blur the floor alone.
+            let perfect = "0 (only the floor may be rough: the other mirrors are perfect)";
+            in_range(
+                &format!("{name}.roughness"),
+                m.roughness,
+                m.roughness == 0.0,
+                perfect,
+            )?;
+            if let Some(f0) = m.fresnel_f0 {
+                in_range(&format!("{name}.fresnel_f0"), f0, false, "absent (only the floor has a Fresnel term)")?;
+            }
         }
         let a = self.light.ambient;
         in_range("light.ambient", a, (0.0..=1.0).contains(&a), "[0, 1]")?;
@@ -438,7 +494,7 @@ impl Scene {
             (1..=MAX_VERTEX_BUDGET).contains(&budget),
             "[1, 4000000]",
         )?;
-        self.floor_rect()?;
+        self.mirror_rects()?;
         let others = self.other_screens.len();
         in_range(
             "other_screens",
@@ -446,6 +502,17 @@ impl Scene {
             others < MAX_SCREENS,
             "at most 254 entries (255 screens in all)",
         )?;
+        let other_mirrors = self.other_mirrors.len();
+        in_range(
+            "other_mirrors",
+            other_mirrors as f32,
+            other_mirrors < MAX_MIRRORS,
+            "at most 15 entries (16 mirrors in all)",
+        )?;
+        let (screens, mirrors) = (others + 1, other_mirrors + 1);
+        if screens * mirrors > MAX_SCREENS {
+            return Err(SceneError::TooManyReflections { screens, mirrors });
+        }
         for (name, screen) in self.named_screens() {
             screen.validate(&name)?;
         }
@@ -457,6 +524,13 @@ impl Scene {
         let others = self.other_screens.iter().enumerate();
         std::iter::once(("screen".to_owned(), &self.screen))
             .chain(others.map(|(i, s)| (format!("other_screens[{i}]"), s)))
+    }
+
+    /// Every mirror with the name its fields are reported under.
+    fn named_mirrors(&self) -> impl Iterator<Item = (String, &Floor)> {
+        let others = self.other_mirrors.iter().enumerate();
+        std::iter::once(("floor".to_owned(), &self.floor))
+            .chain(others.map(|(i, m)| (format!("other_mirrors[{i}]"), m)))
     }
 
     /// The same room without its pillars and benches: the screen, the floor and the walls,
@@ -482,8 +556,10 @@ impl Scene {
             && self.vertex_budget == other.vertex_budget
             && self.screen == other.screen
             && self.other_screens == other.other_screens
-            && (self.floor.point, self.floor.normal, self.floor.size)
-                == (other.floor.point, other.floor.normal, other.floor.size)
+            && self.mirrors().count() == other.mirrors().count()
+            && self.mirrors().zip(other.mirrors()).all(|(a, b)| {
+                (a.point, a.normal, a.size) == (b.point, b.normal, b.size)
+            })
     }
 }
 

@@ -138,6 +138,7 @@ impl Default for Scene {
                 ],
             },
             other_screens: Vec::new(),
+            other_mirrors: Vec::new(),
             pillars: vec![
                 pillar(-4.5, -5.0),
                 pillar(4.5, -5.0),

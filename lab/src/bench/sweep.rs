@@ -1,9 +1,9 @@
 //! The benchmark's sweeps (`bench --sweep AXIS`): each method's frame time over `none`'s as one
 //! thing about the scene grows and nothing else changes: the scene's vertices (the paper's
-//! axis), or its screens. One resolution and one view (the paper's view (b), where the screens
+//! axis), its screens, or its mirrors. One resolution and one view (the paper's view (b), where the screens
 //! and their reflections are seen), methods timed in the same shuffled rounds at each step and
 //! paired with `none` round by round (`bench::paired`). The scenes are the built-in room and
-//! generated variants of it ([`with_screens`]).
+//! generated variants of it ([`with_screens`], [`with_mirrors`]).
 
 use glam::{Vec2, Vec3};
 use plotters::coord::Shift;
@@ -23,6 +23,8 @@ pub enum Axis {
     Vertices,
     /// Screens showing the video, at the paper's vertex count.
     Screens,
+    /// Mirrors (the floor and wall mirrors), one screen, at the paper's vertex count.
+    Mirrors,
 }
 
 impl std::str::FromStr for Axis {
@@ -32,8 +34,9 @@ impl std::str::FromStr for Axis {
         match name {
             "vertices" => Ok(Axis::Vertices),
             "screens" => Ok(Axis::Screens),
+            "mirrors" => Ok(Axis::Mirrors),
             _ => Err(format!(
-                "unknown sweep {name:?}: expected vertices or screens"
+                "unknown sweep {name:?}: expected vertices, screens or mirrors"
             )),
         }
     }
@@ -45,6 +48,7 @@ impl Axis {
         match self {
             Axis::Vertices => "vertices",
             Axis::Screens => "screens",
+            Axis::Mirrors => "mirrors",
         }
     }
 
@@ -53,6 +57,7 @@ impl Axis {
         match self {
             Axis::Vertices => &[PAPER_VERTEX_COUNT, 30_000, 100_000, 300_000, 1_000_000],
             Axis::Screens => &[1, 2, 4, 8, 16],
+            Axis::Mirrors => &[1, 2, 4, 8],
         }
     }
 
@@ -61,6 +66,7 @@ impl Axis {
         match self {
             Axis::Vertices => "scene vertices (the vertex budget)",
             Axis::Screens => "screens",
+            Axis::Mirrors => "mirrors (the floor and wall mirrors)",
         }
     }
 
@@ -71,6 +77,7 @@ impl Axis {
         match self {
             Axis::Vertices => scene.vertex_budget = step,
             Axis::Screens => scene = with_screens(scene, step as usize),
+            Axis::Mirrors => scene = with_mirrors(scene, step as usize),
         }
         scene
     }
@@ -126,6 +133,54 @@ pub fn with_screens(mut scene: Scene, count: usize) -> Scene {
     screens.truncate(count);
     scene.screen = screens.remove(0);
     scene.other_screens = screens;
+    scene
+}
+
+/// The most mirrors [`with_mirrors`] places, the floor among them.
+pub const MAX_SWEEP_MIRRORS: usize = 8;
+
+/// The room with `count` mirrors (at most [`MAX_SWEEP_MIRRORS`]): the floor, then wall
+/// mirrors 2 cm off the walls, a gallery's: the right wall's, the left wall's (facing it: each
+/// is seen in the other), the back wall's either side of the screen, the side walls' upper
+/// row, and the right wall's front. Perfect mirrors, a little tinted, each with its own
+/// reflectivity; none overlaps another.
+pub fn with_mirrors(mut scene: Scene, count: usize) -> Scene {
+    let (half_width, half_depth) = (scene.room.width / 2.0, scene.room.depth / 2.0);
+    let off_wall = 0.02;
+    let (right, left, back) = (
+        half_width - off_wall,
+        -half_width + off_wall,
+        -half_depth + off_wall,
+    );
+    // (centre, facing, size along the plane's axes: z and y on a side wall, x and y on the
+    // back wall).
+    let walls = [
+        (Vec3::new(right, 1.8, -3.5), Vec3::NEG_X, Vec2::new(5.0, 2.6)),
+        (Vec3::new(left, 1.8, -3.5), Vec3::X, Vec2::new(5.0, 2.6)),
+        (Vec3::new(-4.6, 2.5, back), Vec3::Z, Vec2::new(2.2, 3.6)),
+        (Vec3::new(4.6, 2.5, back), Vec3::Z, Vec2::new(2.2, 3.6)),
+        (Vec3::new(right, 4.4, -3.5), Vec3::NEG_X, Vec2::new(5.0, 2.0)),
+        (Vec3::new(left, 4.4, -3.5), Vec3::X, Vec2::new(5.0, 2.0)),
+        (Vec3::new(right, 1.8, 1.5), Vec3::NEG_X, Vec2::new(3.0, 2.6)),
+    ];
+    assert!(
+        (1..=walls.len() + 1).contains(&count),
+        "1 to {} mirrors, not {count}",
+        walls.len() + 1
+    );
+    scene.other_mirrors = walls[..count - 1]
+        .iter()
+        .enumerate()
+        .map(|(i, &(point, normal, size))| video_reflection::scene::Floor {
+            point,
+            normal,
+            size,
+            reflectivity: 0.8 + 0.02 * i as f32,
+            color: Vec3::new(0.55, 0.57, 0.6),
+            roughness: 0.0,
+            fresnel_f0: None,
+        })
+        .collect();
     scene
 }
 
@@ -244,6 +299,7 @@ impl Sweep {
             match self.axis {
                 Axis::Vertices => "scene's vertices",
                 Axis::Screens => "screens",
+                Axis::Mirrors => "mirrors",
             },
             self.adapter,
             self.width,
