@@ -23,6 +23,7 @@ use video_reflection::geometry::Camera;
 use video_reflection::headless::render_to_rgba;
 use video_reflection::scene::Bench;
 use video_reflection::{Method, Scene};
+use video_reflection_lab::bench::sweep::with_mirrors;
 use video_reflection_lab::metrics::{eroded, mean_abs_difference};
 use video_reflection_lab::reference::{opaque_srgb, ReferenceScene, VideoFrame};
 use video_reflection_lab::test_pattern;
@@ -796,5 +797,75 @@ fn exact_methods_draw_several_screens_the_nearer_in_front_where_reflections_over
     assert!(
         failures.is_empty(),
         "several screens, over {EXACT_BOUND} from the truth (images in target/test-output/): {failures:#?}"
+    );
+}
+
+/// The room with three mirrors: the floor and the benchmark's mirrors sweep's first two wall
+/// mirrors, on the right wall and on the left, facing each other across the room, so that
+/// each is seen in the other.
+fn with_wall_mirrors(scene: Scene) -> Scene {
+    with_mirrors(scene, 3)
+}
+
+/// Several mirrors: every method that claims the exact mirror draws the screen's reflection in
+/// each of them as the truth does (the floor's and the wall mirrors', in the bare room, and
+/// the full room for those that claim it), and the methods that draw the whole mirrored scene
+/// (`stencil`, `texture@1`) draw one wall mirror seen in the other as the truth's one bounce:
+/// its own surface. Not vacuous: the wall mirrors' own share of the reflection is asserted,
+/// and the mirror-in-mirror pixels are compared too.
+#[test]
+fn exact_methods_draw_the_screen_in_every_mirror_and_a_mirror_seen_in_another() {
+    let two_poses = &POSES[..2];
+    let rooms_of = |eye, look_at, full_room| {
+        let mut rooms = vec![("bare", mirror(with_wall_mirrors(bare_room(eye, look_at))))];
+        if full_room {
+            rooms.push(("full", mirror(with_wall_mirrors(scene_at(eye, look_at)))));
+        }
+        rooms
+    };
+    for &(eye, look_at) in two_poses {
+        let scene = with_wall_mirrors(bare_room(eye, look_at));
+        let regions = ReferenceScene::new(&scene).unwrap().regions(SIZE);
+        let in_walls = (regions.reflection.iter().zip(&regions.mirror))
+            .filter(|&(&r, m)| r && m.is_some_and(|m| m > 0))
+            .count();
+        assert!(
+            in_walls > 1500,
+            "pose {eye:?}: only {in_walls} px of the screen in the wall mirrors"
+        );
+    }
+    let failures = exact_failures(
+        two_poses,
+        "mirrors-",
+        Some(Method::GEOMETRIC_FLOOR),
+        rooms_of,
+    );
+    let mut failures = failures;
+    for method in [Method::STENCIL, Method::TEXTURE] {
+        for (i, &(eye, look_at)) in two_poses.iter().enumerate() {
+            let scene = mirror(with_wall_mirrors(scene_at(eye, look_at)));
+            let regions = ReferenceScene::new(&scene).unwrap().regions(SIZE);
+            let mask = eroded(&regions.mirror_in_mirror, SIZE, EDGE);
+            let inside = pixels_in(&mask);
+            assert!(
+                inside > 1000,
+                "pose {i}: only {inside} px of a mirror in a mirror"
+            );
+            let (expected, drawn) = (truth(&scene, SIZE), draw(&scene, method, SIZE));
+            let error = mean_abs_difference(&expected, &drawn, &mask);
+            println!("{method} mirror in mirror, pose {i}: mean |truth - drawn| = {error:.3} over {inside} px");
+            if error > EXACT_BOUND {
+                let name = format!(
+                    "every-method-{}-mirror-in-mirror-pose{i}",
+                    method.name().replace('@', "")
+                );
+                save_failure(&name, SIZE, &[("truth", &expected), ("drawn", &drawn)]);
+                failures.push(format!("{method}, mirror in mirror, pose {i}: {error:.3}"));
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "several mirrors, over {EXACT_BOUND} from the truth (images in target/test-output/): {failures:#?}"
     );
 }

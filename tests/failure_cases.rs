@@ -856,6 +856,44 @@ fn cases() -> Vec<Case> {
     let turned = |angle: f32| Vec3::new(angle.cos(), 0.0, angle.sin());
     crossing.screen = upright_screen(Vec3::new(0.0, 1.4, -4.0), turned(0.7), 3.2);
     crossing.other_screens = vec![upright_screen(Vec3::new(0.0, 1.4, -4.0), turned(-0.7), 3.2)];
+    // Wall mirrors (the benchmark's mirrors sweep): the right wall's beside the floor, then
+    // the left wall's too, facing it, so that each is seen in the other.
+    let beside = video_reflection_lab::bench::sweep::with_mirrors(view(-10.0, 0.0), 2);
+    let facing = video_reflection_lab::bench::sweep::with_mirrors(view(-10.0, 0.0), 3);
+    let wall = |point: Vec3, normal: Vec3, size: Vec2| video_reflection::scene::Floor {
+        point,
+        normal,
+        size,
+        reflectivity: 0.8,
+        color: Vec3::new(0.55, 0.57, 0.6),
+        roughness: 0.0,
+        fresnel_f0: None,
+    };
+    // On the front wall, facing the room: behind the eye, which looks away from it.
+    let mut mirror_behind = view(-10.0, 0.0);
+    mirror_behind.other_mirrors = vec![wall(
+        Vec3::new(0.0, 2.0, 6.98),
+        Vec3::NEG_Z,
+        Vec2::new(6.0, 3.0),
+    )];
+    // A panel standing in the room in the plane the eye is in.
+    let mut edge_on = view(-10.0, 0.0);
+    edge_on.other_mirrors = vec![wall(
+        Vec3::new(0.0, 1.5, -2.5),
+        Vec3::X,
+        Vec2::new(3.0, 2.6),
+    )];
+    // A panel facing the room's left, across the screen's middle: only the part of the screen
+    // before its plane is reflected in it, and only as much as its outline shows. It stands
+    // between the eye and the screen's mirror image in the floor too, hiding part of it there:
+    // one bounce draws it in the floor as its own surface, which the geometric methods (the
+    // screens alone reflected, the occluders among the solids) do not.
+    let mut crossing_mirror = common::bare_room([-3.0, 2.0, 4.0], [2.0, 1.5, -4.0]);
+    crossing_mirror.other_mirrors = vec![wall(
+        Vec3::new(1.0, 1.6, -4.0),
+        Vec3::NEG_X,
+        Vec2::new(4.0, 2.8),
+    )];
     vec![
         case(
             "level camera over a horizontal floor",
@@ -1223,6 +1261,66 @@ fn cases() -> Vec<Case> {
         case(
             "two screens crossing each other",
             crossing,
+            [Correct, Degraded],
+            &[
+                (STENCIL, Correct),
+                (GEOMETRIC, Degraded),
+                (OCCLUDERS, Degraded),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
+            ],
+        ),
+        case(
+            "a wall mirror beside the floor",
+            beside,
+            [Correct, Degraded],
+            &[
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
+            ],
+        ),
+        case(
+            "two wall mirrors facing each other",
+            facing,
+            [Correct, Degraded],
+            &[
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
+            ],
+        ),
+        case(
+            "a wall mirror behind the eye",
+            mirror_behind,
+            [Correct, Degraded],
+            &[
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
+            ],
+        ),
+        case(
+            "a mirror seen edge-on",
+            edge_on,
+            [Correct, Degraded],
+            &[
+                (STENCIL, Correct),
+                (GEOMETRIC, Correct),
+                (OCCLUDERS, Correct),
+                (AFFINE, Degraded),
+                (PAPER, Degraded),
+            ],
+        ),
+        case(
+            "a screen crossing a mirror panel, which hides part of its floor reflection",
+            crossing_mirror,
             [Correct, Degraded],
             &[
                 (STENCIL, Correct),

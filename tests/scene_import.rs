@@ -1263,7 +1263,10 @@ fn a_file_of_more_than_255_screens_is_refused_by_name() {
     let (scene, _) = with_screens(255).to_scene().unwrap();
     assert_eq!(scene.screens().count(), 255);
     assert!(!scene.has_other_mirrors());
-    let error = with_screens_and(255, true).to_scene().unwrap_err().to_string();
+    let error = with_screens_and(255, true)
+        .to_scene()
+        .unwrap_err()
+        .to_string();
     assert!(
         error.contains("255 screens times 2 mirrors make 510 reflections"),
         "{error}"

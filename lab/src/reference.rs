@@ -108,7 +108,11 @@ impl<'a> ReferenceScene<'a> {
         let mirrors = if scene.mirror_absent {
             Vec::new()
         } else {
-            scene.mirror_rects()?.into_iter().zip(scene.mirrors()).collect()
+            scene
+                .mirror_rects()?
+                .into_iter()
+                .zip(scene.mirrors())
+                .collect()
         };
         let quad = |c: [Vec3; 4]| Shape::Quad {
             corner: c[0],
@@ -263,19 +267,23 @@ impl<'a> ReferenceScene<'a> {
         direction: Vec3,
         except: Option<usize>,
     ) -> Option<(f32, Vec3, usize)> {
-        let hits = self.mirrors.iter().enumerate().filter_map(|(i, (rect, _))| {
-            let plane = rect.plane();
-            let facing = direction.dot(plane.normal());
-            if Some(i) == except || facing >= 0.0 {
-                return None;
-            }
-            let distance = -plane.signed_distance(origin) / facing;
-            let point = origin + direction * distance;
-            let local = rect.local(point);
-            let half = rect.half_size();
-            (distance > 0.0 && local.x.abs() <= half.x && local.y.abs() <= half.y)
-                .then_some((distance, point, i))
-        });
+        let hits = self
+            .mirrors
+            .iter()
+            .enumerate()
+            .filter_map(|(i, (rect, _))| {
+                let plane = rect.plane();
+                let facing = direction.dot(plane.normal());
+                if Some(i) == except || facing >= 0.0 {
+                    return None;
+                }
+                let distance = -plane.signed_distance(origin) / facing;
+                let point = origin + direction * distance;
+                let local = rect.local(point);
+                let half = rect.half_size();
+                (distance > 0.0 && local.x.abs() <= half.x && local.y.abs() <= half.y)
+                    .then_some((distance, point, i))
+            });
         hits.min_by(|a, b| a.0.total_cmp(&b.0))
     }
 
@@ -351,18 +359,28 @@ impl<'a> ReferenceScene<'a> {
         }
     }
 
-    /// Per pixel: whether the floor is what the eye sees there, and whether the floor's
-    /// mirror direction there meets a screen (the screens' reflection, occluders ignored).
+    /// Per pixel: whether a mirror is what the eye sees there (which one), whether its
+    /// mirror direction there meets a screen (the screens' reflection, occluders ignored),
+    /// and whether it first meets another mirror.
     pub fn regions(&self, size: (u32, u32)) -> Regions {
         let mut regions = Regions::default();
         self.for_each_ray(size, |origin, direction, near, far| {
-            let floor = self.first_seen(origin, direction, (near, far)).ok();
-            let reflects_screen = floor.is_some_and(|(point, mirror)| {
-                let n = self.mirror_normal(mirror);
-                self.screen_hit(point, mirrored(direction, n)).is_some()
-            });
-            regions.floor.push(floor.is_some());
+            let seen = self.first_seen(origin, direction, (near, far)).ok();
+            let (mut reflects_screen, mut reflects_mirror) = (false, false);
+            if let Some((point, mirror)) = seen {
+                let reflected = mirrored(direction, self.mirror_normal(mirror));
+                reflects_screen = self.screen_hit(point, reflected).is_some();
+                let object = self.nearest(point, reflected, (1e-4, far));
+                reflects_mirror =
+                    self.mirror_hit(point, reflected, Some(mirror))
+                        .is_some_and(|(d, _, _)| {
+                            d > 1e-4 && d < far && object.is_none_or(|o| d < o.distance)
+                        });
+            }
+            regions.floor.push(seen.is_some());
+            regions.mirror.push(seen.map(|(_, mirror)| mirror));
             regions.reflection.push(reflects_screen);
+            regions.mirror_in_mirror.push(reflects_mirror);
         });
         regions
     }
@@ -633,10 +651,14 @@ impl PixelRays {
 /// Pixel masks, rows top first.
 #[derive(Debug, Clone, Default)]
 pub struct Regions {
-    /// The floor is the visible surface.
+    /// A mirror (the floor or another) is the visible surface.
     pub floor: Vec<bool>,
-    /// The visible floor shows the screen's reflection.
+    /// Which mirror, in [`Scene::mirrors`]' order.
+    pub mirror: Vec<Option<usize>>,
+    /// The visible mirror shows a screen's reflection.
     pub reflection: Vec<bool>,
+    /// The visible mirror shows another mirror (one bounce: its own surface).
+    pub mirror_in_mirror: Vec<bool>,
 }
 
 /// Distance along the ray and the front-facing normal, or `None`.

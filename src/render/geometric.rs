@@ -135,10 +135,7 @@ impl GeometricReflection {
             super::scene_draw::FLOOR_LAYOUT,
         );
         // Drawn where the reference (the mirror's lowest mark) is greater than the stencil.
-        floor.stencil = stencil_test(
-            wgpu::CompareFunction::Greater,
-            wgpu::StencilOperation::Keep,
-        );
+        floor.stencil = stencil_test(wgpu::CompareFunction::Greater, wgpu::StencilOperation::Keep);
         Self {
             corners,
             mapping,
@@ -174,9 +171,7 @@ impl GeometricReflection {
                 .filter_map(|(screen, s)| {
                     let corners = &s.corners;
                     let polygon = match self.corners {
-                        CornerSolver::ClosedForm => {
-                            reflection_polygon(floor, camera.eye, corners)
-                        }
+                        CornerSolver::ClosedForm => reflection_polygon(floor, camera.eye, corners),
                         CornerSolver::PrintedEquations => {
                             paper_reflection_polygon(floor, camera.eye, camera.up(), corners)
                                 .ok()

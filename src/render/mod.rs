@@ -336,7 +336,8 @@ fn visible_mirrors(rects: &[Rect3], eye: Vec3, frustum: &Frustum, visible: &mut 
         .filter(|&i| {
             let rect = &rects[i];
             rect.plane().signed_distance(eye) > 0.0
-                && crate::geometry::Aabb::enclosing(rect.corners()).is_some_and(|b| frustum.may_hold(&b))
+                && crate::geometry::Aabb::enclosing(rect.corners())
+                    .is_some_and(|b| frustum.may_hold(&b))
         })
         .collect();
     let corners: Vec<[Vec3; 4]> = seen.iter().map(|&i| rects[i].corners()).collect();
@@ -709,7 +710,12 @@ impl Renderer {
         }
         let colours: Vec<Vec3> = scene.mirrors().map(|m| m.color).collect();
         self.buffers.write_mirror_colours(&self.queue, &colours);
-        visible_mirrors(&rects, scene.camera.eye, &real_frustum, &mut self.visible_mirrors);
+        visible_mirrors(
+            &rects,
+            scene.camera.eye,
+            &real_frustum,
+            &mut self.visible_mirrors,
+        );
 
         let built = self.methods[current].as_mut().expect("built above");
         if built.size != Some(size) {

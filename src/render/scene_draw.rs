@@ -248,7 +248,11 @@ impl SceneBuffers {
             }
         }
         if changed {
-            queue.write_buffer(&self.mirrors, 0, bytemuck::cast_slice(&self.mirror_vertices));
+            queue.write_buffer(
+                &self.mirrors,
+                0,
+                bytemuck::cast_slice(&self.mirror_vertices),
+            );
         }
     }
 
@@ -282,8 +286,6 @@ impl SceneBuffers {
         pass.set_vertex_buffer(0, self.mirrors.slice(..));
         pass.draw(first..first + QUAD.len() as u32, 0..1);
     }
-
-
 }
 
 /// What a method draws with: the shared pipelines and buffers, and the views.

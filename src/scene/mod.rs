@@ -432,7 +432,12 @@ impl Scene {
                 perfect,
             )?;
             if let Some(f0) = m.fresnel_f0 {
-                in_range(&format!("{name}.fresnel_f0"), f0, false, "absent (only the floor has a Fresnel term)")?;
+                in_range(
+                    &format!("{name}.fresnel_f0"),
+                    f0,
+                    false,
+                    "absent (only the floor has a Fresnel term)",
+                )?;
             }
         }
         let a = self.light.ambient;
@@ -557,9 +562,10 @@ impl Scene {
             && self.screen == other.screen
             && self.other_screens == other.other_screens
             && self.mirrors().count() == other.mirrors().count()
-            && self.mirrors().zip(other.mirrors()).all(|(a, b)| {
-                (a.point, a.normal, a.size) == (b.point, b.normal, b.size)
-            })
+            && self
+                .mirrors()
+                .zip(other.mirrors())
+                .all(|(a, b)| (a.point, a.normal, a.size) == (b.point, b.normal, b.size))
     }
 }
 

@@ -155,11 +155,19 @@ pub fn with_mirrors(mut scene: Scene, count: usize) -> Scene {
     // (centre, facing, size along the plane's axes: z and y on a side wall, x and y on the
     // back wall).
     let walls = [
-        (Vec3::new(right, 1.8, -3.5), Vec3::NEG_X, Vec2::new(5.0, 2.6)),
+        (
+            Vec3::new(right, 1.8, -3.5),
+            Vec3::NEG_X,
+            Vec2::new(5.0, 2.6),
+        ),
         (Vec3::new(left, 1.8, -3.5), Vec3::X, Vec2::new(5.0, 2.6)),
         (Vec3::new(-4.6, 2.5, back), Vec3::Z, Vec2::new(2.2, 3.6)),
         (Vec3::new(4.6, 2.5, back), Vec3::Z, Vec2::new(2.2, 3.6)),
-        (Vec3::new(right, 4.4, -3.5), Vec3::NEG_X, Vec2::new(5.0, 2.0)),
+        (
+            Vec3::new(right, 4.4, -3.5),
+            Vec3::NEG_X,
+            Vec2::new(5.0, 2.0),
+        ),
         (Vec3::new(left, 4.4, -3.5), Vec3::X, Vec2::new(5.0, 2.0)),
         (Vec3::new(right, 1.8, 1.5), Vec3::NEG_X, Vec2::new(3.0, 2.6)),
     ];
@@ -171,15 +179,17 @@ pub fn with_mirrors(mut scene: Scene, count: usize) -> Scene {
     scene.other_mirrors = walls[..count - 1]
         .iter()
         .enumerate()
-        .map(|(i, &(point, normal, size))| video_reflection::scene::Floor {
-            point,
-            normal,
-            size,
-            reflectivity: 0.8 + 0.02 * i as f32,
-            color: Vec3::new(0.55, 0.57, 0.6),
-            roughness: 0.0,
-            fresnel_f0: None,
-        })
+        .map(
+            |(i, &(point, normal, size))| video_reflection::scene::Floor {
+                point,
+                normal,
+                size,
+                reflectivity: 0.8 + 0.02 * i as f32,
+                color: Vec3::new(0.55, 0.57, 0.6),
+                roughness: 0.0,
+                fresnel_f0: None,
+            },
+        )
         .collect();
     scene
 }
