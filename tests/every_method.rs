@@ -869,3 +869,79 @@ fn exact_methods_draw_the_screen_in_every_mirror_and_a_mirror_seen_in_another() 
         "several mirrors, over {EXACT_BOUND} from the truth (images in target/test-output/): {failures:#?}"
     );
 }
+
+/// The wall mirrors of [`with_wall_mirrors`] and a mirror panel standing on the floor between
+/// the eye and the screen's reflection there, facing the eye: a nearer mirror over part of a
+/// farther one's reflection.
+fn with_a_panel_before_the_floors_reflection(scene: Scene) -> Scene {
+    let mut scene = with_wall_mirrors(scene);
+    scene.other_mirrors.push(video_reflection::scene::Floor {
+        point: Vec3::new(0.0, 0.7, -1.0),
+        normal: Vec3::Z,
+        size: Vec2::new(3.0, 1.3),
+        reflectivity: 0.7,
+        color: Vec3::new(0.5, 0.45, 0.4),
+        roughness: 0.0,
+        fresnel_f0: None,
+    });
+    scene
+}
+
+/// Over every pixel where a mirror is seen (not only where it shows the screen), the methods
+/// that draw the whole mirrored scene (`stencil`, `texture@1`) draw the truth, and the
+/// geometric methods (`geometric`, `geometric-occluders`, in the bare room) draw the
+/// screens-alone truth, their model: each mirror its own surface with the screen's reflection
+/// over it. So a nearer mirror is drawn over a farther one's reflection, never under it. Not
+/// vacuous: the panel covers part of the floor's reflection, and the mirrors drawn farthest
+/// first put that part over the panel.
+#[test]
+fn every_mirror_is_drawn_whole_a_nearer_one_over_a_farther_ones_reflection() {
+    use video_reflection::glossy::GlossyMaterial;
+    use video_reflection_lab::reference::GlossySampling;
+    let (eye, look_at) = POSES[0];
+    let scene = mirror(with_a_panel_before_the_floors_reflection(bare_room(
+        eye, look_at,
+    )));
+    let reference = ReferenceScene::new(&scene).unwrap();
+    let regions = reference.regions(SIZE);
+    let on_panel = regions.mirror.iter().filter(|&&m| m == Some(3)).count();
+    assert!(on_panel > 5000, "only {on_panel} px of the panel in view");
+    let mask = eroded(&regions.floor, SIZE, EDGE);
+    let rgba = pattern();
+    let video = VideoFrame {
+        width: PATTERN.0,
+        height: PATTERN.1,
+        rgba: &rgba,
+    };
+    let sampling = GlossySampling {
+        samples: 1,
+        seed: 0,
+    };
+    let images = reference.render_glossy(SIZE, &video, &GlossyMaterial::MIRROR, sampling);
+    let mut failures = Vec::new();
+    for (method, expected) in [
+        (Method::STENCIL, &images.full),
+        (Method::TEXTURE, &images.full),
+        (Method::GEOMETRIC, &images.screen_only),
+        (Method::GEOMETRIC_OCCLUDERS, &images.screen_only),
+    ] {
+        let drawn = draw(&scene, method, SIZE);
+        let error = mean_abs_difference(expected, &drawn, &mask);
+        println!(
+            "{method} every mirror: mean |truth - drawn| = {error:.3} over {} px",
+            pixels_in(&mask)
+        );
+        if error > EXACT_BOUND {
+            let name = format!(
+                "every-method-{}-every-mirror",
+                method.name().replace('@', "")
+            );
+            save_failure(&name, SIZE, &[("truth", expected), ("drawn", &drawn)]);
+            failures.push(format!("{method}: {error:.3}"));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "every mirror's pixels, over {EXACT_BOUND} from the truth (images in target/test-output/): {failures:#?}"
+    );
+}
