@@ -906,7 +906,13 @@ fn every_mirror_is_drawn_whole_a_nearer_one_over_a_farther_ones_reflection() {
     let regions = reference.regions(SIZE);
     let on_panel = regions.mirror.iter().filter(|&&m| m == Some(3)).count();
     assert!(on_panel > 5000, "only {on_panel} px of the panel in view");
-    let mask = eroded(&regions.floor, SIZE, EDGE);
+    // Each mirror's own pixels, judged apart: a fault in one is not averaged away by the others.
+    let masks: Vec<Vec<bool>> = (0..scene.mirrors().count())
+        .map(|m| {
+            let own: Vec<bool> = regions.mirror.iter().map(|&seen| seen == Some(m)).collect();
+            eroded(&own, SIZE, EDGE)
+        })
+        .collect();
     let rgba = pattern();
     let video = VideoFrame {
         width: PATTERN.0,
@@ -926,18 +932,17 @@ fn every_mirror_is_drawn_whole_a_nearer_one_over_a_farther_ones_reflection() {
         (Method::GEOMETRIC_OCCLUDERS, &images.screen_only),
     ] {
         let drawn = draw(&scene, method, SIZE);
-        let error = mean_abs_difference(expected, &drawn, &mask);
-        println!(
-            "{method} every mirror: mean |truth - drawn| = {error:.3} over {} px",
-            pixels_in(&mask)
-        );
-        if error > EXACT_BOUND {
-            let name = format!(
-                "every-method-{}-every-mirror",
-                method.name().replace('@', "")
+        for (m, mask) in masks.iter().enumerate() {
+            let error = mean_abs_difference(expected, &drawn, mask);
+            println!(
+                "{method} mirror {m}: mean |truth - drawn| = {error:.3} over {} px",
+                pixels_in(mask)
             );
-            save_failure(&name, SIZE, &[("truth", expected), ("drawn", &drawn)]);
-            failures.push(format!("{method}: {error:.3}"));
+            if error > EXACT_BOUND {
+                let name = format!("every-method-{}-mirror{m}", method.name().replace('@', ""));
+                save_failure(&name, SIZE, &[("truth", expected), ("drawn", &drawn)]);
+                failures.push(format!("{method}, mirror {m}: {error:.3}"));
+            }
         }
     }
     assert!(
