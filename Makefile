@@ -241,11 +241,16 @@ bench-quick: setup-test
 	cargo run --release -p video-reflection-lab --bin bench -- --quick --out-dir target/bench-quick
 
 ## bench-sweeps: frame time over none's as one thing grows (1280x1024, view (b)): the scene's
-## vertices, 10,494 to 1,000,000 (docs/bench/sweep-vertices/), and its screens, 1 to 16
-## (docs/bench/sweep-screens/): results.json, table.md, chart.svg each
+## vertices, 10,494 to 1,000,000 (docs/bench/sweep-vertices/), its screens, 1 to 16
+## (docs/bench/sweep-screens/), its mirrors, 1 to 8 (docs/bench/sweep-mirrors/), and the mirrors
+## again with 16 screens and a million vertices (docs/bench/sweep-crowded-mirrors/, the slowest:
+## CROWDED_FRAMES frames a method and step, about 7 minutes): results.json, table.md, chart.svg each
+CROWDED_FRAMES ?= 60
 bench-sweeps: setup-test
 	cargo run --release -p video-reflection-lab --bin bench -- --sweep vertices --frames $(BENCH_FRAMES) --out-dir docs/bench/sweep-vertices
 	cargo run --release -p video-reflection-lab --bin bench -- --sweep screens --frames $(BENCH_FRAMES) --out-dir docs/bench/sweep-screens
+	cargo run --release -p video-reflection-lab --bin bench -- --sweep mirrors --frames $(BENCH_FRAMES) --out-dir docs/bench/sweep-mirrors
+	cargo run --release -p video-reflection-lab --bin bench -- --sweep crowded-mirrors --frames $(CROWDED_FRAMES) --out-dir docs/bench/sweep-crowded-mirrors
 
 ## bench-scene: every method timed and scored against the ground truth in a glTF scene of
 ## yours, `make bench-scene SCENE=their.glb` (default: the showroom), from its camera at

@@ -98,3 +98,12 @@ fn fs_screen_mirrored_distance(in: ScreenOut) -> @location(0) vec4<f32> {
     }
     return vec4<f32>(colour.rgb, encode_reflected_distance(reflected_distance(in.world)));
 }
+
+@fragment
+fn fs_mirror_surface_mirrored_distance(in: MirrorSurfaceOut) -> @location(0) vec4<f32> {
+    if floor_distance(in.world) < 0.0 {
+        discard;
+    }
+    let colour = lit(tile_albedo(in.world, in.normal, in.color), in.normal);
+    return vec4<f32>(colour, encode_reflected_distance(reflected_distance(in.world)));
+}

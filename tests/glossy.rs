@@ -566,3 +566,58 @@ fn rough_floors_read_the_coarse_estimate_where_the_blur_is_wide() {
         );
     }
 }
+
+/// A rough floor beside perfect wall mirrors (the mirrors sweep's two facing wall mirrors), in
+/// the bare room from the paper's view (b) at roughness 0.5: `texture@1` draws the floor from
+/// its own chain, within the 0.05 target against the full truth over the floor's reflection,
+/// and each wall mirror sharp, against the same truth (a perfect mirror's one ray) over the
+/// screen's reflection in it: mean absolute sRGB difference within 2.0, the exact methods'
+/// bound in `tests/every_method.rs`. Measured: FLIP 0.039 (lavapipe) and 0.038 (SwiftShader)
+/// on the floor, 0.29 and 0.44 on the walls. The wall mirrors' reflection covers over 1,000
+/// px, so the sharp bound is not met by an empty region.
+#[test]
+fn rough_texture_beside_wall_mirrors_draws_the_floor_rough_and_the_wall_mirrors_sharp() {
+    let size = (480, 288);
+    let mut scene = video_reflection_lab::bench::sweep::with_mirrors(
+        bare_room([0.0, 2.0, 6.0], [0.0, 1.4, -4.0]),
+        3,
+    );
+    scene.floor.roughness = 0.5;
+    let rgba = pattern();
+    let video = VideoFrame {
+        width: PATTERN.0,
+        height: PATTERN.1,
+        rgba: &rgba,
+    };
+    let reference = ReferenceScene::new(&scene).unwrap();
+    let regions = reference.regions(size);
+    let truth = reference.render_glossy(size, &video, &scene.floor.material(), SAMPLING);
+    let in_mirror = |wanted: fn(usize) -> bool| -> Vec<bool> {
+        let own = (regions.reflection.iter().zip(&regions.mirror))
+            .map(|(&r, m)| r && m.is_some_and(wanted))
+            .collect::<Vec<bool>>();
+        metrics::eroded(&own, size, 3)
+    };
+    let (floor, walls) = (in_mirror(|m| m == 0), in_mirror(|m| m > 0));
+    let wall_pixels = walls.iter().filter(|&&w| w).count();
+    assert!(
+        wall_pixels > 1000,
+        "only {wall_pixels} px of the wall mirrors' reflection"
+    );
+    let drawn = draw(Method::TEXTURE, &scene, size, &rgba, PATTERN);
+    let flip = metrics::flip_of_region(&truth.full, &drawn, size, &floor);
+    let sharp = metrics::mean_abs_difference(&truth.full, &drawn, &walls);
+    println!("texture@1 beside wall mirrors: floor FLIP {flip:.4}, wall mirrors {sharp:.3} of 255 over {wall_pixels} px");
+    if flip > GLOSSY_FLIP_TARGET || sharp > 2.0 {
+        save_failure(
+            "glossy-texture-wall-mirrors",
+            size,
+            &[("truth", &truth.full), ("drawn", &drawn)],
+        );
+    }
+    assert!(
+        flip <= GLOSSY_FLIP_TARGET,
+        "the rough floor: FLIP {flip:.4}"
+    );
+    assert!(sharp <= 2.0, "the wall mirrors: {sharp:.3} of 255");
+}

@@ -371,7 +371,7 @@ async function loadScene(source, label, isFile) {
     state.camera = { eye: view.camera.eye, lookAt: view.camera.lookAt };
     clearMessage('scene');
     const notes = summary.notes.length ? ` Left out: ${summary.notes.join('; ')}.` : '';
-    const reflected = summary.mirrors.length ? `reflected in "${summary.mirrors[0]}"` : 'with no mirror to reflect it';
+    const reflected = summary.mirrors.length ? `reflected in ${inWords(summary.mirrors)}` : 'with no mirror to reflect it';
     showMessage('scene', `Scene ${label}: the video plays on ${inWords(summary.screens)}, ${reflected}; ${summary.vertices.toLocaleString('en-US')} vertices.${notes}`, 'info');
     showScene(label);
     return true;

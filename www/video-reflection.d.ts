@@ -186,17 +186,18 @@ export interface StartupProfile {
   firstVideoFrame: number | null;
 }
 
-/** What loadScene found and drew: every screen, and one mirror for now. */
+/** What loadScene found and drew: every screen and every mirror. */
 export interface SceneSummary {
   /** The names of the screens drawn (a node's, else its mesh's), the first the one the
    * file's camera, if it has none, frames. */
   screens: string[];
-  /** The name of the mirror drawn, the floor the reflection lies on; empty for a file without
-   * a mirror, drawn without a reflection (only `none` draws it; the notes say how to mark one). */
+  /** The names of the mirrors drawn, the first the floor (the only one that may be rough),
+   * the others perfect mirrors; empty for a file without a mirror, drawn without a
+   * reflection (only `none` draws it; the notes say how to mark one). */
   mirrors: string[];
   /** The vertices drawn once per view. */
   vertices: number;
-  /** What was read but left out, and why (other mirrors, lines, a camera roll, a
+  /** What was read but left out, and why (a rough mirror drawn perfect, lines, a camera roll, a
    * base colour image the browser could not decode, a texture transform). */
   notes: string[];
 }

@@ -74,6 +74,16 @@ const PARTS: &[Part] = &[
     },
     Part {
         file: "README.md",
+        name: "sweep-mirrors",
+        write: |root| Ok(sweep_table(&read_json(&root.join(SWEEP_MIRRORS))?)),
+    },
+    Part {
+        file: "README.md",
+        name: "sweep-crowded-mirrors",
+        write: |root| Ok(sweep_table(&read_json(&root.join(SWEEP_CROWDED_MIRRORS))?)),
+    },
+    Part {
+        file: "README.md",
         name: "glossy-cost",
         write: |root| glossy_cost_table(&glossy_results(root, QUICK_GLOSSY)?),
     },
@@ -315,6 +325,8 @@ const SHOWROOM: &str = "docs/bench/showroom/results.json";
 /// `make bench`'s sweeps (`bench --sweep`).
 const SWEEP_VERTICES: &str = "docs/bench/sweep-vertices/results.json";
 const SWEEP_SCREENS: &str = "docs/bench/sweep-screens/results.json";
+const SWEEP_MIRRORS: &str = "docs/bench/sweep-mirrors/results.json";
+const SWEEP_CROWDED_MIRRORS: &str = "docs/bench/sweep-crowded-mirrors/results.json";
 
 /// A sweep's table, under a line saying where it ran.
 fn sweep_table(sweep: &crate::bench::sweep::Sweep) -> String {

@@ -114,7 +114,8 @@ pub fn compare_scene(vertex_budget: u32, view: &str) -> Result<JsValue, JsError>
     set_field(&out, "light", light);
 
     let floor = js_sys::Object::new();
-    let corners: js_sys::Array = meshes.floor.iter().map(|&c| triple(c)).collect();
+    // The peer draws the built-in room, whose one mirror is the floor.
+    let corners: js_sys::Array = meshes.mirrors[0].iter().map(|&c| triple(c)).collect();
     set_field(&floor, "corners", corners);
     set_field(
         &floor,

@@ -2,7 +2,9 @@
 //! and chart come from the record alone.
 
 use video_reflection::{Method, Scene};
-use video_reflection_lab::bench::sweep::{with_screens, Axis, Step, Sweep, MAX_SWEEP_SCREENS};
+use video_reflection_lab::bench::sweep::{
+    with_mirrors, with_screens, Axis, Step, Sweep, MAX_SWEEP_MIRRORS, MAX_SWEEP_SCREENS,
+};
 use video_reflection_lab::bench::Ratio;
 use video_reflection_lab::reference::ReferenceScene;
 
@@ -48,6 +50,46 @@ fn the_screens_sweep_places_that_many_distinct_screens_facing_the_room() {
         seen >= 12,
         "only {seen} of 16 screens' reflections in view (b)"
     );
+}
+
+/// Each step of the mirrors sweeps is a valid scene of that many mirrors, the floor first, each
+/// facing into the room, none in the same place; from view (b) the eye sees the front of every
+/// one but the floor's own (the tracer finds pixels of each), and the crowded sweep keeps its
+/// 16 screens and its million vertices at every step.
+#[test]
+fn the_mirrors_sweeps_place_that_many_distinct_mirrors_facing_the_room() {
+    for axis in [Axis::Mirrors, Axis::CrowdedMirrors] {
+        for &count in axis.steps() {
+            let scene = axis.scene(count);
+            scene.validate().unwrap();
+            let mirrors: Vec<_> = scene.mirrors().cloned().collect();
+            assert_eq!(mirrors.len(), count as usize, "{}", axis.name());
+            for (i, mirror) in mirrors.iter().enumerate() {
+                let inwards = glam::Vec3::new(0.0, mirror.point.y, 0.0) - mirror.point;
+                assert!(
+                    i == 0 || mirror.normal.dot(inwards) > 0.0,
+                    "mirror {i} of {count} faces the wall"
+                );
+                for other in &mirrors[..i] {
+                    assert_ne!(other.point, mirror.point, "two mirrors in one place");
+                }
+            }
+            if axis == Axis::CrowdedMirrors {
+                assert_eq!(scene.screens().count(), MAX_SWEEP_SCREENS);
+                assert_eq!(scene.vertex_budget, 1_000_000);
+            } else {
+                assert!(!scene.has_other_screens());
+            }
+        }
+    }
+    let all = with_mirrors(Axis::Mirrors.scene(1), MAX_SWEEP_MIRRORS);
+    let regions = ReferenceScene::new(&all).unwrap().regions((320, 256));
+    for mirror in 0..MAX_SWEEP_MIRRORS {
+        assert!(
+            regions.mirror.contains(&Some(mirror)),
+            "mirror {mirror} is not seen from view (b)"
+        );
+    }
 }
 
 /// The table has a row per method but `none`, a column per step, the ratio and its interval

@@ -19,12 +19,6 @@ fn draws_any(_: &Scene) -> Option<&'static str> {
     None
 }
 
-/// A method whose rough floor is the only mirror: its blur and its chain are the floor's.
-fn rough_floor_needs_one_mirror(scene: &Scene) -> Option<&'static str> {
-    (scene.has_other_mirrors() && !scene.floor.is_mirror())
-        .then_some("on a rough floor it draws one mirror, and this scene has several")
-}
-
 /// The floor's fragment stage maps the floor alone.
 fn draws_one_mirror(scene: &Scene) -> Option<&'static str> {
     scene
@@ -39,8 +33,10 @@ fn rough_floor_needs_one_screen(scene: &Scene) -> Option<&'static str> {
         None
     } else if scene.has_other_screens() {
         Some("on a rough floor it reflects one screen, and this scene has several")
+    } else if scene.has_other_mirrors() {
+        Some("on a rough floor it draws one mirror, and this scene has several")
     } else {
-        rough_floor_needs_one_mirror(scene)
+        None
     }
 }
 
@@ -185,7 +181,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: rough_floor_needs_one_mirror,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -201,7 +197,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: rough_floor_needs_one_mirror,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -217,7 +213,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: rough_floor_needs_one_mirror,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -233,7 +229,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: rough_floor_needs_one_mirror,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -249,7 +245,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: true,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: rough_floor_needs_one_mirror,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,
@@ -267,7 +263,7 @@ pub static METHODS: &[MethodSpec] = &[
         benchmarked: false,
         corners: PlacedCorners::Exact,
         rough_floor: true,
-        declines: rough_floor_needs_one_mirror,
+        declines: draws_any,
         variant: Some(Variant {
             family: TEXTURE,
             family_label: TEXTURE_LABEL,

@@ -19,10 +19,10 @@
 //! `geometric` takes it from the screen's plane. Where that blur is wide the floor reads the
 //! estimate from a coarse pass ([`super::coarse`]), as `geometric` does.
 //!
-//! Several mirrors (on a mirror floor; a rough floor is drawn with no other mirror): one
-//! target per mirror whose front the eye may see, each drawn through that mirror's mirrored
-//! view, cut at its plane, the other mirrors in it as their own surfaces (one bounce, as the
-//! stencil method draws them); each mirror then samples its own.
+//! Several mirrors: one target per mirror whose front the eye may see, each drawn through that
+//! mirror's mirrored view, cut at its plane, the other mirrors in it as their own surfaces
+//! (one bounce, as the stencil method draws them); each mirror then samples its own. A rough
+//! floor keeps its chain (the other mirrors are perfect).
 //!
 //! The target's size ([`TargetSize`]) is the method's parameter: a scale of the drawing size
 //! (`ReflectorNode`'s `resolution`), or a fixed square (`Reflector`'s 512, drei's 256). A
@@ -122,20 +122,20 @@ struct Reflection<'a> {
     depth: &'a wgpu::TextureView,
     view: &'a wgpu::BindGroup,
     solids: &'a [std::ops::Range<u32>],
-    /// The mirror reflecting (in [`crate::Scene::mirrors`]' order), with the pipeline that
-    /// draws the others in it, in a scene of several.
-    others: Option<(usize, &'a wgpu::RenderPipeline)>,
+    /// The mirror reflecting, in [`crate::Scene::mirrors`]' order: the others are drawn in it.
+    mirror: usize,
 }
 
-/// The reflection pass's two pipelines, the solids' and the screen's, from `module`'s
-/// `fragment_entries` (mirrored.wgsl's stages), writing `writes` into the reflection target.
+/// The reflection pass's three pipelines, the solids', the screens' and the other mirrors',
+/// from `module`'s `fragment_entries` (mirrored.wgsl's stages), writing `writes` into the
+/// reflection target.
 fn mirrored_pipelines(
     device: &wgpu::Device,
     shared: &ScenePipelines,
     module: &wgpu::ShaderModule,
-    [solid_entry, screen_entry]: [&str; 2],
+    [solid_entry, screen_entry, surface_entry]: [&str; 3],
     writes: wgpu::ColorWrites,
-) -> [wgpu::RenderPipeline; 2] {
+) -> MirroredPipelines {
     let build = |label: String, vertex_entry, fragment_entry, vertex_layout| {
         let mut spec =
             PipelineSpec::opaque(&label, module, vertex_entry, fragment_entry, vertex_layout);
@@ -144,30 +144,42 @@ fn mirrored_pipelines(
         spec.color_writes = writes;
         spec.build(device, shared.layout(), REFLECTION_FORMAT)
     };
-    [
-        build(
+    MirroredPipelines {
+        solid: build(
             format!("texture: solids mirrored, {solid_entry}"),
             "vs_solid",
             solid_entry,
             SOLID_LAYOUT,
         ),
-        build(
+        screen: build(
             format!("texture: screen mirrored, {screen_entry}"),
             "vs_screen",
             screen_entry,
             SCREEN_LAYOUT,
         ),
-    ]
+        other_mirrors: build(
+            format!("texture: other mirrors mirrored, {surface_entry}"),
+            "vs_mirror_surface",
+            surface_entry,
+            MIRROR_SURFACE_LAYOUT,
+        ),
+    }
+}
+
+/// What a reflection pass draws the mirrored scene with.
+#[derive(Clone)]
+struct MirroredPipelines {
+    solid: wgpu::RenderPipeline,
+    screen: wgpu::RenderPipeline,
+    /// The other mirrors, seen in the one reflecting (one bounce: their own surfaces).
+    other_mirrors: wgpu::RenderPipeline,
 }
 
 /// What every size of the method draws with, built once for all of them (a browser compiles
 /// each pipeline: five copies would slow the start-up for nothing).
 #[derive(Clone)]
 pub(crate) struct TexturePipelines {
-    solid_mirrored: wgpu::RenderPipeline,
-    screen_mirrored: wgpu::RenderPipeline,
-    /// The other mirrors, seen in the one reflecting.
-    surface_mirrored: wgpu::RenderPipeline,
+    mirrored: MirroredPipelines,
     floor_reflected: wgpu::RenderPipeline,
     reflection_layout: wgpu::BindGroupLayout,
     sampler: wgpu::Sampler,
@@ -178,8 +190,7 @@ pub(crate) struct TexturePipelines {
 
 /// What the texture method draws a rough floor with.
 struct GlossyPipelines {
-    solid_mirrored: wgpu::RenderPipeline,
-    screen_mirrored: wgpu::RenderPipeline,
+    mirrored: MirroredPipelines,
     floor: wgpu::RenderPipeline,
     /// The floor into the coarse estimate.
     coarse_floor: wgpu::RenderPipeline,
@@ -202,11 +213,15 @@ impl GlossyPipelines {
             source: wgpu::ShaderSource::Wgsl(crate::shaders::TEXTURE_GLOSSY.into()),
         });
         // As the mirror's reflection pass, alpha written too: it holds the distance.
-        let [solid_mirrored, screen_mirrored] = mirrored_pipelines(
+        let mirrored = mirrored_pipelines(
             device,
             shared,
             &module,
-            ["fs_solid_mirrored_distance", "fs_screen_mirrored_distance"],
+            [
+                "fs_solid_mirrored_distance",
+                "fs_screen_mirrored_distance",
+                "fs_mirror_surface_mirrored_distance",
+            ],
             wgpu::ColorWrites::ALL,
         );
         let source_layout = frame.video.source_layout().clone();
@@ -224,8 +239,7 @@ impl GlossyPipelines {
         let (prefilter_module, prefilter_layout) =
             prefilter_module_and_layout(device, "texture: reflection levels", &source_layout);
         Self {
-            solid_mirrored,
-            screen_mirrored,
+            mirrored,
             floor: PipelineSpec::opaque(
                 "texture: glossy floor",
                 &module,
@@ -300,23 +314,17 @@ impl TexturePipelines {
         };
         let mirrored_module = module("texture: mirrored.wgsl", crate::shaders::MIRRORED);
         let floor_module = module("texture: texture.wgsl", crate::shaders::TEXTURE);
-        let [solid_mirrored, screen_mirrored] = mirrored_pipelines(
+        let mirrored = mirrored_pipelines(
             device,
             shared,
             &mirrored_module,
-            ["fs_solid_mirrored", "fs_screen_mirrored"],
+            [
+                "fs_solid_mirrored",
+                "fs_screen_mirrored",
+                "fs_mirror_surface_mirrored",
+            ],
             wgpu::ColorWrites::COLOR,
         );
-        let mut surface_mirrored = PipelineSpec::opaque(
-            "texture: other mirrors mirrored",
-            &mirrored_module,
-            "vs_mirror_surface",
-            "fs_mirror_surface_mirrored",
-            MIRROR_SURFACE_LAYOUT,
-        );
-        surface_mirrored.front_face = wgpu::FrontFace::Cw;
-        surface_mirrored.color_writes = wgpu::ColorWrites::COLOR;
-        let surface_mirrored = surface_mirrored.build(device, shared.layout(), REFLECTION_FORMAT);
         let reflection_layout = uniform_texture_sampler_layout(device, "texture: reflection");
         let floor_layout = shared.layout_with(device, "texture: floor", &[&reflection_layout]);
         let floor_reflected = PipelineSpec::opaque(
@@ -328,9 +336,7 @@ impl TexturePipelines {
         )
         .build(device, &floor_layout, build.target_format);
         Self {
-            solid_mirrored,
-            screen_mirrored,
-            surface_mirrored,
+            mirrored,
             floor_reflected,
             reflection_layout,
             sampler: device.create_sampler(&wgpu::SamplerDescriptor {
@@ -417,12 +423,12 @@ impl TextureReflection {
         }
     }
 
-    /// The reflection pass: the mirrored scene, above the floor only.
+    /// The reflection pass: the mirrored scene, in front of the mirror only.
     fn draw_reflection(
         frame: &Frame<'_>,
         encoder: &mut wgpu::CommandEncoder,
         reflection: Reflection<'_>,
-        [solid, screen]: [&wgpu::RenderPipeline; 2],
+        pipelines: &MirroredPipelines,
     ) {
         let mut pass = begin_cleared_pass(
             encoder,
@@ -433,16 +439,18 @@ impl TextureReflection {
         );
         pass.set_bind_group(0, reflection.view, &[]);
         pass.set_bind_group(1, frame.video.bind_group(), &[]);
-        pass.set_pipeline(solid);
+        pass.set_pipeline(&pipelines.solid);
         frame
             .draw
             .buffers
             .draw_solid_objects(&mut pass, reflection.solids.iter().cloned());
-        pass.set_pipeline(screen);
+        pass.set_pipeline(&pipelines.screen);
         frame.draw.buffers.draw_screens(&mut pass);
-        if let Some((reflecting, pipeline)) = reflection.others {
-            pass.set_pipeline(pipeline);
-            for other in (0..frame.draw.mirrors.len()).filter(|&other| other != reflecting) {
+        let others = (0..frame.draw.mirrors.len()).filter(|&other| other != reflection.mirror);
+        let mut others = others.peekable();
+        if others.peek().is_some() {
+            pass.set_pipeline(&pipelines.other_mirrors);
+            for other in others {
                 frame.draw.buffers.draw_mirror(&mut pass, other);
             }
         }
@@ -450,9 +458,11 @@ impl TextureReflection {
 }
 
 impl TextureReflection {
-    /// The frame on a rough floor: the reflection pass with distances into the chain's first
-    /// level, the other levels from it, then the floor sampling the lobe in them.
-    fn encode_glossy(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
+    /// Before the frame's main pass on a rough floor: the floor's reflection pass with
+    /// distances into the chain's first level, the other levels from it, and the coarse
+    /// estimate; [`TextureReflection::draw_glossy_floor`] then draws the floor sampling the
+    /// lobe in them.
+    fn prepare_glossy(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let glossy = Rc::clone(&self.pipelines.glossy);
         let pipelines = glossy.get_or_init(|| {
             GlossyPipelines::new(frame, &self.pipelines.reflection_layout, self.target_format)
@@ -523,10 +533,9 @@ impl TextureReflection {
                 depth: glossy_target.depth.view(),
                 view: &glossy_target.view.bind_group,
                 solids: &glossy_target.solids,
-                // The registry keeps a rough floor to scenes of one mirror.
-                others: None,
+                mirror: 0,
             },
-            [&pipelines.solid_mirrored, &pipelines.screen_mirrored],
+            &pipelines.mirrored,
         );
         glossy_target
             .chain
@@ -537,12 +546,24 @@ impl TextureReflection {
             pass.set_bind_group(2, &glossy_target.bind_group, &[]);
             frame.draw.buffers.draw_floor(&mut pass);
         }
-        let mut pass = frame.begin_main_pass(encoder, "texture, glossy");
+    }
+
+    /// The rough floor in the main pass, [`TextureReflection::prepare_glossy`] done.
+    fn draw_glossy_floor(&self, frame: &Frame<'_>, pass: &mut wgpu::RenderPass<'_>) {
+        let pipelines = self
+            .pipelines
+            .glossy
+            .get()
+            .expect("built by prepare_glossy");
+        let (target, coarse) = (
+            self.glossy.as_ref().expect("made by prepare_glossy"),
+            self.coarse.as_ref().expect("made by prepare_glossy"),
+        );
+        pass.set_bind_group(0, frame.draw.real_view, &[]);
         pass.set_pipeline(&pipelines.floor);
-        pass.set_bind_group(2, &glossy_target.bind_group, &[]);
+        pass.set_bind_group(2, &target.bind_group, &[]);
         pass.set_bind_group(3, coarse.bind_group(), &[]);
-        frame.draw.buffers.draw_floor(&mut pass);
-        frame.draw.draw_objects(&mut pass);
+        frame.draw.buffers.draw_floor(pass);
     }
 }
 
@@ -639,26 +660,25 @@ impl ReflectionMethod for TextureReflection {
     fn encode(&mut self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let rough = !frame.scene.floor.is_mirror();
         let floor_seen = frame.draw.visible_mirrors.contains(&0);
-        if floor_seen && rough && self.rough_blur == RoughBlur::Lobe {
-            self.encode_glossy(frame, encoder);
-            return;
+        // The floor's lobe in its own chain; the other mirrors, perfect, as on a mirror floor.
+        let glossy_floor = floor_seen && rough && self.rough_blur == RoughBlur::Lobe;
+        if glossy_floor {
+            self.prepare_glossy(frame, encoder);
         }
         let mirrors = frame.draw.mirrors.len();
         while self.targets.len() < mirrors {
             let target = self.new_target(frame.device);
             self.targets.push(target);
         }
-        if !frame.draw.visible_mirrors.is_empty() {
-            let uniforms = ReflectionUniforms {
-                target_from_pixel: [1.0 / frame.size.0 as f32, 1.0 / frame.size.1 as f32],
-                _padding: [0.0; 2],
-            };
-            frame
-                .queue
-                .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        }
-        let pipelines = &self.pipelines;
-        for &mirror in frame.draw.visible_mirrors {
+        let uniforms = ReflectionUniforms {
+            target_from_pixel: [1.0 / frame.size.0 as f32, 1.0 / frame.size.1 as f32],
+            _padding: [0.0; 2],
+        };
+        frame
+            .queue
+            .write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        let sharp = |mirror: &usize| !(glossy_floor && *mirror == 0);
+        for &mirror in frame.draw.visible_mirrors.iter().filter(|m| sharp(m)) {
             let (target, views) = (&self.targets[mirror], &frame.draw.mirrors[mirror]);
             Self::draw_reflection(
                 frame,
@@ -668,18 +688,21 @@ impl ReflectionMethod for TextureReflection {
                     depth: target.depth.view(),
                     view: &views.mirrored.bind_group,
                     solids: &views.mirrored_solids,
-                    others: (mirrors > 1).then_some((mirror, &pipelines.surface_mirrored)),
+                    mirror,
                 },
-                [&pipelines.solid_mirrored, &pipelines.screen_mirrored],
+                &self.pipelines.mirrored,
             );
         }
-        if floor_seen && rough {
+        if floor_seen && rough && self.rough_blur == RoughBlur::Kawase {
             self.blur_by_kawase(frame, encoder);
         }
         // From on or below a mirror there is no reflection to see, nor its front.
         let mut pass = frame.begin_main_pass(encoder, "texture");
+        if glossy_floor {
+            self.draw_glossy_floor(frame, &mut pass);
+        }
         pass.set_pipeline(&self.pipelines.floor_reflected);
-        for &mirror in frame.draw.visible_mirrors {
+        for &mirror in frame.draw.visible_mirrors.iter().filter(|m| sharp(m)) {
             pass.set_bind_group(0, &frame.draw.mirrors[mirror].real.bind_group, &[]);
             pass.set_bind_group(2, &self.targets[mirror].bind_group, &[]);
             frame.draw.buffers.draw_mirror(&mut pass, mirror);

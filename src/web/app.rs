@@ -410,7 +410,7 @@ impl App {
     }
 
     /// Replaces the scene by a user's glTF 2.0 file, a .glb (or a .gltf whose buffers are in
-    /// it): its screens, mirror, light and camera, found as src/scene/gltf.rs says. Returns
+    /// it): its screens, mirrors, light and camera, found as src/scene/gltf.rs says. Returns
     /// what was found, `{ screens, mirrors, vertices, notes }` (names, the vertex count, what
     /// was left out); an error names the part at fault and keeps the previous scene.
     /// `settings`, the JSON of a scene (`sceneJson`), gives the camera and the floor's
@@ -458,7 +458,7 @@ impl App {
                 .map(JsValue::from)
                 .collect::<js_sys::Array>()
         };
-        // What is drawn: every screen, and the first mirror (one for now; the notes say so).
+        // What is drawn: every screen and every mirror.
         let summary = js_sys::Object::new();
         set_field(
             &summary,
@@ -468,14 +468,7 @@ impl App {
         set_field(
             &summary,
             "mirrors",
-            names(
-                imported
-                    .mirrors
-                    .iter()
-                    .take(1)
-                    .map(|m| m.name.as_str())
-                    .collect(),
-            ),
+            names(imported.mirrors.iter().map(|m| m.name.as_str()).collect()),
         );
         self.renderer.set_scene(scene).map_err(js_error)?;
         let mut notes = notes;

@@ -238,10 +238,10 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.match(await said(), /Could not load the scene "bad\.glb": not a glTF 2\.0 file.*The room drawn before is kept/);
     assert.match((await drawn(page)).budget, /glTF scene/);
 
-    // The showroom from the panel: what it draws for now, and what it leaves out, said.
+    // The showroom from the panel: what it draws, said.
     await page.selectOption('#scene-choice', 'www/scenes/showroom.glb');
     await page.waitForFunction(() => /Scene www\/scenes\/showroom\.glb/.test(document.getElementById('messages').textContent));
-    assert.match(await said(), /the video plays on "Screen main" and "Screen side", reflected in "floor"; [\d,]+ vertices\. Left out: mirror `wall mirror`: one mirror is drawn for now/);
+    assert.match(await said(), /the video plays on "Screen main" and "Screen side", reflected in "floor" and "wall mirror"; [\d,]+ vertices\.(?! Left out)/);
     await page.waitForFunction(() => /[?&]scene=www%2Fscenes%2Fshowroom\.glb(&|$)/.test(location.search));
     const showroom = await canvasPixels(page, `${backend}-scene-showroom.png`);
     assert.ok(brightness(showroom).std > 20, 'the showroom is drawn');
@@ -331,6 +331,7 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.deepEqual(two.summary.screens, ['Screen main', 'Screen side']);
     assert.deepEqual(await page.evaluate(() => window.videoReflection.view.declinedMethods), {
       'geometric-floor': "it maps the floor to one screen's video, and this scene has several",
+      'geometric-paper': "the paper's equations are for a floor, and this scene has other mirrors",
     });
     const one = await drawEach(showroomWithOneScreen(), ['stencil', 'geometric-occluders']);
     assert.deepEqual(one.summary.screens, ['Screen main']);
@@ -373,6 +374,52 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.equal(rough.kept, 0);
     assert.ok(Math.abs(rough.now - 0.3) < 1e-6, `the texture method takes the rough floor (${rough.now})`);
     assert.match(rough.declined.geometric, /on a rough floor it reflects one screen/);
+    assert.deepEqual(await errors(), []);
+  });
+
+  test('several mirrors: the side screen seen in the showroom\'s wall mirror, drawn by every method that claims it as stencil draws it', T, async () => {
+    const { page, errors } = await open(browser());
+    // From the left, towards the wall mirror on the right wall, which shows the side screen
+    // on the left wall behind the eye.
+    const drawEach = async (bytes, methods) => {
+      const summary = await page.evaluate(async (b) => {
+        const view = window.videoReflection.view;
+        const s = await view.loadScene(new Uint8Array(b));
+        view.setCamera([-2.6, 1.5, 1.8], [4.0, 1.4, -1.0]);
+        return s;
+      }, bytes);
+      const images = {};
+      for (const method of methods) {
+        await page.evaluate((m) => window.videoReflection.view.setMethod(m), method);
+        await waitFrames(page, 3);
+        images[method] = await canvasPixels(page, `${backend}-mirrors-${summary.screens.length}-${method.replace('@', '')}.png`);
+      }
+      return { summary, images };
+    };
+    const methods = ['stencil', 'texture@1', 'geometric-occluders', 'geometric'];
+    const two = await drawEach([...readFileSync(path.join(ROOT, 'www/scenes/showroom.glb'))], methods);
+    assert.deepEqual(two.summary.mirrors, ['floor', 'wall mirror']);
+    const one = await drawEach(showroomWithOneScreen(), ['stencil', 'geometric']);
+    // Where the side screen shows in the mirrors: the pixels stencil draws apart from the
+    // room whose side screen is a white panel, by more than rounding.
+    const width = two.images.stencil.width;
+    const a = two.images.stencil.data;
+    const b = one.images.stencil.data;
+    const side = Array.from({ length: a.length / 4 }, (_, i) => Math.max(...[0, 1, 2].map((c) => Math.abs(a[4 * i + c] - b[4 * i + c]))) > 40);
+    const mask = (x, y) => side[y * width + x];
+    const shown = side.filter(Boolean).length;
+    assert.ok(shown > 2000, `the side screen in the mirrors covers ${shown} px of the ${width}-wide frame`);
+    // Above the horizon (the camera is all but level) the floor is not seen: those pixels are
+    // the wall mirror's.
+    const inWall = side.slice(0, width * Math.floor(a.length / 4 / width / 2)).filter(Boolean).length;
+    assert.ok(inWall > 500, `the side screen in the wall mirror covers ${inWall} px above the horizon`);
+    const d = (x, y) => meanDiff(x, y, mask);
+    const away = d(two.images.geometric, one.images.geometric);
+    assert.ok(away > 20, `geometric draws the side screen in the mirrors: the one-screen room differs there by ${away.toFixed(2)}`);
+    for (const method of methods.slice(1)) {
+      const near = d(two.images.stencil, two.images[method]);
+      assert.ok(near < 3, `${method} draws the side screen in the mirrors as stencil does (${near.toFixed(2)}; the one-screen room ${away.toFixed(2)})`);
+    }
     assert.deepEqual(await errors(), []);
   });
 

@@ -25,6 +25,9 @@ pub enum Axis {
     Screens,
     /// Mirrors (the floor and wall mirrors), one screen, at the paper's vertex count.
     Mirrors,
+    /// Mirrors again, in the crowded scene: 16 screens and a million vertices (the issue's
+    /// target cell is its 4 mirrors).
+    CrowdedMirrors,
 }
 
 impl std::str::FromStr for Axis {
@@ -35,8 +38,9 @@ impl std::str::FromStr for Axis {
             "vertices" => Ok(Axis::Vertices),
             "screens" => Ok(Axis::Screens),
             "mirrors" => Ok(Axis::Mirrors),
+            "crowded-mirrors" => Ok(Axis::CrowdedMirrors),
             _ => Err(format!(
-                "unknown sweep {name:?}: expected vertices, screens or mirrors"
+                "unknown sweep {name:?}: expected vertices, screens, mirrors or crowded-mirrors"
             )),
         }
     }
@@ -49,6 +53,7 @@ impl Axis {
             Axis::Vertices => "vertices",
             Axis::Screens => "screens",
             Axis::Mirrors => "mirrors",
+            Axis::CrowdedMirrors => "crowded-mirrors",
         }
     }
 
@@ -57,7 +62,7 @@ impl Axis {
         match self {
             Axis::Vertices => &[PAPER_VERTEX_COUNT, 30_000, 100_000, 300_000, 1_000_000],
             Axis::Screens => &[1, 2, 4, 8, 16],
-            Axis::Mirrors => &[1, 2, 4, 8],
+            Axis::Mirrors | Axis::CrowdedMirrors => &[1, 2, 4, 8],
         }
     }
 
@@ -67,6 +72,7 @@ impl Axis {
             Axis::Vertices => "scene vertices (the vertex budget)",
             Axis::Screens => "screens",
             Axis::Mirrors => "mirrors (the floor and wall mirrors)",
+            Axis::CrowdedMirrors => "mirrors, with 16 screens and 1,000,000 vertices",
         }
     }
 
@@ -78,6 +84,11 @@ impl Axis {
             Axis::Vertices => scene.vertex_budget = step,
             Axis::Screens => scene = with_screens(scene, step as usize),
             Axis::Mirrors => scene = with_mirrors(scene, step as usize),
+            Axis::CrowdedMirrors => {
+                scene = with_screens(scene, MAX_SWEEP_SCREENS);
+                scene.vertex_budget = 1_000_000;
+                scene = with_mirrors(scene, step as usize);
+            }
         }
         scene
     }
@@ -142,8 +153,10 @@ pub const MAX_SWEEP_MIRRORS: usize = 8;
 /// The room with `count` mirrors (at most [`MAX_SWEEP_MIRRORS`]): the floor, then wall
 /// mirrors 2 cm off the walls, a gallery's: the right wall's, the left wall's (facing it: each
 /// is seen in the other), the back wall's either side of the screen, the side walls' upper
-/// row, and the right wall's front. Perfect mirrors, a little tinted, each with its own
-/// reflectivity; none overlaps another.
+/// row, and a band above the screen. Perfect mirrors, a little tinted, each with its own
+/// reflectivity; none overlaps another. In the crowded sweep the walls' mirrors hang over some
+/// of [`with_screens`]' screens, 1 cm before them: those are hidden in the real view but still
+/// drawn, and reflected in the floor.
 pub fn with_mirrors(mut scene: Scene, count: usize) -> Scene {
     let (half_width, half_depth) = (scene.room.width / 2.0, scene.room.depth / 2.0);
     let off_wall = 0.02;
@@ -169,7 +182,7 @@ pub fn with_mirrors(mut scene: Scene, count: usize) -> Scene {
             Vec2::new(5.0, 2.0),
         ),
         (Vec3::new(left, 4.4, -3.5), Vec3::X, Vec2::new(5.0, 2.0)),
-        (Vec3::new(right, 1.8, 1.5), Vec3::NEG_X, Vec2::new(3.0, 2.6)),
+        (Vec3::new(0.0, 5.45, back), Vec3::Z, Vec2::new(8.0, 0.8)),
     ];
     assert!(
         (1..=walls.len() + 1).contains(&count),
@@ -310,6 +323,7 @@ impl Sweep {
                 Axis::Vertices => "scene's vertices",
                 Axis::Screens => "screens",
                 Axis::Mirrors => "mirrors",
+                Axis::CrowdedMirrors => "mirrors (16 screens, 1M vertices)",
             },
             self.adapter,
             self.width,
