@@ -88,6 +88,14 @@ function showroomWithAWallMirror() {
   return [...glbOf(document, bin)];
 }
 
+/** The showroom with a rough floor (its mirror mark's roughness 0.3): the .glb's bytes, as a
+ * list. */
+function roughShowroom() {
+  const { document, bin } = showroomChunks();
+  for (const node of document.nodes) if (node.name === 'floor') node.extras = { mirror: { roughness: 0.3, reflectivity: 0.6 } };
+  return [...glbOf(document, bin)];
+}
+
 /** A PNG file of `width` x `height` RGBA8 `rgba` (rows top first), as an encoder writes one. */
 function pngOf(width, height, rgba) {
   const chunk = (type, data) => {
@@ -379,13 +387,14 @@ describeEachBackend('a glTF scene', (backend, browser) => {
 
   test('several mirrors: the side screen seen in the showroom\'s wall mirror, drawn by every method that claims it as stencil draws it', T, async () => {
     const { page, errors } = await open(browser());
-    // From the left, towards the wall mirror on the right wall, which shows the side screen
-    // on the left wall behind the eye.
+    // From the left, towards the wall mirror on the right wall, narrowed onto where it shows
+    // the side screen on the left wall behind the eye (nor is that screen seen in the floor,
+    // whose image of it is behind the eye too).
     const drawEach = async (bytes, methods) => {
       const summary = await page.evaluate(async (b) => {
         const view = window.videoReflection.view;
         const s = await view.loadScene(new Uint8Array(b));
-        view.setCamera([-2.6, 1.5, 1.8], [4.0, 1.4, -1.0]);
+        view.setCamera([-2.6, 1.5, 0.0], [3.98, 1.55, -0.55], 25);
         return s;
       }, bytes);
       const images = {};
@@ -423,12 +432,31 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     assert.deepEqual(await errors(), []);
   });
 
+  test('a file the shown method cannot draw on its rough floor: the page switches to one that draws the floor rough, not to a mirror, and says so', T, async () => {
+    const { page, errors } = await open(browser());
+    const loaded = await page.evaluate(async (b) => {
+      const view = window.videoReflection.view;
+      view.setMethod('geometric');
+      const summary = await view.loadScene(new Uint8Array(b));
+      return { method: view.method, roughness: view.roughness, notes: summary.notes };
+    }, roughShowroom());
+    // geometric reflects one screen on a rough floor; stencil, next in the registry, would
+    // draw the floor a mirror; texture@1 is the first that draws it rough.
+    assert.equal(loaded.method, 'texture@1', loaded.notes.join('; '));
+    assert.ok(Math.abs(loaded.roughness - 0.3) < 1e-6, `the file's roughness is kept (${loaded.roughness})`);
+    assert.ok(
+      loaded.notes.some((n) => /^geometric cannot draw this scene \(on a rough floor it reflects one screen, and this scene has several\): texture@1 draws it$/.test(n)),
+      loaded.notes.join('; '),
+    );
+    assert.deepEqual(await errors(), []);
+  });
+
   test('a .gltf with its .bin: from its address (the .bin fetched from beside it), given to loadScene, dropped together; without its .bin, refused by name', T, async () => {
     const gltf = showroomAsGltf();
     const { page, errors } = await open(browser());
     const summary = (files) => page.evaluate(([address, f]) => window.videoReflection.view.loadScene(address, f).then((s) => s.mirrors.join(), (err) => `${err.kind}: ${err.message}`), files);
     // From its address.
-    assert.equal(await summary([gltf.address]), 'floor');
+    assert.equal(await summary([gltf.address]), 'floor,wall mirror');
     await waitFrames(page, 2);
     const fromAddress = await canvasPixels(page, `${backend}-scene-gltf.png`);
     assert.ok(brightness(fromAddress).std > 20, 'the .gltf is drawn');
