@@ -3,9 +3,8 @@
 //! a screen on the back wall with three display stands before it, whose mirror images hide
 //! parts of the screen's (the case the occluder-aware methods exist for); a ball on the middle
 //! stand (curved triangles, smooth normals); a second, smaller screen on the left wall and a
-//! mirror on the right wall, both marked in the file as glTF lets a user mark them (drawn
-//! once several screens and mirrors are, issue 25; until then the summary says so and the
-//! wall mirror is drawn as the metal it is). The walls are textured: two base colour images
+//! mirror on the right wall, both marked in the file as glTF lets a user mark them, and both
+//! drawn (the wall mirror a perfect mirror beside the floor). The walls are textured: two base colour images
 //! of our own (soft panels on the side walls, soft tiles on the back wall), smooth enough
 //! that a texel is never the only thing a test compares.
 //!
@@ -56,7 +55,8 @@ pub fn showroom() -> GlbScene {
         material
     };
 
-    // The mirror first: of the mirrors a file marks, the first is the one drawn for now.
+    // The floor first: of the mirrors a file marks, the first is the floor (the one that may
+    // be rough).
     let floor = material(&mut scene, "polished floor", [0.18, 0.19, 0.22], 0.0, 0.1);
     let floor_corners = [
         Vec3::new(-HALF_WIDTH, 0.0, HALF_WIDTH),

@@ -92,7 +92,8 @@ pub(crate) struct GeometricReflection {
     mapping: TextureMapping,
     /// The polygons, the floor's own colour folded into their shading.
     pipeline: wgpu::RenderPipeline,
-    /// The floor around the polygons: drawn where the stencil holds 0.
+    /// Each mirror around its polygons: drawn where the stencil holds less than the mirror's
+    /// lowest mark, clearing what marks it covers.
     unmarked_floor: wgpu::RenderPipeline,
     vertices: wgpu::Buffer,
     /// This frame's polygons, nearest first, with their ranges of `vertices`.
@@ -134,8 +135,10 @@ impl GeometricReflection {
             "fs_floor",
             super::scene_draw::FLOOR_LAYOUT,
         );
-        // Drawn where the reference (the mirror's lowest mark) is greater than the stencil.
-        floor.stencil = stencil_test(wgpu::CompareFunction::Greater, wgpu::StencilOperation::Keep);
+        // Drawn where the reference (the mirror's lowest mark) is greater than the stencil,
+        // clearing the mark of any farther mirror's polygon it covers: the occluders drawn
+        // over each mark after it must not show through a nearer mirror.
+        floor.stencil = stencil_test(wgpu::CompareFunction::Greater, wgpu::StencilOperation::Zero);
         Self {
             corners,
             mapping,

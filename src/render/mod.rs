@@ -604,7 +604,7 @@ impl Renderer {
     }
 
     /// The objects (walls, benches, pillars) the last frame drew in the real view and in the
-    /// mirrored one, whichever method drew it: what culling kept.
+    /// floor's mirrored one, whichever method drew it: what culling kept.
     pub fn objects_drawn(&self) -> (usize, usize) {
         let count = |ranges: &[std::ops::Range<u32>]| {
             self.objects

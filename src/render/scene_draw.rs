@@ -199,11 +199,9 @@ impl SceneBuffers {
         let mirror_vertices: Vec<MirrorVertex> = meshes
             .mirrors
             .iter()
-            .flat_map(|corners| {
-                let normal = (corners[1] - corners[0])
-                    .cross(corners[3] - corners[0])
-                    .normalize_or_zero()
-                    .to_array();
+            .zip(&meshes.mirror_normals)
+            .flat_map(|(corners, normal)| {
+                let normal = normal.to_array();
                 QUAD.map(|i| MirrorVertex {
                     position: corners[i].to_array(),
                     normal,

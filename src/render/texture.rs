@@ -2,8 +2,8 @@
 //! drei's `MeshReflectorMaterial`, Babylon's `MirrorTexture`). The scene is drawn from the
 //! mirrored camera into a target of its own, everything below the floor cut away; then the
 //! floor is drawn sampling that target, bilinearly, where each floor pixel lands on it,
-//! blended with the floor's reflectivity as every method blends. Skipped, leaving the floor
-//! alone, when the eye is on or below the floor.
+//! blended with the floor's reflectivity as every method blends. A mirror the eye is on or
+//! behind is not drawn at all (its front cannot be seen).
 //!
 //! The cut is the stencil method's, per fragment against the floor plane, not the engines'
 //! oblique near plane (Lengyel 2005: the projection's z row replaced by the floor plane).

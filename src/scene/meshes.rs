@@ -139,6 +139,9 @@ pub struct SceneMeshes {
     /// Every mirror's corners, counter-clockwise seen from its front, in
     /// [`Scene::mirrors`]' order (the floor first).
     pub mirrors: Vec<[Vec3; 4]>,
+    /// Each mirror's unit normal, its plane's ([`crate::geometry::Plane::normal`]): the same
+    /// bits the views and the ground truth take its tiles' axes from.
+    pub mirror_normals: Vec<Vec3>,
     /// Every screen's corners, as in [`super::Screen::corners`], in [`Scene::screens`]'s
     /// order.
     pub screens: Vec<[Vec3; 4]>,
@@ -177,10 +180,13 @@ impl Scene {
         let mut solids = Mesh::default();
         let mut objects = Vec::new();
         // Without a mirror the placeholder floor is four corners at one point: no pixel.
-        let mirrors = match self.mirror_rects() {
-            Ok(_) if self.mirror_absent => vec![[self.floor.point; 4]],
-            Ok(rects) => rects.iter().map(|r| r.corners()).collect(),
-            Err(_) => vec![[Vec3::ZERO; 4]],
+        let (mirrors, mirror_normals) = match self.mirror_rects() {
+            Ok(_) if self.mirror_absent => (vec![[self.floor.point; 4]], vec![Vec3::Y]),
+            Ok(rects) => rects
+                .iter()
+                .map(|r| (r.corners(), r.plane().normal()))
+                .unzip(),
+            Err(_) => (vec![[Vec3::ZERO; 4]], vec![Vec3::Y]),
         };
         if let Some(imported) = &self.imported {
             for object in imported.objects.iter().filter(|o| !o.indices.is_empty()) {
@@ -190,6 +196,7 @@ impl Scene {
                 solids,
                 objects,
                 mirrors,
+                mirror_normals,
                 screens: self.screen_corners(),
             };
         }
@@ -211,6 +218,7 @@ impl Scene {
             solids,
             objects,
             mirrors,
+            mirror_normals,
             screens: self.screen_corners(),
         }
     }

@@ -514,6 +514,13 @@ impl Scene {
             other_mirrors < MAX_MIRRORS,
             "at most 15 entries (16 mirrors in all)",
         )?;
+        // A scene without a mirror (a glTF file that marks none) has only the placeholder.
+        in_range(
+            "other_mirrors",
+            other_mirrors as f32,
+            !self.mirror_absent || other_mirrors == 0,
+            "none in a scene without a mirror",
+        )?;
         let (screens, mirrors) = (others + 1, other_mirrors + 1);
         if screens * mirrors > MAX_SCREENS {
             return Err(SceneError::TooManyReflections { screens, mirrors });
@@ -547,7 +554,8 @@ impl Scene {
     }
 
     /// Whether [`Scene::meshes`] gives the same for both: only the camera, the light and the
-    /// floor's colour, reflectivity and material differ, which the renderer keeps in uniforms.
+    /// mirrors' colours, reflectivities and materials differ, which the renderer keeps in
+    /// uniforms (and uploads the mirrors' colours when they change).
     pub fn has_meshes_of(&self, other: &Scene) -> bool {
         let same_import = match (&self.imported, &other.imported) {
             (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b) || a == b,
