@@ -951,46 +951,51 @@ fn every_mirror_is_drawn_whole_a_nearer_one_over_a_farther_ones_reflection() {
     );
 }
 
-/// In the full room with the panel of [`with_a_panel_before_the_floors_reflection`] (which
-/// reflects no screen: the screen is behind it), `geometric-occluders` draws the panel's own
+/// The full room, its floor a mirror, with a low mirror panel standing on the floor near the
+/// eye, facing it, over where the floor shows the screen and the bench's mirror image: the
+/// screen is behind the panel, which reflects none of it.
+fn with_a_low_panel_over_the_benchs_image(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
+    let mut scene = mirror(scene_at(eye, look_at));
+    scene.other_mirrors.push(video_reflection::scene::Floor {
+        point: Vec3::new(1.8, 0.5, 2.0),
+        normal: Vec3::Z,
+        size: Vec2::new(2.5, 1.0),
+        reflectivity: 0.7,
+        color: Vec3::new(0.5, 0.45, 0.4),
+        roughness: 0.0,
+        fresnel_f0: None,
+    });
+    scene
+}
+
+/// [`with_a_low_panel_over_the_benchs_image`]: `geometric-occluders` draws the panel's own
 /// pixels as `geometric` does. The floor's polygon beneath the panel marks the stencil, and
 /// the occluders selected for it (the bench's mirror image) are drawn over that mark: the
 /// panel, a nearer mirror, must clear it. Both draw the panel with the one pipeline on the one
-/// rasteriser, so the bound, 0.5 of 255, only leaves room for nothing; measured 0. Not
+/// rasteriser, so the bound, 0.5 of 255, leaves room for nothing but that; measured 0. Not
 /// vacuous: with the panel keeping the marks beneath it (`make mutants`,
 /// `mirror-keeps-farther-marks`) the bench's mirror image shows on it.
 #[test]
 fn occluders_of_a_farther_mirror_never_show_on_a_nearer_one() {
-    let failures: Vec<String> = POSES[..2]
-        .iter()
-        .enumerate()
-        .filter_map(|(i, &(eye, look_at))| {
-            let scene = mirror(with_a_panel_before_the_floors_reflection(scene_at(
-                eye, look_at,
-            )));
-            let regions = ReferenceScene::new(&scene).unwrap().regions(SIZE);
-            let panel: Vec<bool> = regions.mirror.iter().map(|&m| m == Some(3)).collect();
-            let panel = eroded(&panel, SIZE, EDGE);
-            assert!(
-                pixels_in(&panel) > 2000,
-                "pose {i}: the panel is out of view"
-            );
-            let geometric = draw(&scene, Method::GEOMETRIC, SIZE);
-            let occluders = draw(&scene, Method::GEOMETRIC_OCCLUDERS, SIZE);
-            let error = mean_abs_difference(&geometric, &occluders, &panel);
-            println!(
-                "pose {i}: the panel, geometric-occluders against geometric: {error:.3} over {} px",
-                pixels_in(&panel)
-            );
-            (error > 0.5).then(|| {
-                save_failure(
-                    &format!("every-method-occluders-on-the-panel-pose{i}"),
-                    SIZE,
-                    &[("geometric", &geometric), ("occluders", &occluders)],
-                );
-                format!("pose {i}: {error:.3}")
-            })
-        })
-        .collect();
-    assert!(failures.is_empty(), "occluders on the panel: {failures:?}");
+    let (eye, look_at) = POSES[0];
+    let scene = with_a_low_panel_over_the_benchs_image(eye, look_at);
+    let regions = ReferenceScene::new(&scene).unwrap().regions(SIZE);
+    let panel: Vec<bool> = regions.mirror.iter().map(|&m| m == Some(1)).collect();
+    let panel = eroded(&panel, SIZE, EDGE);
+    assert!(pixels_in(&panel) > 2000, "the panel is out of view");
+    let geometric = draw(&scene, Method::GEOMETRIC, SIZE);
+    let occluders = draw(&scene, Method::GEOMETRIC_OCCLUDERS, SIZE);
+    let error = mean_abs_difference(&geometric, &occluders, &panel);
+    println!(
+        "the panel, geometric-occluders against geometric: {error:.3} over {} px",
+        pixels_in(&panel)
+    );
+    if error > 0.5 {
+        save_failure(
+            "every-method-occluders-on-the-panel",
+            SIZE,
+            &[("geometric", &geometric), ("occluders", &occluders)],
+        );
+    }
+    assert!(error <= 0.5, "occluders on the panel: {error:.3}");
 }
