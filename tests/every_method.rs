@@ -870,20 +870,29 @@ fn exact_methods_draw_the_screen_in_every_mirror_and_a_mirror_seen_in_another() 
     );
 }
 
+/// A perfect mirror panel of `size` centred on `centre`, facing +z (the poses' eyes), a little
+/// darker than the floor.
+fn panel_facing_the_eye(centre: Vec3, size: Vec2) -> video_reflection::scene::Floor {
+    video_reflection::scene::Floor {
+        point: centre,
+        normal: Vec3::Z,
+        size,
+        reflectivity: 0.7,
+        color: Vec3::new(0.5, 0.45, 0.4),
+        roughness: 0.0,
+        fresnel_f0: None,
+    }
+}
+
 /// The wall mirrors of [`with_wall_mirrors`] and a mirror panel standing on the floor between
 /// the eye and the screen's reflection there, facing the eye: a nearer mirror over part of a
 /// farther one's reflection.
 fn with_a_panel_before_the_floors_reflection(scene: Scene) -> Scene {
     let mut scene = with_wall_mirrors(scene);
-    scene.other_mirrors.push(video_reflection::scene::Floor {
-        point: Vec3::new(0.0, 0.7, -1.0),
-        normal: Vec3::Z,
-        size: Vec2::new(3.0, 1.3),
-        reflectivity: 0.7,
-        color: Vec3::new(0.5, 0.45, 0.4),
-        roughness: 0.0,
-        fresnel_f0: None,
-    });
+    scene.other_mirrors.push(panel_facing_the_eye(
+        Vec3::new(0.0, 0.7, -1.0),
+        Vec2::new(3.0, 1.3),
+    ));
     scene
 }
 
@@ -956,15 +965,10 @@ fn every_mirror_is_drawn_whole_a_nearer_one_over_a_farther_ones_reflection() {
 /// screen is behind the panel, which reflects none of it.
 fn with_a_low_panel_over_the_benchs_image(eye: [f32; 3], look_at: [f32; 3]) -> Scene {
     let mut scene = mirror(scene_at(eye, look_at));
-    scene.other_mirrors.push(video_reflection::scene::Floor {
-        point: Vec3::new(1.8, 0.5, 2.0),
-        normal: Vec3::Z,
-        size: Vec2::new(2.5, 1.0),
-        reflectivity: 0.7,
-        color: Vec3::new(0.5, 0.45, 0.4),
-        roughness: 0.0,
-        fresnel_f0: None,
-    });
+    scene.other_mirrors.push(panel_facing_the_eye(
+        Vec3::new(1.8, 0.5, 2.0),
+        Vec2::new(2.5, 1.0),
+    ));
     scene
 }
 

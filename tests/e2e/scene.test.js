@@ -182,6 +182,25 @@ async function dropFiles(page, files) {
 }
 
 describeEachBackend('a glTF scene', (backend, browser) => {
+  /** Loads the .glb `bytes` (a list) on `page`, moves the camera to `camera` (setCamera's
+   * arguments), and draws it with each of `methods`: the summary and each method's image,
+   * saved as `${backend}-${name}-${screens}-${method}.png`. */
+  const drawSceneWith = async (page, bytes, camera, methods, name) => {
+    const summary = await page.evaluate(async ([b, c]) => {
+      const view = window.videoReflection.view;
+      const s = await view.loadScene(new Uint8Array(b));
+      view.setCamera(...c);
+      return s;
+    }, [bytes, camera]);
+    const images = {};
+    for (const method of methods) {
+      await page.evaluate((m) => window.videoReflection.view.setMethod(m), method);
+      await waitFrames(page, 3);
+      images[method] = await canvasPixels(page, `${backend}-${name}-${summary.screens.length}-${method.replace('@', '')}.png`);
+    }
+    return { summary, images };
+  };
+
   test('loadScene: the paper room from its .glb draws as the built-in room; a bad file is refused, the scene kept', T, async () => {
     const { page, errors } = await open(browser());
     const builtIn = await canvasPixels(page, `${backend}-scene-built-in.png`);
@@ -319,21 +338,7 @@ describeEachBackend('a glTF scene', (backend, browser) => {
   test('several screens: the showroom\'s second screen and its reflection, drawn by every method that claims them as stencil draws them', T, async () => {
     const { page, errors } = await open(browser());
     // Seen from the right, so that the side screen and its reflection fill much of the frame.
-    const drawEach = async (bytes, methods) => {
-      const summary = await page.evaluate(async (b) => {
-        const view = window.videoReflection.view;
-        const s = await view.loadScene(new Uint8Array(b));
-        view.setCamera([2.2, 1.5, 3.2], [-3.6, 0.7, -1.2]);
-        return s;
-      }, bytes);
-      const images = {};
-      for (const method of methods) {
-        await page.evaluate((m) => window.videoReflection.view.setMethod(m), method);
-        await waitFrames(page, 3);
-        images[method] = await canvasPixels(page, `${backend}-screens-${summary.screens.length}-${method.replace('@', '')}.png`);
-      }
-      return { summary, images };
-    };
+    const drawEach = (bytes, methods) => drawSceneWith(page, bytes, [[2.2, 1.5, 3.2], [-3.6, 0.7, -1.2]], methods, 'screens');
     const methods = ['stencil', 'texture@1', 'geometric-occluders', 'geometric'];
     const two = await drawEach([...readFileSync(path.join(ROOT, 'www/scenes/showroom.glb'))], methods);
     assert.deepEqual(two.summary.screens, ['Screen main', 'Screen side']);
@@ -390,21 +395,7 @@ describeEachBackend('a glTF scene', (backend, browser) => {
     // From the left, towards the wall mirror on the right wall, narrowed onto where it shows
     // the side screen on the left wall behind the eye (nor is that screen seen in the floor,
     // whose image of it is behind the eye too).
-    const drawEach = async (bytes, methods) => {
-      const summary = await page.evaluate(async (b) => {
-        const view = window.videoReflection.view;
-        const s = await view.loadScene(new Uint8Array(b));
-        view.setCamera([-2.6, 1.5, 0.0], [3.98, 1.55, -0.55], 25);
-        return s;
-      }, bytes);
-      const images = {};
-      for (const method of methods) {
-        await page.evaluate((m) => window.videoReflection.view.setMethod(m), method);
-        await waitFrames(page, 3);
-        images[method] = await canvasPixels(page, `${backend}-mirrors-${summary.screens.length}-${method.replace('@', '')}.png`);
-      }
-      return { summary, images };
-    };
+    const drawEach = (bytes, methods) => drawSceneWith(page, bytes, [[-2.6, 1.5, 0.0], [3.98, 1.55, -0.55], 25], methods, 'mirrors');
     const methods = ['stencil', 'texture@1', 'geometric-occluders', 'geometric'];
     const two = await drawEach([...readFileSync(path.join(ROOT, 'www/scenes/showroom.glb'))], methods);
     assert.deepEqual(two.summary.mirrors, ['floor', 'wall mirror']);
