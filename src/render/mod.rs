@@ -332,15 +332,15 @@ pub(crate) fn cull(
 /// rectangle meets the view's frustum), nearest first ([`crate::geometry::front_to_back`]) into
 /// `visible`: a mirror facing away or outside the view costs nothing.
 fn visible_mirrors(rects: &[Rect3], eye: Vec3, frustum: &Frustum, visible: &mut Vec<usize>) {
-    let seen: Vec<usize> = (0..rects.len())
-        .filter(|&i| {
-            let rect = &rects[i];
-            rect.plane().signed_distance(eye) > 0.0
-                && crate::geometry::Aabb::enclosing(rect.corners())
-                    .is_some_and(|b| frustum.may_hold(&b))
+    let (seen, corners): (Vec<usize>, Vec<[Vec3; 4]>) = rects
+        .iter()
+        .enumerate()
+        .filter(|(_, rect)| rect.plane().signed_distance(eye) > 0.0)
+        .map(|(i, rect)| (i, rect.corners()))
+        .filter(|(_, corners)| {
+            crate::geometry::Aabb::enclosing(*corners).is_some_and(|b| frustum.may_hold(&b))
         })
-        .collect();
-    let corners: Vec<[Vec3; 4]> = seen.iter().map(|&i| rects[i].corners()).collect();
+        .unzip();
     visible.clear();
     visible.extend(
         crate::geometry::front_to_back(eye, &corners)

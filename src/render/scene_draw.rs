@@ -321,6 +321,24 @@ impl SceneDraw<'_> {
             .draw_solid_objects(pass, self.real_solids.iter().cloned());
     }
 
+    /// Every mirror but `reflecting`, by `pipeline` (one of [`MIRROR_SURFACE_LAYOUT`]): the
+    /// other mirrors as a mirrored pass sees them, their own surfaces (one bounce). Nothing,
+    /// the pipeline not even set, in a scene of one mirror.
+    pub fn draw_other_mirrors(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        pipeline: &wgpu::RenderPipeline,
+        reflecting: usize,
+    ) {
+        if self.mirrors.len() < 2 {
+            return;
+        }
+        pass.set_pipeline(pipeline);
+        for other in (0..self.mirrors.len()).filter(|&other| other != reflecting) {
+            self.buffers.draw_mirror(pass, other);
+        }
+    }
+
     /// Every mirror without any reflection, each with its own view (its colour); the real
     /// view bound again after.
     pub fn draw_floor_opaque(&self, pass: &mut wgpu::RenderPass<'_>) {

@@ -111,12 +111,7 @@ impl ReflectionMethod for StencilReflection {
                 .draw_solid_objects(pass, views.mirrored_solids.iter().cloned());
             pass.set_pipeline(&self.screen_mirrored);
             scene.buffers.draw_screens(pass);
-            if scene.mirrors.len() > 1 {
-                pass.set_pipeline(&self.surface_mirrored);
-                for other in (0..scene.mirrors.len()).filter(|&other| other != index) {
-                    scene.buffers.draw_mirror(pass, other);
-                }
-            }
+            scene.draw_other_mirrors(pass, &self.surface_mirrored, index);
 
             pass.set_bind_group(0, &views.real.bind_group, &[]);
             pass.set_pipeline(&self.blend_floor);

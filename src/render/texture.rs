@@ -446,14 +446,9 @@ impl TextureReflection {
             .draw_solid_objects(&mut pass, reflection.solids.iter().cloned());
         pass.set_pipeline(&pipelines.screen);
         frame.draw.buffers.draw_screens(&mut pass);
-        let others = (0..frame.draw.mirrors.len()).filter(|&other| other != reflection.mirror);
-        let mut others = others.peekable();
-        if others.peek().is_some() {
-            pass.set_pipeline(&pipelines.other_mirrors);
-            for other in others {
-                frame.draw.buffers.draw_mirror(&mut pass, other);
-            }
-        }
+        frame
+            .draw
+            .draw_other_mirrors(&mut pass, &pipelines.other_mirrors, reflection.mirror);
     }
 }
 
