@@ -93,6 +93,17 @@ fn coarse_here(clip: vec4<f32>) -> vec4<f32> {
     return textureSampleLevel(coarse_texture, coarse_sampler, clip.xy * glossy.coarse.xy, 0.0);
 }
 
+// The full-resolution polygon where the blur is wide, for either estimate: the coarse
+// estimate, the stencil marked so that the estimate's own draw after it skips the pixel.
+// Elsewhere discarded and left to that draw.
+@fragment
+fn fs_wide_blur(in: GlossyOut) -> @location(0) vec4<f32> {
+    if own_share(in.world) > 0.0 {
+        discard;
+    }
+    return coarse_here(in.clip);
+}
+
 // The full-resolution polygon, the lobe sampled.
 @fragment
 fn fs_glossy(in: GlossyOut) -> @location(0) vec4<f32> {

@@ -324,8 +324,11 @@ impl GeometricReflection {
         }
         let mut pass = frame.begin_main_pass(encoder, "geometric, glossy");
         frame.draw.draw_floor_opaque(&mut pass);
-        let pipeline = glossy.bind(frame, &mut pass);
-        self.draw_polygon(&mut pass, &frame.draw, pipeline);
+        let draws = glossy.bind(frame, &mut pass);
+        if let Some(wide) = draws.wide {
+            self.draw_polygon(&mut pass, &frame.draw, wide);
+        }
+        self.draw_polygon(&mut pass, &frame.draw, draws.own);
         frame.draw.draw_objects(&mut pass);
     }
 

@@ -13,8 +13,8 @@ use glam::Vec3;
 
 use super::coarse::{coarse_pipeline, coarse_uniform, CoarseEstimate};
 use super::mip_chain::{
-    chain_sampler, level_pipeline, level_sampler, prefilter_module_and_layout, MipChain,
-    NEXT_LEVEL_ENTRY,
+    chain_sampler, level_pipeline, level_sampler, prefilter_module_and_layout, ChainContent,
+    MipChain, NEXT_LEVEL_ENTRY,
 };
 use super::pipeline::{
     uniform_buffer, uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
@@ -31,6 +31,13 @@ use crate::scene::Floor;
 /// the lobe's core reaches about that far past the edge from the top of a screen its own
 /// height above the floor; the tails beyond it are cut.
 pub(crate) const BORDER: f32 = 0.5;
+
+/// The screen's part of the bordered square, the same in both axes: the rest of each level
+/// is border, nothing.
+const SCREEN_IN_CHAIN: ChainContent = ChainContent {
+    uv_min: BORDER / (1.0 + 2.0 * BORDER),
+    uv_max: (1.0 + BORDER) / (1.0 + 2.0 * BORDER),
+};
 
 /// The lobe's directions per fragment, each a lookup in the chain (`glossy_estimate`). Measured
 /// against the truth (`tests/glossy.rs`, bare room, 240x144): 16 samples reach mean FLIP 0.04-0.06
@@ -107,12 +114,22 @@ struct VideoChain {
     video_size: (u32, u32),
 }
 
-/// One estimate's two pipelines.
+/// One estimate's pipelines.
 struct EstimatePipelines {
-    /// The polygon in the frame, reading the coarse estimate where the blur is wide.
+    /// The polygon in the frame where the wide draw left it: each fragment computes its own
+    /// estimate (mixed with the coarse one where the blur is neither narrow nor wide).
     frame: wgpu::RenderPipeline,
     /// The polygon into the coarse target.
     coarse: wgpu::RenderPipeline,
+}
+
+/// The frame's glossy polygon, in the order drawn.
+pub(crate) struct GlossyDraws<'a> {
+    /// Where the blur is wide: the coarse estimate read back, the stencil marked; elsewhere
+    /// discarded (`fs_wide_blur`). `None` when every pixel computes its own.
+    pub wide: Option<&'a wgpu::RenderPipeline>,
+    /// The pixels the wide draw left unmarked: the estimate computed there.
+    pub own: &'a wgpu::RenderPipeline,
 }
 
 /// What the glossy `geometric` draws with; built by the first rough frame, so that a mirror
@@ -122,6 +139,10 @@ pub(crate) struct GlossyPolygon {
     sampled: EstimatePipelines,
     /// The screen an LTC area light (`fs_area_light`, `fs_area_light_coarse`).
     area_light: EstimatePipelines,
+    /// Either estimate's polygon where the blur is wide (`fs_wide_blur`). On its own draw,
+    /// before the estimate's, because a software rasteriser runs every lane through both
+    /// sides of a branch: only the stencil keeps the estimate's cost off these pixels.
+    wide: wgpu::RenderPipeline,
     /// Made for the drawing's size; group 3 of `pipeline` reads it.
     coarse: Option<CoarseEstimate>,
     first_level: wgpu::RenderPipeline,
@@ -173,6 +194,9 @@ impl GlossyPolygon {
         // is the floor's; see geometric.rs).
         spec.depth_write = false;
         spec.depth_compare = wgpu::CompareFunction::Always;
+        // The polygon's mark (geometric.rs): the wide draw marks what it draws, and the
+        // estimate's draw, the same test, is left the rest.
+        spec.stencil = super::geometric::polygon_stencil();
         // Group 3, the coarse estimate: a texture and a sampler, as the video's group.
         let polygon_layout =
             shared.layout_with(device, "geometric: glossy", &[&layout, video_layout]);
@@ -198,6 +222,10 @@ impl GlossyPolygon {
             "fs_area_light_coarse",
         );
 
+        spec.label = "geometric: glossy reflection, wide blur";
+        spec.fragment_entry = "fs_wide_blur";
+        let wide = spec.build(device, &polygon_layout, target_format);
+
         let (prefilter_module, prefilter_layout) =
             prefilter_module_and_layout(device, "geometric: prefilter", video_layout);
         let pass = |label, fragment_entry| {
@@ -213,6 +241,7 @@ impl GlossyPolygon {
         Self {
             sampled,
             area_light,
+            wide,
             coarse: None,
             first_level: pass("geometric: prefilter, level 0", "fs_first_level"),
             next_level: pass("geometric: prefilter, next level", NEXT_LEVEL_ENTRY),
@@ -352,18 +381,17 @@ impl GlossyPolygon {
         }
     }
 
-    /// Binds groups 2 and 3 into `pass`, after the coarse pass; the pipeline to draw the grown
-    /// polygon with.
-    pub fn bind(
-        &self,
-        frame: &Frame<'_>,
-        pass: &mut wgpu::RenderPass<'_>,
-    ) -> &wgpu::RenderPipeline {
+    /// Binds groups 2 and 3 into `pass`, after the coarse pass; the pipelines to draw the
+    /// grown polygon with.
+    pub fn bind(&self, frame: &Frame<'_>, pass: &mut wgpu::RenderPass<'_>) -> GlossyDraws<'_> {
         let (_, chain) = self.chain.as_ref().expect("prepare made the chain");
         let coarse = self.coarse.as_ref().expect("prepare made the target");
         pass.set_bind_group(2, chain, &[]);
         pass.set_bind_group(3, coarse.bind_group(), &[]);
-        &self.pipelines(frame).frame
+        GlossyDraws {
+            wide: frame.coarse_glossy.then_some(&self.wide),
+            own: &self.pipelines(frame).frame,
+        }
     }
 
     fn create_chain(&self, device: &wgpu::Device, video_size: (u32, u32)) -> VideoChain {
@@ -386,12 +414,16 @@ impl GlossyPolygon {
     fn prefilter(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let (chain, _) = self.chain.as_ref().expect("made before");
         {
-            let mut pass = chain.levels.begin_level_pass(encoder, 0);
+            let mut pass = chain
+                .levels
+                .begin_level_pass(encoder, 0, Some(&SCREEN_IN_CHAIN));
             pass.set_pipeline(&self.first_level);
             pass.set_bind_group(0, frame.video.source_bind_group(), &[]);
             pass.draw(0..3, 0..1);
         }
-        chain.levels.encode_next_levels(encoder, &self.next_level);
+        chain
+            .levels
+            .encode_next_levels(encoder, &self.next_level, Some(&SCREEN_IN_CHAIN));
     }
 }
 

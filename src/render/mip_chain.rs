@@ -83,6 +83,31 @@ pub(crate) fn chain_sampler(device: &wgpu::Device, label: &str) -> wgpu::Sampler
     })
 }
 
+/// Where a chain can hold anything but nothing: the source's own part of each level (a uv
+/// rectangle, the same at every level), grown by the kernels' reach. Each level's pass draws
+/// only there and the clear leaves the rest nothing, as drawing it would: in a bordered
+/// square three quarters of each level are border, which a software rasteriser would shade
+/// texel by texel every video frame.
+pub(crate) struct ChainContent {
+    pub uv_min: f32,
+    pub uv_max: f32,
+}
+
+impl ChainContent {
+    /// Texels each side past the content that a level can reach: level 0 half a texel
+    /// (`fs_first_level`'s taps, a video texel past the screen), each next level half the
+    /// last's reach plus 0.625 of its own texel (`fs_next_level`'s taps, 0.75 of a source
+    /// texel out, read bilinearly), so never more than 1.25; rounded up.
+    const REACH: u32 = 2;
+
+    /// The first texel and the count drawn along an axis of `size` texels.
+    fn texels(&self, size: u32) -> (u32, u32) {
+        let first = ((self.uv_min * size as f32).floor() as u32).saturating_sub(Self::REACH);
+        let end = (((self.uv_max * size as f32).ceil() as u32) + Self::REACH).min(size);
+        (first, end.saturating_sub(first).max(1))
+    }
+}
+
 pub(crate) struct MipChain {
     texture: wgpu::Texture,
     /// Every level, for the floor's sampling.
@@ -153,29 +178,41 @@ impl MipChain {
         self.levels.len()
     }
 
-    /// A pass into `level`, cleared to nothing.
+    /// A pass into `level`, cleared to nothing, and drawing only within `content` there.
     pub fn begin_level_pass<'e>(
         &self,
         encoder: &'e mut wgpu::CommandEncoder,
         level: usize,
+        content: Option<&ChainContent>,
     ) -> wgpu::RenderPass<'e> {
-        super::begin_colour_pass(
+        let mut pass = super::begin_colour_pass(
             encoder,
             "mip chain level",
             &self.levels[level],
             wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-        )
+        );
+        if let Some(content) = content {
+            let size = self
+                .texture
+                .size()
+                .mip_level_size(level as u32, wgpu::TextureDimension::D2);
+            let (x, width) = content.texels(size.width);
+            let (y, height) = content.texels(size.height);
+            pass.set_scissor_rect(x, y, width, height);
+        }
+        pass
     }
 
     /// Every level after the first, each drawn from the one before by `next_level` (a
-    /// [`level_pipeline`] of [`NEXT_LEVEL_ENTRY`]).
+    /// [`level_pipeline`] of [`NEXT_LEVEL_ENTRY`]), within `content`.
     pub fn encode_next_levels(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         next_level: &wgpu::RenderPipeline,
+        content: Option<&ChainContent>,
     ) {
         for level in 1..self.levels.len() {
-            let mut pass = self.begin_level_pass(encoder, level);
+            let mut pass = self.begin_level_pass(encoder, level, content);
             pass.set_pipeline(next_level);
             pass.set_bind_group(0, &self.sources[level - 1], &[]);
             pass.draw(0..3, 0..1);

@@ -534,7 +534,7 @@ impl TextureReflection {
         );
         glossy_target
             .chain
-            .encode_next_levels(encoder, &pipelines.next_level);
+            .encode_next_levels(encoder, &pipelines.next_level, None);
         if frame.coarse_glossy {
             let mut pass = coarse.begin_pass(frame, encoder, "texture: glossy floor, coarse");
             pass.set_pipeline(&pipelines.coarse_floor);
