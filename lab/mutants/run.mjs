@@ -1,7 +1,7 @@
 // `make mutants`: shows that the native tests catch deliberately broken methods. For each
 // mutant of lab/mutants/mutants.json it replaces one piece of code (which must occur exactly
 // once, so that a mutant whose code has moved fails loudly instead of testing nothing), runs
-// the test binaries the file names, puts the code back, and records which tests failed.
+// the test binaries the file names (or the mutant's own `tests`), puts the code back, and records which tests failed.
 // The tests are first run unmutated: they must pass, or no result would mean anything.
 // Writes docs/mutants.json (docs/tests.md's table is generated from it by `make docs`); exits
 // non-zero when a mutant survives or fails to build.
@@ -28,9 +28,10 @@ if (only && mutants.length !== only.size) {
   throw new Error(`unknown mutant in --only: ${[...only].filter((n) => !spec.mutants.some((m) => m.name === n))}`);
 }
 
-/** Runs the test binaries; returns the failed tests as 'binary::test' and whether it built. */
-function runTests() {
-  const testArgs = spec.tests.flatMap((t) => ['--test', t]);
+/** Runs the test binaries (a mutant's own, else the spec's); returns the failed tests as
+ * 'binary::test' and whether it built. */
+function runTests(tests = spec.tests) {
+  const testArgs = tests.flatMap((t) => ['--test', t]);
   const started = Date.now();
   // One stream, in order: cargo names each test binary on stderr before its output on stdout.
   const run = spawnSync('sh', ['-c', `cargo test --no-fail-fast ${testArgs.join(' ')} 2>&1`], {
@@ -59,8 +60,10 @@ for (const signal of ['SIGINT', 'SIGTERM']) {
   });
 }
 
-console.log(`baseline: cargo test ${spec.tests.map((t) => `--test ${t}`).join(' ')}`);
-const baseline = runTests();
+// Every binary a chosen mutant runs.
+const allTests = [...new Set(mutants.flatMap((m) => m.tests ?? spec.tests))];
+console.log(`baseline: cargo test ${allTests.map((t) => `--test ${t}`).join(' ')}`);
+const baseline = runTests(allTests);
 if (baseline.failed.length || !baseline.built) {
   console.log(baseline.output.slice(-4000));
   throw new Error(`the unmutated tests fail (${baseline.failed.join(', ') || 'build'}): fix them first`);
@@ -78,7 +81,7 @@ for (const [i, mutant] of mutants.entries()) {
   let run;
   try {
     console.log(`[${i + 1}/${mutants.length}] ${mutant.name}: ${mutant.what}`);
-    run = runTests();
+    run = runTests(mutant.tests);
   } finally {
     restore();
     restore = null;
