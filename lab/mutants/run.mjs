@@ -31,7 +31,8 @@ if (only && mutants.length !== only.size) {
 /** Runs the test binaries (a mutant's own, else the spec's); returns the failed tests as
  * 'binary::test' and whether it built. */
 function runTests(tests = spec.tests) {
-  const testArgs = tests.flatMap((t) => ['--test', t]);
+  // 'lib': the crate's own unit tests.
+  const testArgs = tests.flatMap((t) => (t === 'lib' ? ['--lib'] : ['--test', t]));
   const started = Date.now();
   // One stream, in order: cargo names each test binary on stderr before its output on stdout.
   const run = spawnSync('sh', ['-c', `cargo test --no-fail-fast ${testArgs.join(' ')} 2>&1`], {
@@ -45,6 +46,7 @@ function runTests(tests = spec.tests) {
   for (const line of output.split('\n')) {
     const running = line.match(/Running tests\/(\w+)\.rs/);
     if (running) binary = running[1];
+    if (/Running unittests src\/lib\.rs/.test(line)) binary = 'lib';
     const failure = line.match(/^---- (\S+) stdout ----$/);
     if (failure) failed.push(`${binary}::${failure[1]}`);
   }
@@ -62,7 +64,7 @@ for (const signal of ['SIGINT', 'SIGTERM']) {
 
 // Every binary a chosen mutant runs.
 const allTests = [...new Set(mutants.flatMap((m) => m.tests ?? spec.tests))];
-console.log(`baseline: cargo test ${allTests.map((t) => `--test ${t}`).join(' ')}`);
+console.log(`baseline: cargo test on ${allTests.join(', ')}`);
 const baseline = runTests(allTests);
 if (baseline.failed.length || !baseline.built) {
   console.log(baseline.output.slice(-4000));

@@ -480,3 +480,102 @@ pub(crate) fn blur_margin(table: &LobeTable, floor: &Plane, eye: Vec3, corners: 
     }
     margin.min(BORDER)
 }
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::{CHAIN_FORMAT, SCREEN_IN_CHAIN};
+    use crate::headless::{ensure_runtime_dir, Gpu, Native};
+    use crate::render::mip_chain::{
+        level_pipeline, level_sampler, prefilter_module_and_layout, ChainContent, MipChain,
+        NEXT_LEVEL_ENTRY,
+    };
+    use crate::render::readback::read_level_rgba;
+    use crate::render::video::VideoTexture;
+
+    /// The chain's passes drawn over the screen's part of the bordered square alone leave
+    /// every level as drawing each whole does, texel for texel: the clear holds what the
+    /// border would, nothing, and what the kernels carry past the screen's edges is kept. A
+    /// white frame, whose spill past the edges is the widest; an odd size, whose levels do not
+    /// halve evenly.
+    #[test]
+    fn the_chain_drawn_over_the_screen_alone_is_the_chain_drawn_whole() {
+        ensure_runtime_dir();
+        let gpu = Gpu::new().expect("a Vulkan adapter");
+        let (device, queue) = (&gpu.device, &gpu.queue);
+        let video_size = (90, 50);
+        let mut video = VideoTexture::new(device, queue);
+        let white = vec![255; (4 * video_size.0 * video_size.1) as usize];
+        video
+            .upload_rgba(device, queue, video_size.0, video_size.1, &white)
+            .expect("a small frame");
+        let (module, layout) = prefilter_module_and_layout(device, "test", video.source_layout());
+        let first = level_pipeline(
+            device,
+            "test",
+            &layout,
+            &module,
+            "fs_first_level",
+            CHAIN_FORMAT,
+        );
+        let next = level_pipeline(
+            device,
+            "test",
+            &layout,
+            &module,
+            NEXT_LEVEL_ENTRY,
+            CHAIN_FORMAT,
+        );
+        let sampler = level_sampler(device, "test");
+        let levels = |content: Option<&ChainContent>| {
+            // As `create_chain` sizes it: level 0 at half the video, the border doubling it.
+            let chain = MipChain::new(
+                device,
+                "test",
+                video_size,
+                CHAIN_FORMAT,
+                video.source_layout(),
+                &sampler,
+            );
+            let mut encoder = device.create_command_encoder(&Default::default());
+            {
+                let mut pass = chain.begin_level_pass(&mut encoder, 0, content);
+                pass.set_pipeline(&first);
+                pass.set_bind_group(0, video.source_bind_group(), &[]);
+                pass.draw(0..3, 0..1);
+            }
+            chain.encode_next_levels(&mut encoder, &next, content);
+            queue.submit([encoder.finish()]);
+            (0..chain.level_count() as u32)
+                .map(|level| {
+                    pollster::block_on(read_level_rgba(
+                        device,
+                        queue,
+                        chain.texture(),
+                        level,
+                        &Native,
+                    ))
+                    .expect("read back")
+                })
+                .collect::<Vec<_>>()
+        };
+        let whole = levels(None);
+        let cut = levels(Some(&SCREEN_IN_CHAIN));
+        // Not vacuous: the next levels hold some of the screen in texels left of its edge,
+        // which passes cut at the edge would lose.
+        let spilled = whole.iter().enumerate().skip(1).any(|(level, texels)| {
+            let width = (video_size.0 as usize >> level).max(1);
+            let edge = (SCREEN_IN_CHAIN.uv_min * width as f32).floor() as usize;
+            edge > 0
+                && texels
+                    .chunks_exact(4 * width)
+                    .any(|row| row[4 * (edge - 1) + 3] > 0)
+        });
+        assert!(spilled, "no level holds anything past the screen's edge");
+        for (level, (whole, cut)) in whole.iter().zip(&cut).enumerate() {
+            assert!(
+                whole == cut,
+                "level {level} differs where the passes are cut to the screen"
+            );
+        }
+    }
+}

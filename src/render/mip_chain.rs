@@ -141,7 +141,14 @@ impl MipChain {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            // Read back by the unit tests alone.
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | if cfg!(test) {
+                    wgpu::TextureUsages::COPY_SRC
+                } else {
+                    wgpu::TextureUsages::empty()
+                },
             view_formats: &[],
         });
         let levels: Vec<wgpu::TextureView> = (0..level_count)
@@ -172,6 +179,11 @@ impl MipChain {
 
     pub fn level(&self, level: usize) -> &wgpu::TextureView {
         &self.levels[level]
+    }
+
+    #[cfg(test)]
+    pub fn texture(&self) -> &wgpu::Texture {
+        &self.texture
     }
 
     pub fn level_count(&self) -> usize {

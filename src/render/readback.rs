@@ -12,7 +12,19 @@ pub async fn read_texture_rgba(
     texture: &wgpu::Texture,
     platform: &impl Platform,
 ) -> Result<Vec<u8>, RenderError> {
-    let (width, height) = (texture.width(), texture.height());
+    read_level_rgba(device, queue, texture, 0, platform).await
+}
+
+/// One mip level's pixels, as [`read_texture_rgba`] reads the first.
+pub(crate) async fn read_level_rgba(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    texture: &wgpu::Texture,
+    level: u32,
+    platform: &impl Platform,
+) -> Result<Vec<u8>, RenderError> {
+    let size = texture.size().mip_level_size(level, texture.dimension());
+    let (width, height) = (size.width, size.height);
     let row = 4 * width;
     let padded_row =
         row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
@@ -26,7 +38,10 @@ pub async fn read_texture_rgba(
         label: Some("readback"),
     });
     encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
+        wgpu::TexelCopyTextureInfo {
+            mip_level: level,
+            ..texture.as_image_copy()
+        },
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
             layout: wgpu::TexelCopyBufferLayout {
@@ -35,7 +50,7 @@ pub async fn read_texture_rgba(
                 rows_per_image: Some(height),
             },
         },
-        texture.size(),
+        size,
     );
     queue.submit([encoder.finish()]);
 
