@@ -641,11 +641,16 @@ fn three_figures(x: f64) -> String {
 }
 
 /// Frame time over the same method on the mirror, per view and roughness: `geometric` as an
-/// area light and with the lobe sampled (with the coarse estimate and every pixel its own),
+/// area light and with the lobe sampled (each with the coarse estimate and every pixel its own),
 /// `texture@1` both ways, and drei's blur.
 fn glossy_cost_table(results: &GlossyResults) -> Result<String, DocsError> {
     let rows = [
         ("`geometric`, area light (LTC)", "geometric", true),
+        (
+            "`geometric`, area light, every pixel its own",
+            "geometric",
+            false,
+        ),
         ("`geometric`, sampled lobe", "geometric, sampled lobe", true),
         (
             "`geometric`, sampled lobe, every pixel its own",

@@ -181,7 +181,8 @@ impl MipChain {
         &self.levels[level]
     }
 
-    #[cfg(test)]
+    /// For the unit tests' readback (native only).
+    #[cfg(all(test, not(target_arch = "wasm32")))]
     pub fn texture(&self) -> &wgpu::Texture {
         &self.texture
     }

@@ -333,8 +333,12 @@ struct Entry {
     coarse: bool,
 }
 
-/// What is timed with the coarse estimate off too (the area light has none).
-const TIMED_EVERY_PIXEL: [Drawn; 2] = [Drawn::GEOMETRIC_SAMPLED, Drawn::plain(Method::TEXTURE)];
+/// What is timed with the coarse estimate off too.
+const TIMED_EVERY_PIXEL: [Drawn; 3] = [
+    Drawn::plain(Method::GEOMETRIC),
+    Drawn::GEOMETRIC_SAMPLED,
+    Drawn::plain(Method::TEXTURE),
+];
 
 fn entries() -> Vec<Entry> {
     let entry = |drawn, roughness, coarse| Entry {
