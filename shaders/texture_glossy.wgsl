@@ -114,16 +114,13 @@ fn fs_floor_glossy_coarse(in: FloorOut) -> @location(0) vec4<f32> {
         mirror_ray(in.clip.xy * reflection.coarse.zw));
 }
 
-// The floor in the frame. The blur's width in pixels here is the lobe's spread across the
-// plane of incidence (its narrow side) carried as far as the mirror ray travelled, seen from
-// the eye that far away.
-@fragment
-fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
-    let floor_colour = lit(floor_albedo(in.world), view.floor_plane.xyz);
-    let ray = mirror_ray(in.clip.xy);
-    let from_eye = length(view.eye.xyz - in.world);
+// How much of its estimate a floor fragment computes itself (ggx.wgsl's `full_share`), from
+// the blur's width in pixels there: the lobe's spread across the plane of incidence (its
+// narrow side) carried as far as the mirror ray travelled, seen from the eye that far away.
+fn floor_to_full(world: vec3<f32>, ray: MirrorRay) -> f32 {
+    let from_eye = length(view.eye.xyz - world);
     // As floor_frame's `to_eye.z`, without the frame, which most fragments never need.
-    let mu = max(dot(normalize(view.eye.xyz - in.world), view.floor_plane.xyz), 1e-4);
+    let mu = max(dot(normalize(view.eye.xyz - world), view.floor_plane.xyz), 1e-4);
     let blur = lobe_spread_across(reflection.material.x, mu) * ray.travel
         * reflection.placement.w / (from_eye + ray.travel);
     // Where what the floor reflects jumps in distance (an object's edge over what stands
@@ -132,18 +129,46 @@ fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
     // from its average over two coarse blocks around, from the chain's level of that size.
     let around = textureSampleLevel(reflection_texture, reflection_sampler, ray.own_uv,
         log2(max(2.0 * reflection.coarse.z * reflection.placement.z, 1.0))).a;
-    let to_full = max(full_share(blur, reflection.coarse),
+    return max(full_share(blur, reflection.coarse),
         smoothstep(JUMP_BELOW, JUMP_ABOVE, abs(around - ray.encoded)));
+}
+
+fn coarse_here(clip: vec4<f32>) -> vec4<f32> {
+    return textureSampleLevel(coarse_texture, coarse_sampler, clip.xy * reflection.coarse.xy, 0.0);
+}
+
+// The lit floor under the premultiplied estimate.
+fn floor_under(world: vec3<f32>, estimate: vec4<f32>) -> vec4<f32> {
+    let floor_colour = lit(floor_albedo(world), view.floor_plane.xyz);
+    return vec4<f32>(floor_colour * (1.0 - estimate.a) + estimate.rgb, 1.0);
+}
+
+// The floor where the blur is wide: the coarse estimate, the stencil marked so that the
+// floor's own draw after it skips the pixel (a software rasteriser runs every lane through
+// both sides of a branch). Elsewhere discarded and left to that draw.
+@fragment
+fn fs_floor_glossy_wide(in: FloorOut) -> @location(0) vec4<f32> {
+    if floor_to_full(in.world, mirror_ray(in.clip.xy)) > 0.0 {
+        discard;
+    }
+    return floor_under(in.world, coarse_here(in.clip));
+}
+
+// The floor the wide draw left: each fragment computes its own estimate, mixed with the
+// coarse one where the blur is neither narrow nor wide.
+@fragment
+fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
+    let ray = mirror_ray(in.clip.xy);
+    let to_full = floor_to_full(in.world, ray);
     var estimate: vec4<f32>;
     if to_full >= 1.0 {
         estimate = reflection_estimate(in.world, floor_frame(in.world), ray);
     } else {
-        estimate = textureSampleLevel(coarse_texture, coarse_sampler,
-            in.clip.xy * reflection.coarse.xy, 0.0);
+        estimate = coarse_here(in.clip);
         if to_full > 0.0 {
             estimate = mix(estimate, reflection_estimate(in.world, floor_frame(in.world), ray),
                 to_full);
         }
     }
-    return vec4<f32>(floor_colour * (1.0 - estimate.a) + estimate.rgb, 1.0);
+    return floor_under(in.world, estimate);
 }

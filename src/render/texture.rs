@@ -43,7 +43,8 @@ use super::mip_chain::{
     NEXT_LEVEL_ENTRY,
 };
 use super::pipeline::{
-    uniform_buffer, uniform_texture_sampler_group, uniform_texture_sampler_layout, PipelineSpec,
+    stencil_test, uniform_buffer, uniform_texture_sampler_group, uniform_texture_sampler_layout,
+    PipelineSpec,
 };
 use super::scene_draw::ScenePipelines;
 use super::scene_draw::{FLOOR_LAYOUT, MIRROR_SURFACE_LAYOUT, SCREEN_LAYOUT, SOLID_LAYOUT};
@@ -191,6 +192,10 @@ pub(crate) struct TexturePipelines {
 /// What the texture method draws a rough floor with.
 struct GlossyPipelines {
     mirrored: MirroredPipelines,
+    /// The floor where the blur is wide: the coarse estimate, the stencil marked
+    /// (`fs_floor_glossy_wide`); elsewhere discarded.
+    wide_floor: wgpu::RenderPipeline,
+    /// The floor the wide draw left unmarked, each pixel computing its own estimate.
     floor: wgpu::RenderPipeline,
     /// The floor into the coarse estimate.
     coarse_floor: wgpu::RenderPipeline,
@@ -238,16 +243,20 @@ impl GlossyPipelines {
         );
         let (prefilter_module, prefilter_layout) =
             prefilter_module_and_layout(device, "texture: reflection levels", &source_layout);
+        // Both floor draws pass where the stencil holds less than the reference, 1, and mark
+        // it: the wide draw marks what it draws and the floor's own is left the rest.
+        let floor = |label, entry| {
+            let mut spec = PipelineSpec::opaque(label, &module, "vs_floor", entry, FLOOR_LAYOUT);
+            spec.stencil = stencil_test(
+                wgpu::CompareFunction::Greater,
+                wgpu::StencilOperation::Replace,
+            );
+            spec.build(device, &floor_layout, target_format)
+        };
         Self {
             mirrored,
-            floor: PipelineSpec::opaque(
-                "texture: glossy floor",
-                &module,
-                "vs_floor",
-                "fs_floor_glossy",
-                FLOOR_LAYOUT,
-            )
-            .build(device, &floor_layout, target_format),
+            wide_floor: floor("texture: glossy floor, wide blur", "fs_floor_glossy_wide"),
+            floor: floor("texture: glossy floor", "fs_floor_glossy"),
             coarse_floor: coarse_pipeline(
                 device,
                 PipelineSpec::opaque(
@@ -555,10 +564,16 @@ impl TextureReflection {
             self.coarse.as_ref().expect("made by prepare_glossy"),
         );
         pass.set_bind_group(0, frame.draw.real_view, &[]);
-        pass.set_pipeline(&pipelines.floor);
         pass.set_bind_group(2, &target.bind_group, &[]);
         pass.set_bind_group(3, coarse.bind_group(), &[]);
+        pass.set_stencil_reference(1);
+        if frame.coarse_glossy {
+            pass.set_pipeline(&pipelines.wide_floor);
+            frame.draw.buffers.draw_floor(pass);
+        }
+        pass.set_pipeline(&pipelines.floor);
         frame.draw.buffers.draw_floor(pass);
+        pass.set_stencil_reference(0);
     }
 }
 
