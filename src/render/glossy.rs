@@ -395,13 +395,11 @@ impl GlossyPolygon {
     }
 
     fn create_chain(&self, device: &wgpu::Device, video_size: (u32, u32)) -> VideoChain {
-        // Each level-0 texel spans two video texels; the border widens the square.
-        let side = |video: u32| ((video as f32 * (1.0 + 2.0 * BORDER) / 2.0).ceil() as u32).max(1);
         VideoChain {
             levels: MipChain::new(
                 device,
                 "geometric: prefiltered video",
-                (side(video_size.0), side(video_size.1)),
+                chain_size(video_size),
                 CHAIN_FORMAT,
                 &self.source_layout,
                 &self.level_sampler,
@@ -425,6 +423,13 @@ impl GlossyPolygon {
             .levels
             .encode_next_levels(encoder, &self.next_level, Some(&SCREEN_IN_CHAIN));
     }
+}
+
+/// The chain's level 0 for a video of `video_size`: each texel spans two video texels, and the
+/// border widens the square.
+fn chain_size(video_size: (u32, u32)) -> (u32, u32) {
+    let side = |video: u32| ((video as f32 * (1.0 + 2.0 * BORDER) / 2.0).ceil() as u32).max(1);
+    (side(video_size.0), side(video_size.1))
 }
 
 /// The material as `lobe_sample` in `shaders/ggx.wgsl` takes it: GGX alpha, Schlick's F0 or
@@ -483,7 +488,7 @@ pub(crate) fn blur_margin(table: &LobeTable, floor: &Plane, eye: Vec3, corners: 
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
-    use super::{CHAIN_FORMAT, SCREEN_IN_CHAIN};
+    use super::{chain_size, CHAIN_FORMAT, SCREEN_IN_CHAIN};
     use crate::headless::{ensure_runtime_dir, Gpu, Native};
     use crate::render::mip_chain::{
         level_pipeline, level_sampler, prefilter_module_and_layout, ChainContent, MipChain,
@@ -527,11 +532,10 @@ mod tests {
         );
         let sampler = level_sampler(device, "test");
         let levels = |content: Option<&ChainContent>| {
-            // As `create_chain` sizes it: level 0 at half the video, the border doubling it.
             let chain = MipChain::new(
                 device,
                 "test",
-                video_size,
+                chain_size(video_size),
                 CHAIN_FORMAT,
                 video.source_layout(),
                 &sampler,
@@ -563,7 +567,7 @@ mod tests {
         // Not vacuous: the next levels hold some of the screen in texels left of its edge,
         // which passes cut at the edge would lose.
         let spilled = whole.iter().enumerate().skip(1).any(|(level, texels)| {
-            let width = (video_size.0 as usize >> level).max(1);
+            let width = (chain_size(video_size).0 as usize >> level).max(1);
             let edge = (SCREEN_IN_CHAIN.uv_min * width as f32).floor() as usize;
             edge > 0
                 && texels

@@ -94,14 +94,18 @@ pub(crate) struct ChainContent {
 }
 
 impl ChainContent {
-    /// Texels each side past the content that a level can reach: level 0 half a texel
-    /// (`fs_first_level`'s taps, a video texel past the screen), each next level half the
-    /// last's reach plus 0.625 of its own texel (`fs_next_level`'s taps, 0.75 of a source
-    /// texel out, read bilinearly), so never more than 1.25; rounded up.
-    const REACH: u32 = 2;
+    /// Texels each side past the content whose centres a level can reach. Level 0: half a
+    /// texel (`fs_first_level`'s taps, a video texel out, count only on the screen). Each
+    /// next level: its taps, 0.75 of a source texel out, read bilinearly up to a source
+    /// texel further, so its reach is (the last's + 1.75) / 2 of its own texels, under 1.75
+    /// at every level. The pass starts `REACH` texels before the texel holding the edge, so
+    /// covers at least `REACH - 0.5` past it: 3 covers 1.75. (At the centres real level
+    /// sizes have, the reach found is at most 1.25.)
+    const REACH: u32 = 3;
 
     /// The first texel and the count drawn along an axis of `size` texels.
     fn texels(&self, size: u32) -> (u32, u32) {
+        debug_assert!(0.0 <= self.uv_min && self.uv_min <= self.uv_max && self.uv_max <= 1.0);
         let first = ((self.uv_min * size as f32).floor() as u32).saturating_sub(Self::REACH);
         let end = (((self.uv_max * size as f32).ceil() as u32) + Self::REACH).min(size);
         (first, end.saturating_sub(first).max(1))
