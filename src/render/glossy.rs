@@ -145,8 +145,7 @@ pub(crate) struct GlossyPolygon {
     wide: wgpu::RenderPipeline,
     /// Made for the drawing's size; group 3 of `pipeline` reads it.
     coarse: Option<CoarseEstimate>,
-    first_level: wgpu::RenderPipeline,
-    next_level: wgpu::RenderPipeline,
+    video_prefilter: VideoPrefilter,
     /// Group 2 of the glossy polygon: the uniforms and the chain.
     layout: wgpu::BindGroupLayout,
     /// The video's own layout (a texture and a sampler), which the chain's passes read.
@@ -226,25 +225,12 @@ impl GlossyPolygon {
         spec.fragment_entry = "fs_wide_blur";
         let wide = spec.build(device, &polygon_layout, target_format);
 
-        let (prefilter_module, prefilter_layout) =
-            prefilter_module_and_layout(device, "geometric: prefilter", video_layout);
-        let pass = |label, fragment_entry| {
-            level_pipeline(
-                device,
-                label,
-                &prefilter_layout,
-                &prefilter_module,
-                fragment_entry,
-                CHAIN_FORMAT,
-            )
-        };
         Self {
             sampled,
             area_light,
             wide,
             coarse: None,
-            first_level: pass("geometric: prefilter, level 0", "fs_first_level"),
-            next_level: pass("geometric: prefilter, next level", NEXT_LEVEL_ENTRY),
+            video_prefilter: VideoPrefilter::new(device, video_layout),
             layout,
             source_layout: video_layout.clone(),
             level_sampler: level_sampler(device, "geometric: chain level"),
@@ -408,20 +394,59 @@ impl GlossyPolygon {
         }
     }
 
-    /// Level 0 from the video, each next level from the last.
     fn prefilter(&self, frame: &Frame<'_>, encoder: &mut wgpu::CommandEncoder) {
         let (chain, _) = self.chain.as_ref().expect("made before");
+        self.video_prefilter.encode(
+            encoder,
+            &chain.levels,
+            frame.video.source_bind_group(),
+            Some(&SCREEN_IN_CHAIN),
+        );
+    }
+}
+
+/// The passes that prefilter a video frame into its chain (`shaders/prefilter.wgsl`).
+struct VideoPrefilter {
+    first_level: wgpu::RenderPipeline,
+    next_level: wgpu::RenderPipeline,
+}
+
+impl VideoPrefilter {
+    fn new(device: &wgpu::Device, video_layout: &wgpu::BindGroupLayout) -> Self {
+        let (module, layout) =
+            prefilter_module_and_layout(device, "geometric: prefilter", video_layout);
+        let pass = |label, fragment_entry| {
+            level_pipeline(
+                device,
+                label,
+                &layout,
+                &module,
+                fragment_entry,
+                CHAIN_FORMAT,
+            )
+        };
+        Self {
+            first_level: pass("geometric: prefilter, level 0", "fs_first_level"),
+            next_level: pass("geometric: prefilter, next level", NEXT_LEVEL_ENTRY),
+        }
+    }
+
+    /// Level 0 of `chain` from the video (`video`, its source bind group), each next level
+    /// from the last, drawn within `content` (the screen's part; `None`, whole).
+    fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        chain: &MipChain,
+        video: &wgpu::BindGroup,
+        content: Option<&ChainContent>,
+    ) {
         {
-            let mut pass = chain
-                .levels
-                .begin_level_pass(encoder, 0, Some(&SCREEN_IN_CHAIN));
+            let mut pass = chain.begin_level_pass(encoder, 0, content);
             pass.set_pipeline(&self.first_level);
-            pass.set_bind_group(0, frame.video.source_bind_group(), &[]);
+            pass.set_bind_group(0, video, &[]);
             pass.draw(0..3, 0..1);
         }
-        chain
-            .levels
-            .encode_next_levels(encoder, &self.next_level, Some(&SCREEN_IN_CHAIN));
+        chain.encode_next_levels(encoder, &self.next_level, content);
     }
 }
 
@@ -488,12 +513,9 @@ pub(crate) fn blur_margin(table: &LobeTable, floor: &Plane, eye: Vec3, corners: 
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
-    use super::{chain_size, CHAIN_FORMAT, SCREEN_IN_CHAIN};
+    use super::{chain_size, VideoPrefilter, CHAIN_FORMAT, SCREEN_IN_CHAIN};
     use crate::headless::{ensure_runtime_dir, Gpu, Native};
-    use crate::render::mip_chain::{
-        level_pipeline, level_sampler, prefilter_module_and_layout, ChainContent, MipChain,
-        NEXT_LEVEL_ENTRY,
-    };
+    use crate::render::mip_chain::{level_sampler, ChainContent, MipChain};
     use crate::render::readback::read_level_rgba;
     use crate::render::video::VideoTexture;
 
@@ -513,23 +535,7 @@ mod tests {
         video
             .upload_rgba(device, queue, video_size.0, video_size.1, &white)
             .expect("a small frame");
-        let (module, layout) = prefilter_module_and_layout(device, "test", video.source_layout());
-        let first = level_pipeline(
-            device,
-            "test",
-            &layout,
-            &module,
-            "fs_first_level",
-            CHAIN_FORMAT,
-        );
-        let next = level_pipeline(
-            device,
-            "test",
-            &layout,
-            &module,
-            NEXT_LEVEL_ENTRY,
-            CHAIN_FORMAT,
-        );
+        let prefilter = VideoPrefilter::new(device, video.source_layout());
         let sampler = level_sampler(device, "test");
         let levels = |content: Option<&ChainContent>| {
             let chain = MipChain::new(
@@ -541,13 +547,7 @@ mod tests {
                 &sampler,
             );
             let mut encoder = device.create_command_encoder(&Default::default());
-            {
-                let mut pass = chain.begin_level_pass(&mut encoder, 0, content);
-                pass.set_pipeline(&first);
-                pass.set_bind_group(0, video.source_bind_group(), &[]);
-                pass.draw(0..3, 0..1);
-            }
-            chain.encode_next_levels(&mut encoder, &next, content);
+            prefilter.encode(&mut encoder, &chain, video.source_bind_group(), content);
             queue.submit([encoder.finish()]);
             (0..chain.level_count() as u32)
                 .map(|level| {
