@@ -174,36 +174,17 @@ fn ltc_estimate(world: vec3<f32>) -> vec4<f32> {
 
 // The video's colour under a Gaussian about `uv` whose axes in the screen's plane are
 // `axis_1` and `axis_2` (their lengths the sigmas), `grad_u` and `grad_v` the gradients of the
-// screen's u and v in that plane. In texels the Gaussian is an ellipse: looked up as four taps
-// of the chain along its long axis, each blurred by its short one.
+// screen's u and v in that plane. In texels the Gaussian is an ellipse: looked up as
+// ggx.wgsl's `footprint_taps`.
 fn screen_footprint(uv: vec2<f32>, axis_1: vec3<f32>, axis_2: vec3<f32>, grad_u: vec3<f32>,
     grad_v: vec3<f32>, wide: bool) -> vec4<f32> {
     let texels = vec2<f32>(glossy.u_from_world.w, glossy.v_from_world.w);
-    // The covariance in texels, A A^T, and its axes.
+    // The footprint's axes in texels: its covariance is A A^T.
     let a_u = vec2<f32>(dot(grad_u, axis_1), dot(grad_u, axis_2)) * texels.x;
     let a_v = vec2<f32>(dot(grad_v, axis_1), dot(grad_v, axis_2)) * texels.y;
-    let cuu = dot(a_u, a_u);
-    let cuv = dot(a_u, a_v);
-    let cvv = dot(a_v, a_v);
-    let mean = 0.5 * (cuu + cvv);
-    let deviation = sqrt(0.25 * (cuu - cvv) * (cuu - cvv) + cuv * cuv);
-    let long_variance = mean + deviation;
-    let short_variance = max(mean - deviation, 0.0);
-    var axis = vec2<f32>(1.0, 0.0);
-    if abs(cuv) > 1e-12 {
-        axis = normalize(vec2<f32>(long_variance - cvv, cuv));
-    } else if cvv > cuu {
-        axis = vec2<f32>(0.0, 1.0);
-    }
-    // Four taps at -3, -1, 1 and 3 steps about uv: their spread adds 5 steps^2 to each tap's
-    // own variance. Taps narrower than a step would show as copies: widened then.
-    var tap_sigma = sqrt(short_variance);
-    var step = sqrt(max(long_variance - short_variance, 0.0) / 5.0);
-    if step > tap_sigma {
-        tap_sigma = sqrt(0.5 * (short_variance + step * step));
-        step = sqrt(max(long_variance - tap_sigma * tap_sigma, 0.0) / 5.0);
-    }
-    let offset = axis * step / texels;
+    let taps = footprint_taps(a_u, a_v);
+    let tap_sigma = taps.sigma;
+    let offset = taps.step / texels;
     // Unrolled: a software rasteriser runs a loop lane by lane under a mask.
     if wide {
         return 0.25 * (chain_blurred(uv - 3.0 * offset, tap_sigma) + chain_blurred(uv - offset, tap_sigma)

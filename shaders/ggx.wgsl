@@ -146,3 +146,38 @@ const SPREAD_ACROSS: f32 = 1.75;
 fn lobe_spread_across(alpha: f32, mu: f32) -> f32 {
     return SPREAD_ACROSS * alpha * mu;
 }
+
+// A Gaussian footprint in texels as four taps along its long axis, each blurred by its short
+// one: its covariance is A A^T with A's rows `a_u` and `a_v` (how its two axes move u and v,
+// in texels). The taps stand at -3, -1, 1 and 3 steps of `step` about the centre: their spread
+// adds 5 steps^2 to each tap's own variance. Taps narrower than a step would show as copies:
+// widened then.
+struct FootprintTaps {
+    // One step, in texels.
+    step: vec2<f32>,
+    // Each tap's own sigma, in texels.
+    sigma: f32,
+}
+
+fn footprint_taps(a_u: vec2<f32>, a_v: vec2<f32>) -> FootprintTaps {
+    let cuu = dot(a_u, a_u);
+    let cuv = dot(a_u, a_v);
+    let cvv = dot(a_v, a_v);
+    let mean = 0.5 * (cuu + cvv);
+    let deviation = sqrt(0.25 * (cuu - cvv) * (cuu - cvv) + cuv * cuv);
+    let long_variance = mean + deviation;
+    let short_variance = max(mean - deviation, 0.0);
+    var axis = vec2<f32>(1.0, 0.0);
+    if abs(cuv) > 1e-12 {
+        axis = normalize(vec2<f32>(long_variance - cvv, cuv));
+    } else if cvv > cuu {
+        axis = vec2<f32>(0.0, 1.0);
+    }
+    var tap_sigma = sqrt(short_variance);
+    var step = sqrt(max(long_variance - short_variance, 0.0) / 5.0);
+    if step > tap_sigma {
+        tap_sigma = sqrt(0.5 * (short_variance + step * step));
+        step = sqrt(max(long_variance - tap_sigma * tap_sigma, 0.0) / 5.0);
+    }
+    return FootprintTaps(axis * step, tap_sigma);
+}

@@ -25,6 +25,19 @@ struct GlossyReflection {
     chain: vec4<f32>,
     // The coarse estimate's placement (ggx.wgsl's `full_share`).
     coarse: vec4<f32>,
+    // The lobe at LOBE_BINS viewing cosines (src/glossy.rs's `LobeTable`). Read by
+    // `fs_floor_glossy_footprint` alone.
+    lobe: array<LobeBin, 32>,
+}
+
+// One viewing angle's lobe as its four quarters in the plane of incidence (src/glossy.rs's
+// `LobeQuarter`), one per component, and its albedo.
+struct LobeBin {
+    centre: vec4<f32>,
+    spread_in_plane: vec4<f32>,
+    spread_across: vec4<f32>,
+    // x: the albedo.
+    albedo: vec4<f32>,
 }
 
 @group(2) @binding(0) var<uniform> reflection: GlossyReflection;
@@ -101,6 +114,88 @@ fn reflection_estimate(world: vec3<f32>, frame: FloorFrame, ray: MirrorRay) -> v
     return vec4<f32>(sum, weights) / f32(count);
 }
 
+// The lobe table at the viewing cosine `mu`, between bins as `LobeTable::at` takes it.
+const LOBE_BINS: f32 = 32.0;
+
+fn lobe_at(mu: f32) -> LobeBin {
+    let x = clamp(mu * LOBE_BINS - 0.5, 0.0, LOBE_BINS - 1.0);
+    let i = min(u32(x), u32(LOBE_BINS) - 2u);
+    let t = x - f32(i);
+    let a = reflection.lobe[i];
+    let b = reflection.lobe[i + 1u];
+    return LobeBin(mix(a.centre, b.centre, t), mix(a.spread_in_plane, b.spread_in_plane, t),
+        mix(a.spread_across, b.spread_across, t), mix(a.albedo, b.albedo, t));
+}
+
+// How far a small step `step` from the point whose clip position is `clip` moves on the
+// target, in uv: the projection's derivative there.
+fn target_uv_step(clip: vec4<f32>, step: vec3<f32>) -> vec2<f32> {
+    let moved = view.clip_from_world * vec4<f32>(step, 0.0);
+    return vec2<f32>(0.5, -0.5) * (moved.xy * clip.w - clip.xy * moved.w) / (clip.w * clip.w)
+        * reflection.chain.y;
+}
+
+// The plane of incidence at a floor point as the mirror ray's image below the floor sees it:
+// the eye's ray, a direction in the plane at right angles to it towards where a ray tilted to
+// the normal has its image (away from the floor, below it), and the direction across.
+struct ImageFrame {
+    ray: vec3<f32>,
+    towards_normal: vec3<f32>,
+    across: vec3<f32>,
+}
+
+// One quarter of the lobe (`LobeQuarter`) as a lookup: at the mirror ray's distance `travel`,
+// `centre` from the mirror ray towards the normal, blurred by its spreads.
+fn quarter_lookup(world: vec3<f32>, frame: ImageFrame, travel: f32, centre: f32,
+    spread_in_plane: f32, spread_across: f32) -> vec3<f32> {
+    let direction = frame.ray * cos(centre) + frame.towards_normal * sin(centre);
+    let in_plane = frame.towards_normal * cos(centre) - frame.ray * sin(centre);
+    let clip = view.clip_from_world * vec4<f32>(world + travel * direction, 1.0);
+    if clip.w <= 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let uv = vec2<f32>(0.5, -0.5) * clip.xy / clip.w * reflection.chain.y + 0.5;
+    let texels = vec2<f32>(textureDimensions(reflection_texture, 0));
+    let reach = FOOTPRINT_WIDTH * travel;
+    let axis_1 = target_uv_step(clip, in_plane * (reach * spread_in_plane)) * texels;
+    let axis_2 = target_uv_step(clip, frame.across * (reach * spread_across)) * texels;
+    // The levels blur alike every way: their sigma the footprint's, of the same area.
+    return reflection_blurred(uv, sqrt(length(axis_1) * length(axis_2)));
+}
+
+// How much wider than the lobe's quarters' spreads the lookups' blur is taken.
+const FOOTPRINT_WIDTH: f32 = 1.0;
+
+// The reflection under the lobe seen the engines' way: what the mirror ray met stands in for
+// what the whole lobe meets, at that distance. The lobe is four lookups in the target's
+// chain, one per quarter of its weight in the plane of incidence (GGX's lobe is skewed and
+// heavy-tailed there), each blurred by its quarter's spread: four lookups in place of the
+// lobe's samples. Premultiplied by the lobe's albedo.
+fn footprint_estimate(world: vec3<f32>, ray: MirrorRay) -> vec4<f32> {
+    let n = view.floor_plane.xyz;
+    var frame: ImageFrame;
+    // Below the floor the mirror ray's image goes on along the eye's ray.
+    frame.ray = normalize(world - view.eye.xyz);
+    let lobe = lobe_at(max(-dot(frame.ray, n), 1e-4));
+    var across = cross(frame.ray, n);
+    if dot(across, across) < 1e-8 {
+        across = cross(vec3<f32>(1.0, 0.0, 0.0), n);
+    }
+    frame.across = normalize(across);
+    frame.towards_normal = cross(frame.ray, frame.across);
+    // Unrolled: a software rasteriser runs a loop lane by lane under a mask.
+    let colour = 0.25 * (
+        quarter_lookup(world, frame, ray.travel, lobe.centre.x, lobe.spread_in_plane.x,
+            lobe.spread_across.x)
+        + quarter_lookup(world, frame, ray.travel, lobe.centre.y, lobe.spread_in_plane.y,
+            lobe.spread_across.y)
+        + quarter_lookup(world, frame, ray.travel, lobe.centre.z, lobe.spread_in_plane.z,
+            lobe.spread_across.z)
+        + quarter_lookup(world, frame, ray.travel, lobe.centre.w, lobe.spread_in_plane.w,
+            lobe.spread_across.w));
+    return vec4<f32>(lobe.albedo.x * colour, lobe.albedo.x);
+}
+
 // Jumps in the encoded distance (mirrored.wgsl's encoding: 0.023 is 10% of 1 + distance) under
 // which the coarse estimate is used, and over which every pixel computes its own.
 const JUMP_BELOW: f32 = 0.01;
@@ -171,4 +266,10 @@ fn fs_floor_glossy(in: FloorOut) -> @location(0) vec4<f32> {
         }
     }
     return floor_under(in.world, estimate);
+}
+
+// The floor of `texture@1-footprint`: every fragment its footprint estimate, no coarse pass.
+@fragment
+fn fs_floor_glossy_footprint(in: FloorOut) -> @location(0) vec4<f32> {
+    return floor_under(in.world, footprint_estimate(in.world, mirror_ray(in.clip.xy)));
 }

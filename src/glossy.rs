@@ -183,6 +183,64 @@ pub struct Lobe {
     /// The reflected directions' median deviation from the mirror direction in the plane of
     /// incidence, positive towards the normal: GGX's off-specular shift.
     pub shift: f32,
+    /// The lobe cut in the plane of incidence into four parts of equal weight, from the one
+    /// farthest from the normal: what four lookups along it stand for (the texture method's
+    /// footprint, `shaders/texture_glossy.wgsl`). GGX's lobe is skewed and heavy-tailed in that
+    /// plane, which one Gaussian about its median misses.
+    pub quarters: [LobeQuarter; 4],
+}
+
+/// A part of a [`Lobe`] in the plane of incidence: its directions' weighted mean deviation
+/// from the mirror direction there (positive towards the normal), their weighted standard
+/// deviation about it, and their root mean square deviation across the plane. Radians.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LobeQuarter {
+    pub centre: f32,
+    pub spread_in_plane: f32,
+    pub spread_across: f32,
+}
+
+impl LobeQuarter {
+    fn mix(self, other: Self, t: f32) -> Self {
+        let mix = |a: f32, b: f32| a + (b - a) * t;
+        Self {
+            centre: mix(self.centre, other.centre),
+            spread_in_plane: mix(self.spread_in_plane, other.spread_in_plane),
+            spread_across: mix(self.spread_across, other.spread_across),
+        }
+    }
+}
+
+/// `samples` (in-plane angle, across angle, weight) cut into four parts of equal weight by
+/// the in-plane angle (sorted in place), each as a [`LobeQuarter`].
+fn quarters(samples: &mut [(f32, f32, f32)]) -> [LobeQuarter; 4] {
+    samples.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let total: f32 = samples.iter().map(|s| s.2).sum();
+    // Sums of weight, weight x in-plane, weight x in-plane^2 and weight x across^2 per part.
+    let mut sums = [[0.0f64; 4]; 4];
+    let mut before = 0.0;
+    for &(in_plane, across, weight) in samples.iter() {
+        // The part of the sample's middle.
+        let part = ((before + 0.5 * weight) / total * 4.0).clamp(0.0, 3.0) as usize;
+        before += weight;
+        let (a, b, w) = (in_plane as f64, across as f64, weight as f64);
+        let sum = &mut sums[part];
+        sum[0] += w;
+        sum[1] += w * a;
+        sum[2] += w * a * a;
+        sum[3] += w * b * b;
+    }
+    sums.map(|[w, a, aa, bb]| {
+        if w <= 0.0 {
+            return LobeQuarter::default();
+        }
+        let centre = a / w;
+        LobeQuarter {
+            centre: centre as f32,
+            spread_in_plane: (aa / w - centre * centre).max(0.0).sqrt() as f32,
+            spread_across: (bb / w).sqrt() as f32,
+        }
+    })
 }
 
 /// The lobe at `LOBE_BINS` viewing angles, `cos = (i + 0.5) / LOBE_BINS` between the floor's
@@ -200,6 +258,7 @@ impl LobeTable {
         let mut bins = [Lobe::default(); LOBE_BINS];
         let mut in_plane = Vec::with_capacity(LOBE_SAMPLES as usize);
         let mut across = Vec::with_capacity(LOBE_SAMPLES as usize);
+        let mut weighted = Vec::with_capacity(LOBE_SAMPLES as usize);
         for (i, bin) in bins.iter_mut().enumerate() {
             let cos = (i as f32 + 0.5) / LOBE_BINS as f32;
             let v = Vec3::new((1.0 - cos * cos).sqrt(), 0.0, cos);
@@ -211,24 +270,29 @@ impl LobeTable {
             let mut albedo = 0.0;
             in_plane.clear();
             across.clear();
+            weighted.clear();
             for s in 0..LOBE_SAMPLES {
                 let h = ggx.sample_visible_normal(v, hammersley(s, LOBE_SAMPLES, Vec2::ZERO));
                 let l = reflect(v, h);
                 if l.z <= 0.0 {
                     continue;
                 }
-                albedo += material.reflectance(reflectivity, v.dot(h))
+                let weight = material.reflectance(reflectivity, v.dot(h))
                     * ggx.masking_shadowing(v.z, l.z)
                     / ggx.masking(v.z);
+                albedo += weight;
                 let along = l.dot(mirror);
-                in_plane.push(l.dot(e_in_plane).atan2(along));
-                across.push(l.dot(e_across).atan2(along));
+                let (a, b) = (l.dot(e_in_plane).atan2(along), l.dot(e_across).atan2(along));
+                in_plane.push(a);
+                across.push(b);
+                weighted.push((a, b, weight));
             }
             *bin = Lobe {
                 albedo: albedo / LOBE_SAMPLES as f32,
                 spread_in_plane: interquartile_sigma(&mut in_plane),
                 spread_across: interquartile_sigma(&mut across),
                 shift: quantile(&mut in_plane, 0.5),
+                quarters: quarters(&mut weighted),
             };
         }
         Self { bins }
@@ -247,6 +311,7 @@ impl LobeTable {
             spread_in_plane: mix(a.spread_in_plane, b.spread_in_plane),
             spread_across: mix(a.spread_across, b.spread_across),
             shift: mix(a.shift, b.shift),
+            quarters: std::array::from_fn(|k| a.quarters[k].mix(b.quarters[k], t)),
         }
     }
 }

@@ -58,7 +58,10 @@ fn claim(method: Method) -> Option<Claim> {
     use Claim::*;
     Some(match method.name() {
         "none" => NoReflection,
-        "stencil" | "texture@1" | "geometric-occluders" => Exact { full_room: true },
+        // `texture@1-footprint` is `texture@1` on a mirror.
+        "stencil" | "texture@1" | "texture@1-footprint" | "geometric-occluders" => {
+            Exact { full_room: true }
+        }
         "geometric" | "geometric-floor" => Exact { full_room: false },
         "geometric-paper" => ExactOnlyWhenLevel,
         "geometric-affine" => AffineOnTheFloor,

@@ -98,6 +98,11 @@ fn rough_cases(size: (u32, u32), video: &VideoFrame) -> std::borrow::Cow<'static
 /// sampled lobe and `texture@1` are held to.
 const GLOSSY_FLIP_TARGET: f64 = 0.05;
 
+/// `texture@1-footprint`'s bound over the reflection against the full truth. Measured 0.045 to
+/// 0.094 over ROUGH_CASES on llvmpipe (worst at roughness 0.3 seen from 3 m up), and
+/// 0.044 to 0.091 on SwiftShader: the two differ by under 0.005 in each case.
+const FOOTPRINT_FLIP_BOUND: f64 = 0.1;
+
 /// The bound on `geometric` as an LTC area light, per roughness: over the 0.05 target at 0.15
 /// and 0.3, where it measures 0.038-0.055 on llvmpipe and 0.038-0.056 on SwiftShader (the fit's
 /// and the texture term's error, see shaders/geometric_ltc.wgsl); 0.04 at 0.5, where it
@@ -277,6 +282,25 @@ fn rough_texture_matches_the_truth_of_the_room() {
     );
 }
 
+/// `texture@1-footprint`, the engines' blur by depth with the lobe as four lookups, against
+/// the full truth: within FOOTPRINT_FLIP_BOUND, twice the 32-sample lobe's target. It buys
+/// its cost with that (see the README's glossy table); the bound keeps it there, and under
+/// drei's blur, which scores 0.24 to 0.38.
+#[test]
+fn rough_footprint_texture_stays_near_the_truth_of_the_room() {
+    let (_, failures) = score_rough_cases(
+        (Method::TEXTURE_FOOTPRINT, GlossyEstimate::default()),
+        (480, 288),
+        "full",
+        |t| &t.full,
+        |_| FOOTPRINT_FLIP_BOUND,
+    );
+    assert!(
+        failures.is_empty(),
+        "over {FOOTPRINT_FLIP_BOUND}: {failures:?}"
+    );
+}
+
 /// Contact hardening, measured as the issue states it: a white screen in a black room, its
 /// reflection's edge nearest the floor (the screen's bottom, 1.2 m up) and farthest from it
 /// (its top, 4.8 m up), each as the 20%-80% width of the brightness down a thin vertical slice
@@ -323,6 +347,23 @@ fn rough_floors_blur_far_edges_more_than_near_ones_as_the_truth_does() {
         assert!(
             kawase_far / kawase_near < 0.75 * truth_far / truth_near,
             "drei's blur grows with distance: {kawase_near:.2} and {kawase_far:.2} rows"
+        );
+        // The engines' blur by depth has it, as a ratio: its near edge is wider than the
+        // truth's (by 27% at roughness 0.15 on llvmpipe), its four lookups' blur the same
+        // every way.
+        let footprint = draw(Method::TEXTURE_FOOTPRINT, &scene, SLICE, &white, (640, 360));
+        let (footprint_near, footprint_far) =
+            metrics::edge_widths(&metrics::row_profile(&footprint, SLICE, &floor));
+        println!(
+            "{}, roughness {roughness}: edge widths near {footprint_near:.2}, far \
+             {footprint_far:.2}",
+            Method::TEXTURE_FOOTPRINT
+        );
+        assert!(
+            footprint_far / footprint_near >= 0.75 * truth_far / truth_near,
+            "{}'s blur does not grow with distance as the truth's: {footprint_near:.2} and \
+             {footprint_far:.2} rows",
+            Method::TEXTURE_FOOTPRINT
         );
         // The room is black: the full truth is the screen's alone, whichever method draws.
         for (method, estimate) in [

@@ -41,6 +41,7 @@ export type MethodName =
   | 'texture@0.25'
   | 'texture@512'
   | 'texture@256'
+  | 'texture@1-footprint'
   | 'texture@256-kawase'
   | (string & {});
 

@@ -146,6 +146,17 @@ const PARTS: &[Part] = &[
     },
     Part {
         file: "README.md",
+        name: "glossy-footprint-flip-full",
+        write: |root| {
+            Ok(flip_range(
+                &glossy_results(root, QUICK_GLOSSY)?,
+                "texture@1-footprint",
+                |s| s.flip_reflection,
+            ))
+        },
+    },
+    Part {
+        file: "README.md",
         name: "glossy-target",
         write: |root| {
             let summary = glossy_results(root, QUICK_GLOSSY)?.summary;
@@ -642,7 +653,7 @@ fn three_figures(x: f64) -> String {
 
 /// Frame time over the same method on the mirror, per view and roughness: `geometric` as an
 /// area light and with the lobe sampled (each with the coarse estimate and every pixel its own),
-/// `texture@1` both ways, and drei's blur.
+/// `texture@1` both ways, its footprint by depth, and drei's blur.
 fn glossy_cost_table(results: &GlossyResults) -> Result<String, DocsError> {
     let rows = [
         ("`geometric`, area light (LTC)", "geometric", true),
@@ -659,6 +670,7 @@ fn glossy_cost_table(results: &GlossyResults) -> Result<String, DocsError> {
         ),
         ("`texture@1`", "texture@1", true),
         ("`texture@1`, every pixel its own", "texture@1", false),
+        ("`texture@1-footprint` (engines' blur by depth)", "texture@1-footprint", true),
         ("drei's blur", "texture@256-kawase", true),
     ];
     let roughness = roughnesses(results);

@@ -253,6 +253,30 @@ pub static METHODS: &[MethodSpec] = &[
         }),
         build: |b| texture(b, TargetSize::Square(256)),
     },
+    // Not benchmarked on the mirror floor, where it is `texture@1`; `bench --glossy`
+    // measures it on the rough one.
+    MethodSpec {
+        name: "texture@1-footprint",
+        label: "Texture, full size, lobe footprint",
+        description: "Render to texture at the drawing's size; a rough floor reads the reflection's blurred levels once per pixel (four lookups along the lobe's long axis), as wide as the lobe at the distance the mirror ray went: engines' blur by depth",
+        chart_colour: [0, 110, 70],
+        benchmarked: false,
+        corners: PlacedCorners::Exact,
+        rough_floor: true,
+        declines: draws_any,
+        variant: Some(Variant {
+            family: TEXTURE,
+            family_label: TEXTURE_LABEL,
+            label: "full size, lobe footprint",
+        }),
+        build: |b| {
+            Box::new(TextureReflection::new(
+                b,
+                TargetSize::Scale(1.0),
+                RoughBlur::Footprint,
+            ))
+        },
+    },
     // Not benchmarked on the mirror floor, where it is `texture@256`; `bench --glossy`
     // measures it on the rough one.
     MethodSpec {

@@ -53,6 +53,7 @@ use super::{
     ViewUniforms, DEPTH_FORMAT,
 };
 use crate::geometry::Frustum;
+use crate::glossy::{GlossyMaterial, LobeTable, LOBE_BINS};
 
 /// The reflection target's format: 8-bit sRGB, like the drawing it stands in for (the
 /// stencil method draws the mirrored scene into the target itself), so the two methods
@@ -65,6 +66,9 @@ pub(crate) enum RoughBlur {
     /// The GGX lobe sampled in the target's mip chain, blurred by each point's distance from
     /// the floor (`shaders/texture_glossy.wgsl`).
     Lobe,
+    /// The engines' blur by distance: the lobe as one Gaussian footprint at the mirror ray's
+    /// distance, four lookups in the same chain (`fs_floor_glossy_footprint`).
+    Footprint,
     /// The web's usual blur, drei's: Kawase passes mixed in by roughness ([`super::kawase`]).
     Kawase,
 }
@@ -107,6 +111,17 @@ struct GlossyReflectionUniforms {
     material: [f32; 4],
     chain: [f32; 4],
     coarse: [f32; 4],
+    lobe: [LobeBinUniform; LOBE_BINS],
+}
+
+/// Mirrors `LobeBin` in `shaders/texture_glossy.wgsl`: a [`crate::glossy::Lobe`]'s quarters.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct LobeBinUniform {
+    centre: [f32; 4],
+    spread_in_plane: [f32; 4],
+    spread_across: [f32; 4],
+    albedo: [f32; 4],
 }
 
 /// The reflection target of one size: its colour, its depth, and the floor's bind group
@@ -199,6 +214,8 @@ struct GlossyPipelines {
     floor: wgpu::RenderPipeline,
     /// The floor into the coarse estimate.
     coarse_floor: wgpu::RenderPipeline,
+    /// The floor of [`RoughBlur::Footprint`], every pixel its own footprint.
+    footprint_floor: wgpu::RenderPipeline,
     next_level: wgpu::RenderPipeline,
     /// The video's layout (a texture and a sampler), which the level passes read through.
     source_layout: wgpu::BindGroupLayout,
@@ -245,18 +262,28 @@ impl GlossyPipelines {
             prefilter_module_and_layout(device, "texture: reflection levels", &source_layout);
         // Both floor draws pass where the stencil holds less than the reference, 1, and mark
         // it: the wide draw marks what it draws and the floor's own is left the rest.
-        let floor = |label, entry| {
+        let floor = |label, entry, layout| {
             let mut spec = PipelineSpec::opaque(label, &module, "vs_floor", entry, FLOOR_LAYOUT);
             spec.stencil = stencil_test(
                 wgpu::CompareFunction::Greater,
                 wgpu::StencilOperation::Replace,
             );
-            spec.build(device, &floor_layout, target_format)
+            spec.build(device, layout, target_format)
         };
         Self {
             mirrored,
-            wide_floor: floor("texture: glossy floor, wide blur", "fs_floor_glossy_wide"),
-            floor: floor("texture: glossy floor", "fs_floor_glossy"),
+            wide_floor: floor(
+                "texture: glossy floor, wide blur",
+                "fs_floor_glossy_wide",
+                &floor_layout,
+            ),
+            floor: floor("texture: glossy floor", "fs_floor_glossy", &floor_layout),
+            // The reflection's group alone: no coarse estimate.
+            footprint_floor: floor(
+                "texture: glossy floor, footprint",
+                "fs_floor_glossy_footprint",
+                &coarse_layout,
+            ),
             coarse_floor: coarse_pipeline(
                 device,
                 PipelineSpec::opaque(
@@ -375,6 +402,9 @@ pub(crate) struct TextureReflection {
     /// Made by the first rough frame at the drawing's size.
     coarse: Option<CoarseEstimate>,
     kawase: Option<KawaseBlur>,
+    /// The lobe table as the glossy uniforms hold it, and the material and reflectivity it was
+    /// computed for: recomputed only when they change.
+    lobe: Option<(GlossyMaterial, f32, [LobeBinUniform; LOBE_BINS])>,
     target_format: wgpu::TextureFormat,
 }
 
@@ -397,6 +427,7 @@ impl TextureReflection {
             glossy: None,
             coarse: None,
             kawase: None,
+            lobe: None,
             target_format: build.target_format,
         }
     }
@@ -525,6 +556,7 @@ impl TextureReflection {
                 0.0,
             ],
             coarse: coarse_uniform(frame.size, frame.coarse_glossy),
+            lobe: lobe_uniform(&mut self.lobe, &frame.scene.floor),
         };
         frame
             .queue
@@ -544,7 +576,7 @@ impl TextureReflection {
         glossy_target
             .chain
             .encode_next_levels(encoder, &pipelines.next_level, None);
-        if frame.coarse_glossy {
+        if frame.coarse_glossy && self.rough_blur == RoughBlur::Lobe {
             let mut pass = coarse.begin_pass(frame, encoder, "texture: glossy floor, coarse");
             pass.set_pipeline(&pipelines.coarse_floor);
             pass.set_bind_group(2, &glossy_target.bind_group, &[]);
@@ -565,8 +597,14 @@ impl TextureReflection {
         );
         pass.set_bind_group(0, frame.draw.real_view, &[]);
         pass.set_bind_group(2, &target.bind_group, &[]);
-        pass.set_bind_group(3, coarse.bind_group(), &[]);
         pass.set_stencil_reference(1);
+        if self.rough_blur == RoughBlur::Footprint {
+            pass.set_pipeline(&pipelines.footprint_floor);
+            frame.draw.buffers.draw_floor(pass);
+            pass.set_stencil_reference(0);
+            return;
+        }
+        pass.set_bind_group(3, coarse.bind_group(), &[]);
         if frame.coarse_glossy {
             pass.set_pipeline(&pipelines.wide_floor);
             frame.draw.buffers.draw_floor(pass);
@@ -596,6 +634,30 @@ impl TextureReflection {
         let mix = blur_mix(frame.scene.floor.roughness);
         blur.encode(encoder, pipelines, target.colour.view(), mix);
     }
+}
+
+/// The lobe table of `floor`'s material as `GlossyReflection.lobe` holds it, from `cache`
+/// where that was made for the same material and reflectivity.
+fn lobe_uniform(
+    cache: &mut Option<(GlossyMaterial, f32, [LobeBinUniform; LOBE_BINS])>,
+    floor: &crate::scene::Floor,
+) -> [LobeBinUniform; LOBE_BINS] {
+    let material = floor.material();
+    let fresh = |(m, r, _): &(GlossyMaterial, f32, _)| *m == material && *r == floor.reflectivity;
+    if !cache.as_ref().is_some_and(fresh) {
+        let table = LobeTable::new(&material, floor.reflectivity);
+        let bins = table.bins.map(|lobe| {
+            let q = lobe.quarters;
+            LobeBinUniform {
+                centre: q.map(|q| q.centre),
+                spread_in_plane: q.map(|q| q.spread_in_plane),
+                spread_across: q.map(|q| q.spread_across),
+                albedo: [lobe.albedo, 0.0, 0.0, 0.0],
+            }
+        });
+        *cache = Some((material, floor.reflectivity, bins));
+    }
+    cache.as_ref().expect("just made").2
 }
 
 impl GlossyTarget {
@@ -671,7 +733,9 @@ impl ReflectionMethod for TextureReflection {
         let rough = !frame.scene.floor.is_mirror();
         let floor_seen = frame.draw.visible_mirrors.contains(&0);
         // The floor's lobe in its own chain; the other mirrors, perfect, as on a mirror floor.
-        let glossy_floor = floor_seen && rough && self.rough_blur == RoughBlur::Lobe;
+        let glossy_floor = floor_seen
+            && rough
+            && matches!(self.rough_blur, RoughBlur::Lobe | RoughBlur::Footprint);
         if glossy_floor {
             self.prepare_glossy(frame, encoder);
         }

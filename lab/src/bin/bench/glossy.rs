@@ -1,5 +1,6 @@
 //! `bench --glossy`: what a rough floor costs and how right it is. Per cell (views x
-//! resolutions x complexities) `geometric`, `texture@1` and `texture@256-kawase` (drei's blur)
+//! resolutions x complexities) `geometric`, `texture@1`, `texture@1-footprint` (the engines'
+//! blur by depth) and `texture@256-kawase` (drei's blur)
 //! are timed on the mirror floor and at each roughness, beside `none`, in the same shuffled rounds, and compared round by round
 //! (`bench::paired`), `geometric` and `texture@1` also with every pixel computing its own
 //! estimate (the coarse estimate off, `Renderer::set_coarse_glossy`); per view and roughness every method's picture is scored against the GGX
@@ -103,11 +104,13 @@ impl Drawn {
 }
 
 /// What is timed on the rough floor: `geometric` (the area light and the sampled lobe),
-/// `texture` at full size, and drei's blur.
-const TIMED: [Drawn; 4] = [
+/// `texture` at full size with the lobe sampled and as the engines' footprint by depth, and
+/// drei's blur.
+const TIMED: [Drawn; 5] = [
     Drawn::plain(Method::GEOMETRIC),
     Drawn::GEOMETRIC_SAMPLED,
     Drawn::plain(Method::TEXTURE),
+    Drawn::plain(Method::TEXTURE_FOOTPRINT),
     Drawn::plain(Method::TEXTURE_KAWASE),
 ];
 
