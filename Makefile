@@ -202,7 +202,7 @@ screenshots: setup-test
 	for m in stencil geometric; do \
 		cargo run --quiet -p video-reflection-lab --bin render -- --method $$m --size 640x360 --eye 0,2,6 --look-at 0,1.4,-4 --frame 120 --out docs/$$m.png; \
 	done
-	for m in geometric texture@1 texture@256-kawase; do \
+	for m in geometric texture@1 texture@1-footprint texture@256-kawase; do \
 		cargo run --quiet --release -p video-reflection-lab --bin render -- --method $$m --roughness 0.3 --size 640x360 --eye 0,2,6 --look-at 0,1.4,-4 --frame 120 --out docs/$$(echo $$m | tr -d @)-glossy.png; \
 	done
 	cargo run --quiet --release -p video-reflection-lab --bin render -- --method geometric --roughness 0.3 --ground-truth --samples 256 --size 640x360 --eye 0,2,6 --look-at 0,1.4,-4 --frame 120 --out docs/truth-glossy.png

@@ -181,3 +181,34 @@ fn footprint_taps(a_u: vec2<f32>, a_v: vec2<f32>) -> FootprintTaps {
     }
     return FootprintTaps(axis * step, tap_sigma);
 }
+
+// One viewing angle's lobe (src/glossy.rs's `Lobe`) as its four quarters in the plane of
+// incidence (`LobeQuarter`), one per component, and its albedo: a bin of the lobe table.
+struct LobeBin {
+    centre: vec4<f32>,
+    spread_in_plane: vec4<f32>,
+    spread_across: vec4<f32>,
+    // x: the albedo.
+    albedo: vec4<f32>,
+}
+
+// The lobe table's bins, `cos = (i + 0.5) / LOBE_BINS`.
+const LOBE_BINS: f32 = 32.0;
+
+// Where the viewing cosine `mu` falls in the lobe table: between bins `i` and `i + 1`, `t` of
+// the way, as `LobeTable::at` takes it.
+struct LobeBinsAt {
+    i: u32,
+    t: f32,
+}
+
+fn lobe_bins_at(mu: f32) -> LobeBinsAt {
+    let x = clamp(mu * LOBE_BINS - 0.5, 0.0, LOBE_BINS - 1.0);
+    let i = min(u32(x), u32(LOBE_BINS) - 2u);
+    return LobeBinsAt(i, x - f32(i));
+}
+
+fn mix_lobe_bins(a: LobeBin, b: LobeBin, t: f32) -> LobeBin {
+    return LobeBin(mix(a.centre, b.centre, t), mix(a.spread_in_plane, b.spread_in_plane, t),
+        mix(a.spread_across, b.spread_across, t), mix(a.albedo, b.albedo, t));
+}

@@ -30,15 +30,6 @@ struct GlossyReflection {
     lobe: array<LobeBin, 32>,
 }
 
-// One viewing angle's lobe as its four quarters in the plane of incidence (src/glossy.rs's
-// `LobeQuarter`), one per component, and its albedo.
-struct LobeBin {
-    centre: vec4<f32>,
-    spread_in_plane: vec4<f32>,
-    spread_across: vec4<f32>,
-    // x: the albedo.
-    albedo: vec4<f32>,
-}
 
 @group(2) @binding(0) var<uniform> reflection: GlossyReflection;
 @group(2) @binding(1) var reflection_texture: texture_2d<f32>;
@@ -114,17 +105,10 @@ fn reflection_estimate(world: vec3<f32>, frame: FloorFrame, ray: MirrorRay) -> v
     return vec4<f32>(sum, weights) / f32(count);
 }
 
-// The lobe table at the viewing cosine `mu`, between bins as `LobeTable::at` takes it.
-const LOBE_BINS: f32 = 32.0;
-
+// The lobe table at the viewing cosine `mu`.
 fn lobe_at(mu: f32) -> LobeBin {
-    let x = clamp(mu * LOBE_BINS - 0.5, 0.0, LOBE_BINS - 1.0);
-    let i = min(u32(x), u32(LOBE_BINS) - 2u);
-    let t = x - f32(i);
-    let a = reflection.lobe[i];
-    let b = reflection.lobe[i + 1u];
-    return LobeBin(mix(a.centre, b.centre, t), mix(a.spread_in_plane, b.spread_in_plane, t),
-        mix(a.spread_across, b.spread_across, t), mix(a.albedo, b.albedo, t));
+    let at = lobe_bins_at(mu);
+    return mix_lobe_bins(reflection.lobe[at.i], reflection.lobe[at.i + 1u], at.t);
 }
 
 // How far a small step `step` from the point whose clip position is `clip` moves on the
@@ -173,6 +157,8 @@ const FOOTPRINT_WIDTH: f32 = 1.0;
 // lobe's samples. Premultiplied by the lobe's albedo.
 fn footprint_estimate(world: vec3<f32>, ray: MirrorRay) -> vec4<f32> {
     let n = view.floor_plane.xyz;
+    // What the mirror ray met, as far as every lookup goes.
+    let distance = ray.travel;
     var frame: ImageFrame;
     // Below the floor the mirror ray's image goes on along the eye's ray.
     frame.ray = normalize(world - view.eye.xyz);
@@ -185,13 +171,13 @@ fn footprint_estimate(world: vec3<f32>, ray: MirrorRay) -> vec4<f32> {
     frame.towards_normal = cross(frame.ray, frame.across);
     // Unrolled: a software rasteriser runs a loop lane by lane under a mask.
     let colour = 0.25 * (
-        quarter_lookup(world, frame, ray.travel, lobe.centre.x, lobe.spread_in_plane.x,
+        quarter_lookup(world, frame, distance, lobe.centre.x, lobe.spread_in_plane.x,
             lobe.spread_across.x)
-        + quarter_lookup(world, frame, ray.travel, lobe.centre.y, lobe.spread_in_plane.y,
+        + quarter_lookup(world, frame, distance, lobe.centre.y, lobe.spread_in_plane.y,
             lobe.spread_across.y)
-        + quarter_lookup(world, frame, ray.travel, lobe.centre.z, lobe.spread_in_plane.z,
+        + quarter_lookup(world, frame, distance, lobe.centre.z, lobe.spread_in_plane.z,
             lobe.spread_across.z)
-        + quarter_lookup(world, frame, ray.travel, lobe.centre.w, lobe.spread_in_plane.w,
+        + quarter_lookup(world, frame, distance, lobe.centre.w, lobe.spread_in_plane.w,
             lobe.spread_across.w));
     return vec4<f32>(lobe.albedo.x * colour, lobe.albedo.x);
 }

@@ -466,4 +466,39 @@ mod tests {
         // Interpolation lands on a bin's own value at its centre.
         assert_eq!(rough.at(0.5 / LOBE_BINS as f32), rough.bins[0]);
     }
+
+    /// The lobe's quarters in the plane of incidence, which `texture@1-footprint` looks up:
+    /// in order, the inner two a third of the lobe's sigma either side of the mirror direction
+    /// for a small alpha (the inner quarters of a Gaussian stand at 0.32 sigma, of GGX's
+    /// slopes, a Student t of two degrees, at 0.31), the outer two wider (the tails). A mirror's
+    /// are all zero.
+    #[test]
+    fn the_lobe_quarters_stand_in_order_about_the_mirror_direction() {
+        for bin in LobeTable::new(&GlossyMaterial::MIRROR, 1.0).bins {
+            assert_eq!(bin.quarters, [LobeQuarter::default(); 4]);
+        }
+        let alpha: f32 = 0.02;
+        let material = GlossyMaterial {
+            roughness: alpha.sqrt(),
+            fresnel_f0: None,
+        };
+        let table = LobeTable::new(&material, 1.0);
+        for cos in [0.3, 0.6, 0.9] {
+            let lobe = table.at(cos);
+            let q = lobe.quarters;
+            assert!(
+                q.windows(2).all(|p| p[0].centre < p[1].centre),
+                "cos {cos}: {q:?}"
+            );
+            for inner in [q[1], q[2]] {
+                let ratio = inner.centre.abs() / lobe.spread_in_plane;
+                assert!(
+                    (0.24..=0.40).contains(&ratio),
+                    "cos {cos}: an inner quarter {ratio:.3} sigma from the mirror direction"
+                );
+                assert!(q[0].spread_in_plane > inner.spread_in_plane);
+                assert!(q[3].spread_in_plane > inner.spread_in_plane);
+            }
+        }
+    }
 }

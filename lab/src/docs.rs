@@ -670,7 +670,11 @@ fn glossy_cost_table(results: &GlossyResults) -> Result<String, DocsError> {
         ),
         ("`texture@1`", "texture@1", true),
         ("`texture@1`, every pixel its own", "texture@1", false),
-        ("`texture@1-footprint` (engines' blur by depth)", "texture@1-footprint", true),
+        (
+            "`texture@1-footprint` (engines' blur by depth)",
+            "texture@1-footprint",
+            true,
+        ),
         ("drei's blur", "texture@256-kawase", true),
     ];
     let roughness = roughnesses(results);

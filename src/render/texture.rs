@@ -114,7 +114,7 @@ struct GlossyReflectionUniforms {
     lobe: [LobeBinUniform; LOBE_BINS],
 }
 
-/// Mirrors `LobeBin` in `shaders/texture_glossy.wgsl`: a [`crate::glossy::Lobe`]'s quarters.
+/// Mirrors `LobeBin` in `shaders/ggx.wgsl`: a [`crate::glossy::Lobe`]'s quarters and albedo.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, Pod, Zeroable)]
 struct LobeBinUniform {
