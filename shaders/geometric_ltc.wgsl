@@ -15,7 +15,9 @@ const LTC_COLUMNS: f32 = 32.0;
 // and 90% point two Gaussians of 1.1 and 3.2 times that sigma, 55% and 45%, meet within
 // 0.025; scaled by 0.9, the best of 0.8 to 1.2 against the truth in tests/glossy.rs's cases
 // (FLIP 0.041 / 0.056 / 0.027 at roughness 0.15 / 0.3 / 0.5, against 0.051 / 0.057 / 0.028 at
-// 1). With one Gaussian the best was 0.066 / 0.090 / 0.030.
+// 1). With one Gaussian the best was 0.066 / 0.090 / 0.030. With the tail moved to the form
+// factor's point (`ltc_estimate`) 0.039 / 0.051 / 0.027, and 0.9 still the best of 0.8, 0.9
+// and 1 (0.044 / 0.055 / 0.032 and 0.053 / 0.060 / 0.028).
 const FOOTPRINT_CORE: f32 = 0.99;
 const FOOTPRINT_TAIL: f32 = 2.88;
 const FOOTPRINT_CORE_SHARE: f32 = 0.55;
@@ -157,10 +159,17 @@ fn ltc_estimate(world: vec3<f32>) -> vec4<f32> {
     let uv = vec2<f32>(dot(cross(w, down), normal), dot(cross(across, w), normal)) / area2;
     let grad_u = cross(down, normal) / area2;
     let grad_v = cross(normal, across) / area2;
-    // w has a cosine's heavy tails: as two Gaussians (see FOOTPRINT_CORE).
+    // w has a cosine's heavy tails: as two Gaussians (see FOOTPRINT_CORE), the core about
+    // w's peak, the tail about where the light the lobe takes from the screen comes from on
+    // average, the form factor's direction met with the screen's plane: the tail is skewed
+    // away from the peak, and the screen's edges cut it where they cut the lobe.
+    let towards = form * sign(dot(form, towards_plane));
+    let average = towards * (d / max(dot(towards, towards_plane), 1e-6)) - p0;
+    let uv_average = vec2<f32>(dot(cross(average, down), normal),
+        dot(cross(across, average), normal)) / area2;
     var sum = FOOTPRINT_CORE_SHARE * screen_footprint(uv, along * (FOOTPRINT_CORE * sigma_along),
         side * (FOOTPRINT_CORE * sigma_side), grad_u, grad_v, false)
-        + (1.0 - FOOTPRINT_CORE_SHARE) * screen_footprint(uv, along * (FOOTPRINT_TAIL * sigma_along),
+        + (1.0 - FOOTPRINT_CORE_SHARE) * screen_footprint(uv_average, along * (FOOTPRINT_TAIL * sigma_along),
         side * (FOOTPRINT_TAIL * sigma_side), grad_u, grad_v, true);
     if sum.a < 1e-3 {
         sum = screen_blurred(clamp(uv, vec2<f32>(0.0), vec2<f32>(1.0)), 0.0);

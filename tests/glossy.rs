@@ -103,16 +103,16 @@ const GLOSSY_FLIP_TARGET: f64 = 0.05;
 /// 0.044 to 0.091 on SwiftShader: the two differ by under 0.005 in each case.
 const FOOTPRINT_FLIP_BOUND: f64 = 0.1;
 
-/// The bound on `geometric` as an LTC area light, per roughness: over the 0.05 target at 0.15
-/// and 0.3, where it measures 0.038-0.055 on llvmpipe and 0.038-0.056 on SwiftShader (the fit's
-/// and the texture term's error, see shaders/geometric_ltc.wgsl); 0.04 at 0.5, where it
-/// measures 0.027 and 0.028. The margin over the worst measured, 0.007, is three times the
+/// The bound on `geometric` as an LTC area light, per roughness: at 0.15 and 0.3 just over the
+/// 0.05 target, where it measures 0.039-0.051 on llvmpipe and 0.040-0.050 on SwiftShader (the
+/// fit's and the texture term's error, see shaders/geometric_ltc.wgsl); 0.04 at 0.5, where it
+/// measures 0.027 and 0.029. The margin over the worst measured, 0.006, is three times the
 /// largest difference between the two rasterisers' scores of a case (0.002).
 fn area_light_bound(roughness: f32) -> f64 {
     if roughness >= 0.5 {
         0.04
     } else {
-        0.063
+        0.057
     }
 }
 

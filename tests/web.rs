@@ -752,9 +752,13 @@ async fn rough_floor_pixels(backend: &str) {
             .into(),
     );
 
-    // The texture method too, and drei's blur: the floor blurs, the screen stays, and a
-    // mirror again is the mirror's picture exactly.
-    for method in [Method::TEXTURE, Method::TEXTURE_KAWASE] {
+    // The texture method too, its footprint by depth and drei's blur: the floor blurs, the
+    // screen stays, and a mirror again is the mirror's picture exactly.
+    for method in [
+        Method::TEXTURE,
+        Method::TEXTURE_FOOTPRINT,
+        Method::TEXTURE_KAWASE,
+    ] {
         let mirror = render_offscreen(&gpu, &mut renderer, method, SIZE).await;
         let mut rough_scene = scene.clone();
         rough_scene.floor.roughness = 0.3;
