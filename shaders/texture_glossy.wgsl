@@ -30,7 +30,6 @@ struct GlossyReflection {
     lobe: array<LobeBin, 32>,
 }
 
-
 @group(2) @binding(0) var<uniform> reflection: GlossyReflection;
 @group(2) @binding(1) var reflection_texture: texture_2d<f32>;
 @group(2) @binding(2) var reflection_sampler: sampler;
@@ -96,7 +95,7 @@ fn reflection_estimate(world: vec3<f32>, frame: FloorFrame, ray: MirrorRay) -> v
         let clip = view.clip_from_world * vec4<f32>(world + travel * mirrored, 1.0);
         var uv = ray.own_uv;
         if clip.w > 0.0 {
-            uv = vec2<f32>(0.5, -0.5) * clip.xy / clip.w * reflection.chain.y + 0.5;
+            uv = target_uv(clip);
         }
         let sigma = SAMPLE_BLUR * sqrt(sample.solid_angle) * travel * texels_per_length;
         sum += sample.weight * reflection_blurred(uv, sigma);
@@ -109,6 +108,12 @@ fn reflection_estimate(world: vec3<f32>, frame: FloorFrame, ray: MirrorRay) -> v
 fn lobe_at(mu: f32) -> LobeBin {
     let at = lobe_bins_at(mu);
     return mix_lobe_bins(reflection.lobe[at.i], reflection.lobe[at.i + 1u], at.t);
+}
+
+// Where the point whose clip position (in the camera's view) is `clip`, in front of the eye,
+// lies on the target, which holds a view wider by the guard band.
+fn target_uv(clip: vec4<f32>) -> vec2<f32> {
+    return vec2<f32>(0.5, -0.5) * clip.xy / clip.w * reflection.chain.y + 0.5;
 }
 
 // How far a small step `step` from the point whose clip position is `clip` moves on the
@@ -138,17 +143,12 @@ fn quarter_lookup(world: vec3<f32>, frame: ImageFrame, travel: f32, centre: f32,
     if clip.w <= 0.0 {
         return vec3<f32>(0.0);
     }
-    let uv = vec2<f32>(0.5, -0.5) * clip.xy / clip.w * reflection.chain.y + 0.5;
     let texels = vec2<f32>(textureDimensions(reflection_texture, 0));
-    let reach = FOOTPRINT_WIDTH * travel;
-    let axis_1 = target_uv_step(clip, in_plane * (reach * spread_in_plane)) * texels;
-    let axis_2 = target_uv_step(clip, frame.across * (reach * spread_across)) * texels;
+    let axis_1 = target_uv_step(clip, in_plane * (travel * spread_in_plane)) * texels;
+    let axis_2 = target_uv_step(clip, frame.across * (travel * spread_across)) * texels;
     // The levels blur alike every way: their sigma the footprint's, of the same area.
-    return reflection_blurred(uv, sqrt(length(axis_1) * length(axis_2)));
+    return reflection_blurred(target_uv(clip), sqrt(length(axis_1) * length(axis_2)));
 }
-
-// How much wider than the lobe's quarters' spreads the lookups' blur is taken.
-const FOOTPRINT_WIDTH: f32 = 1.0;
 
 // The reflection under the lobe seen the engines' way: what the mirror ray met stands in for
 // what the whole lobe meets, at that distance. The lobe is four lookups in the target's

@@ -46,7 +46,7 @@ impl Method {
     pub const TEXTURE: Method = Method("texture@1");
     /// `texture@256` with drei's blur on a rough floor (Kawase passes, mixed in by roughness).
     pub const TEXTURE_KAWASE: Method = Method("texture@256-kawase");
-    /// `texture@1` with the engines' blur by depth on a rough floor: one footprint per pixel.
+    /// `texture@1` with the engines' blur by depth on a rough floor: four lookups a pixel.
     pub const TEXTURE_FOOTPRINT: Method = Method("texture@1-footprint");
 
     /// Every method, in the registry's order (the order the panel lists them).

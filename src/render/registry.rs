@@ -76,7 +76,16 @@ fn geometric(
 }
 
 fn texture(build: &MethodBuild, size: TargetSize) -> Box<dyn ReflectionMethod> {
-    Box::new(TextureReflection::new(build, size, RoughBlur::Lobe))
+    blurred_texture(build, size, RoughBlur::Lobe)
+}
+
+/// The texture method blurring a rough floor by `blur`.
+fn blurred_texture(
+    build: &MethodBuild,
+    size: TargetSize,
+    blur: RoughBlur,
+) -> Box<dyn ReflectionMethod> {
+    Box::new(TextureReflection::new(build, size, blur))
 }
 
 const TEXTURE: &str = "texture";
@@ -258,7 +267,7 @@ pub static METHODS: &[MethodSpec] = &[
     MethodSpec {
         name: "texture@1-footprint",
         label: "Texture, full size, lobe footprint",
-        description: "Render to texture at the drawing's size; a rough floor reads the reflection's blurred levels once per pixel (four lookups along the lobe's long axis), as wide as the lobe at the distance the mirror ray went: engines' blur by depth",
+        description: "Render to texture at the drawing's size; a rough floor reads the reflection's blurred levels four times a pixel, one per quarter of the lobe, each as wide as its quarter at the distance the mirror ray went: engines' blur by depth",
         chart_colour: [0, 110, 70],
         benchmarked: false,
         corners: PlacedCorners::Exact,
@@ -269,13 +278,7 @@ pub static METHODS: &[MethodSpec] = &[
             family_label: TEXTURE_LABEL,
             label: "full size, lobe footprint",
         }),
-        build: |b| {
-            Box::new(TextureReflection::new(
-                b,
-                TargetSize::Scale(1.0),
-                RoughBlur::Footprint,
-            ))
-        },
+        build: |b| blurred_texture(b, TargetSize::Scale(1.0), RoughBlur::Footprint),
     },
     // Not benchmarked on the mirror floor, where it is `texture@256`; `bench --glossy`
     // measures it on the rough one.
@@ -293,12 +296,6 @@ pub static METHODS: &[MethodSpec] = &[
             family_label: TEXTURE_LABEL,
             label: "256×256, Kawase blur (drei)",
         }),
-        build: |b| {
-            Box::new(TextureReflection::new(
-                b,
-                TargetSize::Square(256),
-                RoughBlur::Kawase,
-            ))
-        },
+        build: |b| blurred_texture(b, TargetSize::Square(256), RoughBlur::Kawase),
     },
 ];

@@ -66,8 +66,9 @@ pub(crate) enum RoughBlur {
     /// The GGX lobe sampled in the target's mip chain, blurred by each point's distance from
     /// the floor (`shaders/texture_glossy.wgsl`).
     Lobe,
-    /// The engines' blur by distance: the lobe as one Gaussian footprint at the mirror ray's
-    /// distance, four lookups in the same chain (`fs_floor_glossy_footprint`).
+    /// The engines' blur by distance: the lobe as four lookups in the same chain, one per
+    /// quarter of its weight in the plane of incidence, each as far as the mirror ray went
+    /// (`fs_floor_glossy_footprint`).
     Footprint,
     /// The web's usual blur, drei's: Kawase passes mixed in by roughness ([`super::kawase`]).
     Kawase,
@@ -534,13 +535,17 @@ impl TextureReflection {
             &mut glossy_target.solids,
         );
         let texels_per_pixel = ((pixels.0 * pixels.1) as f32 / (width * height)).sqrt() / widening;
-        let coarse = CoarseEstimate::fit(
-            &mut self.coarse,
-            frame.device,
-            frame.size,
-            &pipelines.source_layout,
-            &pipelines.level_sampler,
-        );
+        // The lobe sampled reads the coarse estimate (group 3 of its floor); the footprint
+        // neither draws nor reads one.
+        let coarse = (self.rough_blur == RoughBlur::Lobe).then(|| {
+            CoarseEstimate::fit(
+                &mut self.coarse,
+                frame.device,
+                frame.size,
+                &pipelines.source_layout,
+                &pipelines.level_sampler,
+            )
+        });
         let uniforms = GlossyReflectionUniforms {
             placement: [
                 1.0 / width,
@@ -556,7 +561,13 @@ impl TextureReflection {
                 0.0,
             ],
             coarse: coarse_uniform(frame.size, frame.coarse_glossy),
-            lobe: lobe_uniform(&mut self.lobe, &frame.scene.floor),
+            // Only the footprint reads the table: the lobe sampled is spared its computing
+            // while the roughness slider moves.
+            lobe: if self.rough_blur == RoughBlur::Footprint {
+                lobe_uniform(&mut self.lobe, &frame.scene.floor)
+            } else {
+                Zeroable::zeroed()
+            },
         };
         frame
             .queue
@@ -576,7 +587,7 @@ impl TextureReflection {
         glossy_target
             .chain
             .encode_next_levels(encoder, &pipelines.next_level, None);
-        if frame.coarse_glossy && self.rough_blur == RoughBlur::Lobe {
+        if let Some(coarse) = coarse.filter(|_| frame.coarse_glossy) {
             let mut pass = coarse.begin_pass(frame, encoder, "texture: glossy floor, coarse");
             pass.set_pipeline(&pipelines.coarse_floor);
             pass.set_bind_group(2, &glossy_target.bind_group, &[]);
@@ -591,25 +602,21 @@ impl TextureReflection {
             .glossy
             .get()
             .expect("built by prepare_glossy");
-        let (target, coarse) = (
-            self.glossy.as_ref().expect("made by prepare_glossy"),
-            self.coarse.as_ref().expect("made by prepare_glossy"),
-        );
+        let target = self.glossy.as_ref().expect("made by prepare_glossy");
         pass.set_bind_group(0, frame.draw.real_view, &[]);
         pass.set_bind_group(2, &target.bind_group, &[]);
         pass.set_stencil_reference(1);
         if self.rough_blur == RoughBlur::Footprint {
             pass.set_pipeline(&pipelines.footprint_floor);
-            frame.draw.buffers.draw_floor(pass);
-            pass.set_stencil_reference(0);
-            return;
+        } else {
+            let coarse = self.coarse.as_ref().expect("made by prepare_glossy");
+            pass.set_bind_group(3, coarse.bind_group(), &[]);
+            if frame.coarse_glossy {
+                pass.set_pipeline(&pipelines.wide_floor);
+                frame.draw.buffers.draw_floor(pass);
+            }
+            pass.set_pipeline(&pipelines.floor);
         }
-        pass.set_bind_group(3, coarse.bind_group(), &[]);
-        if frame.coarse_glossy {
-            pass.set_pipeline(&pipelines.wide_floor);
-            frame.draw.buffers.draw_floor(pass);
-        }
-        pass.set_pipeline(&pipelines.floor);
         frame.draw.buffers.draw_floor(pass);
         pass.set_stencil_reference(0);
     }
